@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.22)
+project(restock LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(mujoco 2.2.2 REQUIRED)
+# Debian builds PCL against VTK, whose exported targets need MPI::MPI_C to exist.
+find_package(MPI COMPONENTS C)
+find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+find_package(GTest REQUIRED)
+find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+# ---- core: the robot's brain; never includes MuJoCo or OSMesa ----
+file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(restock_core STATIC ${CORE_SOURCES})
+target_include_directories(restock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} /usr/include/stb)
+target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE ${PCL_LIBRARIES})
+
+# ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
+file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
+add_library(restock_sim STATIC ${SIM_SOURCES})
+target_link_libraries(restock_sim PUBLIC restock_core mujoco::mujoco nlohmann_json::nlohmann_json ${OSMESA_LIBRARY})
+target_compile_definitions(restock_sim PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+# ---- the restock CLI ----
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(restock ${CLI_SOURCES})
+target_link_libraries(restock PRIVATE restock_sim nlohmann_json::nlohmann_json CLI11::CLI11)
+
+# ---- benchmarks (print measured tables) ----
+add_executable(bench_world bench/bench_world.cpp)
+target_link_libraries(bench_world PRIVATE restock_sim)
+
+# ---- tests: one executable per folder, each file mirrors a module ----
+enable_testing()
+include(GoogleTest)
+file(GLOB CORE_TESTS CONFIGURE_DEPENDS tests/core/*_test.cpp)
+add_executable(core_tests ${CORE_TESTS})
+target_link_libraries(core_tests PRIVATE restock_core GTest::gtest_main)
+target_compile_definitions(core_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
+
+file(GLOB SIM_TESTS CONFIGURE_DEPENDS tests/sim/*_test.cpp)
+add_executable(sim_tests ${SIM_TESTS})
+target_link_libraries(sim_tests PRIVATE restock_sim GTest::gtest_main)
+target_compile_definitions(sim_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,21 @@
+// restock: the simulation-first test harness for shelf-refilling robots. `restock --help`.
+#include <iostream>
+
+#include "cli/verbs.h"
+#include "core/common/expected.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"restock: a simulation-first test harness for robots that refill supermarket shelves"};
+  app.require_subcommand(1);
+  restock::AddRenderVerb(app);
+  restock::AddAssetsVerb(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const restock::RestockError& e) {
+    std::cerr << "restock: error (" << restock::ToString(e.error().code) << "): " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,11 @@
+// The restock CLI's verbs. Each registers its options on the app and runs when chosen.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace restock {
+
+void AddRenderVerb(CLI::App& app);
+void AddAssetsVerb(CLI::App& app);
+
+}  // namespace restock

@@ -1,0 +1,69 @@
+// Product sets: what each product is (shape parts, symmetry class, grasp frame, mass, friction) and
+// where its CAD model (STL) and PC-model (PCD) live. Loaded once from assets/products/setN.yaml.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/geometry/mesh.h"
+#include "core/geometry/pose.h"
+
+namespace restock {
+
+/// The symmetry classes of the grasp planner (paper, section 3.2).
+enum class Symmetry { kBox, kAxisymmetric, kNone };
+const char* ToString(Symmetry s);
+
+/// One primitive of a product's shape, in the product frame O (origin at the centre of the base on
+/// the support plane, z up). `pos` is the centre of the part's base (handle: the loop's centre).
+struct ShapePart {
+  enum class Type { kBox, kCylinder, kLathe, kHandle };
+  Type type = Type::kBox;
+  Vec3 pos = Vec3::Zero();
+  Vec3 size = Vec3::Zero();               // box: full extents x, y, z [m]
+  double radius = 0, height = 0;          // cylinder [m]
+  std::vector<Eigen::Vector2d> profile;   // lathe: (r, z) from bottom to top [m]
+  double major_radius = 0, minor_radius = 0;  // handle: half torus protruding along +x [m]
+};
+
+/// A product of a set, as the catalog file describes it.
+struct ProductSpec {
+  std::string label;     // "A".."K" or a set-1 name; unique within its set
+  std::string name;      // human description
+  Symmetry symmetry = Symmetry::kBox;
+  double mass_kg = 0;
+  double friction = 0;   // sliding coefficient against pads and boards
+  std::vector<ShapePart> parts;
+  std::optional<Pose> X_OG;  // fixed grasp frame, required when symmetry is kNone
+  std::string mesh_path;     // absolute path of the CAD model (STL)
+  std::string pc_model_path; // absolute path of the PC-model (PCD)
+  Eigen::AlignedBox3d bounds;  // of the shape, in O
+
+  /// Smallest horizontal extent: what the gripper must span to take the product upright.
+  double GraspWidth() const;
+};
+
+/// A whole set as loaded from its file.
+struct ProductCatalog {
+  int set_id = 0;
+  std::string path;  // the YAML it came from
+  std::vector<ProductSpec> products;
+
+  /// The product with this label, or nullptr.
+  const ProductSpec* Find(const std::string& label) const;
+};
+
+/// Loads and validates a catalog file; every error names the file, the product and the field.
+Expected<ProductCatalog> LoadCatalog(const std::string& yaml_path);
+
+/// The catalog file of set `set_id` under the assets folder: <assets>/products/set<N>.yaml.
+std::string CatalogPath(const std::string& assets_dir, int set_id);
+
+/// The triangle mesh of one part and of a whole product (the generated CAD model).
+TriangleMesh PartMesh(const ShapePart& part);
+TriangleMesh ProductMesh(const ProductSpec& product);
+
+}  // namespace restock

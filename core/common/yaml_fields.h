@@ -1,0 +1,61 @@
+// Typed, validated reads of YAML fields whose errors name the file, the field path and the value.
+// Used by every loader at the user-input boundary (catalogs, scenarios, configs).
+#pragma once
+
+#include <yaml-cpp/yaml.h>
+
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+
+namespace restock {
+
+/// A YAML node together with where it came from, e.g. file "scenes/a.yaml", path "camera.pose".
+class Field {
+ public:
+  Field(YAML::Node node, std::string file, std::string path)
+      : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+  /// Opens a file; a missing file or a YAML syntax error throws RestockError naming it.
+  static Field Load(const std::string& file);
+
+  bool Has(const std::string& key) const;
+  Field operator[](const std::string& key) const;  // required child: throws if absent
+  Field At(size_t index) const;
+  size_t Size() const;  // sequence length; throws if not a sequence
+  bool IsMap() const { return node_.IsMap(); }
+  bool IsSequence() const { return node_.IsSequence(); }
+
+  double AsDouble() const;  // finite number, else throws
+  int AsInt() const;
+  bool AsBool() const;
+  std::string AsString() const;
+  std::vector<double> AsDoubles(size_t expected_size = 0) const;  // 0: any length
+
+  // Optional children with defaults.
+  double Get(const std::string& key, double fallback) const;
+  int Get(const std::string& key, int fallback) const;
+  bool Get(const std::string& key, bool fallback) const;
+  std::string Get(const std::string& key, const std::string& fallback) const;
+
+  /// Rejects keys outside `allowed`, so a typo never silently falls back to a default.
+  void RequireKeysIn(const std::vector<std::string>& allowed) const;
+
+  /// Throws RestockError "<file>: field '<path>': <what>".
+  [[noreturn]] void Fail(const std::string& what) const;
+
+  const std::string& file() const { return file_; }
+  const std::string& path() const { return path_; }
+  std::string ValueText() const;  // the scalar as written, for messages
+
+ private:
+  YAML::Node node_;
+  std::string file_;
+  std::string path_;
+};
+
+/// Throws unless lo <= value <= hi, naming the field and the value.
+double CheckRange(const Field& f, double value, double lo, double hi);
+
+}  // namespace restock

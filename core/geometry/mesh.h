@@ -1,0 +1,43 @@
+// Triangle meshes: the products' "CAD models", their STL files, and the CAD to PC-model sampling
+// step of the paper (section 2.2).
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+
+namespace restock {
+
+/// An indexed triangle mesh in metres; faces wind counter-clockwise seen from outside.
+struct TriangleMesh {
+  std::vector<Eigen::Vector3f> vertices;
+  std::vector<Eigen::Vector3i> faces;
+
+  void Append(const TriangleMesh& other);
+  double SurfaceArea() const;
+  Eigen::AlignedBox3f Bounds() const;
+};
+
+/// Writes binary STL. Errors name the path.
+Status WriteStl(const TriangleMesh& mesh, const std::string& path);
+
+/// Reads binary or ASCII STL (vertices are not merged). Errors name the path and what is wrong.
+Expected<TriangleMesh> ReadStl(const std::string& path);
+
+/// A point on a surface with its outward unit normal.
+struct SurfacePoint {
+  Eigen::Vector3f position;
+  Eigen::Vector3f normal;
+};
+
+/// Samples `count` points uniformly by area over the mesh surface (section 2.2, CAD to PC-model).
+/// The same seed gives the same points on every machine (our own uniform draw, not <random>'s).
+std::vector<SurfacePoint> SampleSurface(const TriangleMesh& mesh, size_t count, uint64_t seed);
+
+/// Uniform double in [0, 1) from a 64-bit generator word, identical across standard libraries.
+inline double UnitFromBits(uint64_t bits) { return static_cast<double>(bits >> 11) * 0x1.0p-53; }
+
+}  // namespace restock

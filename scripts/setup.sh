@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# One entry point for a fresh Debian 12 machine: install what is missing, build, then run a job.
+#   scripts/setup.sh render [restock render options]   -> the main job on the default scenario
+#   scripts/setup.sh test                              -> the whole test suite (ctest)
+#   scripts/setup.sh build                             -> set-up and build only
+set -euo pipefail
+
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build="${RESTOCK_BUILD_DIR:-$repo/build}"
+job="${1:-render}"
+shift || true
+
+# Debian packages the project builds and runs against (nothing else is ever downloaded).
+packages=(
+  cmake g++ make pkg-config ccache
+  libmujoco-dev libosmesa6-dev
+  libeigen3-dev libpcl-dev libompl-dev libfcl-dev liboctomap-dev
+  libnlopt-cxx-dev liborocos-kdl-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libstb-dev libgtest-dev
+)
+
+install_missing() {
+  local missing=()
+  for p in "${packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  [ ${#missing[@]} -eq 0 ] && return 0
+  echo "setup: installing ${missing[*]}"
+  local sudo=()
+  [ "$(id -u)" -ne 0 ] && sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+}
+
+configure_and_build() {
+  cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake --build "$build" -j "$(nproc)"
+}
+
+install_missing
+configure_and_build
+
+case "$job" in
+  build) ;;
+  render)
+    out="$repo/out/default"
+    "$build/restock" render --out "$out" "$@"
+    echo "setup: pictures and results written to $out"
+    ;;
+  test)
+    cd "$build"
+    ctest --output-on-failure -j "$(nproc)" "$@"
+    ;;
+  *) echo "setup: unknown job '$job' (render | test | build)" >&2; exit 2 ;;
+esac

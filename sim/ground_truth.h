@@ -1,0 +1,28 @@
+// Ground truth for scoring and debugging only: true product poses, per-pixel instance labels and
+// the cameras' true intrinsics and extrinsics. Nothing in core/ may read these.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/renderer.h"
+#include "sim/world.h"
+
+namespace restock {
+
+/// The true pose of every product instance in the robot base frame, as simulated now.
+struct ProductTruth {
+  std::string instance, label, role;
+  int set_id = 0;
+  Pose X_BO;
+};
+std::vector<ProductTruth> TrueProductPoses(const World& world);
+
+/// Per-pixel product instance index into TrueProductPoses (-1: not a product).
+std::vector<int> InstanceLabels(const World& world, const SegmentationImage& seg);
+
+/// The scene record written as scene.json: scenario, products, cameras.
+nlohmann::json SceneRecord(const World& world, const std::vector<CameraIntrinsics>& intrinsics);
+
+}  // namespace restock

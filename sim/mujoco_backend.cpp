@@ -1,0 +1,194 @@
+#include "sim/mujoco_backend.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/depth_noise.h"
+#include "sim/proximity_rays.h"
+
+namespace restock {
+namespace {
+
+// Gripper opening loop: a stiff spring on each finger, force-limited like the real drive.
+constexpr double kFingerKp = 2000.0;   // N/m
+constexpr double kFingerKd = 40.0;     // N s/m
+constexpr double kFingerMaxForce = 40.0;  // N, the finger motors' ctrlrange
+
+BackendInfo DescribeRobot(const World& w, const TaxelGrid& taxels) {
+  const mjModel* m = w.model();
+  BackendInfo info;
+  const int vel = mj_name2id(m, mjOBJ_NUMERIC, "max_velocity");
+  for (int i = 0; i < kArmDof; ++i) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, kArmJointNames[i]);
+    JointInfo ji;
+    ji.name = kArmJointNames[i];
+    ji.lower_rad = m->jnt_range[2 * j];
+    ji.upper_rad = m->jnt_range[2 * j + 1];
+    ji.max_velocity_rad_s = vel >= 0 ? m->numeric_data[m->numeric_adr[vel] + i] : 1.0;
+    info.joints.push_back(ji);
+  }
+  for (size_t c = 0; c < w.scenario().cameras.size(); ++c) {
+    const CameraConfig& cfg = w.scenario().cameras[c];
+    CameraInfo ci;
+    ci.name = cfg.name;
+    ci.intrinsics = IntrinsicsFromFovy(cfg.width, cfg.height, cfg.fovy_deg);
+    ci.X_BC_nominal = LookAt(cfg.position, cfg.look_at);
+    ci.min_range_m = cfg.noise.min_range_m;
+    ci.max_range_m = cfg.noise.max_range_m;
+    info.cameras.push_back(ci);
+  }
+  for (int k = 0; k < 4; ++k) {
+    ProximityInfo p;
+    p.name = "prox" + std::to_string(k + 1);
+    p.frame = p.name;
+    p.max_range_m = w.scenario().proximity.max_range_m;
+    p.out_of_range_value_m = w.scenario().proximity.out_of_range_value_m;
+    info.proximity.push_back(p);
+  }
+  info.command_period_s = 0.02;
+  info.gripper_max_opening_m = 0.055;
+  info.gripper_max_force_n = kFingerMaxForce;
+  info.taxel_rows = taxels.rows;
+  info.taxel_cols = taxels.cols;
+  info.taxel_pitch_m = taxels.pitch_m;
+  return info;
+}
+
+}  // namespace
+
+MujocoBackend::MujocoBackend(std::unique_ptr<World> world, GlContext* gl)
+    : world_(std::move(world)), gl_(gl), noise_rng_(world_->scenario().seed ^ 0x9e3779b97f4a7c15ull) {
+  info_ = DescribeRobot(*world_, taxels_);
+  const mjData* d = world_->data();
+  for (int i = 0; i < kArmDof; ++i) setpoint_to_.push_back(d->qpos[world_->ids().arm_qpos[i]]);
+  setpoint_from_ = setpoint_to_;
+  gripper_.mode = GripperCommand::Mode::kOpening;
+  gripper_.opening_m = info_.gripper_max_opening_m;
+}
+
+MujocoBackend::~MujocoBackend() = default;
+
+Error MujocoBackend::LinkLost() const {
+  if (diverged_)
+    return MakeError(ErrorCode::kLinkLost, "simulation diverged (MuJoCo reported bad accelerations)");
+  return MakeError(ErrorCode::kLinkLost, "link to the robot lost");
+}
+
+double MujocoBackend::Now() const { return world_->data()->time; }
+
+Expected<JointState> MujocoBackend::ReadJointState() {
+  if (link_lost_) return LinkLost();
+  const mjData* d = world_->data();
+  JointState s;
+  s.stamp_s = d->time;
+  for (int i = 0; i < kArmDof; ++i) {
+    s.position_rad.push_back(d->qpos[world_->ids().arm_qpos[i]]);
+    s.velocity_rad_s.push_back(d->qvel[world_->ids().arm_dof[i]]);
+  }
+  return s;
+}
+
+Status MujocoBackend::SendJointCommand(const JointCommand& command) {
+  if (link_lost_) return LinkLost();
+  const Status valid = ValidateJointCommand(info_, command, &setpoint_from_);
+  if (!valid.ok()) return valid;
+  setpoint_to_ = command.position_rad;
+  return Status::Ok();
+}
+
+Expected<ProximityReading> MujocoBackend::ReadProximity() {
+  if (link_lost_) return LinkLost();
+  std::array<uint64_t, 8> words;
+  for (auto& w : words) w = noise_rng_();
+  return CastProximityRays(world_->model(), world_->data(), world_->ids().proximity_site,
+                           world_->scenario().proximity, words);
+}
+
+Expected<GripperReading> MujocoBackend::ReadGripper() {
+  if (link_lost_) return LinkLost();
+  const mjModel* m = world_->model();
+  const mjData* d = world_->data();
+  const WorldIds& ids = world_->ids();
+  GripperReading g;
+  g.stamp_s = d->time;
+  g.opening_m = d->qpos[ids.finger_qpos[0]] + d->qpos[ids.finger_qpos[1]];
+  for (int k = 0; k < 2; ++k) g.pads[k] = ReadPad(m, d, ids.pad_geom[k], ids.pad_site[k], taxels_);
+  return g;
+}
+
+Status MujocoBackend::SendGripperCommand(const GripperCommand& command) {
+  if (link_lost_) return LinkLost();
+  if (command.mode == GripperCommand::Mode::kOpening &&
+      !(command.opening_m >= 0 && command.opening_m <= info_.gripper_max_opening_m))
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "gripper opening " + std::to_string(command.opening_m) + " m is outside [0, " +
+                         std::to_string(info_.gripper_max_opening_m) + "]");
+  if (command.mode == GripperCommand::Mode::kForce &&
+      !(command.force_n >= 0 && command.force_n <= info_.gripper_max_force_n))
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "grasp force " + std::to_string(command.force_n) + " N is outside [0, " +
+                         std::to_string(info_.gripper_max_force_n) + "]");
+  gripper_ = command;
+  return Status::Ok();
+}
+
+Renderer* MujocoBackend::renderer() {
+  if (!gl_) return nullptr;
+  if (!renderer_) renderer_ = std::make_unique<Renderer>(*gl_, *world_);
+  return renderer_.get();
+}
+
+Expected<DepthFrame> MujocoBackend::CaptureDepth(const std::string& camera) {
+  if (link_lost_) return LinkLost();
+  const auto& cams = world_->scenario().cameras;
+  const auto it = std::find_if(cams.begin(), cams.end(), [&](const CameraConfig& c) { return c.name == camera; });
+  if (it == cams.end()) {
+    std::string known;
+    for (const auto& c : cams) known += (known.empty() ? "" : ", ") + c.name;
+    return MakeError(ErrorCode::kNotFound, "no camera named '" + camera + "' (cameras: " + known + ")");
+  }
+  Renderer* r = renderer();
+  if (!r) return MakeError(ErrorCode::kUnavailable, "this backend was built without a GL context");
+  DepthFrame frame;
+  frame.stamp_s = Now();
+  frame.camera = camera;
+  frame.image = r->RenderDepth(static_cast<int>(it - cams.begin()));
+  ApplyDepthNoise(frame.image, it->noise, noise_rng_());
+  return frame;
+}
+
+void MujocoBackend::StepPhysics(double alpha) {
+  const mjModel* m = world_->model();
+  mjData* d = world_->data();
+  const WorldIds& ids = world_->ids();
+  for (int i = 0; i < kArmDof; ++i) {
+    d->ctrl[ids.arm_actuator[i]] = setpoint_from_[i] + alpha * (setpoint_to_[i] - setpoint_from_[i]);
+    // Gravity and Coriolis compensation, as an industrial controller's feed-forward.
+    d->qfrc_applied[ids.arm_dof[i]] = d->qfrc_bias[ids.arm_dof[i]];
+  }
+  for (int k = 0; k < 2; ++k) {
+    const double q = d->qpos[ids.finger_qpos[k]], qd = d->qvel[ids.finger_dof[k]];
+    double f = 0;
+    if (gripper_.mode == GripperCommand::Mode::kForce) {
+      f = -gripper_.force_n;  // the joint coordinate opens; squeezing pushes it down
+    } else {
+      f = kFingerKp * (0.5 * gripper_.opening_m - q) - kFingerKd * qd;
+    }
+    // Cancel the finger's own gravity load so the commanded force is what the pad applies.
+    d->ctrl[ids.finger_actuator[k]] = std::clamp(f + d->qfrc_bias[ids.finger_dof[k]],
+                                                 -kFingerMaxForce, kFingerMaxForce);
+  }
+  mj_step(m, d);
+  if (d->warning[mjWARN_BADQACC].number > 0) diverged_ = link_lost_ = true;
+}
+
+Expected<double> MujocoBackend::WaitForNextCycle() {
+  if (link_lost_) return LinkLost();
+  const int steps = static_cast<int>(std::lround(info_.command_period_s / world_->model()->opt.timestep));
+  for (int s = 1; s <= steps && !link_lost_; ++s) StepPhysics(static_cast<double>(s) / steps);
+  if (link_lost_) return LinkLost();
+  setpoint_from_ = setpoint_to_;
+  return Now();
+}
+
+}  // namespace restock

@@ -1,0 +1,351 @@
+#include "sim/scenario.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <set>
+
+#include "core/common/yaml_fields.h"
+#include "core/geometry/camera.h"
+
+namespace restock {
+namespace {
+
+Vec3 ReadVec3(const Field& f) {
+  const auto v = f.AsDoubles(3);
+  return Vec3(v[0], v[1], v[2]);
+}
+
+// Defaults of the two cameras (docs/world.md explains the placement).
+CameraConfig DefaultTrayCamera() {
+  CameraConfig c;
+  c.name = "tray";
+  c.position = Vec3(1.02, 0.0, 0.12);
+  c.look_at = Vec3(0.44, 0.0, -0.15);
+  c.width = 1280;
+  c.height = 720;
+  c.fovy_deg = 58;  // D430-class module: 87 x 58 deg
+  c.noise.subpixel_px = 0.08;
+  c.noise.baseline_m = 0.050;
+  c.noise.min_range_m = 0.16;
+  c.noise.max_range_m = 3.0;
+  return c;
+}
+
+CameraConfig DefaultWorkspaceCamera() {
+  CameraConfig c;
+  c.name = "workspace";
+  c.position = Vec3(0.70, -1.90, 1.25);
+  c.look_at = Vec3(0.05, 0.0, 0.05);
+  c.width = 640;
+  c.height = 480;
+  c.fovy_deg = 43;  // Kinect v1: 57 x 43 deg
+  c.noise.subpixel_px = 0.07;
+  c.noise.baseline_m = 0.075;
+  c.noise.min_range_m = 0.5;
+  c.noise.max_range_m = 4.5;
+  return c;
+}
+
+void ReadNoise(const Field& f, DepthNoiseConfig& n) {
+  f.RequireKeysIn({"enabled", "subpixel_px", "baseline_m", "edge_jump_m", "dropout_fraction",
+                   "min_range_m", "max_range_m"});
+  n.enabled = f.Get("enabled", n.enabled);
+  n.subpixel_px = CheckRange(f, f.Get("subpixel_px", n.subpixel_px), 0.0, 2.0);
+  n.baseline_m = CheckRange(f, f.Get("baseline_m", n.baseline_m), 0.005, 1.0);
+  n.edge_jump_m = CheckRange(f, f.Get("edge_jump_m", n.edge_jump_m), 0.0, 10.0);
+  n.dropout_fraction = CheckRange(f, f.Get("dropout_fraction", n.dropout_fraction), 0.0, 0.5);
+  n.min_range_m = CheckRange(f, f.Get("min_range_m", n.min_range_m), 0.0, 10.0);
+  n.max_range_m = CheckRange(f, f.Get("max_range_m", n.max_range_m), n.min_range_m + 0.01, 100.0);
+}
+
+void ReadCamera(const Field& f, CameraConfig& c) {
+  f.RequireKeysIn({"position", "look_at", "width", "height", "fovy_deg", "noise"});
+  if (f.Has("position")) c.position = ReadVec3(f["position"]);
+  if (f.Has("look_at")) c.look_at = ReadVec3(f["look_at"]);
+  if ((c.position - c.look_at).norm() < 1e-3) f["look_at"].Fail("coincides with 'position'");
+  c.width = static_cast<int>(CheckRange(f, f.Get("width", c.width), 16, 1920));
+  c.height = static_cast<int>(CheckRange(f, f.Get("height", c.height), 16, 1080));
+  c.fovy_deg = CheckRange(f, f.Get("fovy_deg", c.fovy_deg), 5.0, 150.0);
+  if (f.Has("noise")) ReadNoise(f["noise"], c.noise);
+}
+
+void RequireLabel(const ProductCatalog& catalog, const Field& f) {
+  const std::string label = f.AsString();
+  if (catalog.Find(label)) return;
+  std::string known;
+  for (const auto& p : catalog.products) known += (known.empty() ? "" : ", ") + p.label;
+  f.Fail("unknown product '" + label + "' in set " + std::to_string(catalog.set_id) +
+         " (known: " + known + ")");
+}
+
+}  // namespace
+
+const ProductSpec& SpecOf(const ProductPlacement& p, const std::vector<ProductCatalog>& catalogs) {
+  for (const auto& c : catalogs)
+    if (c.set_id == p.set_id)
+      if (const ProductSpec* s = c.Find(p.label)) return *s;
+  throw RestockError(MakeError(ErrorCode::kNotFound, "no product '" + p.label + "' in set " +
+                                                         std::to_string(p.set_id)));
+}
+
+Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
+  const Field root = Field::Load(path);
+  root.RequireKeysIn({"name", "seed", "object_set", "tray", "shelf", "cameras", "proximity",
+                      "physics", "robot"});
+  Scenario s;
+  s.file = path;
+  s.name = root.Get("name", std::string("unnamed"));
+  const int seed = root["seed"].AsInt();
+  if (seed < 0) root["seed"].Fail("must be >= 0, got " + root["seed"].ValueText());
+  s.seed = static_cast<uint64_t>(seed);
+  s.object_set = root["object_set"].AsInt();
+
+  // Catalogs: the scenario's set, plus any set a distractor comes from.
+  std::vector<ProductCatalog>& catalogs = s.catalogs;
+  auto load_set = [&](int id, const Field& f) -> const ProductCatalog& {
+    for (const auto& c : catalogs)
+      if (c.set_id == id) return c;
+    auto loaded = LoadCatalog(CatalogPath(assets_dir, id));
+    if (!loaded.ok()) f.Fail("cannot load object set " + std::to_string(id) + ": " +
+                             loaded.error().message);
+    catalogs.push_back(std::move(loaded).value());
+    return catalogs.back();
+  };
+  const ProductCatalog main_set = load_set(s.object_set, root["object_set"]);  // a copy: the vector grows
+
+  const Field tray = root["tray"];
+  tray.RequireKeysIn({"products", "distractors", "duplicates", "min_distance_m", "margin_m",
+                      "yaw_deg", "occlusion", "require_visible"});
+  s.require_visible = tray.Get("require_visible", s.require_visible);
+  std::set<std::string> names;
+  auto add = [&](ProductPlacement p, const Field& f) {
+    if (!names.insert(p.instance).second) f.Fail("product instance '" + p.instance +
+                                                 "' appears twice");
+    s.tray.push_back(std::move(p));
+  };
+  const Field products = tray["products"];
+  for (size_t i = 0; i < products.Size(); ++i) {
+    RequireLabel(main_set, products.At(i));
+    const std::string label = products.At(i).AsString();
+    add({label, s.object_set, label, "tray", std::nullopt}, products.At(i));
+  }
+  if (tray.Has("duplicates")) {
+    const Field dups = tray["duplicates"];
+    for (size_t i = 0; i < dups.Size(); ++i) {
+      const Field d = dups.At(i);
+      d.RequireKeysIn({"label", "count"});
+      RequireLabel(main_set, d["label"]);
+      const int count = static_cast<int>(CheckRange(d["count"], d["count"].AsInt(), 1, 10));
+      const std::string label = d["label"].AsString();
+      for (int k = 0; k < count; ++k)
+        add({label + "#" + std::to_string(k + 2), s.object_set, label, "duplicate", std::nullopt}, d);
+    }
+  }
+  if (tray.Has("distractors")) {
+    const Field ds = tray["distractors"];
+    for (size_t i = 0; i < ds.Size(); ++i) {
+      const Field d = ds.At(i);
+      d.RequireKeysIn({"set", "label"});
+      const int set_id = d["set"].AsInt();
+      if (set_id == s.object_set) d["set"].Fail("a distractor must come from another object set");
+      RequireLabel(load_set(set_id, d["set"]), d["label"]);
+      const std::string label = d["label"].AsString();
+      add({"distractor_" + label, set_id, label, "distractor", std::nullopt}, d);
+    }
+  }
+  if (s.tray.empty()) products.Fail("the tray needs at least one product");
+  s.min_distance_m = CheckRange(tray, tray.Get("min_distance_m", s.min_distance_m), 0.0, 1.0);
+  s.margin_m = CheckRange(tray, tray.Get("margin_m", s.margin_m), 0.0, 0.2);
+  if (tray.Has("yaw_deg") && tray["yaw_deg"].AsString() != "random")
+    s.fixed_yaw_deg = CheckRange(tray["yaw_deg"], tray["yaw_deg"].AsDouble(), -360, 360);
+  if (tray.Has("occlusion")) {
+    const Field o = tray["occlusion"];
+    o.RequireKeysIn({"occluder", "target"});
+    const std::string occluder = o["occluder"].AsString(), target = o["target"].AsString();
+    if (!names.count(occluder)) o["occluder"].Fail("'" + occluder + "' is not a tray product");
+    if (!names.count(target)) o["target"].Fail("'" + target + "' is not a tray product");
+    if (occluder == target) o["target"].Fail("a product cannot occlude itself");
+    s.occlusion = std::make_pair(occluder, target);
+    for (auto& p : s.tray)
+      if (p.instance == occluder) p.role = "occluder";
+  }
+
+  if (root.Has("shelf")) {
+    const Field shelf = root["shelf"];
+    for (size_t i = 0; i < shelf.Size(); ++i) {
+      const Field e = shelf.At(i);
+      e.RequireKeysIn({"board", "label", "y", "depth"});
+      RequireLabel(main_set, e["label"]);
+      const FixtureLayout layout;
+      const int board = static_cast<int>(
+          CheckRange(e["board"], e["board"].AsInt(), 0, layout.shelf_board_z.size() - 1));
+      const double y = CheckRange(e["y"], e["y"].AsDouble(), -layout.shelf_width / 2 + 0.05,
+                                  layout.shelf_width / 2 - 0.05);
+      const double depth = CheckRange(e, e.Get("depth", 0.15), 0.05, layout.shelf_depth - 0.05);
+      ProductPlacement p{"shelf_" + std::to_string(i), s.object_set, e["label"].AsString(),
+                         "shelf", std::nullopt};
+      p.X_BO = PoseFromXyzYaw(
+          Vec3(layout.shelf_front_x - depth, y, layout.shelf_board_z[board]), 0.0);
+      s.shelf.push_back(p);
+    }
+  }
+
+  s.cameras = {DefaultTrayCamera(), DefaultWorkspaceCamera()};
+  if (root.Has("cameras")) {
+    const Field cams = root["cameras"];
+    cams.RequireKeysIn({"tray", "workspace"});
+    if (cams.Has("tray")) ReadCamera(cams["tray"], s.cameras[0]);
+    if (cams.Has("workspace")) ReadCamera(cams["workspace"], s.cameras[1]);
+  }
+  if (root.Has("proximity")) {
+    const Field p = root["proximity"];
+    p.RequireKeysIn({"max_range_m", "noise_std_m", "out_of_range_value_m"});
+    s.proximity.max_range_m = CheckRange(p, p.Get("max_range_m", s.proximity.max_range_m), 0.01, 5.0);
+    s.proximity.noise_std_m = CheckRange(p, p.Get("noise_std_m", s.proximity.noise_std_m), 0.0, 0.1);
+    s.proximity.out_of_range_value_m =
+        p.Get("out_of_range_value_m", s.proximity.max_range_m);
+  } else {
+    s.proximity.out_of_range_value_m = s.proximity.max_range_m;
+  }
+  if (root.Has("physics")) {
+    const Field p = root["physics"];
+    p.RequireKeysIn({"timestep_s"});
+    s.timestep_s = p.Get("timestep_s", s.timestep_s);
+    if (s.timestep_s != 0.001 && s.timestep_s != 0.002)
+      p["timestep_s"].Fail("must be 0.001 or 0.002 (1 ms or 2 ms physics), got " +
+                           p["timestep_s"].ValueText());
+  }
+  s.initial_joints_rad = {0.0, 0.0, 0.0, 0.0, 0.0, -1.2, 0.0};  // ready pose above the tray, tool tilted down
+  if (root.Has("robot")) {
+    const Field r = root["robot"];
+    r.RequireKeysIn({"initial_joints_deg"});
+    const auto q = r["initial_joints_deg"].AsDoubles(7);
+    for (size_t i = 0; i < 7; ++i) s.initial_joints_rad[i] = q[i] * M_PI / 180.0;
+  }
+  return s;
+}
+
+void OverrideSeed(Scenario& scenario, uint64_t seed) { scenario.seed = seed; }
+
+namespace {
+
+// Radius of the circle that holds a product's footprint whatever its yaw.
+double FootprintRadius(const ProductSpec& spec) {
+  const Eigen::Vector3d lo = spec.bounds.min(), hi = spec.bounds.max();
+  const double rx = std::max(std::fabs(lo.x()), std::fabs(hi.x()));
+  const double ry = std::max(std::fabs(lo.y()), std::fabs(hi.y()));
+  return std::hypot(rx, ry);
+}
+
+// True when a product standing at xy is wholly inside the camera's image (with a 2% border):
+// the bounding cylinder of its footprint, sampled at 16 points on its bottom and top rims.
+bool WhollyVisible(const CameraConfig& cam, const Eigen::Vector2d& xy, double base_z, double radius,
+                   double height) {
+  const Pose X_CB = LookAt(cam.position, cam.look_at).inverse();
+  const CameraIntrinsics K = IntrinsicsFromFovy(cam.width, cam.height, cam.fovy_deg);
+  const double border_u = 0.02 * K.width, border_v = 0.02 * K.height;
+  for (int k = 0; k < 16; ++k) {
+    const double a = 2 * M_PI * k / 16;
+    for (double z : {base_z, base_z + height}) {
+      const Vec3 p_C = X_CB * Vec3(xy.x() + radius * std::cos(a), xy.y() + radius * std::sin(a), z);
+      if (p_C.z() <= 0) return false;
+      const double u = K.fx * p_C.x() / p_C.z() + K.cx, v = K.fy * p_C.y() / p_C.z() + K.cy;
+      if (u < border_u || u > K.width - border_u || v < border_v || v > K.height - border_v) return false;
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
+void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
+  const std::vector<ProductCatalog>& catalogs = s.catalogs;
+  std::mt19937_64 rng(s.seed);
+  auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * UnitFromBits(rng()); };
+  const double half_x = layout.tray_length_x / 2, half_y = layout.tray_width_y / 2;
+  const Vec3 c = layout.tray_centre;
+
+  // Largest footprints first: they are the hardest to fit.
+  std::vector<size_t> order;
+  for (size_t i = 0; i < s.tray.size(); ++i)
+    if (s.tray[i].role != "occluder") order.push_back(i);
+  std::vector<double> radius(s.tray.size());
+  std::vector<double> height(s.tray.size());
+  for (size_t i = 0; i < s.tray.size(); ++i) {
+    radius[i] = FootprintRadius(SpecOf(s.tray[i], catalogs));
+    height[i] = SpecOf(s.tray[i], catalogs).bounds.max().z();
+  }
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return radius[a] > radius[b]; });
+
+  constexpr int kRestarts = 200, kTriesPerProduct = 500;
+  std::vector<Eigen::Vector2d> xy(s.tray.size());
+  bool placed = false;
+  for (int restart = 0; restart < kRestarts && !placed; ++restart) {
+    placed = true;
+    std::vector<size_t> done;
+    for (size_t i : order) {
+      const double lim_x = half_x - s.margin_m - radius[i], lim_y = half_y - s.margin_m - radius[i];
+      if (lim_x < 0 || lim_y < 0) {
+        throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+            s.file + ": field 'tray.products': product '" + s.tray[i].label +
+            "' (footprint radius " + std::to_string(radius[i]) + " m) does not fit on the tray"));
+      }
+      bool ok = false;
+      for (int t = 0; t < kTriesPerProduct && !ok; ++t) {
+        const Eigen::Vector2d cand(c.x() + uniform(-lim_x, lim_x), c.y() + uniform(-lim_y, lim_y));
+        ok = !s.require_visible ||
+             WhollyVisible(s.cameras[0], cand, layout.tray_top_z(), radius[i], height[i]);
+        for (size_t j : done) {
+          if (!ok) break;
+          const double need = std::max(s.min_distance_m, radius[i] + radius[j] + 0.01);
+          if ((cand - xy[j]).norm() < need) { ok = false; break; }
+        }
+        if (ok) xy[i] = cand;
+      }
+      if (!ok) { placed = false; break; }
+      done.push_back(i);
+    }
+  }
+  if (!placed) {
+    throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+        s.file + ": field 'tray.min_distance_m': cannot place " + std::to_string(order.size()) +
+        " products " + std::to_string(s.min_distance_m) + " m apart on the " +
+        std::to_string(layout.tray_length_x) + " x " + std::to_string(layout.tray_width_y) +
+        " m tray" + std::string(s.require_visible ? " inside the tray camera's view" : "") +
+        " (lower min_distance_m or the product count)"));
+  }
+  for (size_t i : order) {
+    const double yaw = s.fixed_yaw_deg ? *s.fixed_yaw_deg * M_PI / 180.0 : uniform(-M_PI, M_PI);
+    s.tray[i].X_BO = PoseFromXyzYaw(Vec3(xy[i].x(), xy[i].y(), layout.tray_top_z()), yaw);
+  }
+
+  if (s.occlusion) {
+    // The occluder stands between the tray camera and the target, touching distance apart.
+    size_t occ = 0, tgt = 0;
+    for (size_t i = 0; i < s.tray.size(); ++i) {
+      if (s.tray[i].instance == s.occlusion->first) occ = i;
+      if (s.tray[i].instance == s.occlusion->second) tgt = i;
+    }
+    const Eigen::Vector2d target = xy[tgt];
+    const Eigen::Vector2d towards = (s.cameras[0].position.head<2>() - target).normalized();
+    const Eigen::Vector2d p = target + towards * (radius[occ] + radius[tgt] + 0.01);
+    if (std::fabs(p.x() - c.x()) > half_x - radius[occ] || std::fabs(p.y() - c.y()) > half_y - radius[occ]) {
+      throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+          s.file + ": field 'tray.occlusion': occluder '" + s.occlusion->first +
+          "' would leave the tray in front of '" + s.occlusion->second + "' (try another seed)"));
+    }
+    for (size_t j = 0; j < s.tray.size(); ++j) {
+      if (j == occ || j == tgt) continue;
+      if ((p - xy[j]).norm() < radius[occ] + radius[j] + 0.01) {
+        throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+            s.file + ": field 'tray.occlusion': occluder '" + s.occlusion->first +
+            "' would collide with '" + s.tray[j].instance + "' (try another seed)"));
+      }
+    }
+    const double yaw = s.fixed_yaw_deg ? *s.fixed_yaw_deg * M_PI / 180.0 : uniform(-M_PI, M_PI);
+    s.tray[occ].X_BO = PoseFromXyzYaw(Vec3(p.x(), p.y(), layout.tray_top_z()), yaw);
+  }
+}
+
+}  // namespace restock

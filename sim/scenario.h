@@ -1,0 +1,101 @@
+// Scenario files (scenes/*.yaml): which products lie where, how the cameras and sensors are set up,
+// and the seed. Loading validates every field once; placement turns the file and its seed into
+// concrete product poses, the same on every run.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/catalog/product_catalog.h"
+#include "core/geometry/pose.h"
+
+namespace restock {
+
+/// Depth noise of a structured-light / active-stereo camera (docs/world.md gives the sources).
+struct DepthNoiseConfig {
+  bool enabled = true;
+  double subpixel_px = 0.08;        // stereo matching error; RMS depth = z^2 * subpixel / (f * b)
+  double baseline_m = 0.050;        // stereo baseline (D430-class module: 50 mm)
+  double edge_jump_m = 0.02;        // neighbouring depths differing by more are invalid (edge)
+  double dropout_fraction = 0.002;  // random invalid pixels
+  double min_range_m = 0.16;
+  double max_range_m = 3.0;
+};
+
+/// A depth camera mounted in the scene.
+struct CameraConfig {
+  std::string name;
+  Vec3 position = Vec3::Zero();  // in the robot base frame [m]
+  Vec3 look_at = Vec3::Zero();
+  int width = 640, height = 480;
+  double fovy_deg = 43;
+  DepthNoiseConfig noise;
+};
+
+/// The gripper's proximity sensors.
+struct ProximityConfig {
+  double max_range_m = 0.30;
+  double noise_std_m = 0.0;
+  double out_of_range_value_m = 0.30;  // what a reading beyond max_range reports
+};
+
+/// A product to put somewhere specific, or to be placed at random when `pose` is empty.
+struct ProductPlacement {
+  std::string instance;          // unique body name, e.g. "F", "F#2", "distractor_glass"
+  int set_id = 0;                // catalog the product comes from
+  std::string label;
+  std::string role;              // "tray", "distractor", "duplicate", "occluder", "shelf"
+  std::optional<Pose> X_BO;      // resolved by PlaceProducts
+};
+
+/// A parsed, validated scenario; placement not yet applied.
+struct Scenario {
+  std::string file;              // the YAML it came from
+  std::string name;
+  uint64_t seed = 0;
+  int object_set = 2;
+  std::vector<ProductPlacement> tray;      // tray products, distractors and duplicates
+  std::vector<ProductPlacement> shelf;     // products already stocked on the shelf boards
+  double min_distance_m = 0.30;            // between product centres on the tray (paper 2.3.4)
+  double margin_m = 0.02;                  // products stay this far inside the tray's rim
+  std::optional<double> fixed_yaw_deg;     // otherwise uniform yaw
+  bool require_visible = true;             // tray products wholly inside the tray camera's image
+  std::optional<std::pair<std::string, std::string>> occlusion;  // (occluder, target) instances
+  std::vector<CameraConfig> cameras;
+  ProximityConfig proximity;
+  double timestep_s = 0.001;
+  std::vector<double> initial_joints_rad;  // arm start configuration
+  std::vector<ProductCatalog> catalogs;    // the object set and any set distractors come from
+};
+
+/// Loads and validates a scenario against the catalogs under `assets_dir`. A malformed file, an
+/// unknown product or an out-of-range value throws RestockError naming file, field and value.
+Scenario LoadScenario(const std::string& path, const std::string& assets_dir);
+
+/// Replaces the scenario's seed (the --seed option).
+void OverrideSeed(Scenario& scenario, uint64_t seed);
+
+/// The fixed supermarket fixtures, in the robot base frame (docs/world.md).
+struct FixtureLayout {
+  double floor_z = -0.60;
+  // Tray (a trolley deck): axis-aligned, top surface at tray_top_z.
+  Vec3 tray_centre{0.52, 0.0, -0.15};
+  double tray_length_x = 0.60, tray_width_y = 1.00, tray_rim_height = 0.03;
+  // Shelving unit behind the robot, open towards +x.
+  double shelf_front_x = -0.45, shelf_depth = 0.40, shelf_width = 1.00;
+  std::vector<double> shelf_board_z{-0.45, -0.05, 0.35, 0.75};  // board top surfaces
+  double shelf_board_thickness = 0.02, shelf_height = 1.40;
+  double tray_top_z() const { return tray_centre.z(); }
+};
+
+/// Resolves every placement's pose: random tray positions with the minimum distance, the optional
+/// occluder in front of its target, shelf products on their boards. Throws RestockError when the
+/// products cannot fit (naming the field and the numbers), never loops forever.
+void PlaceProducts(Scenario& scenario, const FixtureLayout& layout);
+
+/// The catalog entry of a placement.
+const ProductSpec& SpecOf(const ProductPlacement& p, const std::vector<ProductCatalog>& catalogs);
+
+}  // namespace restock

@@ -1,0 +1,72 @@
+// The compiled scene: an immutable mjModel and the mutable mjData beside it, the scenario they came
+// from, and the ids every sensor and controller needs. One owner for the model; not copyable.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sim/scenario.h"
+#include "sim/world_builder.h"
+
+namespace restock {
+
+struct MjModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };
+struct MjDataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };
+
+constexpr int kArmDof = 7;
+constexpr std::array<const char*, kArmDof> kArmJointNames = {"S", "L", "E", "U", "R", "B", "T"};
+
+/// Indices into the model, looked up once by name when the world is built.
+struct WorldIds {
+  std::array<int, kArmDof> arm_qpos{}, arm_dof{}, arm_actuator{};
+  std::array<int, 2> finger_qpos{}, finger_dof{}, finger_actuator{};  // left, right
+  std::array<int, 2> pad_geom{}, pad_site{};                          // left, right
+  std::array<int, 4> proximity_site{};                                // prox1..prox4
+  int tcp_site = -1, gripper_body = -1, base_body = -1;
+  std::vector<int> camera;  // per scenario camera, in the scenario's order
+  struct Product {
+    std::string instance, label, role;
+    int set_id = 0, body = -1;
+  };
+  std::vector<Product> products;
+};
+
+class World {
+ public:
+  /// Places the products, builds the MJCF and compiles it. Throws RestockError on a bad scenario,
+  /// a missing mesh or a MuJoCo compile error (with MuJoCo's message).
+  static std::unique_ptr<World> Build(Scenario scenario, const WorldPaths& paths,
+                                      const FixtureLayout& layout = {});
+
+  const mjModel* model() const { return model_.get(); }
+  mjData* data() { return data_.get(); }
+  const mjData* data() const { return data_.get(); }
+  const Scenario& scenario() const { return scenario_; }
+  const FixtureLayout& layout() const { return layout_; }
+  const WorldIds& ids() const { return ids_; }
+
+  /// Puts the arm at the scenario's initial joints, gripper open, products at rest; runs forward.
+  void Reset();
+
+  /// Lets the products settle on their supports for `seconds` with the arm held still.
+  void Settle(double seconds);
+
+ private:
+  World() = default;
+  Scenario scenario_;
+  FixtureLayout layout_;
+  std::unique_ptr<mjModel, MjModelDeleter> model_;
+  std::unique_ptr<mjData, MjDataDeleter> data_;
+  WorldIds ids_;
+};
+
+/// Default paths relative to the repository root found at build time (RESTOCK_SOURCE_DIR), or from
+/// the RESTOCK_ROOT environment variable when set.
+WorldPaths DefaultWorldPaths();
+std::string RepositoryRoot();
+
+}  // namespace restock

@@ -1,0 +1,222 @@
+#include "sim/world_builder.h"
+
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <sstream>
+
+namespace restock {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream out;
+  out.precision(9);
+  out << v;
+  return out.str();
+}
+
+std::string Vec(const Vec3& v) { return Num(v.x()) + " " + Num(v.y()) + " " + Num(v.z()); }
+
+std::string Quat(const Pose& X) {
+  const Eigen::Quaterniond q(X.linear());
+  return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
+}
+
+// A stable pastel colour per product label, so the same product looks the same in every picture.
+std::string ColourOf(const std::string& label) {
+  const size_t h = std::hash<std::string>{}(label);
+  const double r = 0.35 + 0.55 * ((h & 0xff) / 255.0);
+  const double g = 0.35 + 0.55 * (((h >> 8) & 0xff) / 255.0);
+  const double b = 0.35 + 0.55 * (((h >> 16) & 0xff) / 255.0);
+  return Num(r) + " " + Num(g) + " " + Num(b) + " 1";
+}
+
+std::string MeshAssetName(int set_id, const std::string& label) {
+  return "mesh_set" + std::to_string(set_id) + "_" + label;
+}
+
+std::string HullAssetName(int set_id, const std::string& label, size_t part) {
+  return "hull_set" + std::to_string(set_id) + "_" + label + "_" + std::to_string(part);
+}
+
+// Collision geoms of one part: primitives where exact, the convex hull of the part otherwise.
+void AppendCollision(std::ostringstream& x, const ShapePart& part, const ProductSpec& spec,
+                     const std::string& name) {
+  const std::string common = "group=\"3\" condim=\"3\" friction=\"" + Num(spec.friction) +
+                             " 0.0005 0.00001\" rgba=\"1 0 0 0.3\"";
+  switch (part.type) {
+    case ShapePart::Type::kBox:
+      x << "      <geom type=\"box\" size=\"" << Vec(part.size / 2) << "\" pos=\""
+        << Vec(part.pos + Vec3(0, 0, part.size.z() / 2)) << "\" " << common << "/>\n";
+      return;
+    case ShapePart::Type::kCylinder:
+      x << "      <geom type=\"cylinder\" size=\"" << Num(part.radius) << " " << Num(part.height / 2)
+        << "\" pos=\"" << Vec(part.pos + Vec3(0, 0, part.height / 2)) << "\" " << common << "/>\n";
+      return;
+    case ShapePart::Type::kLathe:
+    case ShapePart::Type::kHandle:
+      x << "      <geom type=\"mesh\" mesh=\"" << name << "\" " << common << "/>\n";
+      return;
+  }
+}
+
+// Inline vertex list of a part, for MuJoCo to take the convex hull of.
+std::string HullAsset(const ShapePart& part, const std::string& name) {
+  const TriangleMesh m = PartMesh(part);
+  std::ostringstream v;
+  for (const auto& p : m.vertices) v << Num(p.x()) << " " << Num(p.y()) << " " << Num(p.z()) << " ";
+  return "    <mesh name=\"" + name + "\" vertex=\"" + v.str() + "\"/>\n";
+}
+
+void AppendProductBody(std::ostringstream& x, const ProductPlacement& p, const ProductSpec& spec) {
+  const Pose& X = *p.X_BO;
+  const Eigen::Vector3d size = spec.bounds.sizes();
+  const Eigen::Vector3d com = spec.bounds.center();
+  // Inertia of a solid box of the bounding extents: a fair approximation for packaged goods.
+  const double m = spec.mass_kg;
+  const Vec3 I(m / 12 * (size.y() * size.y() + size.z() * size.z()),
+               m / 12 * (size.x() * size.x() + size.z() * size.z()),
+               m / 12 * (size.x() * size.x() + size.y() * size.y()));
+  x << "    <body name=\"" << ProductBodyName(p.instance) << "\" pos=\"" << Vec(X.translation())
+    << "\" quat=\"" << Quat(X) << "\">\n";
+  x << "      <freejoint/>\n";
+  x << "      <inertial pos=\"" << Vec(com) << "\" mass=\"" << Num(m) << "\" diaginertia=\""
+    << Vec(I) << "\"/>\n";
+  x << "      <geom type=\"mesh\" mesh=\"" << MeshAssetName(p.set_id, p.label)
+    << "\" group=\"0\" contype=\"0\" conaffinity=\"0\" rgba=\"" << ColourOf(p.label) << "\"/>\n";
+  for (size_t k = 0; k < spec.parts.size(); ++k)
+    AppendCollision(x, spec.parts[k], spec, HullAssetName(p.set_id, p.label, k));
+  x << "    </body>\n";
+}
+
+void AppendFixtures(std::ostringstream& x, const FixtureLayout& L) {
+  // Robot pedestal from the floor up to the base frame.
+  const double ped_h = -L.floor_z;
+  x << "    <geom name=\"floor\" type=\"plane\" size=\"4 4 0.1\" pos=\"0 0 " << Num(L.floor_z)
+    << "\" material=\"floor\"/>\n";
+  x << "    <geom name=\"pedestal\" type=\"box\" size=\"0.2 0.2 " << Num(ped_h / 2) << "\" pos=\"0 0 "
+    << Num(L.floor_z + ped_h / 2) << "\" rgba=\"0.35 0.35 0.38 1\"/>\n";
+  // Tray: deck slab on a trolley frame, with a low rim.
+  const Vec3 c = L.tray_centre;
+  const double deck_t = 0.02, hx = L.tray_length_x / 2, hy = L.tray_width_y / 2;
+  x << "    <geom name=\"tray_deck\" type=\"box\" size=\"" << Num(hx) << " " << Num(hy) << " "
+    << Num(deck_t / 2) << "\" pos=\"" << Vec(c - Vec3(0, 0, deck_t / 2)) << "\" material=\"tray\"/>\n";
+  const double rim_t = 0.01, rim_h = L.tray_rim_height;
+  const Vec3 rim_z(0, 0, rim_h / 2);
+  x << "    <geom name=\"tray_rim_far\" type=\"box\" size=\"" << Num(rim_t / 2) << " " << Num(hy)
+    << " " << Num(rim_h / 2) << "\" pos=\"" << Vec(c + Vec3(hx - rim_t / 2, 0, 0) + rim_z)
+    << "\" material=\"tray\"/>\n";
+  x << "    <geom name=\"tray_rim_near\" type=\"box\" size=\"" << Num(rim_t / 2) << " " << Num(hy)
+    << " " << Num(rim_h / 2) << "\" pos=\"" << Vec(c + Vec3(-hx + rim_t / 2, 0, 0) + rim_z)
+    << "\" material=\"tray\"/>\n";
+  x << "    <geom name=\"tray_rim_left\" type=\"box\" size=\"" << Num(hx) << " " << Num(rim_t / 2)
+    << " " << Num(rim_h / 2) << "\" pos=\"" << Vec(c + Vec3(0, hy - rim_t / 2, 0) + rim_z)
+    << "\" material=\"tray\"/>\n";
+  x << "    <geom name=\"tray_rim_right\" type=\"box\" size=\"" << Num(hx) << " " << Num(rim_t / 2)
+    << " " << Num(rim_h / 2) << "\" pos=\"" << Vec(c + Vec3(0, -hy + rim_t / 2, 0) + rim_z)
+    << "\" material=\"tray\"/>\n";
+  const double leg_h = c.z() - deck_t - L.floor_z;
+  for (int sx : {-1, 1})
+    for (int sy : {-1, 1})
+      x << "    <geom type=\"cylinder\" size=\"0.015 " << Num(leg_h / 2) << "\" pos=\""
+        << Vec(Vec3(c.x() + sx * (hx - 0.03), c.y() + sy * (hy - 0.03), L.floor_z + leg_h / 2))
+        << "\" rgba=\"0.6 0.6 0.62 1\"/>\n";
+  // Shelving unit: back panel, two uprights, boards; open towards +x (the robot).
+  const double back_x = L.shelf_front_x - L.shelf_depth, mid_x = L.shelf_front_x - L.shelf_depth / 2;
+  const double half_w = L.shelf_width / 2, top_z = L.floor_z + L.shelf_height;
+  x << "    <geom name=\"shelf_back\" type=\"box\" size=\"0.01 " << Num(half_w) << " "
+    << Num(L.shelf_height / 2) << "\" pos=\"" << Vec(Vec3(back_x - 0.01, 0, L.floor_z + L.shelf_height / 2))
+    << "\" material=\"shelf\"/>\n";
+  for (int sy : {-1, 1})
+    x << "    <geom name=\"shelf_side_" << (sy > 0 ? "left" : "right") << "\" type=\"box\" size=\""
+      << Num(L.shelf_depth / 2) << " 0.015 " << Num(L.shelf_height / 2) << "\" pos=\""
+      << Vec(Vec3(mid_x, sy * (half_w + 0.015), L.floor_z + L.shelf_height / 2))
+      << "\" material=\"shelf\"/>\n";
+  for (size_t b = 0; b < L.shelf_board_z.size(); ++b)
+    x << "    <geom name=\"shelf_board_" << b << "\" type=\"box\" size=\"" << Num(L.shelf_depth / 2)
+      << " " << Num(half_w) << " " << Num(L.shelf_board_thickness / 2) << "\" pos=\""
+      << Vec(Vec3(mid_x, 0, L.shelf_board_z[b] - L.shelf_board_thickness / 2))
+      << "\" material=\"board\"/>\n";
+  x << "    <geom name=\"shelf_top\" type=\"box\" size=\"" << Num(L.shelf_depth / 2) << " "
+    << Num(half_w + 0.03) << " 0.01\" pos=\"" << Vec(Vec3(mid_x, 0, top_z)) << "\" material=\"shelf\"/>\n";
+}
+
+// MuJoCo cameras look along -z with +y up; ours are optical (+z forward, +y down).
+void AppendCamera(std::ostringstream& x, const CameraConfig& cam) {
+  const Pose X = LookAt(cam.position, cam.look_at);
+  const Vec3 xa = X.linear().col(0), ya = -X.linear().col(1);
+  x << "    <camera name=\"" << cam.name << "\" pos=\"" << Vec(cam.position) << "\" xyaxes=\""
+    << Vec(xa) << " " << Vec(ya) << "\" fovy=\"" << Num(cam.fovy_deg) << "\"/>\n";
+}
+
+}  // namespace
+
+std::string ProductBodyName(const std::string& instance) { return "product:" + instance; }
+
+std::string BuildWorldXml(const Scenario& s, const FixtureLayout& layout, const WorldPaths& paths,
+                          const std::string& model_dir) {
+  const std::filesystem::path base = std::filesystem::absolute(model_dir);
+  auto rel = [&](const std::string& file) {
+    return std::filesystem::relative(std::filesystem::absolute(file), base).string();
+  };
+  int off_w = 640, off_h = 480;
+  for (const auto& c : s.cameras) {
+    off_w = std::max(off_w, c.width);
+    off_h = std::max(off_h, c.height);
+  }
+  std::ostringstream x;
+  x << "<mujoco model=\"restock:" << s.name << "\">\n";
+  x << "  <option timestep=\"" << Num(s.timestep_s)
+    << "\" cone=\"elliptic\" impratio=\"10\" solver=\"Newton\" iterations=\"50\"/>\n";
+  x << "  <size njmax=\"4000\" nconmax=\"1000\"/>\n";
+  x << "  <visual>\n    <global offwidth=\"" << off_w << "\" offheight=\"" << off_h << "\"/>\n"
+    << "    <quality offsamples=\"0\" shadowsize=\"2048\"/>\n"
+    << "    <map znear=\"0.01\" zfar=\"20\"/>\n  </visual>\n";
+  x << "  <include file=\"" << rel(paths.robot_mjcf) << "\"/>\n";
+
+  x << "  <asset>\n";
+  x << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" width=\"256\" height=\"256\" "
+       "rgb1=\"0.82 0.82 0.8\" rgb2=\"0.72 0.72 0.7\"/>\n";
+  x << "    <material name=\"floor\" texture=\"grid\" texrepeat=\"8 8\"/>\n";
+  x << "    <material name=\"tray\" rgba=\"0.55 0.6 0.65 1\"/>\n";
+  x << "    <material name=\"shelf\" rgba=\"0.85 0.85 0.82 1\"/>\n";
+  x << "    <material name=\"board\" rgba=\"0.75 0.62 0.45 1\"/>\n";
+  std::vector<std::string> declared;
+  auto all = s.tray;
+  all.insert(all.end(), s.shelf.begin(), s.shelf.end());
+  for (const auto& p : all) {
+    const ProductSpec& spec = SpecOf(p, s.catalogs);
+    const std::string mesh = MeshAssetName(p.set_id, p.label);
+    if (std::find(declared.begin(), declared.end(), mesh) == declared.end()) {
+      if (!std::filesystem::exists(spec.mesh_path))
+        throw RestockError(MakeError(ErrorCode::kNotFound,
+            s.file + ": product '" + p.label + "' of set " + std::to_string(p.set_id) +
+            ": mesh file '" + spec.mesh_path + "' is missing (run 'restock assets')"));
+      x << "    <mesh name=\"" << mesh << "\" file=\"" << rel(spec.mesh_path) << "\"/>\n";
+      declared.push_back(mesh);
+      for (size_t k = 0; k < spec.parts.size(); ++k) {
+        const auto type = spec.parts[k].type;
+        if (type == ShapePart::Type::kLathe || type == ShapePart::Type::kHandle)
+          x << HullAsset(spec.parts[k], HullAssetName(p.set_id, p.label, k));
+      }
+    }
+  }
+  x << "  </asset>\n";
+
+  x << "  <worldbody>\n";
+  x << "    <light name=\"top\" pos=\"0.2 0 2.2\" dir=\"0 0 -1\" diffuse=\"0.7 0.7 0.7\" "
+       "castshadow=\"true\"/>\n";
+  x << "    <light name=\"fill\" pos=\"1.5 -1.5 1.5\" dir=\"-1 1 -1\" diffuse=\"0.35 0.35 0.35\" "
+       "castshadow=\"false\"/>\n";
+  AppendFixtures(x, layout);
+  for (const auto& cam : s.cameras) AppendCamera(x, cam);
+  for (const auto& p : all) {
+    if (!p.X_BO)
+      throw RestockError(MakeError(ErrorCode::kInternal, "product '" + p.instance + "' has no pose"));
+    AppendProductBody(x, p, SpecOf(p, s.catalogs));
+  }
+  x << "  </worldbody>\n</mujoco>\n";
+  return x.str();
+}
+
+}  // namespace restock

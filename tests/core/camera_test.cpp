@@ -1,0 +1,3 @@
+#include "core/geometry/camera.h"
+#include <gtest/gtest.h>
+TEST(Placeholder, Builds) { SUCCEED(); }
