@@ -124,11 +124,23 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
                                                  "' appears twice");
     s.tray.push_back(std::move(p));
   };
+  // Each entry is a label (placed at random) or {label, xy, yaw_deg} (placed there).
   const Field products = tray["products"];
   for (size_t i = 0; i < products.Size(); ++i) {
-    RequireLabel(main_set, products.At(i));
-    const std::string label = products.At(i).AsString();
-    add({label, s.object_set, label, "tray", std::nullopt}, products.At(i));
+    const Field e = products.At(i);
+    ProductPlacement p;
+    const Field label_field = e.IsMap() ? e["label"] : e;
+    if (e.IsMap()) e.RequireKeysIn({"label", "xy", "yaw_deg"});
+    RequireLabel(main_set, label_field);
+    p.label = p.instance = label_field.AsString();
+    p.set_id = s.object_set;
+    p.role = "tray";
+    if (e.IsMap() && e.Has("xy")) {
+      const auto xy = e["xy"].AsDoubles(2);
+      p.fixed_xy = Eigen::Vector2d(xy[0], xy[1]);
+      p.fixed_yaw_deg = e.Get("yaw_deg", 0.0);
+    }
+    add(std::move(p), e);
   }
   if (tray.Has("duplicates")) {
     const Field dups = tray["duplicates"];
@@ -139,7 +151,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
       const int count = static_cast<int>(CheckRange(d["count"], d["count"].AsInt(), 1, 10));
       const std::string label = d["label"].AsString();
       for (int k = 0; k < count; ++k)
-        add({label + "#" + std::to_string(k + 2), s.object_set, label, "duplicate", std::nullopt}, d);
+        add({label + "#" + std::to_string(k + 2), s.object_set, label, "duplicate", {}, {}, {}}, d);
     }
   }
   if (tray.Has("distractors")) {
@@ -151,7 +163,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
       if (set_id == s.object_set) d["set"].Fail("a distractor must come from another object set");
       RequireLabel(load_set(set_id, d["set"]), d["label"]);
       const std::string label = d["label"].AsString();
-      add({"distractor_" + label, set_id, label, "distractor", std::nullopt}, d);
+      add({"distractor_" + label, set_id, label, "distractor", {}, {}, {}}, d);
     }
   }
   if (s.tray.empty()) products.Fail("the tray needs at least one product");
@@ -184,7 +196,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
                                   layout.shelf_width / 2 - 0.05);
       const double depth = CheckRange(e, e.Get("depth", 0.15), 0.05, layout.shelf_depth - 0.05);
       ProductPlacement p{"shelf_" + std::to_string(i), s.object_set, e["label"].AsString(),
-                         "shelf", std::nullopt};
+                         "shelf", {}, {}, {}};
       p.X_BO = PoseFromXyzYaw(
           Vec3(layout.shelf_front_x - depth, y, layout.shelf_board_z[board]), 0.0);
       s.shelf.push_back(p);
@@ -280,11 +292,44 @@ void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
 
   constexpr int kRestarts = 200, kTriesPerProduct = 500;
   std::vector<Eigen::Vector2d> xy(s.tray.size());
+  // Products with a position from the file stand first; the random ones keep away from them.
+  std::vector<size_t> fixed;
+  for (size_t i : order) {
+    if (!s.tray[i].fixed_xy) continue;
+    xy[i] = *s.tray[i].fixed_xy;
+    const Eigen::Vector2d off = (xy[i] - c.head<2>()).cwiseAbs();
+    if (off.x() > half_x - radius[i] || off.y() > half_y - radius[i])
+      throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+          s.file + ": field 'tray.products': product '" + s.tray[i].instance + "' at xy (" +
+          std::to_string(xy[i].x()) + ", " + std::to_string(xy[i].y()) + ") is not on the tray"));
+    fixed.push_back(i);
+  }
+  // Index of the occluder and its target, when the file asks for one.
+  std::optional<size_t> occ, tgt;
+  if (s.occlusion)
+    for (size_t i = 0; i < s.tray.size(); ++i) {
+      if (s.tray[i].instance == s.occlusion->first) occ = i;
+      if (s.tray[i].instance == s.occlusion->second) tgt = i;
+    }
+  // The occluder stands between the tray camera and its target, a hand's breadth closer; false
+  // when that spot is off the tray or taken.
+  auto place_occluder = [&]() {
+    const Eigen::Vector2d towards = (s.cameras[0].position.head<2>() - xy[*tgt]).normalized();
+    const Eigen::Vector2d p = xy[*tgt] + towards * (radius[*occ] + radius[*tgt] + 0.01);
+    if (std::fabs(p.x() - c.x()) > half_x - radius[*occ] || std::fabs(p.y() - c.y()) > half_y - radius[*occ])
+      return false;
+    for (size_t j = 0; j < s.tray.size(); ++j)
+      if (j != *occ && j != *tgt && (p - xy[j]).norm() < radius[*occ] + radius[j] + 0.01) return false;
+    xy[*occ] = p;
+    return true;
+  };
+
   bool placed = false;
   for (int restart = 0; restart < kRestarts && !placed; ++restart) {
     placed = true;
-    std::vector<size_t> done;
+    std::vector<size_t> done = fixed;
     for (size_t i : order) {
+      if (s.tray[i].fixed_xy) continue;
       const double lim_x = half_x - s.margin_m - radius[i], lim_y = half_y - s.margin_m - radius[i];
       if (lim_x < 0 || lim_y < 0) {
         throw RestockError(MakeError(ErrorCode::kInvalidArgument,
@@ -306,45 +351,22 @@ void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
       if (!ok) { placed = false; break; }
       done.push_back(i);
     }
+    if (placed && occ) placed = place_occluder();
   }
   if (!placed) {
+    const std::string field = occ ? "tray.occlusion" : "tray.min_distance_m";
     throw RestockError(MakeError(ErrorCode::kInvalidArgument,
-        s.file + ": field 'tray.min_distance_m': cannot place " + std::to_string(order.size()) +
+        s.file + ": field '" + field + "': cannot place " + std::to_string(s.tray.size()) +
         " products " + std::to_string(s.min_distance_m) + " m apart on the " +
         std::to_string(layout.tray_length_x) + " x " + std::to_string(layout.tray_width_y) +
         " m tray" + std::string(s.require_visible ? " inside the tray camera's view" : "") +
+        (occ ? " with '" + s.occlusion->first + "' in front of '" + s.occlusion->second + "'" : "") +
         " (lower min_distance_m or the product count)"));
   }
-  for (size_t i : order) {
-    const double yaw = s.fixed_yaw_deg ? *s.fixed_yaw_deg * M_PI / 180.0 : uniform(-M_PI, M_PI);
+  for (size_t i = 0; i < s.tray.size(); ++i) {
+    const std::optional<double> yaw_deg = s.tray[i].fixed_yaw_deg ? s.tray[i].fixed_yaw_deg : s.fixed_yaw_deg;
+    const double yaw = yaw_deg ? *yaw_deg * M_PI / 180.0 : uniform(-M_PI, M_PI);
     s.tray[i].X_BO = PoseFromXyzYaw(Vec3(xy[i].x(), xy[i].y(), layout.tray_top_z()), yaw);
-  }
-
-  if (s.occlusion) {
-    // The occluder stands between the tray camera and the target, touching distance apart.
-    size_t occ = 0, tgt = 0;
-    for (size_t i = 0; i < s.tray.size(); ++i) {
-      if (s.tray[i].instance == s.occlusion->first) occ = i;
-      if (s.tray[i].instance == s.occlusion->second) tgt = i;
-    }
-    const Eigen::Vector2d target = xy[tgt];
-    const Eigen::Vector2d towards = (s.cameras[0].position.head<2>() - target).normalized();
-    const Eigen::Vector2d p = target + towards * (radius[occ] + radius[tgt] + 0.01);
-    if (std::fabs(p.x() - c.x()) > half_x - radius[occ] || std::fabs(p.y() - c.y()) > half_y - radius[occ]) {
-      throw RestockError(MakeError(ErrorCode::kInvalidArgument,
-          s.file + ": field 'tray.occlusion': occluder '" + s.occlusion->first +
-          "' would leave the tray in front of '" + s.occlusion->second + "' (try another seed)"));
-    }
-    for (size_t j = 0; j < s.tray.size(); ++j) {
-      if (j == occ || j == tgt) continue;
-      if ((p - xy[j]).norm() < radius[occ] + radius[j] + 0.01) {
-        throw RestockError(MakeError(ErrorCode::kInvalidArgument,
-            s.file + ": field 'tray.occlusion': occluder '" + s.occlusion->first +
-            "' would collide with '" + s.tray[j].instance + "' (try another seed)"));
-      }
-    }
-    const double yaw = s.fixed_yaw_deg ? *s.fixed_yaw_deg * M_PI / 180.0 : uniform(-M_PI, M_PI);
-    s.tray[occ].X_BO = PoseFromXyzYaw(Vec3(p.x(), p.y(), layout.tray_top_z()), yaw);
   }
 }
 

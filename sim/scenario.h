@@ -48,6 +48,8 @@ struct ProductPlacement {
   std::string label;
   std::string role;              // "tray", "distractor", "duplicate", "occluder", "shelf"
   std::optional<Pose> X_BO;      // resolved by PlaceProducts
+  std::optional<Eigen::Vector2d> fixed_xy;  // tray position asked for in the file [m, base frame]
+  std::optional<double> fixed_yaw_deg;      // and its yaw
 };
 
 /// A parsed, validated scenario; placement not yet applied.

@@ -159,7 +159,7 @@ std::string BuildWorldXml(const Scenario& s, const FixtureLayout& layout, const 
   auto rel = [&](const std::string& file) {
     return std::filesystem::relative(std::filesystem::absolute(file), base).string();
   };
-  int off_w = 640, off_h = 480;
+  int off_w = 1280, off_h = 720;  // room for the debug views as well as the cameras
   for (const auto& c : s.cameras) {
     off_w = std::max(off_w, c.width);
     off_h = std::max(off_h, c.height);

@@ -1,0 +1,142 @@
+#include "sim/scenario.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tests/sim/test_worlds.h"
+
+namespace restock {
+namespace {
+
+const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
+const std::string kDefault = std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml";
+
+Scenario Placed(const std::string& path, std::optional<uint64_t> seed = {}) {
+  Scenario s = LoadScenario(path, kAssets);
+  if (seed) OverrideSeed(s, *seed);
+  PlaceProducts(s, FixtureLayout{});
+  return s;
+}
+
+TEST(ScenarioTest, SameFileAndSeedGiveTheSameWorld) {
+  const Scenario a = Placed(kDefault), b = Placed(kDefault);
+  ASSERT_EQ(a.tray.size(), b.tray.size());
+  for (size_t i = 0; i < a.tray.size(); ++i)
+    EXPECT_TRUE(a.tray[i].X_BO->isApprox(*b.tray[i].X_BO, 0.0)) << a.tray[i].instance;
+  const Scenario c = Placed(kDefault, 8);
+  EXPECT_FALSE(a.tray[0].X_BO->isApprox(*c.tray[0].X_BO, 1e-6));
+}
+
+TEST(ScenarioTest, PlacementKeepsTheMinimumDistanceAndTheTray) {
+  const FixtureLayout L;
+  for (uint64_t seed = 0; seed < 20; ++seed) {
+    const Scenario s = Placed(kDefault, seed);
+    for (size_t i = 0; i < s.tray.size(); ++i) {
+      const Vec3 p = s.tray[i].X_BO->translation();
+      EXPECT_LE(std::fabs(p.x() - L.tray_centre.x()), L.tray_length_x / 2);
+      EXPECT_LE(std::fabs(p.y() - L.tray_centre.y()), L.tray_width_y / 2);
+      EXPECT_DOUBLE_EQ(p.z(), L.tray_top_z());
+      for (size_t j = i + 1; j < s.tray.size(); ++j)
+        EXPECT_GE((p - s.tray[j].X_BO->translation()).head<2>().norm(), s.min_distance_m - 1e-12);
+    }
+  }
+}
+
+TEST(ScenarioTest, SameSeedGivesBitwiseIdenticalPhysics) {
+  auto a = testing::BuildWorld(kDefault, 0.2);
+  auto b = testing::BuildWorld(kDefault, 0.2);
+  for (int i = 0; i < a->model()->nq; ++i) EXPECT_EQ(a->data()->qpos[i], b->data()->qpos[i]);
+}
+
+TEST(ScenarioTest, RobustnessCasesPlaceOccluderDistractorAndDuplicate) {
+  const auto path = (std::filesystem::temp_directory_path() / "restock_robust.yaml").string();
+  {
+    std::ofstream(path) << "name: robust\nseed: 3\nobject_set: 2\n"
+                           "tray:\n  products: [F, A]\n  duplicates: [{label: F, count: 1}]\n"
+                           "  distractors: [{set: 1, label: glass}]\n  min_distance_m: 0.2\n"
+                           "  occlusion: {occluder: A, target: F}\n";
+  }
+  const Scenario s = Placed(path);
+  ASSERT_EQ(s.tray.size(), 4u);
+  Vec3 f, a, cam = s.cameras[0].position;
+  for (const auto& p : s.tray) {
+    if (p.instance == "F") f = p.X_BO->translation();
+    if (p.instance == "A") { a = p.X_BO->translation(); EXPECT_EQ(p.role, "occluder"); }
+  }
+  EXPECT_EQ(s.tray[2].instance, "F#2");
+  EXPECT_EQ(s.tray[3].instance, "distractor_glass");
+  EXPECT_EQ(s.tray[3].set_id, 1);
+  // The occluder stands on the line from the target towards the camera.
+  const Eigen::Vector2d to_cam = (cam - f).head<2>().normalized(), to_occ = (a - f).head<2>().normalized();
+  EXPECT_GT(to_cam.dot(to_occ), 0.999);
+}
+
+// Each malformed file gives an error that names the file, the field and the value.
+struct BadCase {
+  std::string name, yaml, field, value;
+};
+
+class BadScenarioTest : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScenarioTest, ErrorNamesFileFieldAndValue) {
+  const BadCase& c = GetParam();
+  const auto path = (std::filesystem::temp_directory_path() / ("restock_bad_" + c.name + ".yaml")).string();
+  { std::ofstream(path) << c.yaml; }
+  try {
+    Scenario s = LoadScenario(path, kAssets);
+    PlaceProducts(s, FixtureLayout{});
+    FAIL() << "no error for " << c.name;
+  } catch (const RestockError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(path), std::string::npos) << m;
+    EXPECT_NE(m.find(c.field), std::string::npos) << m;
+    EXPECT_NE(m.find(c.value), std::string::npos) << m;
+  }
+}
+
+const std::string kHead = "name: bad\nseed: 1\nobject_set: 2\n";
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadScenarioTest,
+    ::testing::Values(
+        BadCase{"syntax", kHead + "tray: [\n", "YAML syntax error", "line"},
+        BadCase{"unknown_product", kHead + "tray:\n  products: [E, Z9]\n", "tray.products[1]", "'Z9'"},
+        BadCase{"unknown_field", kHead + "tray:\n  products: [E]\n  min_distanse_m: 0.3\n",
+                "tray.min_distanse_m", "unknown field"},
+        BadCase{"negative_seed", "name: bad\nseed: -4\nobject_set: 2\ntray: {products: [E]}\n", "seed", "'-4'"},
+        BadCase{"unknown_set", "name: bad\nseed: 1\nobject_set: 7\ntray: {products: [E]}\n", "object_set",
+                "set7.yaml"},
+        BadCase{"impossible", kHead + "tray:\n  products: [A, B, C, D, E, F, G]\n  min_distance_m: 0.5\n",
+                "tray.min_distance_m", "7 products"},
+        BadCase{"fovy", kHead + "tray: {products: [E]}\ncameras:\n  tray: {fovy_deg: 400}\n",
+                "cameras.tray", "400"},
+        BadCase{"vector_size", kHead + "tray: {products: [E]}\ncameras:\n  tray: {position: [1, 2]}\n",
+                "cameras.tray.position", "3 numbers"},
+        BadCase{"not_a_number", kHead + "tray: {products: [E], margin_m: wide}\n", "tray.margin_m", "'wide'"},
+        BadCase{"timestep", kHead + "tray: {products: [E]}\nphysics: {timestep_s: 0.005}\n",
+                "physics.timestep_s", "0.005"},
+        BadCase{"off_tray", kHead + "tray: {products: [{label: E, xy: [3.0, 0.0]}]}\n", "tray.products",
+                "3.0"}),
+    [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
+
+TEST(ScenarioTest, MissingMeshIsNamed) {
+  // A scratch assets folder whose catalog points at meshes that were never generated.
+  const auto tmp = std::filesystem::temp_directory_path() / "restock_nomesh";
+  std::filesystem::remove_all(tmp);
+  std::filesystem::create_directories(tmp / "products");
+  std::filesystem::copy_file(kAssets + "/products/set2.yaml", tmp / "products" / "set2.yaml");
+  WorldPaths paths = DefaultWorldPaths();
+  paths.assets_dir = tmp.string();
+  try {
+    World::Build(LoadScenario(kDefault, paths.assets_dir), paths);
+    FAIL() << "no error for a missing mesh";
+  } catch (const RestockError& e) {
+    EXPECT_EQ(e.error().code, ErrorCode::kNotFound);
+    EXPECT_NE(std::string(e.what()).find((tmp / "products" / "set2").string()), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(".stl"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace restock

@@ -1,0 +1,141 @@
+#include "sim/soft_pads.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+
+#include "sim/mujoco_backend.h"
+#include "tests/sim/test_worlds.h"
+
+namespace restock {
+namespace {
+
+constexpr double kWeightTol = 0.05;   // issue: tangential forces sum to the weight within 5%
+constexpr double kHeldDrift_m = 0.001;   // a firm grasp lets the product creep less than 1 mm
+constexpr double kSlipMin_m = 0.01;      // a weak one lets it slide measurably: over 10 mm
+constexpr double kSlipTol = 0.10;        // and as far as Coulomb friction predicts, within 10%
+
+struct Grasp {
+  std::unique_ptr<MujocoBackend> backend;
+  int body = -1;
+  double mass = 0, friction = 0;
+};
+
+// Arm at its zero pose (pads' normals horizontal), product I teleported between the open pads,
+// then the gripper squeezes with `force_n` per pad.
+Grasp GraspProductI(double force_n) {
+  Grasp g;
+  g.backend = std::make_unique<MujocoBackend>(testing::BuildWorld(testing::DataFile("grasp.yaml")), nullptr);
+  testing::MoveArmTo(*g.backend, std::vector<double>(7, 0.0), 0.3);
+  World& w = g.backend->mutable_world();
+  const mjModel* m = w.model();
+  mjData* d = w.data();
+  g.body = w.ids().products.at(0).body;
+  const ProductSpec& spec = SpecOf(w.scenario().tray.at(0), w.scenario().catalogs);
+  g.mass = spec.mass_kg;
+  g.friction = spec.friction;
+  // Box I is 0.07 x 0.045 x 0.12: stand it so its 45 mm side spans the pads (world y).
+  const Vec3 tcp(d->site_xpos + 3 * w.ids().tcp_site);
+  const int q = m->jnt_qposadr[m->body_jntadr[g.body]];
+  const int v = m->jnt_dofadr[m->body_jntadr[g.body]];
+  d->qpos[q + 0] = tcp.x();
+  d->qpos[q + 1] = tcp.y();
+  d->qpos[q + 2] = tcp.z() - 0.06;  // product origin is its base centre; half height 0.06
+  d->qpos[q + 3] = 1;
+  d->qpos[q + 4] = d->qpos[q + 5] = d->qpos[q + 6] = 0;
+  for (int k = 0; k < 6; ++k) d->qvel[v + k] = 0;
+  mj_forward(m, d);
+  GripperCommand cmd;
+  cmd.mode = GripperCommand::Mode::kForce;
+  cmd.force_n = force_n;
+  EXPECT_TRUE(g.backend->SendGripperCommand(cmd).ok());
+  EXPECT_TRUE(g.backend->WaitForNextCycle().ok());  // pads close on the product
+  return g;
+}
+
+double Height(const Grasp& g) { return g.backend->world().data()->xpos[3 * g.body + 2]; }
+
+// Friction limit of a two-pad grasp holding product I's weight m g: 2 mu f_n = m g.
+double FrictionLimitForce() {
+  const Scenario s = LoadScenario(testing::DataFile("grasp.yaml"), DefaultWorldPaths().assets_dir);
+  const ProductSpec& spec = SpecOf(s.tray.at(0), s.catalogs);
+  return spec.mass_kg * 9.81 / (2 * spec.friction);
+}
+
+void Wait(Grasp& g, double seconds) {
+  for (int k = 0; k < static_cast<int>(seconds / 0.02); ++k) ASSERT_TRUE(g.backend->WaitForNextCycle().ok());
+}
+
+TEST(SoftPadsTest, HeldStillTheTangentialForcesCarryTheWeight) {
+  Grasp g = GraspProductI(3 * FrictionLimitForce());
+  Wait(g, 0.5);
+  auto r = g.backend->ReadGripper();
+  ASSERT_TRUE(r.ok());
+  // Sum both pads' tangential forces in the world frame: together they hold the weight up.
+  const World& w = g.backend->world();
+  Vec3 sum = Vec3::Zero();
+  for (int k = 0; k < 2; ++k) {
+    const int s = w.ids().pad_site[k];
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(w.data()->site_xmat + 9 * s);
+    const PadReading& pad = r.value().pads[k];
+    EXPECT_GT(pad.normal_force_n, 0.5 * 3 * FrictionLimitForce());
+    sum += R * Vec3(pad.tangential_force_n.x(), pad.tangential_force_n.y(), 0);
+  }
+  const double weight = g.mass * 9.81;
+  // The object pushes the pads down: the pads feel its weight along -z.
+  std::cout << "[measured] tangential sum " << sum.transpose() << " N, weight " << weight << " N\n";
+  EXPECT_NEAR(sum.z(), -weight, kWeightTol * weight);
+  EXPECT_NEAR(sum.head<2>().norm(), 0, kWeightTol * weight);
+}
+
+TEST(SoftPadsTest, AboveTheFrictionLimitTheProductStays) {
+  Grasp g = GraspProductI(2 * FrictionLimitForce());
+  Wait(g, 0.2);
+  const double z0 = Height(g);
+  Wait(g, 1.0);
+  std::cout << "[measured] drift over 1 s at 2x the limit: " << (Height(g) - z0) * 1000 << " mm\n";
+  EXPECT_LT(std::fabs(Height(g) - z0), kHeldDrift_m);
+}
+
+TEST(SoftPadsTest, BelowTheFrictionLimitTheProductSlipsAsCoulombPredicts) {
+  // At a fraction k of the limit force, friction holds k m g and the product accelerates down at
+  // (1 - k) g: it slides 0.5 (1 - k) g t^2 while the pads still touch it (72 mm of travel).
+  // Grasp firmly first, so the product starts at rest in full contact, then weaken the grasp.
+  constexpr double k = 0.4, t = 0.1;
+  Grasp g = GraspProductI(2 * FrictionLimitForce());
+  Wait(g, 0.3);
+  GripperCommand weak;
+  weak.mode = GripperCommand::Mode::kForce;
+  weak.force_n = k * FrictionLimitForce();
+  ASSERT_TRUE(g.backend->SendGripperCommand(weak).ok());
+  const World& w = g.backend->world();
+  const int dof = w.model()->jnt_dofadr[w.model()->body_jntadr[g.body]];
+  const double z0 = Height(g), v0 = w.data()->qvel[dof + 2];
+  Wait(g, t);
+  const double slip = z0 - Height(g);
+  const double expected = -v0 * t + 0.5 * (1 - k) * 9.81 * t * t;
+  std::cout << "[measured] slip over " << t << " s at " << k << "x the limit: " << slip * 1000
+            << " mm (Coulomb: " << expected * 1000 << " mm)\n";
+  EXPECT_GT(slip, kSlipMin_m);
+  EXPECT_NEAR(slip, expected, kSlipTol * expected);
+}
+
+TEST(SoftPadsTest, TaxelsAddUpToTheNormalForce) {
+  Grasp g = GraspProductI(3 * FrictionLimitForce());
+  Wait(g, 0.3);
+  auto r = g.backend->ReadGripper();
+  ASSERT_TRUE(r.ok());
+  const BackendInfo& info = g.backend->Info();
+  const double area = info.taxel_pitch_m * info.taxel_pitch_m;
+  for (const PadReading& pad : r.value().pads) {
+    ASSERT_EQ(pad.taxel_pressure_pa.size(), static_cast<size_t>(info.taxel_rows * info.taxel_cols));
+    double total = 0;
+    for (float p : pad.taxel_pressure_pa) total += p * area;
+    EXPECT_NEAR(total, pad.normal_force_n, 0.02 * pad.normal_force_n);
+  }
+  EXPECT_NEAR(r.value().opening_m, 0.045, 0.002);  // the pads rest on the 45 mm product
+}
+
+}  // namespace
+}  // namespace restock

@@ -1,0 +1,46 @@
+// Helpers shared by the sim tests: build a world from a scenario file under tests/data/ or scenes/.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <algorithm>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "sim/mujoco_backend.h"
+#include "sim/world.h"
+
+namespace restock::testing {
+
+inline std::string DataFile(const std::string& name) {
+  return std::string(RESTOCK_SOURCE_DIR) + "/tests/data/" + name;
+}
+
+inline std::unique_ptr<World> BuildWorld(const std::string& scenario_path, double settle_s = 0.0) {
+  const WorldPaths paths = DefaultWorldPaths();
+  auto w = World::Build(LoadScenario(scenario_path, paths.assets_dir), paths);
+  if (settle_s > 0) w->Settle(settle_s);
+  return w;
+}
+
+/// Streams 50 Hz set points at half the speed limits towards q, then holds q for `hold_s`.
+inline void MoveArmTo(RobotBackend& backend, const std::vector<double>& q, double hold_s = 1.0) {
+  std::vector<double> cur = backend.ReadJointState().value().position_rad;
+  const double period = backend.Info().command_period_s;
+  bool arrived = false;
+  for (int k = 0; k < 2000 && !arrived; ++k) {
+    arrived = true;
+    for (size_t i = 0; i < q.size(); ++i) {
+      const double step = backend.Info().joints[i].max_velocity_rad_s * period * 0.5;
+      cur[i] += std::clamp(q[i] - cur[i], -step, step);
+      arrived = arrived && cur[i] == q[i];
+    }
+    ASSERT_TRUE(backend.SendJointCommand({cur}).ok());
+    ASSERT_TRUE(backend.WaitForNextCycle().ok());
+  }
+  for (int k = 0; k < static_cast<int>(hold_s / period); ++k) ASSERT_TRUE(backend.WaitForNextCycle().ok());
+}
+
+}  // namespace restock::testing
