@@ -23,6 +23,7 @@ find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 find_package(GTest REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -36,7 +37,7 @@ target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp PRIVATE ${PCL_L
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(restock_sim STATIC ${SIM_SOURCES})
-target_link_libraries(restock_sim PUBLIC restock_core mujoco::mujoco nlohmann_json::nlohmann_json ${OSMESA_LIBRARY})
+target_link_libraries(restock_sim PUBLIC restock_core mujoco::mujoco nlohmann_json::nlohmann_json ${OSMESA_LIBRARY} OpenMP::OpenMP_CXX)
 target_compile_definitions(restock_sim PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---- the restock CLI ----
@@ -63,3 +64,9 @@ target_link_libraries(sim_tests PRIVATE restock_sim GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sim_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(cli_tests tests/cli/render_verb_test.cpp)
+target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_compile_definitions(cli_tests PRIVATE RESTOCK_BINARY="$<TARGET_FILE:restock>")
+add_dependencies(cli_tests restock)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -1,1 +1,82 @@
-int main() { return 0; }
+// Prints the world's speed: physics steps per second and real-time factor with the arm moving,
+// and depth frames per second through OSMesa at 640x480 and 1280x720.
+//   bench_world [--sim-seconds S] [--frames N]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "sim/mujoco_backend.h"
+
+using namespace restock;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+
+std::unique_ptr<World> DefaultWorld(int width, int height) {
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario s = LoadScenario(RepositoryRoot() + "/scenes/default.yaml", paths.assets_dir);
+  s.cameras[0].width = width;
+  s.cameras[0].height = height;
+  return World::Build(std::move(s), paths);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  double sim_seconds = 10.0;
+  int frames = 30;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--sim-seconds")) sim_seconds = std::atof(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
+  }
+  const char* lp = std::getenv("LP_NUM_THREADS");
+  std::printf("# bench_world: default scenario, %u hardware threads, LP_NUM_THREADS=%s\n\n",
+              std::thread::hardware_concurrency(), lp ? lp : "(unset: llvmpipe uses all cores)");
+
+  // Physics: the arm sweeps S, L, E, U with 0.5 Hz cosines streamed at 50 Hz.
+  MujocoBackend backend(DefaultWorld(1280, 720), nullptr);
+  const std::vector<double> q0 = backend.ReadJointState().value().position_rad;
+  const double dt = backend.world().model()->opt.timestep;
+  const int cycles = static_cast<int>(sim_seconds / backend.Info().command_period_s);
+  const auto t0 = Clock::now();
+  for (int k = 1; k <= cycles; ++k) {
+    const double t = k * backend.Info().command_period_s;
+    std::vector<double> q = q0;
+    for (int j : {0, 1, 2, 3}) q[j] += 0.4 * (1 - std::cos(M_PI * t));
+    if (!backend.SendJointCommand({q}).ok() || !backend.WaitForNextCycle().ok()) {
+      std::fprintf(stderr, "bench_world: the backend refused the stream at t = %.2f s\n", t);
+      return 1;
+    }
+  }
+  const double wall = Seconds(t0, Clock::now());
+  const double steps = sim_seconds / dt;
+  std::printf("| physics | timestep | simulated | wall | steps/s | real-time factor |\n");
+  std::printf("|---|---|---|---|---|---|\n");
+  std::printf("| full world, arm moving | %.0f ms | %.1f s | %.2f s | %.0f | %.1f |\n\n", dt * 1000,
+              sim_seconds, wall, steps / wall, sim_seconds / wall);
+
+  // Depth: the renderer alone, and the whole capture (render + camera noise model).
+  GlContext gl;
+  std::printf("| depth frame | render only | render + noise | frames/s (capture) |\n");
+  std::printf("|---|---|---|---|\n");
+  for (auto [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
+    MujocoBackend cam(DefaultWorld(w, h), &gl);
+    cam.CaptureDepth("tray");  // warm-up: shader compilation, buffer allocation
+    const auto r0 = Clock::now();
+    for (int f = 0; f < frames; ++f) cam.renderer()->RenderDepth(0);
+    const double render = Seconds(r0, Clock::now()) / frames;
+    const auto c0 = Clock::now();
+    for (int f = 0; f < frames; ++f)
+      if (!cam.CaptureDepth("tray").ok()) return 1;
+    const double capture = Seconds(c0, Clock::now()) / frames;
+    std::printf("| %dx%d | %.1f ms | %.1f ms | %.1f |\n", w, h, render * 1000, capture * 1000, 1.0 / capture);
+  }
+  std::printf("\ntargets: real-time factor >= 10 at 1 kHz physics; a 1280x720 depth frame in <= 50 ms\n");
+  return 0;
+}

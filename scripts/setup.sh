@@ -14,7 +14,7 @@ shift || true
 packages=(
   cmake g++ make pkg-config ccache
   libmujoco-dev libosmesa6-dev
-  libeigen3-dev libpcl-dev libompl-dev libfcl-dev liboctomap-dev
+  libeigen3-dev libpcl-dev mpi-default-dev libompl-dev libfcl-dev liboctomap-dev
   libnlopt-cxx-dev liborocos-kdl-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libstb-dev libgtest-dev
 )

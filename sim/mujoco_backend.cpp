@@ -69,8 +69,7 @@ MujocoBackend::MujocoBackend(std::unique_ptr<World> world, GlContext* gl)
 MujocoBackend::~MujocoBackend() = default;
 
 Error MujocoBackend::LinkLost() const {
-  if (diverged_)
-    return MakeError(ErrorCode::kLinkLost, "simulation diverged (MuJoCo reported bad accelerations)");
+  if (!fault_.empty()) return MakeError(ErrorCode::kLinkLost, "simulator stopped: " + fault_);
   return MakeError(ErrorCode::kLinkLost, "link to the robot lost");
 }
 
@@ -161,10 +160,15 @@ void MujocoBackend::StepPhysics(double alpha) {
   const mjModel* m = world_->model();
   mjData* d = world_->data();
   const WorldIds& ids = world_->ids();
+  const double period = info_.command_period_s;
   for (int i = 0; i < kArmDof; ++i) {
-    d->ctrl[ids.arm_actuator[i]] = setpoint_from_[i] + alpha * (setpoint_to_[i] - setpoint_from_[i]);
-    // Gravity and Coriolis compensation, as an industrial controller's feed-forward.
-    d->qfrc_applied[ids.arm_dof[i]] = d->qfrc_bias[ids.arm_dof[i]];
+    const int a = ids.arm_actuator[i];
+    d->ctrl[a] = setpoint_from_[i] + alpha * (setpoint_to_[i] - setpoint_from_[i]);
+    // Feed-forward as an industrial controller does: gravity and Coriolis, and the set-point
+    // velocity through the servo's damping (biasprm[2] = -kv), so a ramp is tracked without lag.
+    const double kv = -m->actuator_biasprm[mjNBIAS * a + 2];
+    const double v_des = (setpoint_to_[i] - setpoint_from_[i]) / period;
+    d->qfrc_applied[ids.arm_dof[i]] = d->qfrc_bias[ids.arm_dof[i]] + kv * v_des;
   }
   for (int k = 0; k < 2; ++k) {
     const double q = d->qpos[ids.finger_qpos[k]], qd = d->qvel[ids.finger_dof[k]];
@@ -179,7 +183,11 @@ void MujocoBackend::StepPhysics(double alpha) {
                                                  -kFingerMaxForce, kFingerMaxForce);
   }
   mj_step(m, d);
-  if (d->warning[mjWARN_BADQACC].number > 0) diverged_ = link_lost_ = true;
+  // A diverged step, or contacts dropped for lack of room, would be silent garbage: stop here.
+  if (d->warning[mjWARN_BADQACC].number > 0) fault_ = "simulation diverged (MuJoCo reported bad accelerations)";
+  if (d->warning[mjWARN_CONTACTFULL].number > 0) fault_ = "contact buffer full (nconmax): contacts were dropped";
+  if (d->warning[mjWARN_CNSTRFULL].number > 0) fault_ = "constraint buffer full (njmax): constraints were dropped";
+  if (!fault_.empty()) link_lost_ = true;
 }
 
 Expected<double> MujocoBackend::WaitForNextCycle() {

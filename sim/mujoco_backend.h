@@ -49,7 +49,7 @@ class MujocoBackend final : public RobotBackend {
   GripperCommand gripper_;
   std::mt19937_64 noise_rng_;
   bool link_lost_ = false;
-  bool diverged_ = false;
+  std::string fault_;  // why the simulator stopped, when it did
 };
 
 }  // namespace restock

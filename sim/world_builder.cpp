@@ -168,7 +168,8 @@ std::string BuildWorldXml(const Scenario& s, const FixtureLayout& layout, const 
   x << "<mujoco model=\"restock:" << s.name << "\">\n";
   x << "  <option timestep=\"" << Num(s.timestep_s)
     << "\" cone=\"elliptic\" impratio=\"10\" solver=\"Newton\" iterations=\"50\"/>\n";
-  x << "  <size njmax=\"4000\" nconmax=\"1000\"/>\n";
+  // Constraint rows: condim-6 pads and boxes standing on four corners; 2.2.2 allocates njmax^2.
+  x << "  <size njmax=\"1000\" nconmax=\"250\"/>\n";
   x << "  <visual>\n    <global offwidth=\"" << off_w << "\" offheight=\"" << off_h << "\"/>\n"
     << "    <quality offsamples=\"0\" shadowsize=\"2048\"/>\n"
     << "    <map znear=\"0.01\" zfar=\"20\"/>\n  </visual>\n";

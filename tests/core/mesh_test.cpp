@@ -85,7 +85,9 @@ TEST(MeshTest, SurfaceSamplesLieOnTheSurfaceAndRepeatForASeed) {
     const bool cap = std::fabs(p.z()) < 1e-6 || std::fabs(p.z() - h) < 1e-6;
     on_caps += cap;
     // Side samples lie on the polygon: between its inscribed (apothem) and outer radius.
-    if (!cap) EXPECT_GE(std::hypot(p.x(), p.y()), r * std::cos(M_PI / 48) - 1e-6);
+    if (!cap) {
+      EXPECT_GE(std::hypot(p.x(), p.y()), r * std::cos(M_PI / 48) - 1e-6);
+    }
     EXPECT_LE(std::hypot(p.x(), p.y()), r + 1e-6);
   }
   EXPECT_NE(a[0].position, c[0].position);

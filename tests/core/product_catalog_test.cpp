@@ -30,7 +30,9 @@ TEST(ProductCatalogTest, SetOneHasTheSevenObjectsOfFigure2a) {
     EXPECT_NE(c.Find(label), nullptr) << label;
   // Products without symmetry carry their fixed grasp frame.
   for (const auto& p : c.products)
-    if (p.symmetry == Symmetry::kNone) EXPECT_TRUE(p.X_OG.has_value()) << p.label;
+    if (p.symmetry == Symmetry::kNone) {
+      EXPECT_TRUE(p.X_OG.has_value()) << p.label;
+    }
 }
 
 TEST(ProductCatalogTest, SetTwoMatchesTheGripperConstraintsOfSection5) {

@@ -60,7 +60,7 @@ TEST(ScenarioTest, RobustnessCasesPlaceOccluderDistractorAndDuplicate) {
   }
   const Scenario s = Placed(path);
   ASSERT_EQ(s.tray.size(), 4u);
-  Vec3 f, a, cam = s.cameras[0].position;
+  Vec3 f = Vec3::Zero(), a = Vec3::Zero(), cam = s.cameras[0].position;
   for (const auto& p : s.tray) {
     if (p.instance == "F") f = p.X_BO->translation();
     if (p.instance == "A") { a = p.X_BO->translation(); EXPECT_EQ(p.role, "occluder"); }
@@ -77,6 +77,9 @@ TEST(ScenarioTest, RobustnessCasesPlaceOccluderDistractorAndDuplicate) {
 struct BadCase {
   std::string name, yaml, field, value;
 };
+
+// gtest prints a parameter by its name rather than its bytes.
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.name; }
 
 class BadScenarioTest : public ::testing::TestWithParam<BadCase> {};
 
