@@ -55,11 +55,14 @@ nlohmann::json SceneRecord(const World& world, const std::vector<CameraIntrinsic
     X_BC.linear() << R.col(0), -R.col(1), -R.col(2);
     X_BC.translation() = Vec3(d->cam_xpos[3 * id], d->cam_xpos[3 * id + 1], d->cam_xpos[3 * id + 2]);
     const CameraIntrinsics& K = intrinsics[c];
-    // Distances from the camera to every tray product's centre (section 2.3.4 asks 0.3 to 0.9 m).
+    // Distances from the camera to every tray product's centroid (section 2.3.4: 0.3 to 0.9 m).
     double nearest = INFINITY, farthest = 0;
-    for (const auto& t : TrueProductPoses(world)) {
+    const auto truths = TrueProductPoses(world);
+    for (size_t i = 0; i < truths.size(); ++i) {
+      const ProductTruth& t = truths[i];
       if (t.role == "shelf") continue;
-      const double dist = (t.X_BO.translation() - X_BC.translation()).norm();
+      const ProductSpec& spec = SpecOf(i < s.tray.size() ? s.tray[i] : s.shelf[i - s.tray.size()], s.catalogs);
+      const double dist = (t.X_BO * spec.bounds.center() - X_BC.translation()).norm();
       nearest = std::min(nearest, dist);
       farthest = std::max(farthest, dist);
     }

@@ -29,8 +29,19 @@ TEST(MujocoBackendTest, DescribesTheSevenJointsWithTheirLimits) {
   EXPECT_EQ(info.proximity.size(), 4u);
 }
 
-TEST(MujocoBackendTest, StreamedSetPointsAreTrackedAndTimestamped) {
-  MujocoBackend b(testing::BuildWorld(kDefault), nullptr);
+// The same stream at 1 ms and at 2 ms physics (both allowed by the scenario format).
+class StreamTest : public ::testing::TestWithParam<double> {};
+
+std::unique_ptr<World> DefaultWorldAt(double timestep_s) {
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario s = LoadScenario(kDefault, paths.assets_dir);
+  s.timestep_s = timestep_s;
+  return World::Build(std::move(s), paths);
+}
+
+TEST_P(StreamTest, StreamedSetPointsAreTrackedAndTimestamped) {
+  MujocoBackend b(DefaultWorldAt(GetParam()), nullptr);
+  EXPECT_DOUBLE_EQ(b.world().model()->opt.timestep, GetParam());
   const std::vector<double> q0 = b.ReadJointState().value().position_rad;
   // A 0.5 Hz cosine swing of 0.3 rad on S, L and E from rest, streamed at 50 Hz for 2 s.
   double worst = 0;
@@ -54,7 +65,16 @@ TEST(MujocoBackendTest, StreamedSetPointsAreTrackedAndTimestamped) {
   // Moving, with velocity feed-forward, the error stays within a quarter of one cycle's travel at
   // the peak speed (0.3 pi rad/s x 20 ms = 19 mrad).
   EXPECT_LT(worst, 0.25 * 0.3 * M_PI * 0.02);
+  // The products stay at rest (spatial velocity under 1 cm/s, 0.01 rad/s) at either step.
+  for (const auto& p : b.world().ids().products)
+    EXPECT_LT(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(b.world().data()->cvel + 6 * p.body).norm(), 0.01)
+        << p.instance;
 }
+
+INSTANTIATE_TEST_SUITE_P(Timesteps, StreamTest, ::testing::Values(0.001, 0.002),
+                         [](const ::testing::TestParamInfo<double>& i) {
+                           return i.param == 0.001 ? std::string("1ms") : std::string("2ms");
+                         });
 
 TEST(MujocoBackendTest, BadCommandsAreRejectedAndDoNotMoveTheArm) {
   MujocoBackend b(testing::BuildWorld(kDefault), nullptr);
