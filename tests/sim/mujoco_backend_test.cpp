@@ -66,9 +66,11 @@ TEST_P(StreamTest, StreamedSetPointsAreTrackedAndTimestamped) {
   // the peak speed (0.3 pi rad/s x 20 ms = 19 mrad).
   EXPECT_LT(worst, 0.25 * 0.3 * M_PI * 0.02);
   // The products stay at rest (spatial velocity under 1 cm/s, 0.01 rad/s) at either step.
-  for (const auto& p : b.world().ids().products)
-    EXPECT_LT(Eigen::Map<const Eigen::Matrix<double, 6, 1>>(b.world().data()->cvel + 6 * p.body).norm(), 0.01)
-        << p.instance;
+  using Twist = Eigen::Matrix<double, 6, 1>;
+  for (const auto& p : b.world().ids().products) {
+    const double speed = Eigen::Map<const Twist>(b.world().data()->cvel + 6 * p.body).norm();
+    EXPECT_LT(speed, 0.01) << p.instance;
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Timesteps, StreamTest, ::testing::Values(0.001, 0.002),
