@@ -39,11 +39,26 @@ std::string HullAssetName(int set_id, const std::string& label, size_t part) {
   return "hull_set" + std::to_string(set_id) + "_" + label + "_" + std::to_string(part);
 }
 
+// MuJoCo 2.2.2 finds a single contact between a cylinder (or convex hull) and a box, so an
+// upright can or bottle on a board rests on one point and drifts into a spin. Eight small spheres
+// around the rim of its base give it the stable support a real rim has (sphere-box is exact).
+constexpr int kRimFeet = 8;
+constexpr double kFootRadius = 0.002;
+
+void AppendRimFeet(std::ostringstream& x, const Vec3& base, double rim_radius, const std::string& common) {
+  for (int k = 0; k < kRimFeet; ++k) {
+    const double a = 2 * M_PI * k / kRimFeet, r = rim_radius - kFootRadius;
+    x << "      <geom type=\"sphere\" size=\"" << Num(kFootRadius) << "\" pos=\""
+      << Vec(base + Vec3(r * std::cos(a), r * std::sin(a), kFootRadius)) << "\" " << common << "/>\n";
+  }
+}
+
 // Collision geoms of one part: primitives where exact, the convex hull of the part otherwise.
 void AppendCollision(std::ostringstream& x, const ShapePart& part, const ProductSpec& spec,
                      const std::string& name) {
   const std::string common = "group=\"3\" condim=\"3\" friction=\"" + Num(spec.friction) +
                              " 0.0005 0.00001\" rgba=\"1 0 0 0.3\"";
+  const bool on_base = std::fabs(part.pos.z() - spec.bounds.min().z()) < 1e-6;
   switch (part.type) {
     case ShapePart::Type::kBox:
       x << "      <geom type=\"box\" size=\"" << Vec(part.size / 2) << "\" pos=\""
@@ -52,8 +67,13 @@ void AppendCollision(std::ostringstream& x, const ShapePart& part, const Product
     case ShapePart::Type::kCylinder:
       x << "      <geom type=\"cylinder\" size=\"" << Num(part.radius) << " " << Num(part.height / 2)
         << "\" pos=\"" << Vec(part.pos + Vec3(0, 0, part.height / 2)) << "\" " << common << "/>\n";
+      if (on_base) AppendRimFeet(x, part.pos, part.radius, common);
       return;
     case ShapePart::Type::kLathe:
+      x << "      <geom type=\"mesh\" mesh=\"" << name << "\" " << common << "/>\n";
+      if (on_base && part.profile.front().y() == 0 && part.profile.front().x() > 2 * kFootRadius)
+        AppendRimFeet(x, part.pos, part.profile.front().x(), common);
+      return;
     case ShapePart::Type::kHandle:
       x << "      <geom type=\"mesh\" mesh=\"" << name << "\" " << common << "/>\n";
       return;
