@@ -70,3 +70,6 @@ target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtes
 target_compile_definitions(cli_tests PRIVATE RESTOCK_BINARY="$<TARGET_FILE:restock>")
 add_dependencies(cli_tests restock)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+add_test(NAME CoreBoundary.NoSimulatorIncludes
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_core_boundary.cmake)

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "cli/verbs.h"
 #include "core/io/pcd_io.h"
@@ -157,7 +158,9 @@ void RunRender(const RenderOptions& opt) {
 }  // namespace
 
 void AddRenderVerb(CLI::App& app) {
-  static RenderOptions opt;
+  // The options live as long as the callback that reads them.
+  auto opt_ptr = std::make_shared<RenderOptions>();
+  RenderOptions& opt = *opt_ptr;
   opt.scenario = RepositoryRoot() + "/scenes/default.yaml";
   auto* verb = app.add_subcommand(
       "render", "Build a scenario's world and write pictures of what its sensors see: colour, "
@@ -168,9 +171,9 @@ void AddRenderVerb(CLI::App& app) {
       ->check(CLI::ExistingFile);
   verb->add_option("--seed", opt.seed, "Override the scenario's seed (placement and sensor noise)");
   verb->add_option("--out", opt.out, "Folder to write into (created)")->required();
-  verb->add_option("--settle", opt.settle_s, "Seconds of physics before capturing, so products rest")
+  verb->add_option("--settle", opt.settle_s, "Seconds of physics before capturing, so products rest (default 0.5)")
       ->check(CLI::Range(0.0, 10.0));
-  verb->callback([] { RunRender(opt); });
+  verb->callback([opt_ptr] { RunRender(*opt_ptr); });
 }
 
 }  // namespace restock

@@ -1,5 +1,6 @@
 #include "sim/world.h"
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -83,6 +84,17 @@ std::unique_ptr<World> World::Build(Scenario scenario, const WorldPaths& paths,
   ids.gripper_body = RequireId(m, mjOBJ_BODY, "gripper");
   ids.base_body = RequireId(m, mjOBJ_BODY, "base_link");
   for (const auto& cam : w->scenario_.cameras) ids.camera.push_back(RequireId(m, mjOBJ_CAMERA, cam.name));
+  // The start configuration must respect the joint limits the model declares.
+  for (int i = 0; i < kArmDof; ++i) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, kArmJointNames[i]);
+    const double q = w->scenario_.initial_joints_rad[i];
+    if (q < m->jnt_range[2 * j] || q > m->jnt_range[2 * j + 1])
+      throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+          w->scenario_.file + ": field 'robot.initial_joints_deg[" + std::to_string(i) + "]': joint " +
+          kArmJointNames[i] + " at " + std::to_string(q * 180 / M_PI) + " deg is outside [" +
+          std::to_string(m->jnt_range[2 * j] * 180 / M_PI) + ", " +
+          std::to_string(m->jnt_range[2 * j + 1] * 180 / M_PI) + "]"));
+  }
   auto add_products = [&](const std::vector<ProductPlacement>& list) {
     for (const auto& p : list)
       ids.products.push_back({p.instance, p.label, p.role, p.set_id,
@@ -115,7 +127,7 @@ void World::Settle(double seconds) {
     for (int i = 0; i < kArmDof; ++i) d->qfrc_applied[ids_.arm_dof[i]] = d->qfrc_bias[ids_.arm_dof[i]];
     mj_step(m, d);
   }
-  d->time = 0;
+  d->time = 0;  // the scenario starts once products rest: readings are stamped from here
 }
 
 }  // namespace restock

@@ -123,6 +123,18 @@ INSTANTIATE_TEST_SUITE_P(
                 "3.0"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
 
+TEST(ScenarioTest, InitialJointsOutsideTheLimitsAreNamed) {
+  const auto path = (std::filesystem::temp_directory_path() / "restock_bad_joints.yaml").string();
+  { std::ofstream(path) << kHead << "tray: {products: [E]}\nrobot: {initial_joints_deg: [0, 120, 0, 0, 0, 0, 0]}\n"; }
+  try {
+    World::Build(LoadScenario(path, kAssets), DefaultWorldPaths());
+    FAIL() << "no error for L at 120 deg";
+  } catch (const RestockError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.initial_joints_deg[1]"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("joint L at 120"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScenarioTest, MissingMeshIsNamed) {
   // A scratch assets folder whose catalog points at meshes that were never generated.
   const auto tmp = std::filesystem::temp_directory_path() / "restock_nomesh";

@@ -1,0 +1,15 @@
+# ctest: core/ must never include MuJoCo, OSMesa or anything from sim/ (the brain sees the world only
+# through the backend interface). Fails naming every offending line.
+file(GLOB_RECURSE files "${ROOT}/core/*.h" "${ROOT}/core/*.cpp")
+set(bad "")
+foreach(f ${files})
+  file(STRINGS "${f}" lines REGEX "#include[ \t]*[<\"](mujoco/|GL/|sim/)")
+  foreach(l ${lines})
+    string(APPEND bad "\n  ${f}: ${l}")
+  endforeach()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "core/ includes simulator headers:${bad}")
+endif()
+list(LENGTH files n)
+message(STATUS "core boundary: ${n} files, no simulator includes")
