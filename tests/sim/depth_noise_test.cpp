@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 
 namespace restock {
@@ -64,6 +66,20 @@ TEST(DepthNoiseTest, SameSeedSameImageOtherSeedOtherImage) {
   }
   EXPECT_EQ(diff_ab, 0);
   EXPECT_GT(diff_ac, 1000);
+}
+
+TEST(DepthNoiseTest, ThreadCountDoesNotChangeTheImage) {
+  DepthNoiseConfig n;
+  DepthImage one = Flat(0.8, 640, 480), two = Flat(0.8, 640, 480);
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  ApplyDepthNoise(one, n, 5);
+  omp_set_num_threads(std::max(2, threads));
+  ApplyDepthNoise(two, n, 5);
+  omp_set_num_threads(threads);
+  for (size_t i = 0; i < one.depth_m.size(); ++i)
+    ASSERT_TRUE(one.depth_m[i] == two.depth_m[i] || (std::isnan(one.depth_m[i]) && std::isnan(two.depth_m[i])))
+        << "pixel " << i;
 }
 
 TEST(DepthNoiseTest, DisabledLeavesTheImageUntouched) {
