@@ -1,8 +1,9 @@
 #include "sim/world_builder.h"
 
+#include "core/catalog/product_assets.h"
+
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <sstream>
 
 namespace restock {
@@ -22,9 +23,9 @@ std::string Quat(const Pose& X) {
   return Num(q.w()) + " " + Num(q.x()) + " " + Num(q.y()) + " " + Num(q.z());
 }
 
-// A stable pastel colour per product label, so the same product looks the same in every picture.
-std::string ColourOf(const std::string& label) {
-  const size_t h = std::hash<std::string>{}(label);
+// A stable pastel colour per product, so the same product looks the same in every picture.
+std::string ColourOf(int set_id, const std::string& label) {
+  const uint64_t h = PcModelSeed(set_id, label);  // FNV-1a: the same on every machine
   const double r = 0.35 + 0.55 * ((h & 0xff) / 255.0);
   const double g = 0.35 + 0.55 * (((h >> 8) & 0xff) / 255.0);
   const double b = 0.35 + 0.55 * (((h >> 16) & 0xff) / 255.0);
@@ -103,7 +104,7 @@ void AppendProductBody(std::ostringstream& x, const ProductPlacement& p, const P
   x << "      <inertial pos=\"" << Vec(com) << "\" mass=\"" << Num(m) << "\" diaginertia=\""
     << Vec(I) << "\"/>\n";
   x << "      <geom type=\"mesh\" mesh=\"" << MeshAssetName(p.set_id, p.label)
-    << "\" group=\"0\" contype=\"0\" conaffinity=\"0\" rgba=\"" << ColourOf(p.label) << "\"/>\n";
+    << "\" group=\"0\" contype=\"0\" conaffinity=\"0\" rgba=\"" << ColourOf(p.set_id, p.label) << "\"/>\n";
   for (size_t k = 0; k < spec.parts.size(); ++k)
     AppendCollision(x, spec.parts[k], spec, HullAssetName(p.set_id, p.label, k));
   x << "    </body>\n";
