@@ -2,6 +2,7 @@
 #include "core/io/pcd_io.h"
 
 #include <pcl/io/pcd_io.h>
+#include <pcl/conversions.h>
 #include <pcl/point_types.h>
 
 #include <filesystem>
@@ -52,6 +53,34 @@ Expected<PointCloud> ReadPcd(const std::string& path) {
   cloud.points.reserve(in.points.size());
   for (const auto& p : in.points) cloud.points.emplace_back(p.x, p.y, p.z);
   return cloud;
+}
+
+Expected<OrientedCloud> ReadPcModel(const std::string& path) {
+  if (!std::filesystem::exists(path))
+    return MakeError(ErrorCode::kNotFound, "PC-model file '" + path + "' does not exist");
+  pcl::PCLPointCloud2 blob;
+  if (pcl::io::loadPCDFile(path, blob) != 0)
+    return MakeError(ErrorCode::kParseError, "PC-model file '" + path + "' could not be parsed as PCD");
+  bool has_normals = false;
+  for (const auto& f : blob.fields) has_normals = has_normals || f.name == "normal_x";
+  OrientedCloud out;
+  if (has_normals) {
+    pcl::PointCloud<pcl::PointNormal> in;
+    pcl::fromPCLPointCloud2(blob, in);
+    for (const auto& p : in.points) {
+      if (!p.getVector3fMap().allFinite() || !p.getNormalVector3fMap().allFinite()) continue;
+      out.points.push_back(p.getVector3fMap());
+      out.normals.push_back(p.getNormalVector3fMap().normalized());
+    }
+  } else {
+    pcl::PointCloud<pcl::PointXYZ> in;
+    pcl::fromPCLPointCloud2(blob, in);
+    for (const auto& p : in.points)
+      if (p.getVector3fMap().allFinite()) out.points.push_back(p.getVector3fMap());
+  }
+  if (out.points.empty())
+    return MakeError(ErrorCode::kInvalidArgument, "PC-model file '" + path + "' holds no finite point");
+  return out;
 }
 
 }  // namespace restock

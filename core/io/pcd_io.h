@@ -7,6 +7,7 @@
 #include "core/common/expected.h"
 #include "core/geometry/camera.h"
 #include "core/geometry/mesh.h"
+#include "core/perception/perception_types.h"
 
 namespace restock {
 
@@ -18,5 +19,9 @@ Status WritePcd(const std::vector<SurfacePoint>& points, const std::string& path
 
 /// Reads any PCD PCL reads as XYZ (ASCII, binary, binary_compressed), organized or not.
 Expected<PointCloud> ReadPcd(const std::string& path);
+
+/// Reads a PC-model: finite points, with their normals when the file has normal_x/y/z fields.
+/// Errors: missing file, unparsable file, no finite point.
+Expected<OrientedCloud> ReadPcModel(const std::string& path);
 
 }  // namespace restock

@@ -1,0 +1,22 @@
+// Stage 8: ICP refinement of the OPRANSAC coarse alignment (paper, section 2.3.3, Table 7).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/common/expected.h"
+#include "core/perception/perception_types.h"
+#include "core/perception/pipeline_config.h"
+
+namespace restock {
+
+struct IcpResult {
+  Eigen::Matrix4f X_CM = Eigen::Matrix4f::Identity();  // refined model pose in the cluster's frame
+  bool converged = false;
+  double rms_m = 0;  // RMS distance of corresponding points after refinement
+};
+
+/// Refines X_CM_initial by point-to-point ICP of the model onto the cluster. Errors: empty clouds.
+Expected<IcpResult> RefineIcp(const OrientedCloud& model, const OrientedCloud& cluster,
+                              const Eigen::Matrix4f& X_CM_initial, const IcpConfig& config);
+
+}  // namespace restock

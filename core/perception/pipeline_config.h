@@ -1,0 +1,90 @@
+// Parameters of the eight pipeline stages (paper, section 2.3.3), with their defaults and where each
+// comes from: "Table 7" (the paper's alignment settings), "2.3.3" (the paper's text) or "ours".
+// Loaded from YAML once and validated; errors name the file and the field.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+
+namespace restock {
+
+/// 1. PassThrough: keep points inside an axis-aligned box of the cloud's frame.
+struct PassThroughConfig {
+  // ours: the tray's volume in the robot base frame, up to 0.45 m above the deck
+  Eigen::Vector3d min{0.18, -0.55, -0.20};
+  Eigen::Vector3d max{0.86, 0.55, 0.30};
+};
+
+/// 2. Plane segmentation: normals from k neighbours, then a RANSAC normal-plane fit.
+struct PlaneConfig {
+  int normal_k = 50;                   // 2.3.3 / Figure 5: k = 50 gives a clean support plane
+  double distance_threshold_m = 0.008;  // ours: 3 sigma of the tray camera's noise at 0.9 m
+  double normal_distance_weight = 0.1;  // ours (PCL's usual value)
+  int max_iterations = 1000;           // ours
+  double above_plane_m = 0.006;        // ours: points closer to the plane are support, not product
+};
+
+/// 3. Euclidean cluster extraction with the fixed distance threshold d_t.
+struct ClusterConfig {
+  double tolerance_m = 0.01;  // d_t, ours: twice the point spacing at 0.9 m
+  int min_points = 300;       // ours: smaller blobs are noise or slivers
+  int max_points = 400000;
+};
+
+/// 4. Moving Least Squares on clusters and PC-models.
+struct MlsConfig {
+  double search_radius_m = 0.012;  // ours
+  int polynomial_order = 2;        // ours (PCL default)
+};
+
+/// 5. VoxelGrid to a common density for scene and model.
+struct VoxelConfig {
+  double leaf_m = 0.005;  // ours
+};
+
+/// 6. FPFH descriptors.
+struct FpfhConfig {
+  double normal_radius_m = 0.012;   // ours
+  double feature_radius_m = 0.025;  // ours: 5 leaves, a product's corner region
+};
+
+/// 7. OPRANSAC (Algorithm 1) around SampleConsensusPrerejective.
+struct OpransacConfig {
+  int max_iterations = 50000;          // Table 7: ransac_max_iter
+  double inlier_fraction = 0.25;       // Table 7: ransac_inlier_fraction
+  int num_samples = 3;                 // Table 7: ransac_num_samples
+  double similarity_threshold = 0.9;   // Table 7: ransac_similarity_thresh
+  double inlier_distance_m = 0.0075;   // delta_th, ours: 1.5 voxel leaves
+  int gamma0 = 5;                      // ours: the paper does not give gamma_0
+  int gamma_steps = 5;                 // N, ours
+  int delta_gamma = 5;                 // 2.3.3: delta_gamma = 5
+  double fitness_threshold = 0.3;      // delta_fit, ours (the paper does not give it)
+  uint64_t seed = 1;
+};
+
+/// 8. ICP refinement.
+struct IcpConfig {
+  double max_correspondence_m = 0.01;  // Table 7: icp_max_cor
+  double outlier_threshold_m = 0.01;   // Table 7: icp_out_thresh
+  int max_iterations = 50000;          // Table 7: icp_max_iter
+  double transformation_epsilon = 1e-9;  // ours: stop when the update is below this
+};
+
+/// Every stage's parameters.
+struct PipelineConfig {
+  PassThroughConfig pass_through;
+  PlaneConfig plane;
+  ClusterConfig cluster;
+  MlsConfig mls;
+  VoxelConfig voxel;
+  FpfhConfig fpfh;
+  OpransacConfig opransac;
+  IcpConfig icp;
+};
+
+/// Loads a YAML file whose sections are the stages (pass_through, plane, cluster, mls, voxel,
+/// fpfh, opransac, icp); missing fields keep their defaults. Throws RestockError naming the field.
+PipelineConfig LoadPipelineConfig(const std::string& path);
+
+}  // namespace restock

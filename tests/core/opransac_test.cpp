@@ -1,0 +1,91 @@
+#include "core/perception/opransac.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <iostream>
+
+#include "core/catalog/product_catalog.h"
+#include "core/io/pcd_io.h"
+#include "core/perception/features.h"
+#include "core/perception/icp.h"
+#include "core/perception/segmentation.h"
+
+namespace restock {
+namespace {
+
+constexpr double kTransTol_m = 0.002;  // issue: a moved, cropped PC-model recovered within 2 mm
+constexpr double kRotTol_deg = 1.0;    // and 1 degree
+
+const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
+
+OrientedCloud Model(int set, const std::string& label) {
+  auto catalog = LoadCatalog(CatalogPath(kAssets, set));
+  auto m = ReadPcModel(catalog.value().Find(label)->pc_model_path);
+  EXPECT_TRUE(m.ok());
+  return m.value();
+}
+
+// What a camera at `eye` sees of the model placed at X: the surface facing it, with everything
+// below `bottom_z` hidden (as by a product standing in front).
+Points PartialView(const OrientedCloud& model, const Eigen::Isometry3f& X, const Eigen::Vector3f& eye, float bottom_z) {
+  Points out;
+  for (size_t i = 0; i < model.size(); ++i) {
+    const Eigen::Vector3f p = X * model.points[i];
+    const Eigen::Vector3f n = X.linear() * model.normals[i];
+    if (n.dot(eye - p) > 0 && p.z() > bottom_z) out.push_back(p);
+  }
+  return out;
+}
+
+double RotationErrorDeg(const Eigen::Matrix3f& a, const Eigen::Matrix3f& b) {
+  return Eigen::AngleAxisf(a.transpose() * b).angle() * 180.0 / M_PI;
+}
+
+TEST(OpransacTest, PaperMethodRecoversAMovedCroppedModel) {
+  const PipelineConfig config;
+  const OrientedCloud model = Model(1, "spray_bottle");  // no symmetry: the pose is unique
+  Eigen::Isometry3f X_true = Eigen::Isometry3f::Identity();
+  X_true.linear() = (Eigen::AngleAxisf(0.7f, Eigen::Vector3f::UnitZ()) *
+                     Eigen::AngleAxisf(0.15f, Eigen::Vector3f::UnitX())).toRotationMatrix();
+  X_true.translation() = Eigen::Vector3f(0.5f, 0.1f, 0.02f);
+  const Eigen::Vector3f eye(1.2f, 0.3f, 0.4f);
+  OrientedCloud cluster_raw;
+  cluster_raw.points = PartialView(model, X_true, eye, 0.06f);
+  ASSERT_GT(cluster_raw.size(), 1000u);
+
+  auto cluster = PrepareForMatching(cluster_raw, config, eye);
+  auto prepared_model = PrepareForMatching(model, config, std::nullopt);
+  ASSERT_TRUE(cluster.ok()) << cluster.error().message;
+  ASSERT_TRUE(prepared_model.ok()) << prepared_model.error().message;
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto result = MakePaperOpransac()->Run(prepared_model.value(), {cluster.value()}, config.opransac);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  EXPECT_TRUE(result.value().recognized) << result.value().fitness;
+  auto refined = RefineIcp(prepared_model.value().cloud, cluster.value().cloud, result.value().X_CM, config.icp);
+  ASSERT_TRUE(refined.ok());
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Eigen::Matrix4f X = refined.value().X_CM;
+  const double trans = (X.block<3, 1>(0, 3) - X_true.translation()).norm();
+  const double rot = RotationErrorDeg(X.block<3, 3>(0, 0), X_true.linear());
+  std::cout << "[measured] fitness " << result.value().fitness << ", error " << trans * 1000 << " mm, "
+            << rot << " deg, " << seconds << " s\n";
+  EXPECT_LT(trans, kTransTol_m);
+  EXPECT_LT(rot, kRotTol_deg);
+}
+
+TEST(OpransacTest, BadInputIsNamed) {
+  const PipelineConfig config;
+  DescribedCloud empty;
+  auto r = MakePaperOpransac()->Run(empty, {}, config.opransac);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("PC-model"), std::string::npos);
+  auto unknown = MakeOpransac("magic");
+  ASSERT_FALSE(unknown.ok());
+  EXPECT_NE(unknown.error().message.find("'magic'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace restock
