@@ -9,6 +9,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   restock::AddRenderVerb(app);
   restock::AddAssetsVerb(app);
+  restock::AddRecognizeVerb(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -7,5 +7,6 @@ namespace restock {
 
 void AddRenderVerb(CLI::App& app);
 void AddAssetsVerb(CLI::App& app);
+void AddRecognizeVerb(CLI::App& app);
 
 }  // namespace restock

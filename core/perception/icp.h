@@ -13,6 +13,7 @@ struct IcpResult {
   Eigen::Matrix4f X_CM = Eigen::Matrix4f::Identity();  // refined model pose in the cluster's frame
   bool converged = false;
   double rms_m = 0;  // RMS distance of corresponding points after refinement
+  int iterations = 0;
 };
 
 /// Refines X_CM_initial by point-to-point ICP of the model onto the cluster. Errors: empty clouds.

@@ -18,7 +18,8 @@ OpransacResult ChooseCluster(std::vector<ClusterAlignment> per_cluster, double f
 
 Expected<std::unique_ptr<Opransac>> MakeOpransac(const std::string& method) {
   if (method == "paper") return MakePaperOpransac();
-  return MakeError(ErrorCode::kNotFound, "unknown OPRANSAC method '" + method + "' (known: paper)");
+  if (method == "fast") return MakeFastOpransac();
+  return MakeError(ErrorCode::kNotFound, "unknown OPRANSAC method '" + method + "' (known: paper, fast)");
 }
 
 }  // namespace restock

@@ -47,6 +47,10 @@ class Opransac {
 /// "paper": PCL's SampleConsensusPrerejective with Table 7's parameters, the faithful reference.
 std::unique_ptr<Opransac> MakePaperOpransac();
 
+/// "fast": ours, the same algorithm organised for speed; deterministic for a seed on any thread
+/// count (docs/perception.md).
+std::unique_ptr<Opransac> MakeFastOpransac();
+
 /// The implementation named `method`; errors name the unknown method and the known ones.
 Expected<std::unique_ptr<Opransac>> MakeOpransac(const std::string& method);
 

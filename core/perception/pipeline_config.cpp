@@ -31,7 +31,8 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
   PipelineConfig c;
   if (root.Has("pass_through")) {
     const Field f = root["pass_through"];
-    f.RequireKeysIn({"min", "max"});
+    f.RequireKeysIn({"min", "max", "prefilter_leaf_m"});
+    c.pass_through.prefilter_leaf_m = CheckRange(f, f.Get("prefilter_leaf_m", c.pass_through.prefilter_leaf_m), 0, 0.05);
     c.pass_through.min = Vec3Or(f, "min", c.pass_through.min);
     c.pass_through.max = Vec3Or(f, "max", c.pass_through.max);
     if ((c.pass_through.max - c.pass_through.min).minCoeff() <= 0)

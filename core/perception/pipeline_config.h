@@ -9,11 +9,13 @@
 
 namespace restock {
 
-/// 1. PassThrough: keep points inside an axis-aligned box of the cloud's frame.
+/// 1. PassThrough: keep points inside an axis-aligned box of the cloud's frame, then thin them on
+/// a fine voxel grid ("a series of PCL filters", 2.3.3) so the later stages' cost is bounded.
 struct PassThroughConfig {
-  // ours: the tray's volume in the robot base frame, up to 0.45 m above the deck
-  Eigen::Vector3d min{0.18, -0.55, -0.20};
-  Eigen::Vector3d max{0.86, 0.55, 0.30};
+  // ours: inside the tray's rim in the robot base frame, up to 0.45 m above the deck
+  Eigen::Vector3d min{0.235, -0.485, -0.20};
+  Eigen::Vector3d max{0.805, 0.485, 0.30};
+  double prefilter_leaf_m = 0.003;  // ours: 0 keeps every point
 };
 
 /// 2. Plane segmentation: normals from k neighbours, then a RANSAC normal-plane fit.
@@ -68,7 +70,8 @@ struct IcpConfig {
   double max_correspondence_m = 0.01;  // Table 7: icp_max_cor
   double outlier_threshold_m = 0.01;   // Table 7: icp_out_thresh
   int max_iterations = 50000;          // Table 7: icp_max_iter
-  double transformation_epsilon = 1e-9;  // ours: stop when the update is below this
+  double transformation_epsilon = 1e-10;  // ours: PCL compares squared motion: stop below 10 um
+  double fitness_epsilon_m2 = 1e-9;       // ours: or when the mean squared error changes less
 };
 
 /// Every stage's parameters.

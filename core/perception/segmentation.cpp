@@ -1,8 +1,9 @@
 // PCL translation unit for the segmentation stages.
 #include "core/perception/segmentation.h"
 
-#include <pcl/features/normal_3d.h>
+#include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/extract_indices.h>
+#include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
 #include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
@@ -36,6 +37,16 @@ Expected<Points> PassThrough(const PointCloud& cloud, const PassThroughConfig& c
   if (finite == 0)
     return MakeError(ErrorCode::kInvalidArgument, "PassThrough: the input cloud has no finite point (" +
                                                       std::to_string(cloud.points.size()) + " points, all NaN)");
+  if (!out.empty() && c.prefilter_leaf_m > 0) {
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setInputCloud(ToPcl(out));
+    const float leaf = static_cast<float>(c.prefilter_leaf_m);
+    grid.setLeafSize(leaf, leaf, leaf);
+    pcl::PointCloud<pcl::PointXYZ> thin;
+    grid.filter(thin);
+    out.clear();
+    for (const auto& p : thin) out.push_back(p.getVector3fMap());
+  }
   if (out.empty()) {
     std::ostringstream m;
     m << "PassThrough: none of the " << finite << " finite points lies inside the box [" << c.min.transpose()
@@ -53,7 +64,7 @@ Expected<PlaneSegmentation> SegmentPlane(const Points& points, const PlaneConfig
                                                       std::to_string(c.normal_k) + " neighbours");
   const auto cloud = ToPcl(points);
   auto normals = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
-  pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> ne;
+  pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
   ne.setInputCloud(cloud);
   ne.setSearchMethod(pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
   ne.setKSearch(c.normal_k);

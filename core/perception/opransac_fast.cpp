@@ -1,0 +1,230 @@
+// PCL translation unit: our OPRANSAC. The same Algorithm 1 (gamma sweep per cluster, fitness of
+// equation 2, best cluster wins, delta_fit), organised for speed (docs/perception.md):
+//  - feature correspondences found once per model-cluster pair (the gamma_max nearest target
+//    features of every model point) and reused by every gamma of the sweep;
+//  - every (cluster, gamma) run is an independent task with its own seeded stream, run in
+//    parallel, so the result is the same on any number of threads;
+//  - hypotheses are scored on a dilated occupancy grid of the cluster (one lookup per point) with
+//    a bail-out once they cannot beat the best, and a run stops when it has not improved for a
+//    while; the winner is then scored exactly (k-d tree, equation 2) and re-fitted to its inliers.
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "core/geometry/mesh.h"
+#include "core/perception/opransac.h"
+
+namespace restock {
+namespace {
+
+// A run stops after this many hypotheses without a better one (ours).
+constexpr int kPatience = 3000;
+// Hypotheses are first scored on this many points; the full count runs only for promising ones.
+constexpr int kBailOutSample = 200;
+
+// Cells within the inlier distance of some cluster point: scoring a point is one lookup.
+class DilatedGrid {
+ public:
+  DilatedGrid(const std::vector<Eigen::Vector3f>& points, float radius) : cell_(radius / 2) {
+    Eigen::AlignedBox3f box;
+    for (const auto& p : points) box.extend(p);
+    origin_ = box.min() - Eigen::Vector3f::Constant(radius + cell_);
+    const Eigen::Vector3f extent = box.max() - origin_ + Eigen::Vector3f::Constant(radius + cell_);
+    dims_ = (extent / cell_).array().ceil().cast<int>().max(1);
+    occupied_.assign(static_cast<size_t>(dims_.x()) * dims_.y() * dims_.z(), 0);
+    const int reach = static_cast<int>(std::ceil(radius / cell_));
+    for (const auto& p : points) {
+      const Eigen::Vector3i c = ((p - origin_) / cell_).array().floor().cast<int>();
+      for (int dz = -reach; dz <= reach; ++dz)
+        for (int dy = -reach; dy <= reach; ++dy)
+          for (int dx = -reach; dx <= reach; ++dx) {
+            const Eigen::Vector3i q = c + Eigen::Vector3i(dx, dy, dz);
+            const Eigen::Vector3f centre = origin_ + (q.cast<float>().array() + 0.5f).matrix() * cell_;
+            if ((centre - p).norm() <= radius && Inside(q)) occupied_[Index(q)] = 1;
+          }
+    }
+  }
+  bool Hit(const Eigen::Vector3f& p) const {
+    const Eigen::Vector3i q = ((p - origin_) / cell_).array().floor().cast<int>();
+    return Inside(q) && occupied_[Index(q)];
+  }
+
+ private:
+  bool Inside(const Eigen::Vector3i& q) const {
+    return (q.array() >= 0).all() && (q.array() < dims_.array()).all();
+  }
+  size_t Index(const Eigen::Vector3i& q) const {
+    return (static_cast<size_t>(q.z()) * dims_.y() + q.y()) * dims_.x() + q.x();
+  }
+  float cell_;
+  Eigen::Vector3f origin_;
+  Eigen::Vector3i dims_;
+  std::vector<uint8_t> occupied_;
+};
+
+struct PairData {
+  std::vector<std::vector<int>> nearest;  // per model point: target indices, nearest feature first
+  std::unique_ptr<DilatedGrid> grid;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;   // exact scoring
+  pcl::PointCloud<pcl::PointXYZ>::Ptr target;
+};
+
+Eigen::Isometry3f Kabsch(const Eigen::Matrix3Xf& src, const Eigen::Matrix3Xf& dst) {
+  Eigen::Isometry3f X;
+  X.matrix() = Eigen::umeyama(src, dst, false);
+  return X;
+}
+
+// Exact equation-2 inliers of X: model points whose nearest cluster point is within `radius`.
+std::vector<std::pair<int, int>> ExactInliers(const OrientedCloud& model, PairData& pair, const Eigen::Isometry3f& X,
+                                              float radius) {
+  std::vector<std::pair<int, int>> out;
+  std::vector<int> idx(1);
+  std::vector<float> d2(1);
+  for (size_t i = 0; i < model.size(); ++i) {
+    pcl::PointXYZ q;
+    q.getVector3fMap() = X * model.points[i];
+    if (pair.tree.nearestKSearch(q, 1, idx, d2) == 1 && d2[0] <= radius * radius)
+      out.emplace_back(static_cast<int>(i), idx[0]);
+  }
+  return out;
+}
+
+class FastOpransac final : public Opransac {
+ public:
+  std::string Name() const override { return "fast"; }
+
+  Expected<OpransacResult> Run(const DescribedCloud& model, const std::vector<DescribedCloud>& clusters,
+                               const OpransacConfig& c) const override {
+    const size_t n = model.cloud.size();
+    if (n < static_cast<size_t>(c.num_samples) || model.features.size() != n)
+      return MakeError(ErrorCode::kInvalidArgument, "OPRANSAC: the PC-model has " + std::to_string(n) +
+                                                        " described points, too few to align");
+    if (clusters.empty()) return MakeError(ErrorCode::kInvalidArgument, "OPRANSAC: no cluster to align to");
+    const int gamma_max = c.gamma0 + (c.gamma_steps - 1) * c.delta_gamma;
+    const float radius = static_cast<float>(c.inlier_distance_m);
+
+    // Correspondences once per model-cluster pair, reused across the gamma sweep.
+    std::vector<PairData> pairs(clusters.size());
+#pragma omp parallel for schedule(dynamic)
+    for (int j = 0; j < static_cast<int>(clusters.size()); ++j) {
+      const DescribedCloud& t = clusters[j];
+      if (t.cloud.size() < static_cast<size_t>(c.num_samples)) continue;
+      auto features = pcl::make_shared<pcl::PointCloud<pcl::FPFHSignature33>>();
+      features->resize(t.features.size());
+      for (size_t k = 0; k < t.features.size(); ++k)
+        std::copy(t.features[k].begin(), t.features[k].end(), (*features)[k].histogram);
+      pcl::KdTreeFLANN<pcl::FPFHSignature33> feature_tree;
+      feature_tree.setInputCloud(features);
+      const int k = std::min<int>(gamma_max, static_cast<int>(t.features.size()));
+      pairs[j].nearest.resize(n);
+      std::vector<float> d2;
+      for (size_t i = 0; i < n; ++i) {
+        pcl::FPFHSignature33 q;
+        std::copy(model.features[i].begin(), model.features[i].end(), q.histogram);
+        feature_tree.nearestKSearch(q, k, pairs[j].nearest[i], d2);
+      }
+      pairs[j].grid = std::make_unique<DilatedGrid>(t.cloud.points, radius);
+      pairs[j].target = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+      pairs[j].target->resize(t.cloud.size());
+      for (size_t k2 = 0; k2 < t.cloud.size(); ++k2) (*pairs[j].target)[k2].getVector3fMap() = t.cloud.points[k2];
+      pairs[j].tree.setInputCloud(pairs[j].target);
+    }
+
+    // A fixed random order of model points: the bail-out sample is its prefix.
+    std::vector<int> order(n);
+    for (size_t i = 0; i < n; ++i) order[i] = static_cast<int>(i);
+    std::mt19937_64 shuffle_rng(c.seed ^ 0x5bd1e995ull);
+    for (size_t i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<size_t>(UnitFromBits(shuffle_rng()) * (i + 1))]);
+    const int sample = std::min<int>(kBailOutSample, static_cast<int>(n));
+
+    // Every (cluster, gamma) run is a task with its own stream.
+    const int tasks = static_cast<int>(clusters.size()) * c.gamma_steps;
+    std::vector<ClusterAlignment> runs(tasks);
+#pragma omp parallel for schedule(dynamic)
+    for (int task = 0; task < tasks; ++task) {
+      const int j = task / c.gamma_steps, step = task % c.gamma_steps;
+      PairData& pair = pairs[j];
+      if (pair.nearest.empty()) continue;
+      const int gamma = std::min<int>(c.gamma0 + step * c.delta_gamma, static_cast<int>(pair.nearest[0].size()));
+      std::mt19937_64 rng(c.seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(task) * 0xbf58476d1ce4e5b9ull + 1);
+      const auto& tp = clusters[j].cloud.points;
+      const auto& sp = model.cloud.points;
+      int best = -1, since_best = 0;
+      Eigen::Isometry3f best_X = Eigen::Isometry3f::Identity();
+      const double min_inliers = c.inlier_fraction * n;
+      for (int it = 0; it < c.max_iterations && since_best < kPatience; ++it, ++since_best) {
+        int si[3], ti[3];
+        for (int k = 0; k < 3; ++k) {
+          si[k] = static_cast<int>(UnitFromBits(rng()) * n);
+          const auto& cand = pair.nearest[si[k]];
+          ti[k] = cand[static_cast<size_t>(UnitFromBits(rng()) * std::min<size_t>(gamma, cand.size()))];
+        }
+        if (si[0] == si[1] || si[0] == si[2] || si[1] == si[2]) continue;
+        // Prerejection (as PCL's): the two triangles' edges must agree within the similarity.
+        bool similar = true;
+        for (int k = 0; k < 3 && similar; ++k) {
+          const float ls = (sp[si[k]] - sp[si[(k + 1) % 3]]).norm(), lt = (tp[ti[k]] - tp[ti[(k + 1) % 3]]).norm();
+          similar = std::min(ls, lt) >= c.similarity_threshold * std::max(ls, lt) && ls > 1e-4f;
+        }
+        if (!similar) continue;
+        Eigen::Matrix3Xf S(3, 3), T(3, 3);
+        for (int k = 0; k < 3; ++k) {
+          S.col(k) = sp[si[k]];
+          T.col(k) = tp[ti[k]];
+        }
+        const Eigen::Isometry3f X = Kabsch(S, T);
+        // Score on the bail-out sample first; finish only if it may beat the best.
+        int hits = 0;
+        for (int k = 0; k < sample; ++k) hits += pair.grid->Hit(X * sp[order[k]]);
+        const double projected = static_cast<double>(hits) * n / sample;
+        if (projected < 0.8 * std::max<double>(best, min_inliers)) continue;
+        for (size_t k = sample; k < n; ++k) hits += pair.grid->Hit(X * sp[order[k]]);
+        if (hits > best) {
+          best = hits;
+          best_X = X;
+          since_best = 0;
+        }
+      }
+      if (best < min_inliers) continue;  // no hypothesis reached the inlier fraction: fitness 0
+      // Exact score (equation 2), then re-fit to all inliers and keep the better of the two.
+      auto inliers = ExactInliers(model.cloud, pair, best_X, radius);
+      if (inliers.size() >= 3) {
+        Eigen::Matrix3Xf S(3, inliers.size()), T(3, inliers.size());
+        for (size_t k = 0; k < inliers.size(); ++k) {
+          S.col(k) = sp[inliers[k].first];
+          T.col(k) = tp[inliers[k].second];
+        }
+        const Eigen::Isometry3f refit = Kabsch(S, T);
+        auto refit_inliers = ExactInliers(model.cloud, pair, refit, radius);
+        if (refit_inliers.size() > inliers.size()) {
+          best_X = refit;
+          inliers = std::move(refit_inliers);
+        }
+      }
+      if (inliers.size() < min_inliers) continue;
+      runs[task].fitness = static_cast<double>(inliers.size()) / n;
+      runs[task].inliers = static_cast<int>(inliers.size());
+      runs[task].best_gamma = gamma;
+      runs[task].X_CM = best_X.matrix();
+    }
+
+    // Reduce in index order (Algorithm 1, lines 18-21): the first best gamma wins a tie.
+    std::vector<ClusterAlignment> per_cluster(clusters.size());
+    for (int task = 0; task < tasks; ++task) {
+      ClusterAlignment& best = per_cluster[task / c.gamma_steps];
+      if (runs[task].fitness > best.fitness) best = runs[task];
+    }
+    return ChooseCluster(std::move(per_cluster), c.fitness_threshold);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Opransac> MakeFastOpransac() { return std::make_unique<FastOpransac>(); }
+
+}  // namespace restock

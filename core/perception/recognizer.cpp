@@ -1,0 +1,134 @@
+#include "core/perception/recognizer.h"
+
+#include <chrono>
+
+#include "core/perception/features.h"
+#include "core/perception/icp.h"
+
+namespace restock {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+}  // namespace
+
+Status ModelLibrary::Add(const std::string& label, const OrientedCloud& pc_model, const PipelineConfig& config) {
+  if (pc_model.normals.size() != pc_model.points.size())
+    return MakeError(ErrorCode::kInvalidArgument, "PC-model '" + label + "' has no normals (sample it from its mesh)");
+  auto prepared = PrepareForMatching(pc_model, config, std::nullopt);
+  if (!prepared.ok())
+    return MakeError(prepared.error().code, "PC-model '" + label + "': " + prepared.error().message);
+  models_[label] = std::move(prepared).value();
+  return Status::Ok();
+}
+
+const DescribedCloud* ModelLibrary::Find(const std::string& label) const {
+  const auto it = models_.find(label);
+  return it == models_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> ModelLibrary::Labels() const {
+  std::vector<std::string> out;
+  for (const auto& kv : models_) out.push_back(kv.first);
+  return out;
+}
+
+Expected<SceneSegmentation> SegmentCloud(const PointCloud& cloud_B, const Eigen::Vector3f& camera_B,
+                                         const Eigen::Vector3f& up_B, const PipelineConfig& config,
+                                         StageTimes* times) {
+  StageTimes local;
+  StageTimes& t = times ? *times : local;
+  SceneSegmentation s;
+  auto t0 = Clock::now();
+  auto kept = PassThrough(cloud_B, config.pass_through);
+  if (!kept.ok()) return kept.error();
+  s.after_pass_through = std::move(kept).value();
+  t.pass_through = Since(t0);
+
+  t0 = Clock::now();
+  auto plane = SegmentPlane(s.after_pass_through, config.plane, up_B, config.opransac.seed);
+  if (!plane.ok()) return plane.error();
+  s.plane = plane.value().coefficients;
+  s.above_plane = std::move(plane.value().above);
+  t.plane = Since(t0);
+
+  t0 = Clock::now();
+  auto clusters = ExtractClusters(s.above_plane, config.cluster);
+  if (!clusters.ok()) return clusters.error();
+  s.clusters = std::move(clusters).value();
+  t.clusters = Since(t0);
+
+  t0 = Clock::now();
+  s.described.resize(s.clusters.size());
+#pragma omp parallel for schedule(dynamic)
+  for (int j = 0; j < static_cast<int>(s.clusters.size()); ++j) {
+    OrientedCloud raw;
+    raw.points = s.clusters[j];
+    auto d = PrepareForMatching(raw, config, camera_B);
+    // A cluster too thin to describe stays in the list, empty, so indices keep matching.
+    if (d.ok()) s.described[j] = std::move(d).value();
+  }
+  t.describe_clusters = Since(t0);
+  return s;
+}
+
+Expected<SceneSegmentation> SegmentScene(const DepthImage& depth, const Pose& X_BC, const PipelineConfig& config,
+                                         StageTimes* times) {
+  if (depth.depth_m.empty() || depth.intrinsics.width <= 0)
+    return MakeError(ErrorCode::kInvalidArgument, "depth frame is empty");
+  const PointCloud cloud_B = Transform(Deproject(depth), X_BC);
+  const Eigen::Vector3f camera_B = X_BC.translation().cast<float>();
+  // Without extrinsics (X_BC = I) "up" is towards the camera, i.e. -z of the optical frame.
+  const bool identity = X_BC.isApprox(Pose::Identity());
+  const Eigen::Vector3f up_B = identity ? Eigen::Vector3f(0, 0, -1) : Eigen::Vector3f::UnitZ();
+  return SegmentCloud(cloud_B, camera_B, up_B, config, times);
+}
+
+Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const ModelLibrary& models,
+                                      const std::string& target, const Pose& X_BC, const Opransac& opransac,
+                                      const PipelineConfig& config) {
+  const DescribedCloud* model = models.Find(target);
+  if (!model) {
+    std::string known;
+    for (const auto& l : models.Labels()) known += (known.empty() ? "" : ", ") + l;
+    return MakeError(ErrorCode::kNotFound, "target '" + target + "' is not among the PC-models (" + known + ")");
+  }
+  Recognition r;
+  r.target = target;
+  auto t0 = Clock::now();
+  auto aligned = opransac.Run(*model, scene.described, config.opransac);
+  if (!aligned.ok()) return aligned.error();
+  r.times.opransac = Since(t0);
+  const OpransacResult& a = aligned.value();
+  r.per_cluster = a.per_cluster;
+  r.fitness = a.fitness;
+  r.cluster = a.cluster;
+  r.recognized = a.recognized;
+  if (a.cluster < 0) return r;
+  r.cluster_points = scene.clusters[a.cluster].size();
+  r.X_BO_coarse = a.X_CM;  // clusters are in the base frame
+  t0 = Clock::now();
+  // ICP with the model's side that faces the camera: the hidden side has no true partner in the
+  // cluster and would only pull the fit (and double the cost).
+  const Eigen::Vector3f camera_B = X_BC.translation().cast<float>();
+  const Eigen::Isometry3f X_coarse(a.X_CM);
+  OrientedCloud visible;
+  for (size_t i = 0; i < model->cloud.size(); ++i) {
+    const Eigen::Vector3f p = X_coarse * model->cloud.points[i];
+    if ((X_coarse.linear() * model->cloud.normals[i]).dot(camera_B - p) > 0) {
+      visible.points.push_back(model->cloud.points[i]);
+      visible.normals.push_back(model->cloud.normals[i]);
+    }
+  }
+  auto refined = RefineIcp(visible.size() >= 3 ? visible : model->cloud, scene.described[a.cluster].cloud, a.X_CM,
+                           config.icp);
+  if (!refined.ok()) return refined.error();
+  r.times.icp = Since(t0);
+  r.X_BO = refined.value().X_CM;
+  r.icp_iterations = refined.value().iterations;
+  r.X_CO = X_BC.inverse().matrix().cast<float>() * r.X_BO;
+  return r;
+}
+
+}  // namespace restock
