@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   restock::AddRenderVerb(app);
   restock::AddAssetsVerb(app);
   restock::AddRecognizeVerb(app);
+  restock::AddBenchVerb(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

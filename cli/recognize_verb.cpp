@@ -68,6 +68,7 @@ void RunRecognize(const RecognizeOptions& opt) {
   j["method"] = opt.method;
   j["recognized"] = r.recognized;
   j["fitness"] = r.fitness;
+  j["score"] = r.score;
   j["cluster"] = {{"index", r.cluster}, {"points", r.cluster_points}, {"count", scene.value().clusters.size()}};
   j["T_camera_object"] = MatrixJson(r.X_CO);
   j["T_base_object"] = MatrixJson(r.X_BO);

@@ -8,5 +8,6 @@ namespace restock {
 void AddRenderVerb(CLI::App& app);
 void AddAssetsVerb(CLI::App& app);
 void AddRecognizeVerb(CLI::App& app);
+void AddBenchVerb(CLI::App& app);
 
 }  // namespace restock

@@ -115,7 +115,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
   const ProductCatalog main_set = load_set(s.object_set, root["object_set"]);  // a copy: the vector grows
 
   const Field tray = root["tray"];
-  tray.RequireKeysIn({"products", "distractors", "duplicates", "min_distance_m", "margin_m",
+  tray.RequireKeysIn({"products", "count", "distractors", "duplicates", "min_distance_m", "margin_m",
                       "yaw_deg", "occlusion", "require_visible"});
   s.require_visible = tray.Get("require_visible", s.require_visible);
   std::set<std::string> names;
@@ -124,23 +124,30 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
                                                  "' appears twice");
     s.tray.push_back(std::move(p));
   };
-  // Each entry is a label (placed at random) or {label, xy, yaw_deg} (placed there).
+  // `products` lists labels (placed at random) or {label, xy, yaw_deg} (placed there); or it is
+  // `random`, and `count` distinct products are drawn from the set with the scenario's seed.
   const Field products = tray["products"];
-  for (size_t i = 0; i < products.Size(); ++i) {
-    const Field e = products.At(i);
-    ProductPlacement p;
-    const Field label_field = e.IsMap() ? e["label"] : e;
-    if (e.IsMap()) e.RequireKeysIn({"label", "xy", "yaw_deg"});
-    RequireLabel(main_set, label_field);
-    p.label = p.instance = label_field.AsString();
-    p.set_id = s.object_set;
-    p.role = "tray";
-    if (e.IsMap() && e.Has("xy")) {
-      const auto xy = e["xy"].AsDoubles(2);
-      p.fixed_xy = Eigen::Vector2d(xy[0], xy[1]);
-      p.fixed_yaw_deg = e.Get("yaw_deg", 0.0);
+  if (!products.IsSequence() && products.AsString() == "random") {
+    // Drawn by PlaceProducts, so that --seed changes the products as well as their places.
+    s.random_product_count = static_cast<int>(CheckRange(tray["count"], tray["count"].AsInt(), 1,
+                                                         static_cast<double>(main_set.products.size())));
+  } else {
+    for (size_t i = 0; i < products.Size(); ++i) {
+      const Field e = products.At(i);
+      ProductPlacement p;
+      const Field label_field = e.IsMap() ? e["label"] : e;
+      if (e.IsMap()) e.RequireKeysIn({"label", "xy", "yaw_deg"});
+      RequireLabel(main_set, label_field);
+      p.label = p.instance = label_field.AsString();
+      p.set_id = s.object_set;
+      p.role = "tray";
+      if (e.IsMap() && e.Has("xy")) {
+        const auto xy = e["xy"].AsDoubles(2);
+        p.fixed_xy = Eigen::Vector2d(xy[0], xy[1]);
+        p.fixed_yaw_deg = e.Get("yaw_deg", 0.0);
+      }
+      add(std::move(p), e);
     }
-    add(std::move(p), e);
   }
   if (tray.Has("duplicates")) {
     const Field dups = tray["duplicates"];
@@ -166,7 +173,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
       add({"distractor_" + label, set_id, label, "distractor", {}, {}, {}}, d);
     }
   }
-  if (s.tray.empty()) products.Fail("the tray needs at least one product");
+  if (s.tray.empty() && s.random_product_count == 0) products.Fail("the tray needs at least one product");
   s.min_distance_m = CheckRange(tray, tray.Get("min_distance_m", s.min_distance_m), 0.0, 1.0);
   s.margin_m = CheckRange(tray, tray.Get("margin_m", s.margin_m), 0.0, 0.2);
   if (tray.Has("yaw_deg") && tray["yaw_deg"].AsString() != "random")
@@ -273,6 +280,21 @@ bool WhollyVisible(const CameraConfig& cam, const Eigen::Vector2d& xy, double ba
 
 void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
   const std::vector<ProductCatalog>& catalogs = s.catalogs;
+  if (s.random_product_count > 0) {
+    // `products: random`: distinct labels of the object set, drawn with the seed, go first.
+    std::vector<std::string> labels;
+    for (const auto& c : catalogs)
+      if (c.set_id == s.object_set)
+        for (const auto& p : c.products) labels.push_back(p.label);
+    std::mt19937_64 pick(s.seed ^ 0xa0761d6478bd642full);
+    for (size_t i = labels.size() - 1; i > 0; --i)
+      std::swap(labels[i], labels[static_cast<size_t>(UnitFromBits(pick()) * (i + 1))]);
+    std::vector<ProductPlacement> drawn;
+    for (int i = 0; i < s.random_product_count; ++i)
+      drawn.push_back({labels[i], s.object_set, labels[i], "tray", {}, {}, {}});
+    s.tray.insert(s.tray.begin(), drawn.begin(), drawn.end());
+    s.random_product_count = 0;
+  }
   std::mt19937_64 rng(s.seed);
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * UnitFromBits(rng()); };
   const double half_x = layout.tray_length_x / 2, half_y = layout.tray_width_y / 2;

@@ -59,6 +59,7 @@ struct Scenario {
   uint64_t seed = 0;
   int object_set = 2;
   std::vector<ProductPlacement> tray;      // tray products, distractors and duplicates
+  int random_product_count = 0;            // `products: random`: drawn by PlaceProducts
   std::vector<ProductPlacement> shelf;     // products already stocked on the shelf boards
   double min_distance_m = 0.30;            // between product centres on the tray (paper 2.3.4)
   double margin_m = 0.02;                  // products stay this far inside the tray's rim

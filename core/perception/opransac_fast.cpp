@@ -94,12 +94,29 @@ std::vector<std::pair<int, int>> ExactInliers(const OrientedCloud& model, PairDa
   return out;
 }
 
+// Fraction of the cluster's points within `radius` of the model placed at X_CM.
+double Coverage(const pcl::KdTreeFLANN<pcl::PointXYZ>& model_tree, const OrientedCloud& cluster,
+                const Eigen::Isometry3f& X_CM, float radius) {
+  if (cluster.size() == 0) return 0;
+  const Eigen::Isometry3f X_MC = X_CM.inverse();
+  std::vector<int> idx(1);
+  std::vector<float> d2(1);
+  size_t near = 0;
+  for (const auto& p : cluster.points) {
+    pcl::PointXYZ q;
+    q.getVector3fMap() = X_MC * p;
+    near += model_tree.nearestKSearch(q, 1, idx, d2) == 1 && d2[0] <= radius * radius;
+  }
+  return static_cast<double>(near) / cluster.size();
+}
+
 class FastOpransac final : public Opransac {
  public:
   std::string Name() const override { return "fast"; }
 
   Expected<OpransacResult> Run(const DescribedCloud& model, const std::vector<DescribedCloud>& clusters,
-                               const OpransacConfig& c) const override {
+                               const OpransacConfig& c,
+                               const std::optional<Eigen::Vector3f>& viewpoint) const override {
     const size_t n = model.cloud.size();
     if (n < static_cast<size_t>(c.num_samples) || model.features.size() != n)
       return MakeError(ErrorCode::kInvalidArgument, "OPRANSAC: the PC-model has " + std::to_string(n) +
@@ -134,6 +151,13 @@ class FastOpransac final : public Opransac {
       for (size_t k2 = 0; k2 < t.cloud.size(); ++k2) (*pairs[j].target)[k2].getVector3fMap() = t.cloud.points[k2];
       pairs[j].tree.setInputCloud(pairs[j].target);
     }
+
+    // The model's own k-d tree scores coverage: cluster points are moved into the model frame.
+    auto model_points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    model_points->resize(n);
+    for (size_t i = 0; i < n; ++i) (*model_points)[i].getVector3fMap() = model.cloud.points[i];
+    pcl::KdTreeFLANN<pcl::PointXYZ> model_tree;
+    model_tree.setInputCloud(model_points);
 
     // A fixed random order of model points: the bail-out sample is its prefix.
     std::vector<int> order(n);
@@ -208,6 +232,20 @@ class FastOpransac final : public Opransac {
       }
       if (inliers.size() < min_inliers) continue;
       runs[task].fitness = static_cast<double>(inliers.size()) / n;
+      // Our score: how well the model explains what the camera can see of it (the inliers among
+      // the model points facing the viewpoint) times how much of the cluster it explains.
+      std::vector<char> inlier(n, 0);
+      for (const auto& pr : inliers) inlier[pr.first] = 1;
+      size_t visible = 0, visible_in = 0;
+      for (size_t i = 0; i < n; ++i) {
+        const Eigen::Vector3f p = best_X * sp[i];
+        const bool faces = !viewpoint || (best_X.linear() * model.cloud.normals[i]).dot(*viewpoint - p) > 0;
+        visible += faces;
+        visible_in += faces && inlier[i];
+      }
+      runs[task].visible_fitness = visible ? static_cast<double>(visible_in) / visible : 0.0;
+      runs[task].coverage = Coverage(model_tree, clusters[j].cloud, best_X, radius);
+      runs[task].score = runs[task].visible_fitness * runs[task].coverage;
       runs[task].inliers = static_cast<int>(inliers.size());
       runs[task].best_gamma = gamma;
       runs[task].X_CM = best_X.matrix();
@@ -217,7 +255,7 @@ class FastOpransac final : public Opransac {
     std::vector<ClusterAlignment> per_cluster(clusters.size());
     for (int task = 0; task < tasks; ++task) {
       ClusterAlignment& best = per_cluster[task / c.gamma_steps];
-      if (runs[task].fitness > best.fitness) best = runs[task];
+      if (runs[task].score > best.score) best = runs[task];
     }
     return ChooseCluster(std::move(per_cluster), c.fitness_threshold);
   }

@@ -41,7 +41,8 @@ class PaperOpransac final : public Opransac {
   std::string Name() const override { return "paper"; }
 
   Expected<OpransacResult> Run(const DescribedCloud& model, const std::vector<DescribedCloud>& clusters,
-                               const OpransacConfig& c) const override {
+                               const OpransacConfig& c,
+                               const std::optional<Eigen::Vector3f>& /*viewpoint: unused, as in the paper*/) const override {
     if (model.cloud.size() < static_cast<size_t>(c.num_samples) || model.features.size() != model.cloud.size())
       return MakeError(ErrorCode::kInvalidArgument, "OPRANSAC: the PC-model has " + std::to_string(model.cloud.size()) +
                                                         " described points, too few to align");
@@ -79,7 +80,7 @@ class PaperOpransac final : public Opransac {
                                    ? static_cast<double>(ransac.getInliers().size()) / source->size() : 0.0;
         fitness_sum += fitness;
         if (fitness > per_cluster[j].fitness) {
-          per_cluster[j].fitness = fitness;
+          per_cluster[j].fitness = per_cluster[j].score = fitness;
           per_cluster[j].inliers = static_cast<int>(ransac.getInliers().size());
           per_cluster[j].best_gamma = gamma;
           per_cluster[j].X_CM = ransac.getFinalTransformation();

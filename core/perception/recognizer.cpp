@@ -97,12 +97,13 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   Recognition r;
   r.target = target;
   auto t0 = Clock::now();
-  auto aligned = opransac.Run(*model, scene.described, config.opransac);
+  auto aligned = opransac.Run(*model, scene.described, config.opransac, X_BC.translation().cast<float>());
   if (!aligned.ok()) return aligned.error();
   r.times.opransac = Since(t0);
   const OpransacResult& a = aligned.value();
   r.per_cluster = a.per_cluster;
   r.fitness = a.fitness;
+  r.score = a.score;
   r.cluster = a.cluster;
   r.recognized = a.recognized;
   if (a.cluster < 0) return r;

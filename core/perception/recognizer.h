@@ -45,7 +45,8 @@ struct SceneSegmentation {
 struct Recognition {
   std::string target;
   bool recognized = false;
-  double fitness = 0;
+  double fitness = 0;  // equation 2
+  double score = 0;    // what chose the cluster (the fitness for "paper")
   int cluster = -1;
   size_t cluster_points = 0;
   Eigen::Matrix4f X_BO_coarse = Eigen::Matrix4f::Identity();  // OPRANSAC, base frame

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -85,6 +87,59 @@ TEST(OpransacTest, BadInputIsNamed) {
   auto unknown = MakeOpransac("magic");
   ASSERT_FALSE(unknown.ok());
   EXPECT_NE(unknown.error().message.find("'magic'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace restock
+
+namespace restock {
+namespace {
+
+TEST(OpransacTest, FastIsDeterministicAcrossThreadCountsAndRecoversThePose) {
+  const PipelineConfig config;
+  const OrientedCloud model = Model(1, "spray_bottle");
+  Eigen::Isometry3f X_true = Eigen::Isometry3f::Identity();
+  X_true.linear() = Eigen::AngleAxisf(-0.9f, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  X_true.translation() = Eigen::Vector3f(0.45f, -0.2f, 0.0f);
+  const Eigen::Vector3f eye(1.1f, 0.0f, 0.3f);
+  OrientedCloud raw;
+  raw.points = PartialView(model, X_true, eye, 0.04f);
+  auto cluster = PrepareForMatching(raw, config, eye);
+  auto prepared = PrepareForMatching(model, config, std::nullopt);
+  ASSERT_TRUE(cluster.ok() && prepared.ok());
+  // A second, unrelated cluster: the model must still choose the right one.
+  OrientedCloud other_raw;
+  other_raw.points = PartialView(Model(1, "coke_bottle"), Eigen::Isometry3f(Eigen::Translation3f(0.5f, 0.25f, 0)), eye, 0.0f);
+  auto other = PrepareForMatching(other_raw, config, eye);
+  ASSERT_TRUE(other.ok());
+  const std::vector<DescribedCloud> clusters{other.value(), cluster.value()};
+
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  auto one = MakeFastOpransac()->Run(prepared.value(), clusters, config.opransac, eye);
+  omp_set_num_threads(std::max(2, threads));
+  auto two = MakeFastOpransac()->Run(prepared.value(), clusters, config.opransac, eye);
+  omp_set_num_threads(threads);
+  ASSERT_TRUE(one.ok() && two.ok());
+  EXPECT_EQ(one.value().cluster, 1);
+  EXPECT_EQ(one.value().cluster, two.value().cluster);
+  EXPECT_EQ(one.value().fitness, two.value().fitness);
+  EXPECT_TRUE(one.value().X_CM.isApprox(two.value().X_CM, 0.0f));
+  // A different seed is a different random stream, and still finds the product.
+  OpransacConfig other_seed = config.opransac;
+  other_seed.seed = 99;
+  auto three = MakeFastOpransac()->Run(prepared.value(), clusters, other_seed, eye);
+  ASSERT_TRUE(three.ok());
+  EXPECT_EQ(three.value().cluster, 1);
+
+  auto refined = RefineIcp(prepared.value().cloud, cluster.value().cloud, one.value().X_CM, config.icp);
+  ASSERT_TRUE(refined.ok());
+  const Eigen::Matrix4f X = refined.value().X_CM;
+  const double trans = (X.block<3, 1>(0, 3) - X_true.translation()).norm();
+  const double rot = RotationErrorDeg(X.block<3, 3>(0, 0), X_true.linear());
+  std::cout << "[measured] fast: error " << trans * 1000 << " mm, " << rot << " deg\n";
+  EXPECT_LT(trans, kTransTol_m);
+  EXPECT_LT(rot, kRotTol_deg);
 }
 
 }  // namespace

@@ -1,0 +1,375 @@
+// `restock bench recognition`: the paper's recognition tables (1-3, 8, 9) for our world, scored
+// against ground truth, for one OPRANSAC method or both side by side on the same scenes.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "cli/verbs.h"
+#include "core/io/pcd_io.h"
+#include "core/perception/recognizer.h"
+#include "core/viz/picture.h"
+#include "sim/mujoco_backend.h"
+#include "sim/scoring.h"
+
+namespace restock {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct BenchOptions {
+  int set = 2;
+  int scenes = 0;  // 0: the paper's count (50 for set 1, 20 for set 2)
+  uint64_t seed = 1;
+  std::string method = "fast";
+  std::string scenario;  // default: scenes/bench_set<N>.yaml
+  std::string config;
+  std::string json;
+  std::string out;
+};
+
+constexpr const char* kUnrecognized = "UR";
+constexpr const char* kNoProduct = "none";
+
+// One target's outcome in one scene.
+struct Trial {
+  uint64_t scene_seed = 0;
+  std::string target, chosen;  // chosen: the chosen cluster's true label, "none", or "UR"
+  bool recognized = false, correct = false, graspable = false, localized = false;
+  double fitness = 0, score = 0, t_scene = 0, t_opransac = 0, t_icp = 0;
+  std::optional<PoseError> error;
+  std::map<std::string, double> fitness_by_label;  // best fitness over clusters of each true label
+};
+
+struct Stats {
+  double min = 0, median = 0, mean = 0, max = 0;
+};
+Stats Summarize(std::vector<double> v) {
+  Stats s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  s.min = v.front();
+  s.max = v.back();
+  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+  double sum = 0;
+  for (double x : v) sum += x;
+  s.mean = sum / v.size();
+  return s;
+}
+nlohmann::json TrialJson(const Trial& t) {
+  nlohmann::json j = {{"scene_seed", t.scene_seed}, {"target", t.target}, {"chosen", t.chosen},
+                      {"recognized", t.recognized}, {"correct", t.correct}, {"fitness", t.fitness},
+                      {"score", t.score}, {"localized", t.localized},
+                      {"time_s", {{"scene", t.t_scene}, {"opransac", t.t_opransac}, {"icp", t.t_icp}}}};
+  if (t.error) j["pose_error"] = {{"trans_mm", t.error->trans_m * 1000}, {"rot_deg", t.error->rot_deg}};
+  return j;
+}
+
+nlohmann::json ToJson(const Stats& s) {
+  return {{"min", s.min}, {"median", s.median}, {"mean", s.mean}, {"max", s.max}};
+}
+
+struct MethodReport {
+  std::string method;
+  std::vector<Trial> trials;
+};
+
+std::string Pct(double x) {
+  std::ostringstream o;
+  o << std::fixed << std::setprecision(1) << 100 * x;
+  return o.str();
+}
+
+// Markdown tables and the JSON record of one method's trials.
+nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& labels, int set, int scenes,
+                      const std::string& out_dir) {
+  const auto& T = r.trials;
+  std::vector<std::string> columns = labels;
+  columns.push_back(kNoProduct);
+  columns.push_back(kUnrecognized);
+  std::map<std::string, std::map<std::string, int>> counts, counts_any;
+  std::map<std::string, std::map<std::string, std::vector<double>>> fit;
+  std::map<std::string, int> per_target;
+  int correct = 0, fp = 0, ur = 0, graspable = 0, localized = 0;
+  std::vector<double> ts, to, ti, trans, rot;
+  for (const auto& t : T) {
+    per_target[t.target]++;
+    counts[t.target][t.recognized ? t.chosen : kUnrecognized]++;
+    counts_any[t.target][t.chosen == kUnrecognized ? kNoProduct : t.chosen]++;
+    for (const auto& kv : t.fitness_by_label) fit[t.target][kv.first].push_back(kv.second);
+    correct += t.correct;
+    fp += t.recognized && !t.correct;
+    ur += !t.recognized;
+    graspable += t.graspable;
+    localized += t.localized;
+    ts.push_back(t.t_scene);
+    to.push_back(t.t_opransac);
+    ti.push_back(t.t_icp);
+    if (t.correct && t.error) {
+      trans.push_back(t.error->trans_m * 1000);
+      rot.push_back(t.error->rot_deg);
+    }
+  }
+  const double n = std::max<size_t>(1, T.size());
+  std::cout << "\n## method `" << r.method << "`, set " << set << ", " << scenes << " scenes, " << T.size()
+            << " recognitions\n\n";
+  std::cout << "success " << Pct(correct / n) << "%, false positives " << Pct(fp / n) << "%, unrecognized "
+            << Pct(ur / n) << "%, localized " << Pct(graspable ? double(localized) / graspable : 0)
+            << "% of " << graspable << " graspable-target recognitions\n\n";
+  // Table 1: mean best fitness of each PC-model (row) on clusters of each product (column).
+  std::cout << "Mean OPRANSAC fitness (Table 1): PC-model (row) on clusters of each product (column)\n\n| model |";
+  for (const auto& l : labels) std::cout << " " << l << " |";
+  std::cout << "\n|---|";
+  for (size_t k = 0; k < labels.size(); ++k) std::cout << "---|";
+  std::cout << "\n";
+  for (const auto& row : labels) {
+    if (!per_target.count(row)) continue;
+    std::cout << "| " << row << " |";
+    for (const auto& col : labels) {
+      const auto& v = fit[row][col];
+      if (v.empty()) { std::cout << " - |"; continue; }
+      double s = 0;
+      for (double x : v) s += x;
+      std::cout << " " << std::fixed << std::setprecision(3) << s / v.size() << " |";
+    }
+    std::cout << "\n";
+  }
+  // Tables 2/3/9: counts of the chosen cluster, and the confusion matrix with unrecognized.
+  auto matrix = [&](const std::string& title, std::map<std::string, std::map<std::string, int>>& m, bool rates) {
+    std::cout << "\n" << title << "\n\n| target |";
+    for (const auto& c : columns) std::cout << " " << c << " |";
+    std::cout << "\n|---|";
+    for (size_t k = 0; k < columns.size(); ++k) std::cout << "---|";
+    std::cout << "\n";
+    for (const auto& row : labels) {
+      if (!per_target.count(row)) continue;
+      std::cout << "| " << row << " |";
+      for (const auto& c : columns) {
+        const int v = m[row][c];
+        if (rates) std::cout << " " << std::fixed << std::setprecision(2) << double(v) / per_target[row] << " |";
+        else std::cout << " " << v << " |";
+      }
+      std::cout << "\n";
+    }
+  };
+  matrix("Chosen cluster, regardless of fitness (Table 2)", counts_any, false);
+  matrix("Confusion matrix with fitness > delta_fit, UR = unrecognized (Tables 3 and 9)", counts, true);
+  const Stats s_scene = Summarize(ts), s_op = Summarize(to), s_icp = Summarize(ti);
+  std::cout << "\nExecution times per recognition [s] (Table 8)\n\n| step | min | median | mean | max |\n|---|---|---|---|---|\n";
+  for (auto [name, st] : {std::pair<const char*, Stats>{"whole scene", s_scene}, {"OPRANSAC", s_op}, {"ICP", s_icp}})
+    std::cout << "| " << name << " | " << std::setprecision(3) << st.min << " | " << st.median << " | " << st.mean
+              << " | " << st.max << " |\n";
+  const Stats s_trans = Summarize(trans), s_rot = Summarize(rot);
+  std::cout << "\nPose error of correct recognitions: median " << std::setprecision(2) << s_trans.median << " mm, "
+            << s_rot.median << " deg (symmetry-aware)\n";
+
+  // Heatmap of the confusion matrix.
+  if (!out_dir.empty()) {
+    const int cell = 44, left = 110, top = 40;
+    std::vector<std::string> rows;
+    for (const auto& l : labels)
+      if (per_target.count(l)) rows.push_back(l);
+    Image img(left + cell * static_cast<int>(columns.size()) + 10, top + cell * static_cast<int>(rows.size()) + 10,
+              {255, 255, 255});
+    for (size_t c = 0; c < columns.size(); ++c)
+      DrawText(img, left + static_cast<int>(c) * cell + 4, 14, columns[c].substr(0, 6), {0, 0, 0}, 1);
+    for (size_t r2 = 0; r2 < rows.size(); ++r2) {
+      DrawText(img, 6, top + static_cast<int>(r2) * cell + cell / 2 - 4, rows[r2], {0, 0, 0}, 1);
+      for (size_t c = 0; c < columns.size(); ++c) {
+        const double v = double(counts[rows[r2]][columns[c]]) / per_target[rows[r2]];
+        const Rgb colour = Turbo(v);
+        for (int y = 0; y < cell - 2; ++y)
+          for (int x = 0; x < cell - 2; ++x) img.Set(left + static_cast<int>(c) * cell + x, top + static_cast<int>(r2) * cell + y, colour);
+        char txt[16];
+        std::snprintf(txt, sizeof(txt), "%.2f", v);
+        DrawText(img, left + static_cast<int>(c) * cell + 6, top + static_cast<int>(r2) * cell + cell / 2 - 4, txt,
+                 v > 0.6 ? Rgb{255, 255, 255} : Rgb{0, 0, 0}, 1);
+      }
+    }
+    std::filesystem::create_directories(out_dir);
+    const Status st = WritePng(img, out_dir + "/confusion_set" + std::to_string(set) + "_" + r.method + ".png");
+    if (!st.ok()) throw RestockError(st.error());
+  }
+
+  nlohmann::json j;
+  j["method"] = r.method;
+  j["set"] = set;
+  j["scenes"] = scenes;
+  j["recognitions"] = T.size();
+  j["success_rate"] = correct / n;
+  j["false_positive_rate"] = fp / n;
+  j["unrecognized_rate"] = ur / n;
+  j["localized_rate"] = graspable ? double(localized) / graspable : 0.0;
+  j["localized_over"] = "recognitions of targets narrower than the 55 mm gripper";
+  nlohmann::json confusion;
+  for (const auto& row : labels) {
+    if (!per_target.count(row)) continue;
+    for (const auto& c : columns) confusion[row][c] = double(counts[row][c]) / per_target[row];
+  }
+  j["confusion"] = confusion;
+  j["time_s"] = {{"scene", ToJson(s_scene)}, {"opransac", ToJson(s_op)}, {"icp", ToJson(s_icp)}};
+  j["pose_error"] = {{"trans_mm_median", s_trans.median}, {"rot_deg_median", s_rot.median}};
+  nlohmann::json trials = nlohmann::json::array();
+  for (const auto& t : T) trials.push_back(TrialJson(t));
+  j["trials"] = trials;
+  return j;
+}
+
+void RunBench(const BenchOptions& opt) {
+  if (opt.set != 1 && opt.set != 2) ThrowInvalid("--set must be 1 or 2, got " + std::to_string(opt.set));
+  const int scenes = opt.scenes > 0 ? opt.scenes : (opt.set == 1 ? 50 : 20);
+  const PipelineConfig config = opt.config.empty() ? PipelineConfig{} : LoadPipelineConfig(opt.config);
+  std::vector<std::string> methods = opt.method == "both" ? std::vector<std::string>{"paper", "fast"}
+                                                          : std::vector<std::string>{opt.method};
+  std::vector<std::unique_ptr<Opransac>> aligners;
+  for (const auto& m : methods) {
+    auto a = MakeOpransac(m);
+    if (!a.ok()) throw RestockError(a.error());
+    aligners.push_back(std::move(a).value());
+  }
+  const WorldPaths paths = DefaultWorldPaths();
+  const std::string scenario_file =
+      opt.scenario.empty() ? RepositoryRoot() + "/scenes/bench_set" + std::to_string(opt.set) + ".yaml" : opt.scenario;
+  auto catalog = LoadCatalog(CatalogPath(paths.assets_dir, opt.set));
+  if (!catalog.ok()) throw RestockError(catalog.error());
+  ModelLibrary models;
+  std::vector<std::string> labels;
+  for (const auto& p : catalog.value().products) {
+    auto pc = ReadPcModel(p.pc_model_path);
+    if (!pc.ok()) throw RestockError(pc.error());
+    if (Status s = models.Add(p.label, pc.value(), config); !s.ok()) throw RestockError(s.error());
+    labels.push_back(p.label);
+  }
+  std::cout << "# restock bench recognition: set " << opt.set << ", scenes " << opt.seed << ".." << opt.seed + scenes - 1
+            << " of " << scenario_file << ", " << std::thread::hardware_concurrency() << " hardware threads\n";
+  // Every finished trial is appended to <out>/trials_<method>.jsonl at once: a crash or a kill
+  // never loses a result that was already computed.
+  std::vector<std::ofstream> logs;
+  if (!opt.out.empty()) {
+    std::filesystem::create_directories(opt.out);
+    for (const auto& m : methods) logs.emplace_back(opt.out + "/trials_set" + std::to_string(opt.set) + "_" + m + ".jsonl");
+  }
+  GlContext gl;
+  std::vector<MethodReport> reports(methods.size());
+  for (size_t m = 0; m < methods.size(); ++m) reports[m].method = methods[m];
+  for (int k = 0; k < scenes; ++k) {
+    Scenario s = LoadScenario(scenario_file, paths.assets_dir);
+    OverrideSeed(s, opt.seed + k);
+    auto world = World::Build(std::move(s), paths);
+    world->Settle(0.5);
+    MujocoBackend backend(std::move(world), &gl);
+    const CameraInfo& cam = backend.Info().cameras.at(0);
+    auto frame = backend.CaptureDepth(cam.name);
+    if (!frame.ok()) throw RestockError(frame.error());
+    const auto t_seg = Clock::now();
+    auto scene = SegmentScene(frame.value().image, cam.X_BC_nominal, config);
+    const double seg_s = Since(t_seg);
+    const World& w = backend.world();
+    const auto truths = TrueProductPoses(w);
+    std::vector<const ProductSpec*> specs;
+    for (size_t i = 0; i < truths.size(); ++i)
+      specs.push_back(&SpecOf(i < w.scenario().tray.size() ? w.scenario().tray[i]
+                                                           : w.scenario().shelf[i - w.scenario().tray.size()],
+                              w.scenario().catalogs));
+    std::vector<int> cluster_instance;
+    if (scene.ok())
+      for (const auto& c : scene.value().clusters) cluster_instance.push_back(ClusterInstance(c, truths, specs));
+    auto label_of = [&](int cluster) {
+      const int inst = cluster >= 0 && cluster < static_cast<int>(cluster_instance.size()) ? cluster_instance[cluster] : -1;
+      return inst < 0 || truths[inst].set_id != opt.set ? std::string(kNoProduct) : truths[inst].label;
+    };
+    std::vector<std::string> targets;
+    for (const auto& t : truths)
+      if (t.role != "shelf" && t.set_id == opt.set && std::find(targets.begin(), targets.end(), t.label) == targets.end())
+        targets.push_back(t.label);
+    for (size_t m = 0; m < methods.size(); ++m) {
+      for (const auto& target : targets) {
+        Trial trial;
+        trial.scene_seed = opt.seed + k;
+        trial.target = target;
+        trial.chosen = kUnrecognized;
+        const ProductSpec* spec = catalog.value().Find(target);
+        trial.graspable = Graspable(*spec);
+        if (scene.ok()) {
+          auto rec = RecognizeTarget(scene.value(), models, target, cam.X_BC_nominal, *aligners[m], config);
+          if (!rec.ok()) throw RestockError(rec.error());
+          const Recognition& r = rec.value();
+          trial.fitness = r.fitness;
+          trial.score = r.score;
+          trial.recognized = r.recognized;
+          trial.t_opransac = r.times.opransac;
+          trial.t_icp = r.times.icp;
+          trial.t_scene = seg_s + r.times.opransac + r.times.icp;
+          if (r.cluster >= 0) trial.chosen = label_of(r.cluster);
+          for (size_t c = 0; c < r.per_cluster.size(); ++c) {
+            const std::string l = label_of(static_cast<int>(c));
+            trial.fitness_by_label[l] = std::max(trial.fitness_by_label[l], r.per_cluster[c].fitness);
+          }
+          trial.correct = r.recognized && trial.chosen == target;
+          if (trial.correct) {
+            const int inst = cluster_instance[r.cluster];
+            Pose X = Pose::Identity();
+            X.matrix() = r.X_BO.cast<double>();
+            trial.error = ComputePoseError(*spec, truths[inst].X_BO, X);
+            trial.localized = Localized(*spec, *trial.error);
+          }
+        } else {
+          trial.t_scene = seg_s;
+        }
+        trial.graspable = trial.graspable && trial.recognized;
+        if (!logs.empty()) logs[m] << TrialJson(trial).dump() << std::endl;
+        reports[m].trials.push_back(trial);
+      }
+    }
+    std::cerr << "scene " << k + 1 << "/" << scenes << ": " << (scene.ok() ? scene.value().clusters.size() : 0)
+              << " clusters, " << targets.size() << " targets\n";
+  }
+  nlohmann::json out;
+  std::vector<nlohmann::json> js;
+  for (const auto& r : reports) js.push_back(Report(r, labels, opt.set, scenes, opt.out));
+  out = js.back();
+  if (js.size() == 2) {
+    const double paper = js[0]["time_s"]["opransac"]["median"], fast = js[1]["time_s"]["opransac"]["median"];
+    const double ps = js[0]["time_s"]["scene"]["median"], fs = js[1]["time_s"]["scene"]["median"];
+    std::cout << "\nspeed-up of fast over paper on the same scenes: OPRANSAC median x" << std::setprecision(1)
+              << std::fixed << paper / std::max(fast, 1e-9) << ", whole scene median x" << ps / std::max(fs, 1e-9) << "\n";
+    out["compared_with"] = js[0];
+    out["speedup_opransac_median"] = paper / std::max(fast, 1e-9);
+    out["speedup_scene_median"] = ps / std::max(fs, 1e-9);
+  }
+  if (!opt.json.empty()) {
+    std::ofstream f(opt.json);
+    if (!f) ThrowInvalid("cannot write --json file '" + opt.json + "'");
+    f << out.dump(2) << "\n";
+  }
+}
+
+}  // namespace
+
+void AddBenchVerb(CLI::App& app) {
+  auto* bench = app.add_subcommand("bench", "Benchmarks that print the paper's tables for our world");
+  bench->require_subcommand(1);
+  auto opt = std::make_shared<BenchOptions>();
+  auto* rec = bench->add_subcommand("recognition", "Recognition and localization rates, confusion matrices and times "
+                                                   "(paper, Tables 1-3, 8, 9)");
+  rec->add_option("--set", opt->set, "Object set: 1 or 2")->required()->check(CLI::IsMember({1, 2}));
+  rec->add_option("--scenes", opt->scenes, "Number of scenes (default: 50 for set 1, 20 for set 2)")->check(CLI::PositiveNumber);
+  rec->add_option("--seed", opt->seed, "First scene seed; scenes use S .. S+N-1 (default 1)");
+  rec->add_option("--method", opt->method, "paper | fast | both (default fast)")->check(CLI::IsMember({"paper", "fast", "both"}));
+  rec->add_option("--scenario", opt->scenario, "Scene template (default: scenes/bench_set<N>.yaml)")->check(CLI::ExistingFile);
+  rec->add_option("--config", opt->config, "Pipeline parameters YAML")->check(CLI::ExistingFile);
+  rec->add_option("--json", opt->json, "Write the results as one JSON object to this file");
+  rec->add_option("--out", opt->out, "Folder for the confusion-matrix heatmaps (PNG)");
+  rec->callback([opt] { RunBench(*opt); });
+}
+
+}  // namespace restock

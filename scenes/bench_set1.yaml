@@ -1,0 +1,14 @@
+# Recognition benchmark scenes for object set 1 (paper, Tables 1-3): five of the seven objects,
+# drawn at random with the seed, 0.3 m apart and wholly in the tray camera's view.
+name: bench_set1
+seed: 1
+object_set: 1
+tray:
+  products: random
+  count: 5
+  min_distance_m: 0.30
+  yaw_deg: random
+cameras:
+  tray:                  # set 1 has 0.3 m tall products: a camera 0.45 m above the deck sees their tops
+    position: [1.05, 0.0, 0.30]
+    look_at: [0.45, 0.0, -0.15]

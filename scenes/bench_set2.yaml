@@ -1,0 +1,10 @@
+# Recognition benchmark scenes for object set 2 (paper, Table 9): five of the eleven items A-K,
+# drawn at random with the seed, 0.3 m apart and wholly in the tray camera's view.
+name: bench_set2
+seed: 1
+object_set: 2
+tray:
+  products: random
+  count: 5
+  min_distance_m: 0.30
+  yaw_deg: random
