@@ -308,7 +308,7 @@ void RunBench(const BenchOptions& opt) {
           trial.recognized = r.recognized;
           trial.t_opransac = r.times.opransac;
           trial.t_icp = r.times.icp;
-          trial.t_scene = seg_s + r.times.opransac + r.times.icp;
+          trial.t_scene = seg_s + r.times.opransac + r.times.verify + r.times.icp;
           if (r.cluster >= 0) trial.chosen = label_of(r.cluster);
           for (size_t c = 0; c < r.per_cluster.size(); ++c) {
             const std::string l = label_of(static_cast<int>(c));

@@ -61,6 +61,7 @@ void RunRecognize(const RecognizeOptions& opt) {
   Recognition r = rec.value();
   times.opransac = r.times.opransac;
   times.icp = r.times.icp;
+  times.verify = r.times.verify;
   times.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   nlohmann::json j;
@@ -73,7 +74,7 @@ void RunRecognize(const RecognizeOptions& opt) {
   j["T_camera_object"] = MatrixJson(r.X_CO);
   j["T_base_object"] = MatrixJson(r.X_BO);
   j["time_s"] = {{"pass_through", times.pass_through}, {"plane", times.plane}, {"clusters", times.clusters},
-                 {"describe_clusters", times.describe_clusters}, {"opransac", times.opransac},
+                 {"describe_clusters", times.describe_clusters}, {"opransac", times.opransac}, {"verify", times.verify},
                  {"icp", times.icp}, {"total", times.total}};
   std::vector<double> row;
   for (const auto& a : r.per_cluster) row.push_back(a.fitness);

@@ -2,6 +2,7 @@
 #include "core/perception/icp.h"
 
 #include <pcl/point_types.h>
+#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/icp.h>
 
 #include <cmath>
@@ -44,6 +45,38 @@ Expected<IcpResult> RefineIcp(const OrientedCloud& model, const OrientedCloud& c
   r.X_CM = r.converged ? icp.getFinalTransformation() : X_CM_initial;
   r.rms_m = std::sqrt(icp.getFitnessScore(c.max_correspondence_m));
   return r;
+}
+
+AlignmentScore ScoreAlignment(const OrientedCloud& model, const OrientedCloud& cluster, const Eigen::Matrix4f& X_CM,
+                              const Eigen::Vector3f& viewpoint, double radius) {
+  AlignmentScore s;
+  if (model.size() == 0 || cluster.size() == 0) return s;
+  auto cloud = [](const std::vector<Eigen::Vector3f>& pts, const Eigen::Isometry3f& X) {
+    auto out = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    out->resize(pts.size());
+    for (size_t i = 0; i < pts.size(); ++i) (*out)[i].getVector3fMap() = X * pts[i];
+    return out;
+  };
+  const Eigen::Isometry3f X(X_CM);
+  const auto placed = cloud(model.points, X);
+  const auto target = cloud(cluster.points, Eigen::Isometry3f::Identity());
+  pcl::KdTreeFLANN<pcl::PointXYZ> model_tree, cluster_tree;
+  model_tree.setInputCloud(placed);
+  cluster_tree.setInputCloud(target);
+  const float r2 = static_cast<float>(radius * radius);
+  std::vector<int> idx(1);
+  std::vector<float> d2(1);
+  size_t visible = 0, visible_in = 0, covered = 0;
+  for (size_t i = 0; i < placed->size(); ++i) {
+    const Eigen::Vector3f p = (*placed)[i].getVector3fMap();
+    if (i < model.normals.size() && (X.linear() * model.normals[i]).dot(viewpoint - p) <= 0) continue;
+    ++visible;
+    visible_in += cluster_tree.nearestKSearch((*placed)[i], 1, idx, d2) == 1 && d2[0] <= r2;
+  }
+  for (const auto& q : *target) covered += model_tree.nearestKSearch(q, 1, idx, d2) == 1 && d2[0] <= r2;
+  s.visible_fitness = visible ? static_cast<double>(visible_in) / visible : 0.0;
+  s.coverage = static_cast<double>(covered) / target->size();
+  return s;
 }
 
 }  // namespace restock

@@ -44,6 +44,9 @@ class Opransac {
  public:
   virtual ~Opransac() = default;
   virtual std::string Name() const = 0;
+  /// True when the recognizer should refine the best candidate clusters with ICP and choose
+  /// among them by their refined score (ours); false keeps Algorithm 1's choice (the paper).
+  virtual bool VerifiesCandidates() const { return false; }
   /// Aligns `model` (S_source) to every cluster (S_target[j]), all in one frame, seen from
   /// `viewpoint` in that frame when known. Errors: empty model or no cluster.
   virtual Expected<OpransacResult> Run(const DescribedCloud& model, const std::vector<DescribedCloud>& clusters,

@@ -113,6 +113,7 @@ double Coverage(const pcl::KdTreeFLANN<pcl::PointXYZ>& model_tree, const Oriente
 class FastOpransac final : public Opransac {
  public:
   std::string Name() const override { return "fast"; }
+  bool VerifiesCandidates() const override { return true; }
 
   Expected<OpransacResult> Run(const DescribedCloud& model, const std::vector<DescribedCloud>& clusters,
                                const OpransacConfig& c,

@@ -27,7 +27,7 @@ Eigen::Vector3d Vec3Or(const Field& f, const std::string& key, const Eigen::Vect
 
 PipelineConfig LoadPipelineConfig(const std::string& path) {
   const Field root = Field::Load(path);
-  root.RequireKeysIn({"pass_through", "plane", "cluster", "mls", "voxel", "fpfh", "opransac", "icp"});
+  root.RequireKeysIn({"pass_through", "plane", "cluster", "mls", "voxel", "fpfh", "opransac", "icp", "verify"});
   PipelineConfig c;
   if (root.Has("pass_through")) {
     const Field f = root["pass_through"];
@@ -95,6 +95,13 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
     c.icp.outlier_threshold_m = Positive(f, "outlier_threshold_m", c.icp.outlier_threshold_m);
     c.icp.max_iterations = AtLeast(f, "max_iterations", c.icp.max_iterations, 1);
     c.icp.transformation_epsilon = Positive(f, "transformation_epsilon", c.icp.transformation_epsilon);
+  }
+  if (root.Has("verify")) {
+    const Field f = root["verify"];
+    f.RequireKeysIn({"candidates", "radius_m", "icp_iterations"});
+    c.verify.candidates = AtLeast(f, "candidates", c.verify.candidates, 0);
+    c.verify.radius_m = Positive(f, "radius_m", c.verify.radius_m);
+    c.verify.icp_iterations = AtLeast(f, "icp_iterations", c.verify.icp_iterations, 1);
   }
   return c;
 }

@@ -74,6 +74,13 @@ struct IcpConfig {
   double fitness_epsilon_m2 = 1e-9;       // ours: or when the mean squared error changes less
 };
 
+/// Verification of the best candidates after OPRANSAC (ours; used by methods that ask for it).
+struct VerifyConfig {
+  int candidates = 3;          // ours: clusters refined with ICP and rescored, best coarse scores first
+  double radius_m = 0.004;     // ours: a point is explained within 4 mm after ICP
+  int icp_iterations = 30;     // ours: a short refinement is enough to rank candidates
+};
+
 /// Every stage's parameters.
 struct PipelineConfig {
   PassThroughConfig pass_through;
@@ -84,6 +91,7 @@ struct PipelineConfig {
   FpfhConfig fpfh;
   OpransacConfig opransac;
   IcpConfig icp;
+  VerifyConfig verify;
 };
 
 /// Loads a YAML file whose sections are the stages (pass_through, plane, cluster, mls, voxel,

@@ -1,5 +1,6 @@
 #include "core/perception/recognizer.h"
 
+#include <algorithm>
 #include <chrono>
 
 #include "core/perception/features.h"
@@ -100,7 +101,49 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   auto aligned = opransac.Run(*model, scene.described, config.opransac, X_BC.translation().cast<float>());
   if (!aligned.ok()) return aligned.error();
   r.times.opransac = Since(t0);
-  const OpransacResult& a = aligned.value();
+  OpransacResult a = aligned.value();
+  const Eigen::Vector3f camera_B = X_BC.translation().cast<float>();
+  // The side of the model that faces the camera at pose X: ICP's source (the hidden side has no
+  // true partner in the cluster and would only pull the fit).
+  auto visible_side = [&](const Eigen::Matrix4f& X_CM) {
+    const Eigen::Isometry3f X(X_CM);
+    OrientedCloud visible;
+    for (size_t i = 0; i < model->cloud.size(); ++i) {
+      const Eigen::Vector3f p = X * model->cloud.points[i];
+      if ((X.linear() * model->cloud.normals[i]).dot(camera_B - p) > 0) {
+        visible.points.push_back(model->cloud.points[i]);
+        visible.normals.push_back(model->cloud.normals[i]);
+      }
+    }
+    return visible.size() >= 3 ? visible : model->cloud;
+  };
+  t0 = Clock::now();
+  if (opransac.VerifiesCandidates() && config.verify.candidates > 0) {
+    // Ours: refine the best few candidate clusters with a short ICP and choose by the refined
+    // visible fitness x coverage at a tight radius, where similar boxes differ.
+    std::vector<int> order;
+    for (size_t j = 0; j < a.per_cluster.size(); ++j)
+      if (a.per_cluster[j].score > 0) order.push_back(static_cast<int>(j));
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int x, int y) { return a.per_cluster[x].score > a.per_cluster[y].score; });
+    if (static_cast<int>(order.size()) > config.verify.candidates) order.resize(config.verify.candidates);
+    IcpConfig quick = config.icp;
+    quick.max_iterations = config.verify.icp_iterations;
+    for (int j : order) {
+      auto refined = RefineIcp(visible_side(a.per_cluster[j].X_CM), scene.described[j].cloud, a.per_cluster[j].X_CM, quick);
+      if (!refined.ok()) continue;
+      const AlignmentScore v = ScoreAlignment(model->cloud, scene.described[j].cloud, refined.value().X_CM, camera_B,
+                                              config.verify.radius_m);
+      a.per_cluster[j].X_CM = refined.value().X_CM;
+      a.per_cluster[j].visible_fitness = v.visible_fitness;
+      a.per_cluster[j].coverage = v.coverage;
+      a.per_cluster[j].score = v.score();
+    }
+    for (size_t j = 0; j < a.per_cluster.size(); ++j)
+      if (std::find(order.begin(), order.end(), static_cast<int>(j)) == order.end()) a.per_cluster[j].score = 0;
+    a = ChooseCluster(std::move(a.per_cluster), config.opransac.fitness_threshold);
+  }
+  r.times.verify = Since(t0);
   r.per_cluster = a.per_cluster;
   r.fitness = a.fitness;
   r.score = a.score;
@@ -110,20 +153,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   r.cluster_points = scene.clusters[a.cluster].size();
   r.X_BO_coarse = a.X_CM;  // clusters are in the base frame
   t0 = Clock::now();
-  // ICP with the model's side that faces the camera: the hidden side has no true partner in the
-  // cluster and would only pull the fit (and double the cost).
-  const Eigen::Vector3f camera_B = X_BC.translation().cast<float>();
-  const Eigen::Isometry3f X_coarse(a.X_CM);
-  OrientedCloud visible;
-  for (size_t i = 0; i < model->cloud.size(); ++i) {
-    const Eigen::Vector3f p = X_coarse * model->cloud.points[i];
-    if ((X_coarse.linear() * model->cloud.normals[i]).dot(camera_B - p) > 0) {
-      visible.points.push_back(model->cloud.points[i]);
-      visible.normals.push_back(model->cloud.normals[i]);
-    }
-  }
-  auto refined = RefineIcp(visible.size() >= 3 ? visible : model->cloud, scene.described[a.cluster].cloud, a.X_CM,
-                           config.icp);
+  auto refined = RefineIcp(visible_side(a.X_CM), scene.described[a.cluster].cloud, a.X_CM, config.icp);
   if (!refined.ok()) return refined.error();
   r.times.icp = Since(t0);
   r.X_BO = refined.value().X_CM;

@@ -29,7 +29,8 @@ class ModelLibrary {
 
 /// Wall time of each stage [s].
 struct StageTimes {
-  double pass_through = 0, plane = 0, clusters = 0, describe_clusters = 0, opransac = 0, icp = 0, total = 0;
+  double pass_through = 0, plane = 0, clusters = 0, describe_clusters = 0, opransac = 0, verify = 0, icp = 0,
+         total = 0;
 };
 
 /// Everything the pipeline found in one scene, kept for pictures and scoring.
