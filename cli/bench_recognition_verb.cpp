@@ -186,7 +186,7 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
       DrawText(img, 6, top + static_cast<int>(r2) * cell + cell / 2 - 4, rows[r2], {0, 0, 0}, 1);
       for (size_t c = 0; c < columns.size(); ++c) {
         const double v = double(counts[rows[r2]][columns[c]]) / per_target[rows[r2]];
-        const Rgb colour = Turbo(v);
+        const Rgb colour = v <= 0 ? Rgb{250, 250, 250} : Turbo(0.25 + 0.75 * v);  // empty cells white
         for (int y = 0; y < cell - 2; ++y)
           for (int x = 0; x < cell - 2; ++x) img.Set(left + static_cast<int>(c) * cell + x, top + static_cast<int>(r2) * cell + y, colour);
         char txt[16];
