@@ -65,9 +65,12 @@ target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sim_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
 
-add_executable(cli_tests tests/cli/render_verb_test.cpp)
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
+add_executable(cli_tests ${CLI_TESTS})
 target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
-target_compile_definitions(cli_tests PRIVATE RESTOCK_BINARY="$<TARGET_FILE:restock>")
+target_include_directories(cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(cli_tests PRIVATE RESTOCK_BINARY="$<TARGET_FILE:restock>"
+                                             RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(cli_tests restock)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 

@@ -7,8 +7,11 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/verbs.h"
+#include "core/io/model_files.h"
 #include "core/io/pcd_io.h"
+#include "core/perception/features.h"
 #include "core/perception/recognizer.h"
+#include "core/viz/cloud_view.h"
 #include "sim/mujoco_backend.h"
 
 namespace restock {
@@ -21,7 +24,62 @@ struct RecognizeOptions {
   std::string method = "paper";
   std::string config;
   std::string out;
+  std::string cloud;                // a recorded cloud instead of a simulated scene
+  std::vector<std::string> models;  // PC-models or meshes for a recorded cloud
 };
+
+std::vector<Eigen::Vector3f> Moved(const std::vector<Eigen::Vector3f>& pts, const Eigen::Matrix4f& X) {
+  const Eigen::Isometry3f T(X);
+  std::vector<Eigen::Vector3f> out;
+  for (const auto& p : pts) out.push_back(T * p);
+  return out;
+}
+
+void Save(const Image& img, const std::filesystem::path& path) {
+  const Status s = WritePng(img, path.string());
+  if (!s.ok()) throw RestockError(s.error());
+}
+
+// The pictures of the paper's Figures 11 (segmentation stages), 12 (PC-model after MLS and
+// VoxelGrid) and 8 (OPRANSAC coarse and ICP refined alignments over the cluster).
+void WritePictures(const std::filesystem::path& out, const PointCloud& scene_B, const SceneSegmentation& seg,
+                   const OrientedCloud& raw_model, const DescribedCloud& model, const Recognition& r,
+                   const Eigen::Vector3d& camera_B) {
+  const Eigen::Vector3d centre = Centroid(seg.after_pass_through);
+  // Look from above and behind the camera, so the view resembles the camera's but shows depth.
+  const Eigen::Vector3d eye = centre + 1.3 * (camera_B - centre) + Eigen::Vector3d(0, 0, 0.35);
+  std::vector<Eigen::Vector3f> scene_points;
+  for (const auto& p : scene_B.points)
+    if (p.allFinite() && (p.cast<double>() - centre).norm() < 1.5) scene_points.push_back(p);
+  Save(ViewClouds({{scene_points, {90, 90, 90}}}, eye, centre, "1. scene (base frame)"), out / "stage1_scene.png");
+  Save(ViewClouds({{seg.after_pass_through, {60, 60, 160}}}, eye, centre, "2. after PassThrough"),
+       out / "stage2_pass_through.png");
+  Save(ViewClouds({{seg.above_plane, {60, 140, 60}}}, eye, centre, "3. support plane removed"),
+       out / "stage3_plane_removed.png");
+  std::vector<CloudLayer> clusters;
+  for (size_t j = 0; j < seg.clusters.size(); ++j) clusters.push_back({seg.clusters[j], LabelColour(static_cast<int>(j) + 1)});
+  Save(ViewClouds(clusters, eye, centre, "4. clusters (" + std::to_string(seg.clusters.size()) + ")"),
+       out / "stage4_clusters.png");
+  // Figure 12: the PC-model as sampled, and after MLS and VoxelGrid.
+  const Eigen::Vector3d mc = Centroid(raw_model.points);
+  const Eigen::Vector3d model_eye = mc + Eigen::Vector3d(0.45, -0.35, 0.3);
+  Save(ViewClouds({{raw_model.points, {40, 150, 40}}}, model_eye, mc, "PC-model " + r.target + " as sampled", 640, 480),
+       out / "model_sampled.png");
+  Save(ViewClouds({{model.cloud.points, {40, 150, 40}}}, model_eye, mc, "after MLS and VoxelGrid", 640, 480, 2),
+       out / "model_prepared.png");
+  // Figure 8: cluster (green), OPRANSAC coarse (blue), ICP refined (yellow).
+  if (r.cluster >= 0) {
+    const auto& cl = seg.described[r.cluster].cloud.points;
+    const Eigen::Vector3d cc = Centroid(cl);
+    const Eigen::Vector3d e = cc + 0.55 * (camera_B - cc).normalized() + Eigen::Vector3d(0, 0, 0.12);
+    Save(ViewClouds({{cl, {40, 170, 40}}, {Moved(model.cloud.points, r.X_BO_coarse), {40, 80, 220}}}, e, cc,
+                    "OPRANSAC coarse (blue) on cluster (green)", 800, 600, 2),
+         out / "alignment_opransac.png");
+    Save(ViewClouds({{cl, {40, 170, 40}}, {Moved(model.cloud.points, r.X_BO), {230, 190, 20}}}, e, cc,
+                    "ICP refined (yellow) on cluster (green)", 800, 600, 2),
+         out / "alignment_icp.png");
+  }
+}
 
 nlohmann::json MatrixJson(const Eigen::Matrix4f& M) {
   std::vector<double> v;
@@ -30,7 +88,89 @@ nlohmann::json MatrixJson(const Eigen::Matrix4f& M) {
   return v;
 }
 
+// The segmentation's stage times completed with the target's, and the total since t0.
+StageTimes WithTargetTimes(StageTimes times, const Recognition& r, std::chrono::steady_clock::time_point t0) {
+  times.opransac = r.times.opransac;
+  times.verify = r.times.verify;
+  times.icp = r.times.icp;
+  times.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return times;
+}
+
+// Writes result.json (and prints it) for a finished recognition.
+void WriteResult(const RecognizeOptions& opt, const Recognition& r, const SceneSegmentation& seg, const StageTimes& times) {
+  nlohmann::json j;
+  j["target"] = r.target;
+  j["method"] = opt.method;
+  j["recognized"] = r.recognized;
+  j["fitness"] = r.fitness;
+  j["score"] = r.score;
+  j["cluster"] = {{"index", r.cluster}, {"points", r.cluster_points}, {"count", seg.clusters.size()}};
+  j["T_camera_object"] = MatrixJson(r.X_CO);
+  j["T_base_object"] = MatrixJson(r.X_BO);
+  j["time_s"] = {{"pass_through", times.pass_through}, {"plane", times.plane}, {"clusters", times.clusters},
+                 {"describe_clusters", times.describe_clusters}, {"opransac", times.opransac},
+                 {"verify", times.verify}, {"icp", times.icp}, {"total", times.total}};
+  std::vector<double> row;
+  for (const auto& a : r.per_cluster) row.push_back(a.fitness);
+  j["fitness_per_cluster"] = row;
+  j["icp_iterations"] = r.icp_iterations;
+  std::filesystem::create_directories(opt.out);
+  std::ofstream(std::filesystem::path(opt.out) / "result.json") << j.dump(2) << "\n";
+  std::cout << j.dump(2) << "\n";
+}
+
+// A recorded cloud (any camera, metres) against PC-models or meshes: no simulator involved.
+void RunRecorded(const RecognizeOptions& opt) {
+  PipelineConfig config = opt.config.empty() ? PipelineConfig{} : LoadPipelineConfig(opt.config);
+  if (opt.config.empty()) {
+    // Without extrinsics the camera frame is the base frame: keep what lies 0.1-2.5 m ahead.
+    config.pass_through.min = Eigen::Vector3d(-1.5, -1.5, 0.1);
+    config.pass_through.max = Eigen::Vector3d(1.5, 1.5, 2.5);
+  }
+  if (opt.models.empty()) ThrowInvalid("--cloud needs --models (PCD files, meshes or folders of them)");
+  auto method = MakeOpransac(opt.method);
+  if (!method.ok()) throw RestockError(method.error());
+  auto cloud = ReadPcd(opt.cloud);
+  if (!cloud.ok()) throw RestockError(cloud.error());
+  // Units: a cloud in millimetres has a median range in the hundreds.
+  std::vector<float> ranges;
+  for (const auto& p : cloud.value().points)
+    if (p.allFinite()) ranges.push_back(p.norm());
+  if (ranges.empty()) ThrowInvalid("cloud '" + opt.cloud + "' has no finite point");
+  std::nth_element(ranges.begin(), ranges.begin() + ranges.size() / 2, ranges.end());
+  const float median = ranges[ranges.size() / 2];
+  if (median > 20)
+    ThrowInvalid("cloud '" + opt.cloud + "': median range " + std::to_string(median) +
+                 " looks like millimetres; the pipeline expects metres");
+  auto models = LoadModels(opt.models);
+  if (!models.ok()) throw RestockError(models.error());
+  ModelLibrary library;
+  OrientedCloud target_raw;
+  for (const auto& m : models.value()) {
+    if (m.normals_estimated) std::cerr << "restock: model '" << m.path << "' has no normals; estimated, facing outwards\n";
+    const Status s = library.Add(m.label, m.cloud, config);
+    if (!s.ok()) throw RestockError(s.error());
+    if (m.label == opt.target) target_raw = m.cloud;
+  }
+  StageTimes times;
+  const auto t0 = std::chrono::steady_clock::now();
+  Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+  size_t n = 0;
+  for (const auto& p : cloud.value().points)
+    if (p.allFinite()) { centroid += p; ++n; }
+  const Eigen::Vector3f up = -(centroid / static_cast<float>(n)).normalized();  // towards the camera
+  auto scene = SegmentCloud(cloud.value(), Eigen::Vector3f::Zero(), up, config, &times);
+  if (!scene.ok()) throw RestockError(scene.error());
+  auto rec = RecognizeTarget(scene.value(), library, opt.target, Pose::Identity(), *method.value(), config);
+  if (!rec.ok()) throw RestockError(rec.error());
+  const Recognition& r = rec.value();
+  WriteResult(opt, r, scene.value(), WithTargetTimes(times, r, t0));
+  WritePictures(opt.out, cloud.value(), scene.value(), target_raw, *library.Find(opt.target), r, Eigen::Vector3d::Zero());
+}
+
 void RunRecognize(const RecognizeOptions& opt) {
+  if (!opt.cloud.empty()) return RunRecorded(opt);
   const PipelineConfig config = opt.config.empty() ? PipelineConfig{} : LoadPipelineConfig(opt.config);
   auto method = MakeOpransac(opt.method);
   if (!method.ok()) throw RestockError(method.error());
@@ -46,11 +186,13 @@ void RunRecognize(const RecognizeOptions& opt) {
   if (!frame.ok()) throw RestockError(frame.error());
 
   ModelLibrary models;
+  OrientedCloud target_raw;
   for (const auto& p : backend.world().scenario().catalogs.front().products) {
     auto pc = ReadPcModel(p.pc_model_path);
     if (!pc.ok()) throw RestockError(pc.error());
     const Status s = models.Add(p.label, pc.value(), config);
     if (!s.ok()) throw RestockError(s.error());
+    if (p.label == opt.target) target_raw = pc.value();
   }
   StageTimes times;
   const auto t0 = std::chrono::steady_clock::now();
@@ -58,31 +200,10 @@ void RunRecognize(const RecognizeOptions& opt) {
   if (!scene.ok()) throw RestockError(scene.error());
   auto rec = RecognizeTarget(scene.value(), models, opt.target, cam.X_BC_nominal, *method.value(), config);
   if (!rec.ok()) throw RestockError(rec.error());
-  Recognition r = rec.value();
-  times.opransac = r.times.opransac;
-  times.icp = r.times.icp;
-  times.verify = r.times.verify;
-  times.total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  nlohmann::json j;
-  j["target"] = r.target;
-  j["method"] = opt.method;
-  j["recognized"] = r.recognized;
-  j["fitness"] = r.fitness;
-  j["score"] = r.score;
-  j["cluster"] = {{"index", r.cluster}, {"points", r.cluster_points}, {"count", scene.value().clusters.size()}};
-  j["T_camera_object"] = MatrixJson(r.X_CO);
-  j["T_base_object"] = MatrixJson(r.X_BO);
-  j["time_s"] = {{"pass_through", times.pass_through}, {"plane", times.plane}, {"clusters", times.clusters},
-                 {"describe_clusters", times.describe_clusters}, {"opransac", times.opransac}, {"verify", times.verify},
-                 {"icp", times.icp}, {"total", times.total}};
-  std::vector<double> row;
-  for (const auto& a : r.per_cluster) row.push_back(a.fitness);
-  j["fitness_per_cluster"] = row;
-  j["icp_iterations"] = r.icp_iterations;
-  std::filesystem::create_directories(opt.out);
-  std::ofstream(std::filesystem::path(opt.out) / "result.json") << j.dump(2) << "\n";
-  std::cout << j.dump(2) << "\n";
+  const Recognition& r = rec.value();
+  WriteResult(opt, r, scene.value(), WithTargetTimes(times, r, t0));
+  WritePictures(opt.out, Transform(Deproject(frame.value().image), cam.X_BC_nominal), scene.value(), target_raw,
+                *models.Find(opt.target), r, cam.X_BC_nominal.translation());
 }
 
 }  // namespace
@@ -98,6 +219,11 @@ void AddRecognizeVerb(CLI::App& app) {
   verb->add_option("--config", opt->config, "Pipeline parameters YAML (default: built-in, docs/perception.md)")
       ->check(CLI::ExistingFile);
   verb->add_option("--out", opt->out, "Folder to write result.json and pictures into")->required();
+  verb->add_option("--cloud", opt->cloud, "A recorded point cloud (PCD, metres, any PCL point type) instead of a "
+                                          "simulated scene; its camera frame serves as the base frame")
+      ->check(CLI::ExistingFile);
+  verb->add_option("--models", opt->models, "With --cloud: PC-models (PCD) or meshes (STL, OBJ, PLY), or folders of "
+                                            "them; a model's label is its file name without the extension");
   verb->callback([opt] { RunRecognize(*opt); });
 }
 

@@ -6,19 +6,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/cli/run_restock.h"
+
 namespace {
 
 namespace fs = std::filesystem;
+using restock::testing::RunRestock;
+using restock::testing::Slurp;
 
-int RunRestock(const std::string& args, const fs::path& log) {
-  const std::string cmd = std::string(RESTOCK_BINARY) + " " + args + " > " + log.string() + " 2>&1";
-  return WEXITSTATUS(std::system(cmd.c_str()));
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 TEST(RenderVerbTest, DefaultScenarioWritesEveryPictureAndTheSceneRecord) {
   const fs::path out = fs::temp_directory_path() / "restock_render_verb_test";

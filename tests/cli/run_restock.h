@@ -1,0 +1,22 @@
+// Runs the restock binary for the CLI tests and reads what it wrote.
+#pragma once
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace restock::testing {
+
+/// Runs `restock ARGS`, its output to `log`; returns the exit code.
+inline int RunRestock(const std::string& args, const std::filesystem::path& log) {
+  const std::string cmd = std::string(RESTOCK_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  return WEXITSTATUS(std::system(cmd.c_str()));
+}
+
+inline std::string Slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+}  // namespace restock::testing
