@@ -17,6 +17,7 @@
 #include "core/io/pcd_io.h"
 #include "core/perception/recognizer.h"
 #include "core/viz/picture.h"
+#include "sim/camera_calibration.h"
 #include "sim/mujoco_backend.h"
 #include "sim/scoring.h"
 
@@ -259,6 +260,13 @@ void RunBench(const BenchOptions& opt) {
     for (const auto& m : methods) logs.emplace_back(opt.out + "/trials_set" + std::to_string(opt.set) + "_" + m + ".jsonl");
   }
   GlContext gl;
+  // Calibrate the tray camera once, as an installer would, and use the estimate throughout.
+  const SceneCalibration calibration =
+      CalibrateScenarioCamera(LoadScenario(scenario_file, paths.assets_dir), 0, paths, gl);
+  std::cout << "camera calibration (section 2.1): error " << std::fixed << std::setprecision(2)
+            << calibration.trans_error_m * 1000 << " mm, " << calibration.rot_error_deg
+            << " deg against the true pose\n";
+  const Pose X_BC = calibration.X_BC;
   std::vector<MethodReport> reports(methods.size());
   for (size_t m = 0; m < methods.size(); ++m) reports[m].method = methods[m];
   for (int k = 0; k < scenes; ++k) {
@@ -271,7 +279,7 @@ void RunBench(const BenchOptions& opt) {
     auto frame = backend.CaptureDepth(cam.name);
     if (!frame.ok()) throw RestockError(frame.error());
     const auto t_seg = Clock::now();
-    auto scene = SegmentScene(frame.value().image, cam.X_BC_nominal, config);
+    auto scene = SegmentScene(frame.value().image, X_BC, config);
     const double seg_s = Since(t_seg);
     const World& w = backend.world();
     const auto truths = TrueProductPoses(w);
@@ -300,7 +308,7 @@ void RunBench(const BenchOptions& opt) {
         const ProductSpec* spec = catalog.value().Find(target);
         trial.graspable = Graspable(*spec);
         if (scene.ok()) {
-          auto rec = RecognizeTarget(scene.value(), models, target, cam.X_BC_nominal, *aligners[m], config);
+          auto rec = RecognizeTarget(scene.value(), models, target, X_BC, *aligners[m], config);
           if (!rec.ok()) throw RestockError(rec.error());
           const Recognition& r = rec.value();
           trial.fitness = r.fitness;
@@ -346,6 +354,8 @@ void RunBench(const BenchOptions& opt) {
     out["speedup_opransac_median"] = paper / std::max(fast, 1e-9);
     out["speedup_scene_median"] = ps / std::max(fs, 1e-9);
   }
+  out["calibration"] = {{"trans_error_mm", calibration.trans_error_m * 1000},
+                        {"rot_error_deg", calibration.rot_error_deg}};
   if (!opt.json.empty()) {
     std::ofstream f(opt.json);
     if (!f) ThrowInvalid("cannot write --json file '" + opt.json + "'");

@@ -12,6 +12,7 @@
 #include "core/perception/features.h"
 #include "core/perception/recognizer.h"
 #include "core/viz/cloud_view.h"
+#include "sim/camera_calibration.h"
 #include "sim/mujoco_backend.h"
 
 namespace restock {
@@ -98,8 +99,13 @@ StageTimes WithTargetTimes(StageTimes times, const Recognition& r, std::chrono::
 }
 
 // Writes result.json (and prints it) for a finished recognition.
-void WriteResult(const RecognizeOptions& opt, const Recognition& r, const SceneSegmentation& seg, const StageTimes& times) {
+void WriteResult(const RecognizeOptions& opt, const Recognition& r, const SceneSegmentation& seg, const StageTimes& times,
+                 const std::optional<SceneCalibration>& calibration = std::nullopt) {
   nlohmann::json j;
+  if (calibration)
+    j["calibration"] = {{"trans_error_mm", calibration->trans_error_m * 1000},
+                        {"rot_error_deg", calibration->rot_error_deg},
+                        {"T_base_camera", MatrixJson(calibration->X_BC.matrix().cast<float>())}};
   j["target"] = r.target;
   j["method"] = opt.method;
   j["recognized"] = r.recognized;
@@ -177,9 +183,12 @@ void RunRecognize(const RecognizeOptions& opt) {
   const WorldPaths paths = DefaultWorldPaths();
   Scenario scenario = LoadScenario(opt.scenario, paths.assets_dir);
   if (opt.seed) OverrideSeed(scenario, *opt.seed);
+  GlContext gl;
+  // Calibrate the tray camera first (section 2.1); the pipeline uses the estimate.
+  const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);
+  const Pose X_BC = calibration.X_BC;
   auto world = World::Build(std::move(scenario), paths);
   world->Settle(0.5);
-  GlContext gl;
   MujocoBackend backend(std::move(world), &gl);
   const CameraInfo& cam = backend.Info().cameras.at(0);
   auto frame = backend.CaptureDepth(cam.name);
@@ -196,14 +205,14 @@ void RunRecognize(const RecognizeOptions& opt) {
   }
   StageTimes times;
   const auto t0 = std::chrono::steady_clock::now();
-  auto scene = SegmentScene(frame.value().image, cam.X_BC_nominal, config, &times);
+  auto scene = SegmentScene(frame.value().image, X_BC, config, &times);
   if (!scene.ok()) throw RestockError(scene.error());
-  auto rec = RecognizeTarget(scene.value(), models, opt.target, cam.X_BC_nominal, *method.value(), config);
+  auto rec = RecognizeTarget(scene.value(), models, opt.target, X_BC, *method.value(), config);
   if (!rec.ok()) throw RestockError(rec.error());
   const Recognition& r = rec.value();
-  WriteResult(opt, r, scene.value(), WithTargetTimes(times, r, t0));
-  WritePictures(opt.out, Transform(Deproject(frame.value().image), cam.X_BC_nominal), scene.value(), target_raw,
-                *models.Find(opt.target), r, cam.X_BC_nominal.translation());
+  WriteResult(opt, r, scene.value(), WithTargetTimes(times, r, t0), calibration);
+  WritePictures(opt.out, Transform(Deproject(frame.value().image), X_BC), scene.value(), target_raw,
+                *models.Find(opt.target), r, X_BC.translation());
 }
 
 }  // namespace

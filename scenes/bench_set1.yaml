@@ -12,3 +12,6 @@ cameras:
   tray:                  # set 1 has 0.3 m tall products: a camera 0.45 m above the deck sees their tops
     position: [1.05, 0.0, 0.30]
     look_at: [0.45, 0.0, -0.15]
+    mounting_error:      # the installer's pose is off; the benchmark calibrates first (section 2.1)
+      translation_m: [0.015, -0.01, 0.01]
+      rotation_deg: [1.0, -1.5, 0.5]

@@ -8,3 +8,8 @@ tray:
   count: 5
   min_distance_m: 0.30
   yaw_deg: random
+cameras:
+  tray:
+    mounting_error:      # the installer's pose is off; the benchmark calibrates first (section 2.1)
+      translation_m: [0.015, -0.01, 0.01]
+      rotation_deg: [1.0, -1.5, 0.5]

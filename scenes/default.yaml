@@ -22,6 +22,9 @@ cameras:
     width: 1280
     height: 720
     fovy_deg: 58
+    mounting_error:      # what the robot is told is this far off: calibration (section 2.1) finds it
+      translation_m: [0.015, -0.01, 0.01]
+      rotation_deg: [1.0, -1.5, 0.5]
   workspace:             # Kinect-like, for the collision map (section 3.1)
     position: [0.70, -1.90, 1.25]
     look_at: [0.05, 0.0, 0.05]

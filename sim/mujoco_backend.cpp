@@ -32,7 +32,7 @@ BackendInfo DescribeRobot(const World& w, const TaxelGrid& taxels) {
     CameraInfo ci;
     ci.name = cfg.name;
     ci.intrinsics = IntrinsicsFromFovy(cfg.width, cfg.height, cfg.fovy_deg);
-    ci.X_BC_nominal = LookAt(cfg.position, cfg.look_at);
+    ci.X_BC_nominal = NominalCameraPose(cfg);
     ci.min_range_m = cfg.noise.min_range_m;
     ci.max_range_m = cfg.noise.max_range_m;
     info.cameras.push_back(ci);

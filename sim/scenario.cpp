@@ -60,7 +60,15 @@ void ReadNoise(const Field& f, DepthNoiseConfig& n) {
 }
 
 void ReadCamera(const Field& f, CameraConfig& c) {
-  f.RequireKeysIn({"position", "look_at", "width", "height", "fovy_deg", "noise"});
+  f.RequireKeysIn({"position", "look_at", "width", "height", "fovy_deg", "noise", "mounting_error"});
+  if (f.Has("mounting_error")) {
+    const Field e = f["mounting_error"];
+    e.RequireKeysIn({"translation_m", "rotation_deg"});
+    if (e.Has("translation_m")) c.mounting_error_m = ReadVec3(e["translation_m"]);
+    if (e.Has("rotation_deg")) c.mounting_error_deg = ReadVec3(e["rotation_deg"]);
+    if (c.mounting_error_m.norm() > 0.2 || c.mounting_error_deg.cwiseAbs().maxCoeff() > 20)
+      e.Fail("a mounting error beyond 0.2 m or 20 deg is not a mounting error");
+  }
   if (f.Has("position")) c.position = ReadVec3(f["position"]);
   if (f.Has("look_at")) c.look_at = ReadVec3(f["look_at"]);
   if ((c.position - c.look_at).norm() < 1e-3) f["look_at"].Fail("coincides with 'position'");
@@ -246,6 +254,15 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
 }
 
 void OverrideSeed(Scenario& scenario, uint64_t seed) { scenario.seed = seed; }
+
+Pose NominalCameraPose(const CameraConfig& c) {
+  Pose error = Pose::Identity();
+  const Vec3 r = c.mounting_error_deg * M_PI / 180.0;
+  error.linear() = (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
+                    Eigen::AngleAxisd(r.x(), Vec3::UnitX())).toRotationMatrix();
+  error.translation() = c.mounting_error_m;
+  return LookAt(c.position, c.look_at) * error;
+}
 
 namespace {
 

@@ -32,7 +32,14 @@ struct CameraConfig {
   int width = 640, height = 480;
   double fovy_deg = 43;
   DepthNoiseConfig noise;
+  // How far the installer's mounting pose (what the robot is told) is off the true one: applied in
+  // the camera frame, so calibration has something to find. Zero by default.
+  Vec3 mounting_error_m = Vec3::Zero();
+  Vec3 mounting_error_deg = Vec3::Zero();  // rotations about the camera's x, y, z
 };
+
+/// The pose the robot is told for a camera: the true one with the mounting error applied.
+Pose NominalCameraPose(const CameraConfig& camera);
 
 /// The gripper's proximity sensors.
 struct ProximityConfig {

@@ -1,0 +1,51 @@
+#include "sim/camera_calibration.h"
+
+#include "sim/ground_truth.h"
+#include "sim/mujoco_backend.h"
+
+namespace restock {
+
+SceneCalibration CalibrateScenarioCamera(const Scenario& scenario, int camera_index, const WorldPaths& paths,
+                                         GlContext& gl) {
+  // The same cameras, nothing but the reference box on the tray and the shelf empty.
+  Scenario cal = scenario;
+  cal.name = scenario.name + ":calibration";
+  cal.random_product_count = 0;
+  cal.occlusion.reset();
+  cal.shelf.clear();
+  ProductPlacement box;
+  box.instance = box.label = "G";
+  box.set_id = 2;
+  box.role = "reference";
+  box.fixed_xy = Eigen::Vector2d(0.55, 0.05);
+  box.fixed_yaw_deg = 35;
+  cal.tray = {box};
+  cal.require_visible = false;
+  if (std::none_of(cal.catalogs.begin(), cal.catalogs.end(), [](const ProductCatalog& c) { return c.set_id == 2; })) {
+    auto set2 = LoadCatalog(CatalogPath(paths.assets_dir, 2));
+    if (!set2.ok()) throw RestockError(set2.error());
+    cal.catalogs.push_back(std::move(set2).value());
+  }
+  auto world = World::Build(std::move(cal), paths);
+  world->Settle(0.3);
+  MujocoBackend backend(std::move(world), &gl);
+  const CameraInfo& cam = backend.Info().cameras.at(camera_index);
+  auto frame = backend.CaptureDepth(cam.name);
+  if (!frame.ok()) throw RestockError(frame.error());
+  ReferenceBox ref;
+  const ProductSpec& spec = SpecOf(backend.world().scenario().tray.at(0), backend.world().scenario().catalogs);
+  ref.size = spec.bounds.sizes();
+  ref.X_BO = TrueProductPoses(backend.world()).at(0).X_BO;  // the installer measured where it stands
+  auto estimate = CalibrateCamera(Deproject(frame.value().image), ref, cam.X_BC_nominal);
+  if (!estimate.ok())
+    throw RestockError(MakeError(estimate.error().code, "calibrating camera '" + cam.name + "': " + estimate.error().message));
+  SceneCalibration out;
+  out.X_BC = estimate.value().X_BC;
+  out.X_BC_nominal = cam.X_BC_nominal;
+  const Pose X_true = LookAt(scenario.cameras.at(camera_index).position, scenario.cameras.at(camera_index).look_at);
+  out.trans_error_m = (out.X_BC.translation() - X_true.translation()).norm();
+  out.rot_error_deg = Eigen::AngleAxisd(out.X_BC.linear().transpose() * X_true.linear()).angle() * 180.0 / M_PI;
+  return out;
+}
+
+}  // namespace restock
