@@ -18,7 +18,7 @@
 #include "core/perception/recognizer.h"
 #include "core/viz/picture.h"
 #include "sim/camera_calibration.h"
-#include "sim/mujoco_backend.h"
+#include "sim/scene_capture.h"
 #include "sim/scoring.h"
 
 namespace restock {
@@ -272,16 +272,11 @@ void RunBench(const BenchOptions& opt) {
   for (int k = 0; k < scenes; ++k) {
     Scenario s = LoadScenario(scenario_file, paths.assets_dir);
     OverrideSeed(s, opt.seed + k);
-    auto world = World::Build(std::move(s), paths);
-    world->Settle(0.5);
-    MujocoBackend backend(std::move(world), &gl);
-    const CameraInfo& cam = backend.Info().cameras.at(0);
-    auto frame = backend.CaptureDepth(cam.name);
-    if (!frame.ok()) throw RestockError(frame.error());
+    const SceneCapture capture = CaptureScene(std::move(s), paths, gl);
     const auto t_seg = Clock::now();
-    auto scene = SegmentScene(frame.value().image, X_BC, config);
+    auto scene = SegmentScene(capture.frame.image, X_BC, config);
     const double seg_s = Since(t_seg);
-    const World& w = backend.world();
+    const World& w = capture.backend->world();
     const auto truths = TrueProductPoses(w);
     std::vector<const ProductSpec*> specs;
     for (size_t i = 0; i < truths.size(); ++i)

@@ -13,7 +13,7 @@
 #include "core/perception/recognizer.h"
 #include "core/viz/cloud_view.h"
 #include "sim/camera_calibration.h"
-#include "sim/mujoco_backend.h"
+#include "sim/scene_capture.h"
 
 namespace restock {
 namespace {
@@ -187,12 +187,9 @@ void RunRecognize(const RecognizeOptions& opt) {
   // Calibrate the tray camera first (section 2.1); the pipeline uses the estimate.
   const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);
   const Pose X_BC = calibration.X_BC;
-  auto world = World::Build(std::move(scenario), paths);
-  world->Settle(0.5);
-  MujocoBackend backend(std::move(world), &gl);
-  const CameraInfo& cam = backend.Info().cameras.at(0);
-  auto frame = backend.CaptureDepth(cam.name);
-  if (!frame.ok()) throw RestockError(frame.error());
+  const SceneCapture capture = CaptureScene(std::move(scenario), paths, gl);
+  const MujocoBackend& backend = *capture.backend;
+  const DepthImage& depth = capture.frame.image;
 
   ModelLibrary models;
   OrientedCloud target_raw;
@@ -205,13 +202,13 @@ void RunRecognize(const RecognizeOptions& opt) {
   }
   StageTimes times;
   const auto t0 = std::chrono::steady_clock::now();
-  auto scene = SegmentScene(frame.value().image, X_BC, config, &times);
+  auto scene = SegmentScene(depth, X_BC, config, &times);
   if (!scene.ok()) throw RestockError(scene.error());
   auto rec = RecognizeTarget(scene.value(), models, opt.target, X_BC, *method.value(), config);
   if (!rec.ok()) throw RestockError(rec.error());
   const Recognition& r = rec.value();
   WriteResult(opt, r, scene.value(), WithTargetTimes(times, r, t0), calibration);
-  WritePictures(opt.out, Transform(Deproject(frame.value().image), X_BC), scene.value(), target_raw,
+  WritePictures(opt.out, Transform(Deproject(depth), X_BC), scene.value(), target_raw,
                 *models.Find(opt.target), r, X_BC.translation());
 }
 

@@ -1,7 +1,7 @@
 #include "sim/camera_calibration.h"
 
 #include "sim/ground_truth.h"
-#include "sim/mujoco_backend.h"
+#include "sim/scene_capture.h"
 
 namespace restock {
 
@@ -26,17 +26,14 @@ SceneCalibration CalibrateScenarioCamera(const Scenario& scenario, int camera_in
     if (!set2.ok()) throw RestockError(set2.error());
     cal.catalogs.push_back(std::move(set2).value());
   }
-  auto world = World::Build(std::move(cal), paths);
-  world->Settle(0.3);
-  MujocoBackend backend(std::move(world), &gl);
+  const SceneCapture capture = CaptureScene(std::move(cal), paths, gl, camera_index, 0.3);
+  const MujocoBackend& backend = *capture.backend;
   const CameraInfo& cam = backend.Info().cameras.at(camera_index);
-  auto frame = backend.CaptureDepth(cam.name);
-  if (!frame.ok()) throw RestockError(frame.error());
   ReferenceBox ref;
   const ProductSpec& spec = SpecOf(backend.world().scenario().tray.at(0), backend.world().scenario().catalogs);
   ref.size = spec.bounds.sizes();
   ref.X_BO = TrueProductPoses(backend.world()).at(0).X_BO;  // the installer measured where it stands
-  auto estimate = CalibrateCamera(Deproject(frame.value().image), ref, cam.X_BC_nominal);
+  auto estimate = CalibrateCamera(Deproject(capture.frame.image), ref, cam.X_BC_nominal);
   if (!estimate.ok())
     throw RestockError(MakeError(estimate.error().code, "calibrating camera '" + cam.name + "': " + estimate.error().message));
   SceneCalibration out;
