@@ -127,15 +127,19 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
             << Pct(ur / n) << "%, localized " << Pct(graspable ? double(localized) / graspable : 0)
             << "% of " << graspable << " graspable-target recognitions\n\n";
   // Table 1: mean best fitness of each PC-model (row) on clusters of each product (column).
-  std::cout << "Mean OPRANSAC fitness (Table 1): PC-model (row) on clusters of each product (column)\n\n| model |";
-  for (const auto& l : labels) std::cout << " " << l << " |";
+  // Table 1 (and Tables 4-6 for the robustness scenes): "none" holds clusters of no set product,
+  // such as a distractor.
+  std::vector<std::string> fit_columns = labels;
+  fit_columns.push_back(kNoProduct);
+  std::cout << "Mean OPRANSAC fitness (Tables 1, 4-6): PC-model (row) on clusters of each product (column)\n\n| model |";
+  for (const auto& l : fit_columns) std::cout << " " << l << " |";
   std::cout << "\n|---|";
-  for (size_t k = 0; k < labels.size(); ++k) std::cout << "---|";
+  for (size_t k = 0; k < fit_columns.size(); ++k) std::cout << "---|";
   std::cout << "\n";
   for (const auto& row : labels) {
     if (!per_target.count(row)) continue;
     std::cout << "| " << row << " |";
-    for (const auto& col : labels) {
+    for (const auto& col : fit_columns) {
       const auto& v = fit[row][col];
       if (v.empty()) { std::cout << " - |"; continue; }
       double s = 0;
@@ -370,7 +374,9 @@ void AddBenchVerb(CLI::App& app) {
   rec->add_option("--scenes", opt->scenes, "Number of scenes (default: 50 for set 1, 20 for set 2)")->check(CLI::PositiveNumber);
   rec->add_option("--seed", opt->seed, "First scene seed; scenes use S .. S+N-1 (default 1)");
   rec->add_option("--method", opt->method, "paper | fast | both (default fast)")->check(CLI::IsMember({"paper", "fast", "both"}));
-  rec->add_option("--scenario", opt->scenario, "Scene template (default: scenes/bench_set<N>.yaml)")->check(CLI::ExistingFile);
+  rec->add_option("--scenario", opt->scenario, "Scene template (default: scenes/bench_set<N>.yaml; the robustness "
+                                                "cases of Tables 4-6: scenes/robust_{occlusion,distractor,all}.yaml)")
+      ->check(CLI::ExistingFile);
   rec->add_option("--config", opt->config, "Pipeline parameters YAML")->check(CLI::ExistingFile);
   rec->add_option("--json", opt->json, "Write the results as one JSON object to this file");
   rec->add_option("--out", opt->out, "Folder for the confusion-matrix heatmaps (PNG)");
