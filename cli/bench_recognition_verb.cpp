@@ -90,6 +90,15 @@ std::string Pct(double x) {
   return o.str();
 }
 
+// A markdown table's header row and rule.
+void PrintTableHeader(const std::string& first, const std::vector<std::string>& columns) {
+  std::cout << "| " << first << " |";
+  for (const auto& c : columns) std::cout << " " << c << " |";
+  std::cout << "\n|---|";
+  for (size_t k = 0; k < columns.size(); ++k) std::cout << "---|";
+  std::cout << "\n";
+}
+
 // Markdown tables and the JSON record of one method's trials.
 nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& labels, int set, int scenes,
                       const std::string& out_dir) {
@@ -126,16 +135,12 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
   std::cout << "success " << Pct(correct / n) << "%, false positives " << Pct(fp / n) << "%, unrecognized "
             << Pct(ur / n) << "%, localized " << Pct(graspable ? double(localized) / graspable : 0)
             << "% of " << graspable << " graspable-target recognitions\n\n";
-  // Table 1: mean best fitness of each PC-model (row) on clusters of each product (column).
   // Table 1 (and Tables 4-6 for the robustness scenes): "none" holds clusters of no set product,
   // such as a distractor.
   std::vector<std::string> fit_columns = labels;
   fit_columns.push_back(kNoProduct);
-  std::cout << "Mean OPRANSAC fitness (Tables 1, 4-6): PC-model (row) on clusters of each product (column)\n\n| model |";
-  for (const auto& l : fit_columns) std::cout << " " << l << " |";
-  std::cout << "\n|---|";
-  for (size_t k = 0; k < fit_columns.size(); ++k) std::cout << "---|";
-  std::cout << "\n";
+  std::cout << "Mean OPRANSAC fitness (Tables 1, 4-6): PC-model (row) on clusters of each product (column)\n\n";
+  PrintTableHeader("model", fit_columns);
   for (const auto& row : labels) {
     if (!per_target.count(row)) continue;
     std::cout << "| " << row << " |";
@@ -150,11 +155,8 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
   }
   // Tables 2/3/9: counts of the chosen cluster, and the confusion matrix with unrecognized.
   auto matrix = [&](const std::string& title, std::map<std::string, std::map<std::string, int>>& m, bool rates) {
-    std::cout << "\n" << title << "\n\n| target |";
-    for (const auto& c : columns) std::cout << " " << c << " |";
-    std::cout << "\n|---|";
-    for (size_t k = 0; k < columns.size(); ++k) std::cout << "---|";
-    std::cout << "\n";
+    std::cout << "\n" << title << "\n\n";
+    PrintTableHeader("target", columns);
     for (const auto& row : labels) {
       if (!per_target.count(row)) continue;
       std::cout << "| " << row << " |";

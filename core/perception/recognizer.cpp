@@ -102,6 +102,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   if (!aligned.ok()) return aligned.error();
   r.times.opransac = Since(t0);
   OpransacResult a = aligned.value();
+  const std::vector<ClusterAlignment> coarse = a.per_cluster;  // before any verification refines them
   const Eigen::Vector3f camera_B = X_BC.translation().cast<float>();
   // The side of the model that faces the camera at pose X: ICP's source (the hidden side has no
   // true partner in the cluster and would only pull the fit).
@@ -151,7 +152,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   r.recognized = a.recognized;
   if (a.cluster < 0) return r;
   r.cluster_points = scene.clusters[a.cluster].size();
-  r.X_BO_coarse = a.X_CM;  // clusters are in the base frame
+  r.X_BO_coarse = coarse[a.cluster].X_CM;  // OPRANSAC's own pose; clusters are in the base frame
   t0 = Clock::now();
   auto refined = RefineIcp(visible_side(a.X_CM), scene.described[a.cluster].cloud, a.X_CM, config.icp);
   if (!refined.ok()) return refined.error();
