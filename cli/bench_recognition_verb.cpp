@@ -49,6 +49,7 @@ struct Trial {
   double fitness = 0, score = 0, t_scene = 0, t_opransac = 0, t_icp = 0;
   std::optional<PoseError> error;
   std::map<std::string, double> fitness_by_label;  // best fitness over clusters of each true label
+  nlohmann::json clusters = nlohmann::json::array();  // per cluster: its true label and scores
 };
 
 struct Stats {
@@ -72,6 +73,7 @@ nlohmann::json TrialJson(const Trial& t) {
                       {"score", t.score}, {"localized", t.localized},
                       {"time_s", {{"scene", t.t_scene}, {"opransac", t.t_opransac}, {"icp", t.t_icp}}}};
   if (t.error) j["pose_error"] = {{"trans_mm", t.error->trans_m * 1000}, {"rot_deg", t.error->rot_deg}};
+  j["clusters"] = t.clusters;
   return j;
 }
 
@@ -322,6 +324,17 @@ void RunBench(const BenchOptions& opt) {
           for (size_t c = 0; c < r.per_cluster.size(); ++c) {
             const std::string l = label_of(static_cast<int>(c));
             trial.fitness_by_label[l] = std::max(trial.fitness_by_label[l], r.per_cluster[c].fitness);
+            const ClusterAlignment& a = r.per_cluster[c];
+            nlohmann::json jc = {{"label", l}, {"fitness", a.fitness}, {"score", a.score},
+                                 {"visible_fitness", a.visible_fitness}, {"coverage", a.coverage}};
+            // The pose this cluster would give, judged against the product it really is.
+            if (l == target && a.score > 0) {
+              Pose X = Pose::Identity();
+              X.matrix() = a.X_CM.cast<double>();
+              const PoseError e = ComputePoseError(*spec, truths[cluster_instance[c]].X_BO, X);
+              jc["pose_error"] = {{"trans_mm", e.trans_m * 1000}, {"rot_deg", e.rot_deg}};
+            }
+            trial.clusters.push_back(jc);
           }
           trial.correct = r.recognized && trial.chosen == target;
           if (trial.correct) {

@@ -10,7 +10,7 @@ tray:
   yaw_deg: random
 cameras:
   tray:                  # set 1 has 0.3 m tall products: a camera 0.45 m above the deck sees their tops
-    position: [1.05, 0.0, 0.30]
+    position: [1.0, 0.0, 0.60]
     look_at: [0.45, 0.0, -0.15]
     mounting_error:      # the installer's pose is off; the benchmark calibrates first (section 2.1)
       translation_m: [0.015, -0.01, 0.01]

@@ -9,7 +9,9 @@ tray:
   min_distance_m: 0.30
   yaw_deg: random
 cameras:
-  tray:
+  tray:                  # as set 1's: high enough that no product hides another (require_visible)
+    position: [1.05, 0.0, 0.30]
+    look_at: [0.45, 0.0, -0.15]
     mounting_error:      # the installer's pose is off; the benchmark calibrates first (section 2.1)
       translation_m: [0.015, -0.01, 0.01]
       rotation_deg: [1.0, -1.5, 0.5]

@@ -293,6 +293,43 @@ bool WhollyVisible(const CameraConfig& cam, const Eigen::Vector2d& xy, double ba
   return true;
 }
 
+// True when the upright cylinder (xy, radius, [base_z, base_z + height]) cuts the segment a-b.
+bool SegmentHitsCylinder(const Vec3& a, const Vec3& b, const Eigen::Vector2d& xy, double radius, double base_z,
+                         double height) {
+  // Horizontal distance to the axis is below the radius on t in [t0, t1] (a quadratic in t).
+  const Eigen::Vector2d d = (b - a).head<2>(), f = a.head<2>() - xy;
+  const double qa = d.squaredNorm(), qb = 2 * f.dot(d), qc = f.squaredNorm() - radius * radius;
+  double t0 = 0, t1 = 1;
+  if (qa < 1e-12) {
+    if (qc > 0) return false;
+  } else {
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc < 0) return false;
+    t0 = std::max(0.0, (-qb - std::sqrt(disc)) / (2 * qa));
+    t1 = std::min(1.0, (-qb + std::sqrt(disc)) / (2 * qa));
+    if (t0 > t1) return false;
+  }
+  // z is linear in t: the segment is inside the cylinder if its z range there meets the height.
+  const double z0 = a.z() + t0 * (b.z() - a.z()), z1 = a.z() + t1 * (b.z() - a.z());
+  return std::max(z0, z1) >= base_z && std::min(z0, z1) <= base_z + height;
+}
+
+// True when product j (its bounding cylinder) hides part of the camera-facing side of product i:
+// rays from points on i's near half, at its base, middle and top, to the camera are tested.
+bool Hides(const Vec3& camera, const Eigen::Vector2d& xy_j, double r_j, double h_j, const Eigen::Vector2d& xy_i,
+           double r_i, double h_i, double base_z) {
+  const Eigen::Vector2d towards = (camera.head<2>() - xy_i).normalized();
+  const double facing = std::atan2(towards.y(), towards.x());
+  for (int k = -4; k <= 4; ++k) {
+    const double a = facing + k * M_PI / 8;
+    for (double z : {base_z + 0.01, base_z + 0.5 * h_i, base_z + h_i}) {
+      const Vec3 p(xy_i.x() + r_i * std::cos(a), xy_i.y() + r_i * std::sin(a), z);
+      if (SegmentHitsCylinder(p, camera, xy_j, r_j, base_z, h_j)) return true;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
@@ -384,6 +421,14 @@ void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
           if (!ok) break;
           const double need = std::max(s.min_distance_m, radius[i] + radius[j] + 0.01);
           if ((cand - xy[j]).norm() < need) { ok = false; break; }
+          // Wholly in view also means no product stands between the camera and another.
+          const Vec3& cam = s.cameras[0].position;
+          const double z = layout.tray_top_z();
+          if (s.require_visible && (Hides(cam, xy[j], radius[j], height[j], cand, radius[i], height[i], z) ||
+                                    Hides(cam, cand, radius[i], height[i], xy[j], radius[j], height[j], z))) {
+            ok = false;
+            break;
+          }
         }
         if (ok) xy[i] = cand;
       }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace restock {
 
@@ -36,6 +37,21 @@ double WrapDeg(double a, double period) {
   return std::min(a, period - a);
 }
 
+// The rotations (signed axis permutations) that map a box of these extents onto itself; equal
+// extents within 1 mm count as equal.
+std::vector<Mat3> BoxSymmetries(const Vec3& size) {
+  std::vector<Mat3> out;
+  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+  for (const auto& p : perms)
+    for (int signs = 0; signs < 8; ++signs) {
+      Mat3 S = Mat3::Zero();
+      for (int r = 0; r < 3; ++r) S(r, p[r]) = (signs >> r) & 1 ? -1.0 : 1.0;
+      if (S.determinant() < 0 || S.isIdentity()) continue;
+      if (((S.cwiseAbs() * size) - size).cwiseAbs().maxCoeff() <= 0.001) out.push_back(S);
+    }
+  return out;
+}
+
 }  // namespace
 
 PoseError ComputePoseError(const ProductSpec& spec, const Pose& X_true, const Pose& X_est) {
@@ -52,12 +68,19 @@ PoseError ComputePoseError(const ProductSpec& spec, const Pose& X_true, const Po
   e.tilt_deg = std::acos(std::clamp(flips ? std::fabs(axis_dot) : axis_dot, -1.0, 1.0)) * 180.0 / M_PI;
   switch (spec.symmetry) {
     case Symmetry::kBox: {
-      // The box's symmetry group: identity and the half turns about its x, y and z axes.
-      double best = AngleDeg(R);
-      for (int axis = 0; axis < 3; ++axis)
-        best = std::min(best, AngleDeg(R * Eigen::AngleAxisd(M_PI, Vec3::Unit(axis)).toRotationMatrix()));
-      e.rot_deg = best;
-      e.yaw_deg = WrapDeg((Yaw(X_est.linear()) - Yaw(X_true.linear())) * 180.0 / M_PI, 180.0);
+      // The box's own symmetry group (half turns, and quarter turns about an axis whose two
+      // cross extents are equal): the estimate is judged as its nearest equivalent.
+      Mat3 nearest = X_est.linear();
+      e.rot_deg = AngleDeg(R);
+      for (const Mat3& S : BoxSymmetries(spec.bounds.sizes())) {
+        const double a = AngleDeg(R * S);
+        if (a < e.rot_deg) {
+          e.rot_deg = a;
+          nearest = X_est.linear() * S;
+        }
+      }
+      e.tilt_deg = std::acos(std::clamp(X_true.linear().col(2).dot(nearest.col(2)), -1.0, 1.0)) * 180.0 / M_PI;
+      e.yaw_deg = WrapDeg((Yaw(nearest) - Yaw(X_true.linear())) * 180.0 / M_PI, 180.0);
       break;
     }
     case Symmetry::kAxisymmetric:

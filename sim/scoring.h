@@ -26,7 +26,8 @@ struct PoseError {
   double yaw_deg = 0;        // the same about the vertical only (box: modulo 180 deg)
   double tilt_deg = 0;       // between the true and estimated upright axes (modulo symmetry)
 };
-/// Box: the 180-degree turns about the box axes are symmetries; axisymmetric: any turn about the
+/// Box: the rotations that map its extents onto themselves (half turns about its axes, quarter
+/// turns about an axis whose two cross extents are equal); axisymmetric: any turn about the
 /// axis (and upside down, for a plain cylinder); none: no symmetry.
 PoseError ComputePoseError(const ProductSpec& spec, const Pose& X_BO_true, const Pose& X_BO_est);
 

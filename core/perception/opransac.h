@@ -8,6 +8,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/StdVector>
 #include <memory>
 #include <optional>
 #include <string>
@@ -28,6 +29,9 @@ struct ClusterAlignment {
   int inliers = 0;
   int best_gamma = 0;
   Eigen::Matrix4f X_CM = Eigen::Matrix4f::Identity();        // model frame M in the cluster's frame C
+  // Distinct poses on this cluster, best first (X_CM among them), for a verification to choose
+  // from; empty when the implementation keeps only its best ("paper").
+  std::vector<Eigen::Matrix4f, Eigen::aligned_allocator<Eigen::Matrix4f>> alternatives;
 };
 
 /// What OPRANSAC decides for a model over all clusters of a scene.

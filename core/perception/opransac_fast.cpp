@@ -25,6 +25,13 @@ namespace {
 constexpr int kPatience = 3000;
 // Hypotheses are first scored on this many points; the full count runs only for promising ones.
 constexpr int kBailOutSample = 200;
+// Each run keeps its best few distinct poses (ours): on boxes the top count is often a pose slid
+// along a face or turned onto a similar one, and the verification can only pick what was kept.
+constexpr int kKeptPerRun = 3;
+constexpr int kKeptPerCluster = 6;
+// Two poses are distinct when the model's centre moves 10 mm or the rotation differs by 20 deg.
+constexpr float kDistinctMetres = 0.010f;
+constexpr float kDistinctRadians = 0.35f;
 
 // Cells within the inlier distance of some cluster point: scoring a point is one lookup.
 class DilatedGrid {
@@ -110,6 +117,123 @@ double Coverage(const pcl::KdTreeFLANN<pcl::PointXYZ>& model_tree, const Oriente
   return static_cast<double>(near) / cluster.size();
 }
 
+// One pose's exact equation-2 fitness after a re-fit to its inliers, and our score: how well the
+// model explains what the camera can see of it (inliers among the model points facing the
+// viewpoint) times how much of the cluster it explains.
+ClusterAlignment Evaluate(const DescribedCloud& model, const pcl::KdTreeFLANN<pcl::PointXYZ>& model_tree,
+                          const OrientedCloud& cluster, PairData& pair, Eigen::Isometry3f X, float radius,
+                          const std::optional<Eigen::Vector3f>& viewpoint) {
+  const auto& sp = model.cloud.points;
+  const size_t n = sp.size();
+  auto inliers = ExactInliers(model.cloud, pair, X, radius);
+  if (inliers.size() >= 3) {
+    Eigen::Matrix3Xf S(3, inliers.size()), T(3, inliers.size());
+    for (size_t k = 0; k < inliers.size(); ++k) {
+      S.col(k) = sp[inliers[k].first];
+      T.col(k) = cluster.points[inliers[k].second];
+    }
+    const Eigen::Isometry3f refit = Kabsch(S, T);
+    auto refit_inliers = ExactInliers(model.cloud, pair, refit, radius);
+    if (refit_inliers.size() > inliers.size()) {
+      X = refit;
+      inliers = std::move(refit_inliers);
+    }
+  }
+  ClusterAlignment a;
+  a.inliers = static_cast<int>(inliers.size());
+  a.fitness = static_cast<double>(inliers.size()) / n;
+  std::vector<char> inlier(n, 0);
+  for (const auto& pr : inliers) inlier[pr.first] = 1;
+  size_t visible = 0, visible_in = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3f p = X * sp[i];
+    const bool faces = !viewpoint || (X.linear() * model.cloud.normals[i]).dot(*viewpoint - p) > 0;
+    visible += faces;
+    visible_in += faces && inlier[i];
+  }
+  a.visible_fitness = visible ? static_cast<double>(visible_in) / visible : 0.0;
+  a.coverage = Coverage(model_tree, cluster, X, radius);
+  a.score = a.visible_fitness * a.coverage;
+  a.X_CM = X.matrix();
+  return a;
+}
+
+bool SamePose(const Eigen::Isometry3f& a, const Eigen::Isometry3f& b, const Eigen::Vector3f& centre) {
+  return (a * centre - b * centre).norm() < kDistinctMetres &&
+         Eigen::AngleAxisf(a.linear().transpose() * b.linear()).angle() < kDistinctRadians;
+}
+
+// The best few mutually distinct poses by score, best first: a new pose replaces a worse one it
+// duplicates, and is dropped when a better duplicate is already kept.
+struct TopPoses {
+  std::vector<std::pair<double, Eigen::Isometry3f>> kept;
+  void Offer(double count, const Eigen::Isometry3f& X, const Eigen::Vector3f& centre, int capacity) {
+    for (auto& k : kept)
+      if (SamePose(k.second, X, centre)) {
+        if (count > k.first) k = {count, X};
+        Sort();
+        return;
+      }
+    if (static_cast<int>(kept.size()) < capacity) kept.emplace_back(count, X);
+    else if (count > kept.back().first) kept.back() = {count, X};
+    Sort();
+  }
+  double Best() const { return kept.empty() ? 0.0 : kept.front().first; }
+
+ private:
+  void Sort() {
+    std::stable_sort(kept.begin(), kept.end(), [](const auto& x, const auto& y) { return x.first > y.first; });
+  }
+};
+
+// Scores a hypothesis as the final choice does (ours): the visible fitness (inliers among the
+// model points facing the viewpoint, on the cluster's dilated grid) times the coverage (cluster
+// points near the model, on the model's dilated grid). A pose whose visible fitness over a fixed
+// random sample already falls short of the best score, or of the inlier fraction, is dropped
+// before the full count: the coverage can only lower it.
+class HypothesisScorer {
+ public:
+  HypothesisScorer(const OrientedCloud& model, float radius, const std::optional<Eigen::Vector3f>& viewpoint,
+                   double inlier_fraction, uint64_t seed)
+      : model_(model), model_grid_(model.points, radius), viewpoint_(viewpoint), inlier_fraction_(inlier_fraction) {
+    order_.resize(model.size());
+    for (size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
+    std::mt19937_64 shuffle(seed ^ 0x5bd1e995ull);
+    for (size_t i = order_.size() - 1; i > 0; --i)
+      std::swap(order_[i], order_[static_cast<size_t>(UnitFromBits(shuffle()) * (i + 1))]);
+    sample_ = std::min(kBailOutSample, static_cast<int>(order_.size()));
+  }
+
+  // 0 when the pose is dropped.
+  double Score(const Eigen::Isometry3f& X, const PairData& pair, const std::vector<Eigen::Vector3f>& cluster,
+               double best) const {
+    int visible = 0, hits = 0;
+    const double floor = std::max(0.8 * best, inlier_fraction_);
+    for (size_t k = 0; k < order_.size(); ++k) {
+      if (static_cast<int>(k) == sample_ && (visible == 0 || static_cast<double>(hits) / visible < floor)) return 0;
+      const int i = order_[k];
+      const Eigen::Vector3f p = X * model_.points[i];
+      if (viewpoint_ && (X.linear() * model_.normals[i]).dot(*viewpoint_ - p) <= 0) continue;
+      ++visible;
+      hits += pair.grid->Hit(p);
+    }
+    const double visible_fitness = visible ? static_cast<double>(hits) / visible : 0.0;
+    if (visible_fitness < floor) return 0;
+    const Eigen::Isometry3f X_inv = X.inverse();
+    size_t covered = 0;
+    for (const auto& q : cluster) covered += model_grid_.Hit(X_inv * q);
+    return visible_fitness * static_cast<double>(covered) / cluster.size();
+  }
+
+ private:
+  const OrientedCloud& model_;
+  DilatedGrid model_grid_;
+  std::optional<Eigen::Vector3f> viewpoint_;
+  double inlier_fraction_;
+  std::vector<int> order_;
+  int sample_ = 0;
+};
+
 class FastOpransac final : public Opransac {
  public:
   std::string Name() const override { return "fast"; }
@@ -160,16 +284,13 @@ class FastOpransac final : public Opransac {
     pcl::KdTreeFLANN<pcl::PointXYZ> model_tree;
     model_tree.setInputCloud(model_points);
 
-    // A fixed random order of model points: the bail-out sample is its prefix.
-    std::vector<int> order(n);
-    for (size_t i = 0; i < n; ++i) order[i] = static_cast<int>(i);
-    std::mt19937_64 shuffle_rng(c.seed ^ 0x5bd1e995ull);
-    for (size_t i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<size_t>(UnitFromBits(shuffle_rng()) * (i + 1))]);
-    const int sample = std::min<int>(kBailOutSample, static_cast<int>(n));
+    const HypothesisScorer scorer(model.cloud, radius, viewpoint, c.inlier_fraction, c.seed);
 
     // Every (cluster, gamma) run is a task with its own stream.
     const int tasks = static_cast<int>(clusters.size()) * c.gamma_steps;
-    std::vector<ClusterAlignment> runs(tasks);
+    std::vector<std::vector<ClusterAlignment>> runs(tasks);
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+    for (const auto& p : model.cloud.points) centre += p / static_cast<float>(n);
 #pragma omp parallel for schedule(dynamic)
     for (int task = 0; task < tasks; ++task) {
       const int j = task / c.gamma_steps, step = task % c.gamma_steps;
@@ -179,9 +300,8 @@ class FastOpransac final : public Opransac {
       std::mt19937_64 rng(c.seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(task) * 0xbf58476d1ce4e5b9ull + 1);
       const auto& tp = clusters[j].cloud.points;
       const auto& sp = model.cloud.points;
-      int best = -1, since_best = 0;
-      Eigen::Isometry3f best_X = Eigen::Isometry3f::Identity();
-      const double min_inliers = c.inlier_fraction * n;
+      int since_best = 0;
+      TopPoses top;
       for (int it = 0; it < c.max_iterations && since_best < kPatience; ++it, ++since_best) {
         int si[3], ti[3];
         for (int k = 0; k < 3; ++k) {
@@ -203,60 +323,36 @@ class FastOpransac final : public Opransac {
           T.col(k) = tp[ti[k]];
         }
         const Eigen::Isometry3f X = Kabsch(S, T);
-        // Score on the bail-out sample first; finish only if it may beat the best.
-        int hits = 0;
-        for (int k = 0; k < sample; ++k) hits += pair.grid->Hit(X * sp[order[k]]);
-        const double projected = static_cast<double>(hits) * n / sample;
-        if (projected < 0.8 * std::max<double>(best, min_inliers)) continue;
-        for (size_t k = sample; k < n; ++k) hits += pair.grid->Hit(X * sp[order[k]]);
-        if (hits > best) {
-          best = hits;
-          best_X = X;
-          since_best = 0;
-        }
+        const double score = scorer.Score(X, pair, clusters[j].cloud.points, top.Best());
+        if (score <= 0) continue;
+        if (score > top.Best()) since_best = 0;
+        top.Offer(score, X, centre, kKeptPerRun);
       }
-      if (best < min_inliers) continue;  // no hypothesis reached the inlier fraction: fitness 0
-      // Exact score (equation 2), then re-fit to all inliers and keep the better of the two.
-      auto inliers = ExactInliers(model.cloud, pair, best_X, radius);
-      if (inliers.size() >= 3) {
-        Eigen::Matrix3Xf S(3, inliers.size()), T(3, inliers.size());
-        for (size_t k = 0; k < inliers.size(); ++k) {
-          S.col(k) = sp[inliers[k].first];
-          T.col(k) = tp[inliers[k].second];
-        }
-        const Eigen::Isometry3f refit = Kabsch(S, T);
-        auto refit_inliers = ExactInliers(model.cloud, pair, refit, radius);
-        if (refit_inliers.size() > inliers.size()) {
-          best_X = refit;
-          inliers = std::move(refit_inliers);
-        }
+      for (const auto& kept : top.kept) {
+        ClusterAlignment a = Evaluate(model, model_tree, clusters[j].cloud, pair, kept.second, radius, viewpoint);
+        if (a.visible_fitness < c.inlier_fraction) continue;
+        a.best_gamma = gamma;
+        runs[task].push_back(a);
       }
-      if (inliers.size() < min_inliers) continue;
-      runs[task].fitness = static_cast<double>(inliers.size()) / n;
-      // Our score: how well the model explains what the camera can see of it (the inliers among
-      // the model points facing the viewpoint) times how much of the cluster it explains.
-      std::vector<char> inlier(n, 0);
-      for (const auto& pr : inliers) inlier[pr.first] = 1;
-      size_t visible = 0, visible_in = 0;
-      for (size_t i = 0; i < n; ++i) {
-        const Eigen::Vector3f p = best_X * sp[i];
-        const bool faces = !viewpoint || (best_X.linear() * model.cloud.normals[i]).dot(*viewpoint - p) > 0;
-        visible += faces;
-        visible_in += faces && inlier[i];
-      }
-      runs[task].visible_fitness = visible ? static_cast<double>(visible_in) / visible : 0.0;
-      runs[task].coverage = Coverage(model_tree, clusters[j].cloud, best_X, radius);
-      runs[task].score = runs[task].visible_fitness * runs[task].coverage;
-      runs[task].inliers = static_cast<int>(inliers.size());
-      runs[task].best_gamma = gamma;
-      runs[task].X_CM = best_X.matrix();
     }
 
-    // Reduce in index order (Algorithm 1, lines 18-21): the first best gamma wins a tie.
+    // Reduce in index order (Algorithm 1, lines 18-21): per cluster the best score wins, the first
+    // of equals; the next distinct poses are kept as its alternatives.
     std::vector<ClusterAlignment> per_cluster(clusters.size());
-    for (int task = 0; task < tasks; ++task) {
-      ClusterAlignment& best = per_cluster[task / c.gamma_steps];
-      if (runs[task].score > best.score) best = runs[task];
+    for (size_t j = 0; j < clusters.size(); ++j) {
+      std::vector<ClusterAlignment> all;
+      for (int step = 0; step < c.gamma_steps; ++step)
+        for (const auto& a : runs[j * c.gamma_steps + step]) all.push_back(a);
+      std::stable_sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.score > y.score; });
+      std::vector<Eigen::Isometry3f> chosen;
+      for (const auto& a : all) {
+        const Eigen::Isometry3f X(a.X_CM);
+        if (std::any_of(chosen.begin(), chosen.end(), [&](const auto& y) { return SamePose(X, y, centre); })) continue;
+        if (chosen.empty()) per_cluster[j] = a;
+        per_cluster[j].alternatives.push_back(a.X_CM);
+        chosen.push_back(X);
+        if (static_cast<int>(chosen.size()) == kKeptPerCluster) break;
+      }
     }
     return ChooseCluster(std::move(per_cluster), c.fitness_threshold);
   }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <optional>
 
 #include "core/perception/features.h"
 #include "core/perception/icp.h"
@@ -130,16 +131,33 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
     if (static_cast<int>(order.size()) > config.verify.candidates) order.resize(config.verify.candidates);
     IcpConfig quick = config.icp;
     quick.max_iterations = config.verify.icp_iterations;
+    // Every kept pose of every candidate is refined and scored independently (in parallel, so
+    // the result does not depend on the thread count), then the best per cluster is kept.
+    std::vector<std::pair<int, Eigen::Matrix4f>> jobs;
     for (int j : order) {
-      auto refined = RefineIcp(visible_side(a.per_cluster[j].X_CM), scene.described[j].cloud, a.per_cluster[j].X_CM, quick);
-      if (!refined.ok()) continue;
-      const AlignmentScore v = ScoreAlignment(model->cloud, scene.described[j].cloud, refined.value().X_CM, camera_B,
-                                              config.verify.radius_m);
-      a.per_cluster[j].X_CM = refined.value().X_CM;
-      a.per_cluster[j].visible_fitness = v.visible_fitness;
-      a.per_cluster[j].coverage = v.coverage;
-      a.per_cluster[j].score = v.score();
+      const auto& alt = a.per_cluster[j].alternatives;
+      if (alt.empty()) jobs.emplace_back(j, a.per_cluster[j].X_CM);
+      for (const auto& X : alt) jobs.emplace_back(j, X);
     }
+    std::vector<std::optional<ClusterAlignment>> refined(jobs.size());
+#pragma omp parallel for schedule(dynamic)
+    for (int k = 0; k < static_cast<int>(jobs.size()); ++k) {
+      const auto& [j, X0] = jobs[k];
+      auto icp = RefineIcp(visible_side(X0), scene.described[j].cloud, X0, quick);
+      if (!icp.ok()) continue;
+      const AlignmentScore v = ScoreAlignment(model->cloud, scene.described[j].cloud, icp.value().X_CM, camera_B,
+                                              config.verify.radius_m);
+      ClusterAlignment c = a.per_cluster[j];
+      c.X_CM = icp.value().X_CM;
+      c.visible_fitness = v.visible_fitness;
+      c.coverage = v.coverage;
+      c.score = v.score();
+      refined[k] = c;
+    }
+    std::vector<ClusterAlignment> best(a.per_cluster.size());
+    for (size_t k = 0; k < jobs.size(); ++k)
+      if (refined[k] && refined[k]->score > best[jobs[k].first].score) best[jobs[k].first] = *refined[k];
+    for (int j : order) a.per_cluster[j] = best[j];
     for (size_t j = 0; j < a.per_cluster.size(); ++j)
       if (std::find(order.begin(), order.end(), static_cast<int>(j)) == order.end()) a.per_cluster[j].score = 0;
     a = ChooseCluster(std::move(a.per_cluster), config.opransac.fitness_threshold);

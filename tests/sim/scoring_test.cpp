@@ -37,6 +37,21 @@ TEST(ScoringTest, ABoxTurnedOverIsTheSameBox) {
   EXPECT_NEAR(ComputePoseError(f, X, Turn(X, Vec3::UnitZ(), M_PI / 2, c)).rot_deg, 90, 1e-4);
 }
 
+TEST(ScoringTest, ABoxWithASquareSectionHasQuarterTurns) {
+  // J is 90 x 70 x 70 mm: a quarter turn about its x axis maps it onto itself, not about z.
+  const ProductSpec j = Spec(2, "J");
+  const Pose X = PoseFromXyzYaw(Vec3(0.5, -0.1, -0.15), -0.7);
+  const Vec3 c = j.bounds.center();
+  const PoseError about_x = ComputePoseError(j, X, Turn(X, Vec3::UnitX(), M_PI / 2, c));
+  EXPECT_NEAR(about_x.rot_deg, 0, 1e-4);
+  EXPECT_NEAR(about_x.tilt_deg, 0, 1e-4);
+  EXPECT_NEAR(about_x.yaw_deg, 0, 1e-4);
+  EXPECT_NEAR(ComputePoseError(j, X, Turn(X, Vec3::UnitZ(), M_PI / 2, c)).rot_deg, 90, 1e-4);
+  // 3 degrees off that symmetry is 3 degrees of error.
+  const Pose off = Turn(Turn(X, Vec3::UnitX(), M_PI / 2, c), Vec3::UnitZ(), 3 * M_PI / 180, c);
+  EXPECT_NEAR(ComputePoseError(j, X, off).rot_deg, 3, 1e-3);
+}
+
 TEST(ScoringTest, ACanTurnedAboutItsAxisIsTheSameCan) {
   const ProductSpec k = Spec(2, "K");
   const Pose X = PoseFromXyzYaw(Vec3(0.4, -0.2, -0.15), 1.0);
