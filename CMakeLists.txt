@@ -54,7 +54,8 @@ enable_testing()
 include(GoogleTest)
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS tests/core/*_test.cpp)
 add_executable(core_tests ${CORE_TESTS})
-target_link_libraries(core_tests PRIVATE restock_core GTest::gtest_main)
+target_link_libraries(core_tests PRIVATE restock_core GTest::gtest_main ${PCL_LIBRARIES})
+target_include_directories(core_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})  # grid_search_test compares with PCL
 target_compile_definitions(core_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 

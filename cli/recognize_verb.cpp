@@ -118,8 +118,14 @@ void WriteResult(const RecognizeOptions& opt, const Recognition& r, const SceneS
                  {"describe_clusters", times.describe_clusters}, {"opransac", times.opransac},
                  {"verify", times.verify}, {"icp", times.icp}, {"total", times.total}};
   std::vector<double> row;
-  for (const auto& a : r.per_cluster) row.push_back(a.fitness);
+  nlohmann::json per_cluster = nlohmann::json::array();
+  for (const auto& a : r.per_cluster) {
+    row.push_back(a.fitness);
+    per_cluster.push_back({{"fitness", a.fitness}, {"score", a.score}, {"visible_fitness", a.visible_fitness},
+                           {"coverage", a.coverage}});
+  }
   j["fitness_per_cluster"] = row;
+  j["per_cluster"] = per_cluster;  // the model's row of the fitness matrix, with our score's terms
   j["icp_iterations"] = r.icp_iterations;
   std::filesystem::create_directories(opt.out);
   std::ofstream(std::filesystem::path(opt.out) / "result.json") << j.dump(2) << "\n";

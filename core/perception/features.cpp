@@ -4,8 +4,9 @@
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
 #include <pcl/surface/mls.h>
+
+#include "core/perception/grid_search.h"
 
 namespace restock {
 
@@ -22,7 +23,7 @@ Expected<OrientedCloud> SmoothMls(const OrientedCloud& input, const MlsConfig& c
   for (size_t i = 0; i < input.size(); ++i) (*cloud)[i].getVector3fMap() = input.points[i];
   pcl::MovingLeastSquares<pcl::PointXYZ, pcl::PointNormal> mls;
   mls.setInputCloud(cloud);
-  mls.setSearchMethod(pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+  mls.setSearchMethod(MakeGridSearch<pcl::PointXYZ>(static_cast<float>(c.search_radius_m)));
   mls.setSearchRadius(c.search_radius_m);
   mls.setPolynomialOrder(c.polynomial_order);
   mls.setComputeNormals(true);
@@ -89,7 +90,7 @@ Expected<DescribedCloud> DescribeFpfh(const OrientedCloud& input, const FpfhConf
   pcl::FPFHEstimationOMP<pcl::PointNormal, pcl::PointNormal, pcl::FPFHSignature33> fpfh;
   fpfh.setInputCloud(cloud);
   fpfh.setInputNormals(cloud);
-  fpfh.setSearchMethod(pcl::make_shared<pcl::search::KdTree<pcl::PointNormal>>());
+  fpfh.setSearchMethod(MakeGridSearch<pcl::PointNormal>(static_cast<float>(c.feature_radius_m / 2)));
   fpfh.setRadiusSearch(c.feature_radius_m);
   pcl::PointCloud<pcl::FPFHSignature33> features;
   fpfh.compute(features);

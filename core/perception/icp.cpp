@@ -2,10 +2,11 @@
 #include "core/perception/icp.h"
 
 #include <pcl/point_types.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/icp.h>
 
 #include <cmath>
+
+#include "core/perception/grid_search.h"
 
 namespace restock {
 namespace {
@@ -32,6 +33,7 @@ Expected<IcpResult> RefineIcp(const OrientedCloud& model, const OrientedCloud& c
   CountingIcp icp;
   icp.setInputSource(source);
   icp.setInputTarget(target);
+  icp.setSearchMethodTarget(MakeGridSearch<pcl::PointXYZ>(static_cast<float>(c.max_correspondence_m)));
   icp.setMaxCorrespondenceDistance(c.max_correspondence_m);
   icp.setRANSACOutlierRejectionThreshold(c.outlier_threshold_m);
   icp.setMaximumIterations(c.max_iterations);
@@ -60,20 +62,20 @@ AlignmentScore ScoreAlignment(const OrientedCloud& model, const OrientedCloud& c
   const Eigen::Isometry3f X(X_CM);
   const auto placed = cloud(model.points, X);
   const auto target = cloud(cluster.points, Eigen::Isometry3f::Identity());
-  pcl::KdTreeFLANN<pcl::PointXYZ> model_tree, cluster_tree;
-  model_tree.setInputCloud(placed);
-  cluster_tree.setInputCloud(target);
-  const float r2 = static_cast<float>(radius * radius);
-  std::vector<int> idx(1);
-  std::vector<float> d2(1);
+  const float r = static_cast<float>(radius);
+  GridSearch<pcl::PointXYZ> model_grid(r), cluster_grid(r);
+  model_grid.setInputCloud(placed);
+  cluster_grid.setInputCloud(target);
+  int idx = 0;
+  float d2 = 0;
   size_t visible = 0, visible_in = 0, covered = 0;
   for (size_t i = 0; i < placed->size(); ++i) {
     const Eigen::Vector3f p = (*placed)[i].getVector3fMap();
-    if (i < model.normals.size() && (X.linear() * model.normals[i]).dot(viewpoint - p) <= 0) continue;
+    if (i < model.normals.size() && !SeenFrom(viewpoint, p, X.linear() * model.normals[i])) continue;
     ++visible;
-    visible_in += cluster_tree.nearestKSearch((*placed)[i], 1, idx, d2) == 1 && d2[0] <= r2;
+    visible_in += cluster_grid.Nearest(p, r, idx, d2);
   }
-  for (const auto& q : *target) covered += model_tree.nearestKSearch(q, 1, idx, d2) == 1 && d2[0] <= r2;
+  for (const auto& q : *target) covered += model_grid.Nearest(q.getVector3fMap(), r, idx, d2);
   s.visible_fitness = visible ? static_cast<double>(visible_in) / visible : 0.0;
   s.coverage = static_cast<double>(covered) / target->size();
   return s;

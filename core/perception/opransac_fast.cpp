@@ -7,22 +7,25 @@
 //  - hypotheses are scored on a dilated occupancy grid of the cluster (one lookup per point) with
 //    a bail-out once they cannot beat the best, and a run stops when it has not improved for a
 //    while; the winner is then scored exactly (k-d tree, equation 2) and re-fitted to its inliers.
-#include <pcl/kdtree/kdtree_flann.h>
+#include <flann/flann.hpp>
 #include <pcl/point_types.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <tuple>
 
 #include "core/geometry/mesh.h"
+#include "core/perception/grid_search.h"
 #include "core/perception/opransac.h"
 
 namespace restock {
 namespace {
 
 // A run stops after this many hypotheses without a better one (ours).
-constexpr int kPatience = 3000;
+constexpr int kPatience = 500;
+constexpr size_t kFpfhBins = std::tuple_size<Fpfh>::value;
 // Hypotheses are first scored on this many points; the full count runs only for promising ones.
 constexpr int kBailOutSample = 200;
 // Each run keeps its best few distinct poses (ours): on boxes the top count is often a pose slid
@@ -74,9 +77,10 @@ class DilatedGrid {
 };
 
 struct PairData {
-  std::vector<std::vector<int>> nearest;  // per model point: target indices, nearest feature first
+  std::vector<int> nearest;  // per cluster point, gamma_max model indices, nearest feature first
+  int k = 0;                 // entries per cluster point
   std::unique_ptr<DilatedGrid> grid;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;   // exact scoring
+  std::unique_ptr<GridSearch<pcl::PointXYZ>> nearest_point;  // exact scoring
   pcl::PointCloud<pcl::PointXYZ>::Ptr target;
 };
 
@@ -90,37 +94,29 @@ Eigen::Isometry3f Kabsch(const Eigen::Matrix3Xf& src, const Eigen::Matrix3Xf& ds
 std::vector<std::pair<int, int>> ExactInliers(const OrientedCloud& model, PairData& pair, const Eigen::Isometry3f& X,
                                               float radius) {
   std::vector<std::pair<int, int>> out;
-  std::vector<int> idx(1);
-  std::vector<float> d2(1);
-  for (size_t i = 0; i < model.size(); ++i) {
-    pcl::PointXYZ q;
-    q.getVector3fMap() = X * model.points[i];
-    if (pair.tree.nearestKSearch(q, 1, idx, d2) == 1 && d2[0] <= radius * radius)
-      out.emplace_back(static_cast<int>(i), idx[0]);
-  }
+  int idx = 0;
+  float d2 = 0;
+  for (size_t i = 0; i < model.size(); ++i)
+    if (pair.nearest_point->Nearest(X * model.points[i], radius, idx, d2)) out.emplace_back(static_cast<int>(i), idx);
   return out;
 }
 
 // Fraction of the cluster's points within `radius` of the model placed at X_CM.
-double Coverage(const pcl::KdTreeFLANN<pcl::PointXYZ>& model_tree, const OrientedCloud& cluster,
+double Coverage(const GridSearch<pcl::PointXYZ>& model_points, const OrientedCloud& cluster,
                 const Eigen::Isometry3f& X_CM, float radius) {
   if (cluster.size() == 0) return 0;
   const Eigen::Isometry3f X_MC = X_CM.inverse();
-  std::vector<int> idx(1);
-  std::vector<float> d2(1);
+  int idx = 0;
+  float d2 = 0;
   size_t near = 0;
-  for (const auto& p : cluster.points) {
-    pcl::PointXYZ q;
-    q.getVector3fMap() = X_MC * p;
-    near += model_tree.nearestKSearch(q, 1, idx, d2) == 1 && d2[0] <= radius * radius;
-  }
+  for (const auto& p : cluster.points) near += model_points.Nearest(X_MC * p, radius, idx, d2);
   return static_cast<double>(near) / cluster.size();
 }
 
 // One pose's exact equation-2 fitness after a re-fit to its inliers, and our score: how well the
 // model explains what the camera can see of it (inliers among the model points facing the
 // viewpoint) times how much of the cluster it explains.
-ClusterAlignment Evaluate(const DescribedCloud& model, const pcl::KdTreeFLANN<pcl::PointXYZ>& model_tree,
+ClusterAlignment Evaluate(const DescribedCloud& model, const GridSearch<pcl::PointXYZ>& model_grid,
                           const OrientedCloud& cluster, PairData& pair, Eigen::Isometry3f X, float radius,
                           const std::optional<Eigen::Vector3f>& viewpoint) {
   const auto& sp = model.cloud.points;
@@ -147,12 +143,12 @@ ClusterAlignment Evaluate(const DescribedCloud& model, const pcl::KdTreeFLANN<pc
   size_t visible = 0, visible_in = 0;
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3f p = X * sp[i];
-    const bool faces = !viewpoint || (X.linear() * model.cloud.normals[i]).dot(*viewpoint - p) > 0;
+    const bool faces = !viewpoint || SeenFrom(*viewpoint, p, X.linear() * model.cloud.normals[i]);
     visible += faces;
     visible_in += faces && inlier[i];
   }
   a.visible_fitness = visible ? static_cast<double>(visible_in) / visible : 0.0;
-  a.coverage = Coverage(model_tree, cluster, X, radius);
+  a.coverage = Coverage(model_grid, cluster, X, radius);
   a.score = a.visible_fitness * a.coverage;
   a.X_CM = X.matrix();
   return a;
@@ -213,7 +209,7 @@ class HypothesisScorer {
       if (static_cast<int>(k) == sample_ && (visible == 0 || static_cast<double>(hits) / visible < floor)) return 0;
       const int i = order_[k];
       const Eigen::Vector3f p = X * model_.points[i];
-      if (viewpoint_ && (X.linear() * model_.normals[i]).dot(*viewpoint_ - p) <= 0) continue;
+      if (viewpoint_ && !SeenFrom(*viewpoint_, p, X.linear() * model_.normals[i])) continue;
       ++visible;
       hits += pair.grid->Hit(p);
     }
@@ -251,38 +247,44 @@ class FastOpransac final : public Opransac {
     const float radius = static_cast<float>(c.inlier_distance_m);
 
     // Correspondences once per model-cluster pair, reused across the gamma sweep.
+    std::vector<float> model_features(n * kFpfhBins);
+    for (size_t i = 0; i < n; ++i) std::copy(model.features[i].begin(), model.features[i].end(), &model_features[i * kFpfhBins]);
+    flann::Index<flann::L2_Simple<float>> feature_index(flann::Matrix<float>(model_features.data(), n, kFpfhBins),
+                                                        flann::KDTreeSingleIndexParams(15));
+    feature_index.buildIndex();
     std::vector<PairData> pairs(clusters.size());
 #pragma omp parallel for schedule(dynamic)
     for (int j = 0; j < static_cast<int>(clusters.size()); ++j) {
       const DescribedCloud& t = clusters[j];
       if (t.cloud.size() < static_cast<size_t>(c.num_samples)) continue;
-      auto features = pcl::make_shared<pcl::PointCloud<pcl::FPFHSignature33>>();
-      features->resize(t.features.size());
-      for (size_t k = 0; k < t.features.size(); ++k)
-        std::copy(t.features[k].begin(), t.features[k].end(), (*features)[k].histogram);
-      pcl::KdTreeFLANN<pcl::FPFHSignature33> feature_tree;
-      feature_tree.setInputCloud(features);
-      const int k = std::min<int>(gamma_max, static_cast<int>(t.features.size()));
-      pairs[j].nearest.resize(n);
-      std::vector<float> d2;
-      for (size_t i = 0; i < n; ++i) {
-        pcl::FPFHSignature33 q;
-        std::copy(model.features[i].begin(), model.features[i].end(), q.histogram);
-        feature_tree.nearestKSearch(q, k, pairs[j].nearest[i], d2);
-      }
+      // One batch query (FLANN opens a thread team per call): every cluster point's nearest
+      // model features.
+      const size_t m = t.features.size();
+      const int k = std::min<int>(gamma_max, static_cast<int>(n));
+      std::vector<float> queries(m * kFpfhBins);
+      for (size_t i = 0; i < m; ++i) std::copy(t.features[i].begin(), t.features[i].end(), &queries[i * kFpfhBins]);
+      pairs[j].k = k;
+      pairs[j].nearest.resize(m * k);
+      std::vector<float> d2(m * k);
+      flann::Matrix<int> indices(pairs[j].nearest.data(), m, k);
+      flann::Matrix<float> distances(d2.data(), m, k);
+      flann::SearchParams params(-1, 0.0f, true);
+      params.cores = 1;
+      feature_index.knnSearch(flann::Matrix<float>(queries.data(), m, kFpfhBins), indices, distances, k, params);
       pairs[j].grid = std::make_unique<DilatedGrid>(t.cloud.points, radius);
       pairs[j].target = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
       pairs[j].target->resize(t.cloud.size());
       for (size_t k2 = 0; k2 < t.cloud.size(); ++k2) (*pairs[j].target)[k2].getVector3fMap() = t.cloud.points[k2];
-      pairs[j].tree.setInputCloud(pairs[j].target);
+      pairs[j].nearest_point = std::make_unique<GridSearch<pcl::PointXYZ>>(radius);
+      pairs[j].nearest_point->setInputCloud(pairs[j].target);
     }
 
     // The model's own k-d tree scores coverage: cluster points are moved into the model frame.
     auto model_points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     model_points->resize(n);
     for (size_t i = 0; i < n; ++i) (*model_points)[i].getVector3fMap() = model.cloud.points[i];
-    pcl::KdTreeFLANN<pcl::PointXYZ> model_tree;
-    model_tree.setInputCloud(model_points);
+    GridSearch<pcl::PointXYZ> model_grid(radius);
+    model_grid.setInputCloud(model_points);
 
     const HypothesisScorer scorer(model.cloud, radius, viewpoint, c.inlier_fraction, c.seed);
 
@@ -296,27 +298,46 @@ class FastOpransac final : public Opransac {
       const int j = task / c.gamma_steps, step = task % c.gamma_steps;
       PairData& pair = pairs[j];
       if (pair.nearest.empty()) continue;
-      const int gamma = std::min<int>(c.gamma0 + step * c.delta_gamma, static_cast<int>(pair.nearest[0].size()));
+      const int gamma = std::min(c.gamma0 + step * c.delta_gamma, pair.k);
       std::mt19937_64 rng(c.seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(task) * 0xbf58476d1ce4e5b9ull + 1);
       const auto& tp = clusters[j].cloud.points;
       const auto& sp = model.cloud.points;
       int since_best = 0;
       TopPoses top;
-      for (int it = 0; it < c.max_iterations && since_best < kPatience; ++it, ++since_best) {
+      const float min_edge = 2 * radius;  // shorter triangles fix the rotation poorly
+      auto agree = [&](float ls, float lt) { return std::min(ls, lt) >= c.similarity_threshold * std::max(ls, lt); };
+      auto candidate = [&](int t, int g) { return pair.nearest[static_cast<size_t>(t) * pair.k + g]; };
+      std::vector<int> valid;
+      valid.reserve(gamma);
+      for (int it = 0; it < c.max_iterations && since_best < kPatience; ++it) {
+        // Samples are drawn from the cluster (every cluster point is a view of the product; a
+        // model point may be hidden), each paired with one of its gamma nearest model features.
+        // The prerejection (PCL's: the triangles' edges agree within the similarity) is applied
+        // while pairing: the second and third model points are drawn among the candidates that
+        // pass it, so no hypothesis is built only to be rejected.
         int si[3], ti[3];
-        for (int k = 0; k < 3; ++k) {
-          si[k] = static_cast<int>(UnitFromBits(rng()) * n);
-          const auto& cand = pair.nearest[si[k]];
-          ti[k] = cand[static_cast<size_t>(UnitFromBits(rng()) * std::min<size_t>(gamma, cand.size()))];
+        for (int k = 0; k < 3; ++k) ti[k] = static_cast<int>(UnitFromBits(rng()) * tp.size());
+        const float lt01 = (tp[ti[0]] - tp[ti[1]]).norm(), lt12 = (tp[ti[1]] - tp[ti[2]]).norm(),
+                    lt20 = (tp[ti[2]] - tp[ti[0]]).norm();
+        if (std::min({lt01, lt12, lt20}) < min_edge) continue;
+        si[0] = candidate(ti[0], static_cast<int>(UnitFromBits(rng()) * gamma));
+        valid.clear();
+        for (int g = 0; g < gamma; ++g) {
+          const int s1 = candidate(ti[1], g);
+          if (s1 != si[0] && agree((sp[s1] - sp[si[0]]).norm(), lt01)) valid.push_back(s1);
         }
-        if (si[0] == si[1] || si[0] == si[2] || si[1] == si[2]) continue;
-        // Prerejection (as PCL's): the two triangles' edges must agree within the similarity.
-        bool similar = true;
-        for (int k = 0; k < 3 && similar; ++k) {
-          const float ls = (sp[si[k]] - sp[si[(k + 1) % 3]]).norm(), lt = (tp[ti[k]] - tp[ti[(k + 1) % 3]]).norm();
-          similar = std::min(ls, lt) >= c.similarity_threshold * std::max(ls, lt) && ls > 1e-4f;
+        if (valid.empty()) continue;
+        si[1] = valid[static_cast<size_t>(UnitFromBits(rng()) * valid.size())];
+        valid.clear();
+        for (int g = 0; g < gamma; ++g) {
+          const int s2 = candidate(ti[2], g);
+          if (s2 != si[0] && s2 != si[1] && agree((sp[s2] - sp[si[1]]).norm(), lt12) &&
+              agree((sp[s2] - sp[si[0]]).norm(), lt20))
+            valid.push_back(s2);
         }
-        if (!similar) continue;
+        if (valid.empty()) continue;
+        si[2] = valid[static_cast<size_t>(UnitFromBits(rng()) * valid.size())];
+        ++since_best;
         Eigen::Matrix3Xf S(3, 3), T(3, 3);
         for (int k = 0; k < 3; ++k) {
           S.col(k) = sp[si[k]];
@@ -329,7 +350,7 @@ class FastOpransac final : public Opransac {
         top.Offer(score, X, centre, kKeptPerRun);
       }
       for (const auto& kept : top.kept) {
-        ClusterAlignment a = Evaluate(model, model_tree, clusters[j].cloud, pair, kept.second, radius, viewpoint);
+        ClusterAlignment a = Evaluate(model, model_grid, clusters[j].cloud, pair, kept.second, radius, viewpoint);
         if (a.visible_fitness < c.inlier_fraction) continue;
         a.best_gamma = gamma;
         runs[task].push_back(a);

@@ -24,4 +24,12 @@ struct DescribedCloud {
   std::vector<Fpfh> features;  // (cloud.size()), set by the FPFH stage
 };
 
+/// True when a camera at `viewpoint` sees the surface at `point` with outward `normal` well
+/// enough to sample it: within 72.5 deg of head-on (ours). Grazing faces yield few depth points,
+/// so scores neither require nor credit them.
+inline bool SeenFrom(const Eigen::Vector3f& viewpoint, const Eigen::Vector3f& point, const Eigen::Vector3f& normal) {
+  const Eigen::Vector3f ray = viewpoint - point;
+  return normal.dot(ray) > 0.3f * ray.norm() * normal.norm();
+}
+
 }  // namespace restock

@@ -41,12 +41,13 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
   if (root.Has("plane")) {
     const Field f = root["plane"];
     f.RequireKeysIn({"normal_k", "distance_threshold_m", "normal_distance_weight", "max_iterations",
-                     "above_plane_m"});
+                     "above_plane_m", "fit_leaf_m"});
     c.plane.normal_k = AtLeast(f, "normal_k", c.plane.normal_k, 3);
     c.plane.distance_threshold_m = Positive(f, "distance_threshold_m", c.plane.distance_threshold_m);
     c.plane.normal_distance_weight = CheckRange(f, f.Get("normal_distance_weight", c.plane.normal_distance_weight), 0, 1);
     c.plane.max_iterations = AtLeast(f, "max_iterations", c.plane.max_iterations, 1);
     c.plane.above_plane_m = Positive(f, "above_plane_m", c.plane.above_plane_m);
+    c.plane.fit_leaf_m = CheckRange(f, f.Get("fit_leaf_m", c.plane.fit_leaf_m), 0, 0.1);
   }
   if (root.Has("cluster")) {
     const Field f = root["cluster"];

@@ -25,6 +25,8 @@ struct PlaneConfig {
   double normal_distance_weight = 0.1;  // ours (PCL's usual value)
   int max_iterations = 1000;           // ours
   double above_plane_m = 0.006;        // ours: points closer to the plane are support, not product
+  double fit_leaf_m = 0.006;           // ours: normals and RANSAC on this grid (0: every point);
+                                       // every point is then classified by its distance
 };
 
 /// 3. Euclidean cluster extraction with the fixed distance threshold d_t.
@@ -76,7 +78,7 @@ struct IcpConfig {
 
 /// Verification of the best candidates after OPRANSAC (ours; used by methods that ask for it).
 struct VerifyConfig {
-  int candidates = 3;          // ours: clusters refined with ICP and rescored, best coarse scores first
+  int candidates = 5;          // ours: clusters refined with ICP and rescored, best coarse scores first
   double radius_m = 0.004;     // ours: a point is explained within 4 mm after ICP
   int icp_iterations = 30;     // ours: a short refinement is enough to rank candidates
 };

@@ -112,7 +112,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
     OrientedCloud visible;
     for (size_t i = 0; i < model->cloud.size(); ++i) {
       const Eigen::Vector3f p = X * model->cloud.points[i];
-      if ((X.linear() * model->cloud.normals[i]).dot(camera_B - p) > 0) {
+      if (SeenFrom(camera_B, p, X.linear() * model->cloud.normals[i])) {
         visible.points.push_back(model->cloud.points[i]);
         visible.normals.push_back(model->cloud.normals[i]);
       }

@@ -5,13 +5,14 @@
 #include <pcl/filters/extract_indices.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
 #include <pcl/segmentation/extract_clusters.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
 #include <algorithm>
 #include <cstdlib>
 #include <sstream>
+
+#include "core/perception/grid_search.h"
 
 namespace restock {
 namespace {
@@ -62,11 +63,23 @@ Expected<PlaneSegmentation> SegmentPlane(const Points& points, const PlaneConfig
     return MakeError(ErrorCode::kInvalidArgument, "plane segmentation: " + std::to_string(points.size()) +
                                                       " points are too few for normals from k = " +
                                                       std::to_string(c.normal_k) + " neighbours");
-  const auto cloud = ToPcl(points);
+  auto cloud = ToPcl(points);
+  // The plane is fitted on a coarser grid (the support is large and flat); all points are
+  // classified against it below.
+  if (c.fit_leaf_m > 0) {
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setInputCloud(cloud);
+    const float leaf = static_cast<float>(c.fit_leaf_m);
+    grid.setLeafSize(leaf, leaf, leaf);
+    auto thin = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    grid.filter(*thin);
+    if (thin->size() >= static_cast<size_t>(std::max(3, c.normal_k))) cloud = thin;
+  }
   auto normals = pcl::make_shared<pcl::PointCloud<pcl::Normal>>();
   pcl::NormalEstimationOMP<pcl::PointXYZ, pcl::Normal> ne;
   ne.setInputCloud(cloud);
-  ne.setSearchMethod(pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
+  // Cells about the radius that holds k neighbours at this density.
+  ne.setSearchMethod(MakeGridSearch<pcl::PointXYZ>(static_cast<float>(std::max(0.008, 2 * c.fit_leaf_m))));
   ne.setKSearch(c.normal_k);
   ne.compute(*normals);
 
@@ -102,7 +115,7 @@ Expected<std::vector<Points>> ExtractClusters(const Points& points, const Cluste
   if (points.empty())
     return MakeError(ErrorCode::kNotFound, "clustering: nothing stands on the support plane");
   const auto cloud = ToPcl(points);
-  auto tree = pcl::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
+  auto tree = MakeGridSearch<pcl::PointXYZ>(static_cast<float>(c.tolerance_m));
   tree->setInputCloud(cloud);
   std::vector<pcl::PointIndices> found;
   pcl::EuclideanClusterExtraction<pcl::PointXYZ> ece;
