@@ -1,5 +1,7 @@
 #include "sim/world.h"
 
+#include "sim/box_box_contacts.h"
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -35,6 +37,7 @@ mjModel* CompileXml(const std::string& xml, const std::string& dir) {
   const std::string path = dir + "/world.xml";
   { std::ofstream(path) << xml; }
   char error[1024] = "";
+  InstallBoxBoxGuard();
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof(error));
   if (!m) throw RestockError(MakeError(ErrorCode::kParseError, std::string("MuJoCo: ") + error));
   return m;

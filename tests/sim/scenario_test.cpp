@@ -5,6 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
+#include <mujoco/mujoco.h>
+
+#include "sim/ground_truth.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -42,6 +45,59 @@ TEST(ScenarioTest, PlacementKeepsTheMinimumDistanceAndTheTray) {
         EXPECT_GE((p - s.tray[j].X_BO->translation()).head<2>().norm(), s.min_distance_m - 1e-12);
     }
   }
+}
+
+// Bodies that first meet the lines of sight from the true tray camera to points on each tray
+// product's axis (at 0.2, 0.5 and 0.9 of its height), by MuJoCo's own ray cast.
+std::vector<std::vector<int>> FirstBodiesSeen(const World& w) {
+  const mjModel* m = w.model();
+  const mjData* d = w.data();
+  const int cam = w.ids().camera[0];
+  const Vec3 eye(d->cam_xpos[3 * cam], d->cam_xpos[3 * cam + 1], d->cam_xpos[3 * cam + 2]);
+  const auto truths = TrueProductPoses(w);
+  std::vector<std::vector<int>> seen(w.scenario().tray.size());
+  for (size_t i = 0; i < seen.size(); ++i) {
+    const double h = SpecOf(w.scenario().tray[i], w.scenario().catalogs).bounds.max().z();
+    for (double f : {0.2, 0.5, 0.9}) {
+      const Vec3 dir = (truths[i].X_BO * Vec3(0, 0, f * h) - eye).normalized();
+      int geom = -1;
+      mj_ray(m, d, eye.data(), dir.data(), nullptr, 1, -1, &geom);
+      seen[i].push_back(geom < 0 ? -1 : m->geom_bodyid[geom]);
+    }
+  }
+  return seen;
+}
+
+std::unique_ptr<World> SceneWorld(const std::string& file, uint64_t seed) {
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario s = LoadScenario(std::string(RESTOCK_SOURCE_DIR) + "/scenes/" + file, paths.assets_dir);
+  OverrideSeed(s, seed);
+  auto w = World::Build(std::move(s), paths);
+  w->Reset();
+  return w;
+}
+
+TEST(ScenarioTest, RequireVisibleLeavesNoProductHiddenBehindAnother) {
+  for (const char* file : {"bench_set1.yaml", "bench_set2.yaml"})
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto w = SceneWorld(file, seed);
+      const auto seen = FirstBodiesSeen(*w);
+      for (size_t i = 0; i < seen.size(); ++i)
+        for (int body : seen[i])
+          EXPECT_EQ(body, w->ids().products[i].body) << file << " seed " << seed << ": a line of sight to "
+                                                     << w->ids().products[i].instance << " meets body " << body;
+    }
+  // The check can fail: a tall box between the camera and a small one hides it.
+  const auto path = (std::filesystem::temp_directory_path() / "restock_hidden.yaml").string();
+  std::ofstream(path) << "name: hidden\nseed: 1\nobject_set: 2\n"
+                         "tray:\n  products: [{label: G, xy: [0.35, 0.0]}, {label: C, xy: [0.62, 0.0], yaw_deg: 90}]\n"
+                         "  require_visible: false\n"
+                         "cameras:\n  tray: {position: [1.05, 0.0, 0.30], look_at: [0.45, 0.0, -0.15]}\n";
+  const WorldPaths paths = DefaultWorldPaths();
+  auto hidden = World::Build(LoadScenario(path, paths.assets_dir), paths);
+  hidden->Reset();
+  const auto seen = FirstBodiesSeen(*hidden);
+  for (int body : seen[0]) EXPECT_EQ(body, hidden->ids().products[1].body);
 }
 
 TEST(ScenarioTest, SameSeedGivesBitwiseIdenticalPhysics) {
