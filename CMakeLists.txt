@@ -24,6 +24,8 @@ find_package(PCL 1.13 REQUIRED COMPONENTS common io kdtree search features filte
 find_package(GTest REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_package(NLopt REQUIRED)         # SLSQP for the IK
+find_package(orocos_kdl REQUIRED)    # only the IK benchmark's baseline
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -32,7 +34,7 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(restock_core STATIC ${CORE_SOURCES})
 target_include_directories(restock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} /usr/include/stb)
-target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE ${PCL_LIBRARIES})
+target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE ${PCL_LIBRARIES} ${NLOPT_LIBRARIES})
 
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
@@ -48,6 +50,9 @@ target_link_libraries(restock PRIVATE restock_sim nlohmann_json::nlohmann_json C
 # ---- benchmarks (print measured tables) ----
 add_executable(bench_world bench/bench_world.cpp)
 target_link_libraries(bench_world PRIVATE restock_sim)
+add_executable(bench_ik bench/bench_ik.cpp)
+target_link_libraries(bench_ik PRIVATE restock_sim ${orocos_kdl_LIBRARIES})
+target_include_directories(bench_ik SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 
 # ---- tests: one executable per folder, each file mirrors a module ----
 enable_testing()

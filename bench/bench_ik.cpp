@@ -1,0 +1,130 @@
+// Prints the IK solve rate and time on random reachable poses of the SIA5F's TCP: ours (Trac-IK
+// style, core/kinematics/inverse_kinematics.h) against plain KDL (ChainIkSolverPos_NR_JL) on the
+// same poses, both from the middle of the joint ranges, as Trac-IK's own benchmark does.
+//   bench_ik [--poses N] [--seed S]
+#include <kdl/chain.hpp>
+#include <kdl/chainfksolverpos_recursive.hpp>
+#include <kdl/chainiksolverpos_nr_jl.hpp>
+#include <kdl/chainiksolvervel_pinv.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "core/kinematics/inverse_kinematics.h"
+#include "sim/chain_from_mjcf.h"
+#include "sim/world.h"
+
+using namespace restock;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+KDL::Frame ToKdl(const Pose& X) {
+  const Mat3& R = X.linear();
+  return KDL::Frame(KDL::Rotation(R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2)),
+                    KDL::Vector(X.translation().x(), X.translation().y(), X.translation().z()));
+}
+
+// The same chain as KDL segments: a fixed segment to the first joint, then one segment per joint
+// ending at the next joint's zero frame (or the tip frame).
+KDL::Chain ToKdl(const SerialChain& c, int frame) {
+  KDL::Chain k;
+  k.addSegment(KDL::Segment(KDL::Joint(KDL::Joint::None), ToKdl(c.joints[0].X_PJ)));
+  for (int i = 0; i < c.dof(); ++i) {
+    const Vec3& a = c.joints[i].axis_J;
+    const auto type = c.joints[i].type == ChainJoint::Type::kRevolute ? KDL::Joint::RotAxis : KDL::Joint::TransAxis;
+    const Pose next = i + 1 < c.dof() ? c.joints[i + 1].X_PJ : c.frames[frame].X_JF;
+    k.addSegment(KDL::Segment(KDL::Joint(KDL::Vector(0, 0, 0), KDL::Vector(a.x(), a.y(), a.z()), type), ToKdl(next)));
+  }
+  return k;
+}
+
+struct Row {
+  std::string name;
+  int solved = 0;
+  std::vector<double> ms;
+};
+
+void Print(const Row& r, int n) {
+  std::vector<double> t = r.ms;
+  std::sort(t.begin(), t.end());
+  double sum = 0;
+  for (double x : t) sum += x;
+  const double p95 = t.empty() ? 0 : t[std::min(t.size() - 1, static_cast<size_t>(0.95 * t.size()))];
+  std::printf("| %s | %.2f%% | %.3f | %.3f |\n", r.name.c_str(), 100.0 * r.solved / n, t.empty() ? 0 : sum / t.size(), p95);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int n = 10000;
+  uint64_t seed = 1;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--poses")) n = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+  }
+  const std::string arm = RepositoryRoot() + "/scenes/robot/sia5f.xml";
+  const auto chain = LoadChainFromMjcf(arm, "base_link", {"tcp"});
+  if (!chain.ok()) {
+    std::fprintf(stderr, "bench_ik: %s\n", chain.error().message.c_str());
+    return 1;
+  }
+  const SerialChain& c = chain.value();
+  const int dof = c.dof();
+  VecX mid(dof);
+  KDL::JntArray lo(dof), hi(dof), kdl_seed(dof), kdl_out(dof);
+  for (int i = 0; i < dof; ++i) {
+    mid[i] = 0.5 * (c.joints[i].lower + c.joints[i].upper);
+    lo(i) = c.joints[i].lower;
+    hi(i) = c.joints[i].upper;
+    kdl_seed(i) = mid[i];
+  }
+  const KDL::Chain kc = ToKdl(c, 0);
+  KDL::ChainFkSolverPos_recursive fk(kc);
+  KDL::ChainIkSolverVel_pinv vel(kc);
+  KDL::ChainIkSolverPos_NR_JL kdl(kc, lo, hi, fk, vel, 100, 1e-5);
+
+  std::mt19937_64 rng(seed);
+  std::vector<Pose> targets(n);
+  for (auto& X : targets) {
+    VecX q(dof);
+    for (int i = 0; i < dof; ++i) q[i] = c.joints[i].lower + UnitFromBits(rng()) * (c.joints[i].upper - c.joints[i].lower);
+    X = ForwardKinematics(c, q, 0);
+  }
+  // Cross-check the two chains once: the same configuration, the same TCP pose.
+  {
+    KDL::Frame f;
+    fk.JntToCart(kdl_seed, f);
+    const Pose ours = ForwardKinematics(c, mid, 0);
+    std::printf("# bench_ik: SIA5F TCP, %d random reachable poses, seed %llu, from mid-range, %u hardware threads "
+                "(one used); KDL vs ours FK at mid: %.2e m\n\n",
+                n, static_cast<unsigned long long>(seed), std::thread::hardware_concurrency(),
+                (Vec3(f.p.x(), f.p.y(), f.p.z()) - ours.translation()).norm());
+  }
+  std::vector<Row> rows = {{"restock IK, speed"}, {"restock IK, distance"}, {"KDL NR_JL (100 iterations)"}};
+  for (int k = 0; k < n; ++k) {
+    for (int s = 0; s < 2; ++s) {
+      IkOptions o;
+      o.type = s == 0 ? IkSolveType::kSpeed : IkSolveType::kDistance;
+      o.seed = seed + k;
+      const auto t0 = Clock::now();
+      const auto r = SolveIk(c, 0, targets[k], mid, o);
+      rows[s].ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+      rows[s].solved += r.ok();
+    }
+    const auto t0 = Clock::now();
+    const int status = kdl.CartToJnt(kdl_seed, ToKdl(targets[k]), kdl_out);
+    rows[2].ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+    rows[2].solved += status >= 0;
+  }
+  std::printf("| solver | solved | mean [ms] | p95 [ms] |\n|---|---|---|---|\n");
+  for (const auto& r : rows) Print(r, n);
+  return 0;
+}

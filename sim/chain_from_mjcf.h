@@ -1,0 +1,26 @@
+// The arm's kinematic chain read from its MJCF through MuJoCo's own compiler (defaults, degrees,
+// includes and orientations exactly as the simulator reads them), handed to core/ as plain data.
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/kinematics/serial_chain.h"
+
+namespace restock {
+
+/// The chain from body `base` to the body that holds `frames[0]`, with every named frame (a site
+/// or a body) that lies on it. Hinge joints become revolute, slide joints prismatic; a ball or
+/// free joint on the path, a frame off the path or an unknown name is an error naming it. Speed
+/// limits come from the model's numeric `max_velocity`, in chain order, when it has one.
+Expected<SerialChain> ChainFromModel(const mjModel* model, const std::string& base,
+                                     const std::vector<std::string>& frames);
+
+/// The same from an MJCF file; errors name the file.
+Expected<SerialChain> LoadChainFromMjcf(const std::string& path, const std::string& base,
+                                        const std::vector<std::string>& frames);
+
+}  // namespace restock
