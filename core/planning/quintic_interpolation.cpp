@@ -1,0 +1,156 @@
+#include "core/planning/quintic_interpolation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace restock {
+namespace {
+
+// Peak speed and acceleration of a rest-to-rest quintic over distance d in time T are
+// 1.875 d / T and 5.7735 d / T^2: the first guess of each segment's duration.
+constexpr double kPeakVelocity = 1.875;
+constexpr double kPeakAcceleration = 5.7735026918962576;
+// Samples per segment for the dense limit check (ours).
+constexpr int kCheckSamples = 64;
+
+// Coefficients of x(s) = sum c_k s^k on s in [0, T] from position, velocity and acceleration at
+// both ends.
+struct Quintic {
+  double c[6];
+  Quintic(double x0, double v0, double a0, double x1, double v1, double a1, double T) {
+    const double T2 = T * T, T3 = T2 * T, T4 = T3 * T, T5 = T4 * T;
+    c[0] = x0;
+    c[1] = v0;
+    c[2] = a0 / 2;
+    c[3] = (20 * (x1 - x0) - (8 * v1 + 12 * v0) * T - (3 * a0 - a1) * T2) / (2 * T3);
+    c[4] = (30 * (x0 - x1) + (14 * v1 + 16 * v0) * T + (3 * a0 - 2 * a1) * T2) / (2 * T4);
+    c[5] = (12 * (x1 - x0) - (6 * v1 + 6 * v0) * T - (a0 - a1) * T2) / (2 * T5);
+  }
+  void At(double s, double& x, double& v, double& a) const {
+    x = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))));
+    v = c[1] + s * (2 * c[2] + s * (3 * c[3] + s * (4 * c[4] + s * 5 * c[5])));
+    a = 2 * c[2] + s * (6 * c[3] + s * (12 * c[4] + s * 20 * c[5]));
+  }
+};
+
+Quintic SegmentOf(const QuinticTrajectory& t, size_t k, int joint) {
+  return Quintic(t.waypoints[k][joint], t.velocities[k][joint], t.accelerations[k][joint], t.waypoints[k + 1][joint],
+                 t.velocities[k + 1][joint], t.accelerations[k + 1][joint], t.knot_times[k + 1] - t.knot_times[k]);
+}
+
+// Knot velocities from the neighbouring slopes: their mean where both move the same way, zero
+// where the joint turns (no overshoot past a waypoint), zero at both ends.
+void SetKnotVelocities(QuinticTrajectory& t) {
+  const size_t n = t.waypoints.size();
+  const int dof = static_cast<int>(t.waypoints[0].size());
+  t.velocities.assign(n, VecX::Zero(dof));
+  t.accelerations.assign(n, VecX::Zero(dof));
+  for (size_t k = 1; k + 1 < n; ++k)
+    for (int j = 0; j < dof; ++j) {
+      const double before = (t.waypoints[k][j] - t.waypoints[k - 1][j]) / (t.knot_times[k] - t.knot_times[k - 1]);
+      const double after = (t.waypoints[k + 1][j] - t.waypoints[k][j]) / (t.knot_times[k + 1] - t.knot_times[k]);
+      t.velocities[k][j] = before * after > 0 ? 0.5 * (before + after) : 0.0;
+    }
+}
+
+// Largest ratio of |velocity| and sqrt(|acceleration|) to their limits over a dense check.
+double WorstRatio(const QuinticTrajectory& t, const MotionLimits& limits) {
+  double worst = 0;
+  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k)
+    for (int j = 0; j < t.waypoints[0].size(); ++j) {
+      const Quintic q = SegmentOf(t, k, j);
+      const double T = t.knot_times[k + 1] - t.knot_times[k];
+      for (int i = 0; i <= kCheckSamples; ++i) {
+        double x, v, a;
+        q.At(T * i / kCheckSamples, x, v, a);
+        worst = std::max({worst, std::fabs(v) / limits.max_velocity[j],
+                          std::sqrt(std::fabs(a) / limits.max_acceleration[j])});
+      }
+    }
+  return worst;
+}
+
+void ScaleTime(QuinticTrajectory& t, double s) {
+  for (auto& k : t.knot_times) k *= s;
+  for (auto& v : t.velocities) v /= s;
+  for (auto& a : t.accelerations) a /= s * s;
+}
+
+}  // namespace
+
+Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const MotionLimits& limits) {
+  if (waypoints.empty()) return MakeError(ErrorCode::kInvalidArgument, "quintic interpolation: no waypoint");
+  const Eigen::Index dof = waypoints[0].size();
+  if (limits.max_velocity.size() != dof || limits.max_acceleration.size() != dof)
+    return MakeError(ErrorCode::kInvalidArgument, "quintic interpolation: limits for " +
+                                                      std::to_string(limits.max_velocity.size()) + " / " +
+                                                      std::to_string(limits.max_acceleration.size()) +
+                                                      " joints, waypoints have " + std::to_string(dof));
+  for (Eigen::Index j = 0; j < dof; ++j)
+    if (!(limits.max_velocity[j] > 0) || !(limits.max_acceleration[j] > 0) || !std::isfinite(limits.max_velocity[j]) ||
+        !std::isfinite(limits.max_acceleration[j]))
+      return MakeError(ErrorCode::kInvalidArgument, "quintic interpolation: joint " + std::to_string(j) +
+                                                        " has a speed or acceleration limit that is not positive");
+  QuinticTrajectory t;
+  for (size_t k = 0; k < waypoints.size(); ++k) {
+    if (waypoints[k].size() != dof || !waypoints[k].allFinite())
+      return MakeError(ErrorCode::kInvalidArgument, "quintic interpolation: waypoint " + std::to_string(k) +
+                                                        " has " + std::to_string(waypoints[k].size()) +
+                                                        " values (expected " + std::to_string(dof) +
+                                                        ") or one that is not finite");
+    if (!t.waypoints.empty() && (waypoints[k] - t.waypoints.back()).cwiseAbs().maxCoeff() < 1e-12) continue;
+    t.waypoints.push_back(waypoints[k]);
+  }
+  // First durations: each segment as if rest-to-rest at the slowest joint's limits.
+  t.knot_times.assign(1, 0.0);
+  for (size_t k = 1; k < t.waypoints.size(); ++k) {
+    double T = 0;
+    for (Eigen::Index j = 0; j < dof; ++j) {
+      const double d = std::fabs(t.waypoints[k][j] - t.waypoints[k - 1][j]);
+      T = std::max({T, kPeakVelocity * d / limits.max_velocity[j], std::sqrt(kPeakAcceleration * d / limits.max_acceleration[j])});
+    }
+    t.knot_times.push_back(t.knot_times.back() + T);
+  }
+  SetKnotVelocities(t);
+  // Knot velocities scale with 1/time, so a uniform stretch by the worst ratio meets every limit
+  // the dense check sees; a little margin covers what falls between its samples.
+  const double worst = WorstRatio(t, limits);
+  if (worst > 1) ScaleTime(t, worst * 1.001);
+  return t;
+}
+
+void Evaluate(const QuinticTrajectory& t, double time, VecX& q, VecX& qd, VecX& qdd) {
+  const int dof = static_cast<int>(t.waypoints[0].size());
+  q.resize(dof);
+  qd.setZero(dof);
+  qdd.setZero(dof);
+  if (t.waypoints.size() == 1 || time <= 0) {
+    q = t.waypoints.front();
+    if (t.waypoints.size() > 1) qd = t.velocities.front(), qdd = t.accelerations.front();
+    return;
+  }
+  if (time >= t.duration()) {
+    q = t.waypoints.back();
+    return;
+  }
+  const size_t k = static_cast<size_t>(std::upper_bound(t.knot_times.begin(), t.knot_times.end(), time) -
+                                       t.knot_times.begin()) - 1;
+  for (int j = 0; j < dof; ++j) SegmentOf(t, k, j).At(time - t.knot_times[k], q[j], qd[j], qdd[j]);
+}
+
+SampledTrajectory Sample(QuinticTrajectory t, double period_s) {
+  SampledTrajectory out;
+  out.period_s = period_s;
+  const int steps = static_cast<int>(std::ceil(t.duration() / period_s - 1e-9));
+  if (t.duration() > 0) ScaleTime(t, steps * period_s / t.duration());
+  VecX q, qd, qdd;
+  for (int k = 0; k <= steps; ++k) {
+    Evaluate(t, k == steps ? t.duration() : k * period_s, q, qd, qdd);
+    out.q.push_back(q);
+    out.qd.push_back(qd);
+    out.qdd.push_back(qdd);
+  }
+  return out;
+}
+
+}  // namespace restock

@@ -1,0 +1,50 @@
+// Quintic interpolation of planned joint waypoints into fixed-rate set points (paper, section 3.3:
+// the planned path is interpolated to the 50 Hz the controller takes). Each segment is a quintic
+// polynomial; positions, velocities and accelerations are continuous everywhere, the trajectory
+// starts and ends at rest, and it is time-scaled so no joint exceeds its speed or acceleration limit.
+#pragma once
+
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/kinematics/serial_chain.h"
+
+namespace restock {
+
+/// Per-joint limits for the time scaling (rad/s, rad/s^2 or m/s, m/s^2).
+struct MotionLimits {
+  VecX max_velocity;
+  VecX max_acceleration;
+};
+
+/// A piecewise-quintic joint trajectory through waypoints at knot times.
+struct QuinticTrajectory {
+  std::vector<double> knot_times;  // (waypoints), from 0
+  std::vector<VecX> waypoints;     // positions at the knots
+  std::vector<VecX> velocities;    // at the knots (zero at both ends)
+  std::vector<VecX> accelerations; // at the knots (zero at both ends)
+  double duration() const { return knot_times.empty() ? 0 : knot_times.back(); }
+};
+
+/// Samples of a trajectory at a fixed period: q, qdot, qddot at t = k * period_s, the last at the
+/// trajectory's end.
+struct SampledTrajectory {
+  double period_s = 0.02;
+  std::vector<VecX> q, qd, qdd;
+};
+
+/// Fits the trajectory through `waypoints` (consecutive duplicates dropped) within `limits`.
+/// Knot velocities follow the neighbouring segments' slopes (zero where the direction turns),
+/// knot accelerations are zero, and the whole is slowed uniformly until every limit holds on a
+/// dense check. Errors (kInvalidArgument) name the waypoint or joint: no waypoint, mixed sizes,
+/// NaN, or a limit that is not positive.
+Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const MotionLimits& limits);
+
+/// Position, velocity and acceleration at time t (clamped to [0, duration]).
+void Evaluate(const QuinticTrajectory& trajectory, double t, VecX& q, VecX& qd, VecX& qdd);
+
+/// Samples at `period_s` (default 50 Hz); the duration is first stretched to a whole number of
+/// periods (which only lowers speeds and accelerations) so the last sample is the last waypoint.
+SampledTrajectory Sample(QuinticTrajectory trajectory, double period_s = 0.02);
+
+}  // namespace restock

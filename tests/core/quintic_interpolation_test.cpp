@@ -1,0 +1,103 @@
+#include "core/planning/quintic_interpolation.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace restock {
+namespace {
+
+MotionLimits Limits() {
+  MotionLimits l;
+  l.max_velocity = (VecX(3) << 1.0, 2.0, 0.5).finished();
+  l.max_acceleration = (VecX(3) << 3.0, 5.0, 2.0).finished();
+  return l;
+}
+
+std::vector<VecX> RandomPath(uint64_t seed, int n) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  std::vector<VecX> p;
+  for (int k = 0; k < n; ++k) p.push_back((VecX(3) << u(rng), u(rng), u(rng)).finished());
+  return p;
+}
+
+TEST(QuinticTest, PassesThroughWaypointsAtRestAtBothEnds) {
+  const auto path = RandomPath(1, 6);
+  const auto t = FitQuintic(path, Limits());
+  ASSERT_TRUE(t.ok()) << t.error().message;
+  VecX q, qd, qdd;
+  for (size_t k = 0; k < path.size(); ++k) {
+    Evaluate(t.value(), t.value().knot_times[k], q, qd, qdd);
+    EXPECT_LT((q - path[k]).norm(), 1e-12) << "waypoint " << k;
+  }
+  Evaluate(t.value(), 0, q, qd, qdd);
+  EXPECT_LT(qd.norm() + qdd.norm(), 1e-12);
+  Evaluate(t.value(), t.value().duration(), q, qd, qdd);
+  EXPECT_LT(qd.norm() + qdd.norm(), 1e-12);
+}
+
+// Continuity in position, velocity and acceleration across every knot: the left and right limits
+// agree (the polynomials meet), checked 1e-9 s either side where the change is O(jerk * 1e-9).
+TEST(QuinticTest, ContinuousInPositionVelocityAndAcceleration) {
+  const auto t = FitQuintic(RandomPath(2, 8), Limits()).value();
+  VecX q0, v0, a0, q1, v1, a1;
+  for (size_t k = 1; k + 1 < t.knot_times.size(); ++k) {
+    Evaluate(t, t.knot_times[k] - 1e-9, q0, v0, a0);
+    Evaluate(t, t.knot_times[k] + 1e-9, q1, v1, a1);
+    EXPECT_LT((q1 - q0).cwiseAbs().maxCoeff(), 1e-8) << "knot " << k;
+    EXPECT_LT((v1 - v0).cwiseAbs().maxCoeff(), 1e-6) << "knot " << k;
+    EXPECT_LT((a1 - a0).cwiseAbs().maxCoeff(), 1e-5) << "knot " << k;
+  }
+}
+
+// The 50 Hz samples stay within the limits, and their finite differences agree with the sampled
+// velocities (to the O(period^2 * jerk) of a central difference).
+TEST(QuinticTest, SamplesAt50HzWithinLimits) {
+  const MotionLimits lim = Limits();
+  for (uint64_t seed = 3; seed < 13; ++seed) {
+    const auto fitted = FitQuintic(RandomPath(seed, 5), lim).value();
+    const SampledTrajectory s = Sample(fitted);
+    ASSERT_GE(s.q.size(), 2u);
+    EXPECT_LT((s.q.back() - fitted.waypoints.back()).norm(), 1e-12);
+    double peak_v = 0, peak_a = 0;
+    for (size_t k = 0; k < s.q.size(); ++k) {
+      for (int j = 0; j < 3; ++j) {
+        peak_v = std::max(peak_v, std::fabs(s.qd[k][j]) / lim.max_velocity[j]);
+        peak_a = std::max(peak_a, std::fabs(s.qdd[k][j]) / lim.max_acceleration[j]);
+      }
+      if (k > 0 && k + 1 < s.q.size()) {
+        const VecX fd = (s.q[k + 1] - s.q[k - 1]) / (2 * s.period_s);
+        EXPECT_LT((fd - s.qd[k]).cwiseAbs().maxCoeff(), 0.02) << "seed " << seed << " sample " << k;
+      }
+    }
+    EXPECT_LE(peak_v, 1.0 + 1e-9) << "seed " << seed;
+    EXPECT_LE(peak_a, 1.0 + 1e-9) << "seed " << seed;
+    // Time-optimal within a little: some joint comes near a limit.
+    EXPECT_GT(std::max(peak_v, std::sqrt(peak_a)), 0.9) << "seed " << seed;
+  }
+}
+
+TEST(QuinticTest, DuplicatesOneWaypointAndBadInput) {
+  std::vector<VecX> path = RandomPath(4, 3);
+  path.insert(path.begin() + 1, path[1]);
+  const auto t = FitQuintic(path, Limits());
+  ASSERT_TRUE(t.ok());
+  EXPECT_EQ(t.value().waypoints.size(), 3u);
+  const auto one = FitQuintic({path[0]}, Limits());
+  ASSERT_TRUE(one.ok());
+  EXPECT_EQ(Sample(one.value()).q.size(), 1u);
+  EXPECT_FALSE(FitQuintic({}, Limits()).ok());
+  std::vector<VecX> bad = path;
+  bad[2][1] = std::nan("");
+  const auto nan = FitQuintic(bad, Limits());
+  ASSERT_FALSE(nan.ok());
+  EXPECT_NE(nan.error().message.find("waypoint 2"), std::string::npos);
+  MotionLimits zero = Limits();
+  zero.max_acceleration[2] = 0;
+  EXPECT_NE(FitQuintic(path, zero).error().message.find("joint 2"), std::string::npos);
+  EXPECT_FALSE(FitQuintic({VecX::Zero(2)}, Limits()).ok());
+}
+
+}  // namespace
+}  // namespace restock
