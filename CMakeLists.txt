@@ -25,6 +25,8 @@ find_package(GTest REQUIRED)
 find_library(OSMESA_LIBRARY OSMesa REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(NLopt REQUIRED)         # SLSQP for the IK
+find_package(octomap REQUIRED)
+find_package(fcl 0.7 REQUIRED)
 find_package(orocos_kdl REQUIRED)    # only the IK benchmark's baseline
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -34,7 +36,7 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(restock_core STATIC ${CORE_SOURCES})
 target_include_directories(restock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} /usr/include/stb)
-target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE ${PCL_LIBRARIES} ${NLOPT_LIBRARIES})
+target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES})
 
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)

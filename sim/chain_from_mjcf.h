@@ -9,6 +9,7 @@
 
 #include "core/common/expected.h"
 #include "core/kinematics/serial_chain.h"
+#include "core/planning/collision_world.h"
 
 namespace restock {
 
@@ -22,5 +23,13 @@ Expected<SerialChain> ChainFromModel(const mjModel* model, const std::string& ba
 /// The same from an MJCF file; errors name the file.
 Expected<SerialChain> LoadChainFromMjcf(const std::string& path, const std::string& base,
                                         const std::vector<std::string>& frames);
+
+/// The collision geometry of the chain's links and of everything rigidly below its tip (the
+/// gripper, its fingers where `data` has them now), each shape fixed after its nearest chain
+/// joint. `data` must hold forward kinematics of the model (mj_kinematics) with the chain at
+/// `q`. Visual-only geoms (contype = conaffinity = 0) are left out; a collision geom that is not
+/// a box, sphere, capsule or cylinder is an error naming it.
+Expected<RobotGeometry> RobotGeometryFromModel(const mjModel* model, const mjData* data, const SerialChain& chain,
+                                               const VecX& q);
 
 }  // namespace restock

@@ -80,6 +80,44 @@ INSTANTIATE_TEST_SUITE_P(
                       ArmCase{"tests/data/arm6.xml", "base", {"tool", "side"}}),
     [](const ::testing::TestParamInfo<ArmCase>& i) { return i.index == 0 ? std::string("sia5f") : std::string("arm6"); });
 
+// The collision shapes, fixed to the chain joints once, follow the arm as MuJoCo's geoms do.
+TEST(ChainFromMjcfTest, RobotGeometryFollowsMuJoCosGeoms) {
+  const ModelPtr m = Load(kRoot + "/scenes/robot/sia5f.xml");
+  ASSERT_TRUE(m);
+  const auto chain = ChainFromModel(m.get(), "base_link", {"tcp"});
+  ASSERT_TRUE(chain.ok());
+  std::unique_ptr<mjData, void (*)(mjData*)> d(mj_makeData(m.get()), mj_deleteData);
+  mj_kinematics(m.get(), d.get());
+  const auto geometry = RobotGeometryFromModel(m.get(), d.get(), chain.value(), VecX::Zero(7));
+  ASSERT_TRUE(geometry.ok()) << geometry.error().message;
+  // Base, seven links, gripper, two fingers, two pads: every collision geom of the arm.
+  int collision_geoms = 0;
+  for (int i = 0; i < m->ngeom; ++i) collision_geoms += m->geom_contype[i] != 0 || m->geom_conaffinity[i] != 0;
+  EXPECT_EQ(static_cast<int>(geometry.value().shapes.size()), collision_geoms);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  for (int trial = 0; trial < 10; ++trial) {
+    VecX q(7);
+    for (int i = 0; i < 7; ++i) {
+      q[i] = u(rng);
+      d->qpos[m->jnt_qposadr[mj_name2id(m.get(), mjOBJ_JOINT, chain.value().joints[i].name.c_str())]] = q[i];
+    }
+    mj_kinematics(m.get(), d.get());
+    const std::vector<Pose> X_BJ = JointPoses(chain.value(), q);
+    for (const auto& s : geometry.value().shapes) {
+      // Named geoms keep their name; unnamed ones are called <body>_geom<index>.
+      int g = mj_name2id(m.get(), mjOBJ_GEOM, s.shape.name.c_str());
+      const size_t at = s.shape.name.rfind("_geom");
+      if (g < 0 && at != std::string::npos) g = std::stoi(s.shape.name.substr(at + 5));
+      ASSERT_GE(g, 0) << s.shape.name;
+      const Pose X = s.joint < 0 ? s.shape.X_FS : X_BJ[s.joint] * s.shape.X_FS;
+      EXPECT_LT((X.translation() - Vec3(d->geom_xpos + 3 * g)).norm(), 1e-9) << s.shape.name;
+      const Mat3 R_mj = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * g);
+      EXPECT_LT((X.linear() - R_mj).norm(), 1e-9) << s.shape.name;
+    }
+  }
+}
+
 TEST(ChainFromMjcfTest, ReadsLimitsAndSpeeds) {
   const auto chain = LoadChainFromMjcf(kRoot + "/scenes/robot/sia5f.xml", "base_link", {"tcp"});
   ASSERT_TRUE(chain.ok()) << chain.error().message;

@@ -1,0 +1,208 @@
+// FCL and OctoMap translation unit for the planner's collision world.
+#include "core/planning/collision_world.h"
+
+#include <fcl/fcl.h>
+#include <octomap/octomap.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <optional>
+
+namespace restock {
+namespace {
+
+using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
+
+Geometry MakeGeometry(const CollisionShape& s) {
+  switch (s.type) {
+    case CollisionShape::Type::kBox: return std::make_shared<fcl::Boxd>(s.size.x(), s.size.y(), s.size.z());
+    case CollisionShape::Type::kSphere: return std::make_shared<fcl::Sphered>(s.size.x());
+    case CollisionShape::Type::kCapsule: return std::make_shared<fcl::Capsuled>(s.size.x(), s.size.y());
+    case CollisionShape::Type::kCylinder: return std::make_shared<fcl::Cylinderd>(s.size.x(), s.size.y());
+  }
+  return nullptr;
+}
+
+// True when p (base frame) lies within `pad` of the shape posed at X_BS: the robot's own image.
+bool NearShape(const CollisionShape& s, const Pose& X_BS, const Vec3& p_B, double pad) {
+  const Vec3 p = X_BS.inverse() * p_B;
+  switch (s.type) {
+    case CollisionShape::Type::kBox: return ((p.cwiseAbs() - s.size / 2).array() <= pad).all();
+    case CollisionShape::Type::kSphere: return p.norm() <= s.size.x() + pad;
+    case CollisionShape::Type::kCapsule: {
+      const double z = std::clamp(p.z(), -s.size.y() / 2, s.size.y() / 2);
+      return (p - Vec3(0, 0, z)).norm() <= s.size.x() + pad;
+    }
+    case CollisionShape::Type::kCylinder:
+      return std::fabs(p.z()) <= s.size.y() / 2 + pad && p.head<2>().norm() <= s.size.x() + pad;
+  }
+  return false;
+}
+
+struct Part {
+  std::string name;
+  int joint = -1;  // -1: the base
+  CollisionShape shape;
+  Geometry geometry;
+};
+
+}  // namespace
+
+struct CollisionWorld::Impl {
+  SerialChain chain;
+  RobotGeometry robot;
+  std::vector<Part> parts;
+  std::vector<std::pair<CollisionShape, std::unique_ptr<fcl::CollisionObjectd>>> fixtures;
+  std::shared_ptr<fcl::OcTreed> octree;
+  std::optional<Part> attached;  // its shape posed in its joint's frame
+
+  // Pose of a part at the joint poses X_BJ.
+  static Pose PoseOf(const Part& p, const std::vector<Pose>& X_BJ) {
+    return p.joint < 0 ? p.shape.X_FS : X_BJ[p.joint] * p.shape.X_FS;
+  }
+
+  // Every robot-side object with its name and joint, posed at q.
+  struct Posed {
+    const Part* part;
+    fcl::CollisionObjectd object;
+  };
+  std::vector<Posed> PoseAll(const VecX& q) const {
+    const std::vector<restock::Pose> X_BJ = JointPoses(chain, q);
+    std::vector<Posed> out;
+    out.reserve(parts.size() + 1);
+    auto add = [&](const Part& p) {
+      out.push_back({&p, fcl::CollisionObjectd(p.geometry, fcl::Transform3d(PoseOf(p, X_BJ)))});
+      out.back().object.computeAABB();
+    };
+    for (const auto& p : parts) add(p);
+    if (attached) add(*attached);
+    return out;
+  }
+
+  // Robot-robot pairs to check: links far enough apart along the chain; the carried object
+  // against everything but the links at the end of the arm that hold it.
+  bool Checked(const Part& a, const Part& b) const {
+    return std::abs(a.joint - b.joint) > robot.self_exclusion;
+  }
+
+  template <typename Visit>
+  void ForEachPair(const std::vector<Posed>& posed, Visit&& visit) const {
+    std::unique_ptr<fcl::CollisionObjectd> tree_object;
+    if (octree) tree_object = std::make_unique<fcl::CollisionObjectd>(octree, fcl::Transform3d::Identity());
+    for (size_t i = 0; i < posed.size(); ++i) {
+      for (const auto& f : fixtures) visit(posed[i], *f.second, f.first.name);
+      if (tree_object) visit(posed[i], *tree_object, std::string("octomap"));
+      for (size_t j = i + 1; j < posed.size(); ++j)
+        if (Checked(*posed[i].part, *posed[j].part)) visit(posed[i], posed[j].object, posed[j].part->name);
+    }
+  }
+};
+
+CollisionWorld::CollisionWorld(SerialChain chain, RobotGeometry robot) : impl_(std::make_unique<Impl>()) {
+  impl_->chain = std::move(chain);
+  impl_->robot = std::move(robot);
+  for (size_t k = 0; k < impl_->robot.shapes.size(); ++k) {
+    const auto& s = impl_->robot.shapes[k];
+    Part p;
+    p.name = s.shape.name.empty() ? "link" + std::to_string(s.joint) + "_shape" + std::to_string(k) : s.shape.name;
+    p.joint = s.joint;
+    p.shape = s.shape;
+    p.geometry = MakeGeometry(s.shape);
+    impl_->parts.push_back(std::move(p));
+  }
+}
+CollisionWorld::~CollisionWorld() = default;
+CollisionWorld::CollisionWorld(CollisionWorld&&) noexcept = default;
+CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
+
+const SerialChain& CollisionWorld::chain() const { return impl_->chain; }
+
+void CollisionWorld::AddFixture(const CollisionShape& shape_B) {
+  auto object = std::make_unique<fcl::CollisionObjectd>(MakeGeometry(shape_B), fcl::Transform3d(shape_B.X_FS));
+  object->computeAABB();
+  impl_->fixtures.emplace_back(shape_B, std::move(object));
+}
+
+Expected<size_t> CollisionWorld::SetOctomap(const std::vector<Vec3>& points_B, const Vec3& sensor_B, double resolution_m,
+                                            const VecX& q_robot, double robot_padding_m) {
+  if (!(resolution_m > 0)) return MakeError(ErrorCode::kInvalidArgument, "octomap: resolution must be positive");
+  if (!sensor_B.allFinite()) return MakeError(ErrorCode::kInvalidArgument, "octomap: the sensor origin is not finite");
+  if (q_robot.size() != impl_->chain.dof() || !q_robot.allFinite())
+    return MakeError(ErrorCode::kInvalidArgument, "octomap: the robot configuration has " +
+                                                      std::to_string(q_robot.size()) + " values for " +
+                                                      std::to_string(impl_->chain.dof()) + " joints, or a NaN");
+  const std::vector<Pose> X_BJ = JointPoses(impl_->chain, q_robot);
+  std::vector<Pose> X_BS;
+  for (const auto& p : impl_->parts) X_BS.push_back(Impl::PoseOf(p, X_BJ));
+  octomap::Pointcloud cloud;
+  size_t kept = 0;
+  for (const auto& p : points_B) {
+    if (!p.allFinite()) continue;
+    bool robot = false;
+    for (size_t k = 0; k < impl_->parts.size() && !robot; ++k)
+      robot = NearShape(impl_->parts[k].shape, X_BS[k], p, robot_padding_m);
+    if (robot) continue;
+    cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
+    ++kept;
+  }
+  auto tree = std::make_shared<octomap::OcTree>(resolution_m);
+  tree->insertPointCloud(cloud, octomap::point3d(static_cast<float>(sensor_B.x()), static_cast<float>(sensor_B.y()),
+                                                  static_cast<float>(sensor_B.z())));
+  impl_->octree = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  return kept;
+}
+
+void CollisionWorld::Attach(const CollisionShape& shape_in_frame, int frame) {
+  const ChainFrame& f = impl_->chain.frames.at(static_cast<size_t>(frame));
+  Part p;
+  p.name = shape_in_frame.name.empty() ? "carried" : shape_in_frame.name;
+  p.joint = f.joint;
+  p.shape = shape_in_frame;
+  p.shape.X_FS = f.X_JF * shape_in_frame.X_FS;
+  p.geometry = MakeGeometry(shape_in_frame);
+  impl_->attached = std::move(p);
+}
+
+void CollisionWorld::Detach() { impl_->attached.reset(); }
+
+CollisionReport CollisionWorld::Check(const VecX& q) const {
+  if (q.size() != impl_->chain.dof() || !q.allFinite())
+    throw RestockError(MakeError(ErrorCode::kInvalidArgument, "collision check: " + std::to_string(q.size()) +
+                                                                  " joint values (or a NaN) for " +
+                                                                  std::to_string(impl_->chain.dof()) + " joints"));
+  const auto posed = impl_->PoseAll(q);
+  CollisionReport r;
+  r.clearance_m = std::numeric_limits<double>::infinity();
+  impl_->ForEachPair(posed, [&](const Impl::Posed& a, const fcl::CollisionObjectd& b, const std::string& other) {
+    if (r.colliding) return;
+    fcl::CollisionRequestd request;
+    fcl::CollisionResultd result;
+    if (fcl::collide(&a.object, &b, request, result) > 0) {
+      r.colliding = true;
+      r.clearance_m = 0;
+      r.robot_part = a.part->name;
+      r.other = other;
+    }
+  });
+  return r;
+}
+
+CollisionReport CollisionWorld::Clearance(const VecX& q) const {
+  CollisionReport r = Check(q);
+  if (r.colliding) return r;
+  const auto posed = impl_->PoseAll(q);
+  impl_->ForEachPair(posed, [&](const Impl::Posed& a, const fcl::CollisionObjectd& b, const std::string& other) {
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    const double d = fcl::distance(&a.object, &b, request, result);
+    if (d < r.clearance_m) {
+      r.clearance_m = std::max(d, 0.0);
+      r.robot_part = a.part->name;
+      r.other = other;
+    }
+  });
+  return r;
+}
+
+}  // namespace restock

@@ -1,0 +1,77 @@
+// The planner's collision world (paper, section 3.3): the arm's links and gripper as FCL shapes
+// posed by the kinematics, the static fixtures (shelf, tray table), an OctoMap built from the
+// workspace camera's cloud with the robot's own points removed, and the product the gripper
+// carries. Yes/no checks and clearance (distance) queries. FCL and OctoMap stay in the source.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/kinematics/serial_chain.h"
+
+namespace restock {
+
+/// A primitive shape S posed in a frame F (a link, the base, or a chain frame).
+struct CollisionShape {
+  enum class Type { kBox, kSphere, kCapsule, kCylinder };
+  Type type = Type::kBox;
+  Vec3 size = Vec3::Zero();  // box: full extents; sphere: radius in x; capsule, cylinder: radius in
+                             // x and full length of the axis (S's z) in y
+  Pose X_FS = Pose::Identity();
+  std::string name;
+};
+
+/// The arm's collision geometry: each shape fixed after joint `joint` (-1: the base).
+struct RobotGeometry {
+  struct LinkShape {
+    int joint = -1;
+    CollisionShape shape;
+  };
+  std::vector<LinkShape> shapes;
+  int self_exclusion = 3;  // links up to this many joints apart are not checked against each other
+};
+
+/// What a query found: the pair involved (names) and, for clearance, their distance.
+struct CollisionReport {
+  bool colliding = false;
+  double clearance_m = 0;  // min distance robot to anything checked; 0 when colliding
+  std::string robot_part, other;
+};
+
+class CollisionWorld {
+ public:
+  CollisionWorld(SerialChain chain, RobotGeometry robot);
+  ~CollisionWorld();
+  CollisionWorld(CollisionWorld&&) noexcept;
+  CollisionWorld& operator=(CollisionWorld&&) noexcept;
+
+  const SerialChain& chain() const;
+
+  /// A static obstacle posed in the base frame.
+  void AddFixture(const CollisionShape& shape_B);
+
+  /// Replaces the OctoMap by one built from `points_B` (rays from `sensor_B`, resolution in m),
+  /// leaving out points within `robot_padding_m` of the robot at q_robot (its own image).
+  /// Errors: non-positive resolution, NaN sensor, wrong q size. Returns the points kept.
+  Expected<size_t> SetOctomap(const std::vector<Vec3>& points_B, const Vec3& sensor_B, double resolution_m,
+                              const VecX& q_robot, double robot_padding_m);
+
+  /// Attaches a carried object to chain frame `frame` (checked with the robot's parts, but not
+  /// against the links it touches: the last `self_exclusion` links); Detach removes it.
+  void Attach(const CollisionShape& shape_in_frame, int frame);
+  void Detach();
+
+  /// Whether the arm at q collides with a fixture, the OctoMap, the carried object's surroundings,
+  /// or itself (links more than self_exclusion apart). Precondition: q of chain().dof() values.
+  CollisionReport Check(const VecX& q) const;
+  /// The same with the minimum clearance over every checked pair (slower).
+  CollisionReport Clearance(const VecX& q) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace restock

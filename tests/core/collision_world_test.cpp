@@ -1,0 +1,122 @@
+#include "core/planning/collision_world.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+
+namespace restock {
+namespace {
+
+// A planar two-link arm in the base xy plane: joints about z at the origin and at x = 0.3, each
+// link a capsule of radius 2 cm along its x from 0 to 0.3 m (so the tip's cap reaches x = 0.62 at
+// q = 0), with a frame "tip" at the end of link 2.
+constexpr double kRadius = 0.02, kLength = 0.3;
+
+SerialChain PlanarChain() {
+  SerialChain c;
+  c.base = "base";
+  for (int i = 0; i < 2; ++i) {
+    ChainJoint j;
+    j.name = "j" + std::to_string(i);
+    j.X_PJ.translation() = Vec3(i == 0 ? 0.0 : kLength, 0, 0);
+    j.axis_J = Vec3::UnitZ();
+    j.lower = -3.2;
+    j.upper = 3.2;
+    c.joints.push_back(j);
+  }
+  Pose tip = Pose::Identity();
+  tip.translation() = Vec3(kLength, 0, 0);
+  c.frames.push_back({"tip", 1, tip});
+  return c;
+}
+
+RobotGeometry PlanarGeometry(int self_exclusion) {
+  RobotGeometry g;
+  g.self_exclusion = self_exclusion;
+  for (int i = 0; i < 2; ++i) {
+    CollisionShape s;
+    s.type = CollisionShape::Type::kCapsule;
+    s.size = Vec3(kRadius, kLength, 0);
+    s.X_FS.translation() = Vec3(kLength / 2, 0, 0);
+    s.X_FS.linear() = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();  // capsule axis along x
+    s.name = "link" + std::to_string(i);
+    g.shapes.push_back({i, s});
+  }
+  return g;
+}
+
+CollisionShape Box(const Vec3& centre, const Vec3& size, const std::string& name) {
+  CollisionShape b;
+  b.type = CollisionShape::Type::kBox;
+  b.size = size;
+  b.X_FS.translation() = centre;
+  b.name = name;
+  return b;
+}
+
+// FCL's capsule-box distance is iterative (GJK/EPA); 0.1 mm is far below any planning margin.
+constexpr double kDistanceTol = 1e-4;
+
+TEST(CollisionWorldTest, ClearanceToAFixtureIsTheGeometricGap) {
+  CollisionWorld w(PlanarChain(), PlanarGeometry(1));
+  w.AddFixture(Box(Vec3(0.8, 0, 0), Vec3(0.1, 0.1, 0.1), "crate"));
+  const VecX q = VecX::Zero(2);
+  const CollisionReport r = w.Clearance(q);
+  EXPECT_FALSE(r.colliding);
+  EXPECT_NEAR(r.clearance_m, 0.75 - (2 * kLength + kRadius), kDistanceTol);
+  EXPECT_EQ(r.robot_part, "link1");
+  EXPECT_EQ(r.other, "crate");
+  // Turned 90 degrees away, the elbow-to-crate gap is the distance from the link to the box.
+  VecX away(2);
+  away << M_PI / 2, 0;
+  EXPECT_GT(w.Clearance(away).clearance_m, 0.5);
+}
+
+TEST(CollisionWorldTest, OverlapWithAFixtureIsACollision) {
+  CollisionWorld w(PlanarChain(), PlanarGeometry(1));
+  w.AddFixture(Box(Vec3(0.66, 0, 0), Vec3(0.1, 0.1, 0.1), "crate"));  // face at 0.61 < 0.62
+  const CollisionReport r = w.Check(VecX::Zero(2));
+  EXPECT_TRUE(r.colliding);
+  EXPECT_EQ(r.robot_part, "link1");
+  EXPECT_EQ(r.other, "crate");
+  EXPECT_EQ(w.Clearance(VecX::Zero(2)).clearance_m, 0);
+  EXPECT_THROW(w.Check(VecX::Zero(3)), RestockError);
+}
+
+TEST(CollisionWorldTest, SelfCollisionOnlyBetweenLinksFarEnoughApart) {
+  // Folded back by 175 degrees, link 2 lies on link 1.
+  VecX folded(2);
+  folded << 0, 175 * M_PI / 180;
+  EXPECT_TRUE(CollisionWorld(PlanarChain(), PlanarGeometry(0)).Check(folded).colliding);
+  EXPECT_FALSE(CollisionWorld(PlanarChain(), PlanarGeometry(1)).Check(folded).colliding);
+}
+
+TEST(CollisionWorldTest, OctomapFromACloudWithoutTheRobotsOwnPoints) {
+  CollisionWorld w(PlanarChain(), PlanarGeometry(1));
+  std::vector<Vec3> cloud;
+  // A wall at x = 0.70 seen from x = 2, and points on the robot's own links (its image).
+  for (double y = -0.2; y <= 0.2; y += 0.005)
+    for (double z = -0.2; z <= 0.2; z += 0.005) cloud.emplace_back(0.70, y, z);
+  const size_t wall = cloud.size();
+  for (double x = 0.02; x < 0.58; x += 0.01) cloud.emplace_back(x, 0, kRadius);
+  const auto kept = w.SetOctomap(cloud, Vec3(2, 0, 0), 0.02, VecX::Zero(2), 0.01);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept.value(), wall);
+  // 0.70 - 0.62 less at most one voxel (the wall's voxels span [0.68, 0.70] or [0.70, 0.72]).
+  const CollisionReport r = w.Clearance(VecX::Zero(2));
+  EXPECT_FALSE(r.colliding);
+  EXPECT_EQ(r.other, "octomap");
+  EXPECT_GT(r.clearance_m, 0.08 - 0.02 - kDistanceTol);
+  EXPECT_LT(r.clearance_m, 0.08 + kDistanceTol);
+  // A carried 12 cm box at the tip reaches into the wall.
+  w.Attach(Box(Vec3(0.06, 0, 0), Vec3(0.12, 0.04, 0.04), "product"), 0);
+  const CollisionReport carried = w.Check(VecX::Zero(2));
+  EXPECT_TRUE(carried.colliding);
+  EXPECT_EQ(carried.robot_part, "product");
+  w.Detach();
+  EXPECT_FALSE(w.Check(VecX::Zero(2)).colliding);
+  EXPECT_FALSE(w.SetOctomap(cloud, Vec3(2, 0, 0), 0, VecX::Zero(2), 0.01).ok());
+}
+
+}  // namespace
+}  // namespace restock
