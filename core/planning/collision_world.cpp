@@ -190,14 +190,24 @@ CollisionReport CollisionWorld::Check(const VecX& q) const {
 
 CollisionReport CollisionWorld::Clearance(const VecX& q) const {
   CollisionReport r = Check(q);
-  if (r.colliding) return r;
   const auto posed = impl_->PoseAll(q);
+  r.clearance_m = std::numeric_limits<double>::infinity();
   impl_->ForEachPair(posed, [&](const Impl::Posed& a, const fcl::CollisionObjectd& b, const std::string& other) {
-    fcl::DistanceRequestd request;
-    fcl::DistanceResultd result;
-    const double d = fcl::distance(&a.object, &b, request, result);
+    double d;
+    fcl::CollisionRequestd contact_request(16, true);
+    fcl::CollisionResultd contacts;
+    if (fcl::collide(&a.object, &b, contact_request, contacts) > 0) {
+      // Signed: the deepest penetration, so a planner can tell deeper from shallower.
+      double depth = 0;
+      for (size_t k = 0; k < contacts.numContacts(); ++k) depth = std::max(depth, contacts.getContact(k).penetration_depth);
+      d = -depth;
+    } else {
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      d = fcl::distance(&a.object, &b, request, result);
+    }
     if (d < r.clearance_m) {
-      r.clearance_m = std::max(d, 0.0);
+      r.clearance_m = d;
       r.robot_part = a.part->name;
       r.other = other;
     }

@@ -36,7 +36,8 @@ struct RobotGeometry {
 /// What a query found: the pair involved (names) and, for clearance, their distance.
 struct CollisionReport {
   bool colliding = false;
-  double clearance_m = 0;  // min distance robot to anything checked; 0 when colliding
+  double clearance_m = 0;  // Check: 0 when colliding; Clearance: min signed distance (negative:
+                           // the deepest penetration)
   std::string robot_part, other;
 };
 
@@ -66,7 +67,8 @@ class CollisionWorld {
   /// Whether the arm at q collides with a fixture, the OctoMap, the carried object's surroundings,
   /// or itself (links more than self_exclusion apart). Precondition: q of chain().dof() values.
   CollisionReport Check(const VecX& q) const;
-  /// The same with the minimum clearance over every checked pair (slower).
+  /// The same with the minimum signed clearance over every checked pair (slower): the distance
+  /// when free, minus the deepest penetration depth when colliding.
   CollisionReport Clearance(const VecX& q) const;
 
  private:

@@ -79,7 +79,7 @@ TEST(CollisionWorldTest, OverlapWithAFixtureIsACollision) {
   EXPECT_TRUE(r.colliding);
   EXPECT_EQ(r.robot_part, "link1");
   EXPECT_EQ(r.other, "crate");
-  EXPECT_EQ(w.Clearance(VecX::Zero(2)).clearance_m, 0);
+  EXPECT_NEAR(w.Clearance(VecX::Zero(2)).clearance_m, -(2 * kLength + kRadius - 0.61), 2e-3);  // 1 cm deep
   EXPECT_THROW(w.Check(VecX::Zero(3)), RestockError);
 }
 

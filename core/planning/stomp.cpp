@@ -1,0 +1,182 @@
+#include "core/planning/stomp.h"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+
+namespace restock {
+namespace {
+
+using Mat = Eigen::MatrixXd;
+
+// R = A^T A with A the second differences (accelerations) at every interior point and at the goal;
+// the fixed endpoints only shift A theta by a constant, which does not change R.
+Mat SmoothnessMetric(int n) {
+  Mat A = Mat::Zero(n + 1, n);
+  for (int i = 0; i <= n; ++i) {
+    if (i - 1 >= 0) A(i, i - 1) = 1;
+    if (i < n) A(i, i) = -2;
+    if (i + 1 < n) A(i, i + 1) = 1;
+  }
+  return A.transpose() * A;
+}
+
+// Trajectory as a (timesteps x dof) matrix of interior points.
+Mat Straight(const VecX& a, const VecX& b, int n) {
+  Mat theta(n, a.size());
+  for (int i = 0; i < n; ++i) theta.row(i) = (a + (b - a) * (i + 1.0) / (n + 1)).transpose();
+  return theta;
+}
+
+}  // namespace
+
+double MinClearanceAlong(const std::vector<VecX>& path, const std::function<double(const VecX&)>& clearance,
+                         double step_rad) {
+  double lowest = std::numeric_limits<double>::infinity();
+  for (size_t k = 0; k < path.size(); ++k) {
+    if (k == 0) {
+      lowest = std::min(lowest, clearance(path[0]));
+      continue;
+    }
+    const double span = (path[k] - path[k - 1]).cwiseAbs().maxCoeff();
+    const int steps = std::max(1, static_cast<int>(std::ceil(span / step_rad)));
+    for (int s = 1; s <= steps; ++s) lowest = std::min(lowest, clearance(path[k - 1] + (path[k] - path[k - 1]) * (double(s) / steps)));
+  }
+  return lowest;
+}
+
+Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
+  const Eigen::Index dof = p.start.size();
+  if (dof == 0 || p.goal.size() != dof || p.lower.size() != dof || p.upper.size() != dof || !p.start.allFinite() ||
+      !p.goal.allFinite())
+    return MakeError(ErrorCode::kInvalidArgument, "STOMP: start, goal and limits must have the same finite size");
+  if (!p.clearance) return MakeError(ErrorCode::kInvalidArgument, "STOMP: no clearance function");
+  if (c.timesteps < 2 || c.rollouts < 1 || c.max_iterations < 1)
+    return MakeError(ErrorCode::kInvalidArgument, "STOMP: timesteps >= 2, rollouts and iterations >= 1");
+  if (p.clearance(p.start) <= 0) return MakeError(ErrorCode::kInvalidArgument, "STOMP: the start is in collision");
+  if (p.clearance(p.goal) <= 0) return MakeError(ErrorCode::kInvalidArgument, "STOMP: the goal is in collision");
+
+  const int n = c.timesteps;
+  const Mat R = SmoothnessMetric(n);
+  const Mat R_inv = R.inverse();
+  // M: R^-1 with each column scaled so its largest entry is 1/n (the STOMP paper's projection).
+  Mat M = R_inv;
+  for (int j = 0; j < n; ++j) M.col(j) *= 1.0 / (n * M.col(j).cwiseAbs().maxCoeff());
+  // Noise with covariance R^-1, scaled so that its largest standard deviation is noise_stddev.
+  const Mat L = Eigen::LLT<Mat>(R_inv / R_inv.diagonal().maxCoeff()).matrixL();
+  std::mt19937_64 rng(c.seed * 0x9e3779b97f4a7c15ull + 0x2545f4914f6cdd1dull);
+  std::normal_distribution<double> normal(0, 1);
+
+  auto state_cost = [&](const VecX& q, const VecX& velocity) {
+    double cost = 0;
+    const double d = p.clearance(q);
+    if (d < c.clearance_margin_m) cost += c.obstacle_weight * (c.clearance_margin_m - d) * (1 + velocity.norm());
+    for (Eigen::Index j = 0; j < dof; ++j)
+      cost += c.joint_limit_weight * (std::max(0.0, p.lower[j] - q[j]) + std::max(0.0, q[j] - p.upper[j]));
+    return cost;
+  };
+  // Per-step costs of a trajectory (rows of theta).
+  auto step_costs = [&](const Mat& theta) {
+    VecX s(n);
+    for (int i = 0; i < n; ++i) {
+      const VecX prev = i == 0 ? p.start : VecX(theta.row(i - 1).transpose());
+      const VecX next = i + 1 == n ? p.goal : VecX(theta.row(i + 1).transpose());
+      s[i] = state_cost(theta.row(i).transpose(), (next - prev) / 2);
+    }
+    return s;
+  };
+  auto to_path = [&](const Mat& theta) {
+    std::vector<VecX> path{p.start};
+    for (int i = 0; i < n; ++i) path.push_back(theta.row(i).transpose());
+    path.push_back(p.goal);
+    return path;
+  };
+  auto clamp = [&](Mat& theta) {
+    for (int i = 0; i < n; ++i)
+      for (Eigen::Index j = 0; j < dof; ++j) theta(i, j) = std::clamp(theta(i, j), p.lower[j], p.upper[j]);
+  };
+
+  Mat theta = Straight(p.start, p.goal, n);
+  struct Rollout {
+    Mat noise;      // (n x dof)
+    VecX costs;     // (n)
+    double total = 0;
+  };
+  std::vector<Rollout> kept;  // the best of the last iteration, for reuse
+  StompResult result;
+  int valid_for = -1;
+  double lowest = -std::numeric_limits<double>::infinity();
+  for (int it = 0; it < c.max_iterations; ++it) {
+    std::vector<Rollout> rollouts;
+    // Reused rollouts keep their trajectory (theta_old + noise = theta + noise'), costs recomputed.
+    for (auto& r : kept) {
+      Mat noisy = theta + r.noise;
+      clamp(noisy);
+      r.noise = noisy - theta;
+      r.costs = step_costs(noisy);
+      r.total = r.costs.sum();
+      rollouts.push_back(r);
+    }
+    for (int k = 0; k < c.rollouts; ++k) {
+      Rollout r;
+      r.noise.resize(n, dof);
+      for (Eigen::Index j = 0; j < dof; ++j) {
+        VecX z(n);
+        for (int i = 0; i < n; ++i) z[i] = normal(rng);
+        r.noise.col(j) = c.noise_stddev * (L * z);
+      }
+      Mat noisy = theta + r.noise;
+      clamp(noisy);
+      r.noise = noisy - theta;
+      r.costs = step_costs(noisy);
+      r.total = r.costs.sum();
+      rollouts.push_back(std::move(r));
+    }
+    // Per step: probabilities from the exponentiated, normalized costs, then the weighted noise.
+    const int K = static_cast<int>(rollouts.size());
+    Mat delta = Mat::Zero(n, dof);
+    for (int i = 0; i < n; ++i) {
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (const auto& r : rollouts) {
+        lo = std::min(lo, r.costs[i]);
+        hi = std::max(hi, r.costs[i]);
+      }
+      VecX w(K);
+      for (int k = 0; k < K; ++k)
+        w[k] = hi - lo > 1e-12 ? std::exp(-c.sensitivity * (rollouts[k].costs[i] - lo) / (hi - lo)) : 1.0;
+      w /= w.sum();
+      for (int k = 0; k < K; ++k) delta.row(i) += w[k] * rollouts[k].noise.row(i);
+    }
+    theta += M * delta;  // smoothed update, per joint column
+    clamp(theta);
+    // Keep the best rollouts for the next iteration.
+    std::sort(rollouts.begin(), rollouts.end(), [](const Rollout& a, const Rollout& b) { return a.total < b.total; });
+    rollouts.resize(std::min<size_t>(rollouts.size(), static_cast<size_t>(c.reused_rollouts)));
+    kept = std::move(rollouts);
+
+    const std::vector<VecX> path = to_path(theta);
+    const double d = MinClearanceAlong(path, p.clearance, c.check_step_rad);
+    lowest = std::max(lowest, d);
+    result.iterations = it + 1;
+    if (d > 0) {
+      if (valid_for < 0 || d >= result.min_clearance_m) {
+        result.waypoints = path;
+        result.min_clearance_m = d;
+      }
+      if (++valid_for >= c.iterations_after_valid) break;
+    }
+  }
+  if (result.waypoints.empty())
+    return MakeError(ErrorCode::kNotFound, "STOMP: no collision-free trajectory in " + std::to_string(c.max_iterations) +
+                                               " iterations (best lowest clearance " + std::to_string(lowest) + " m)");
+  Mat best(n, dof);
+  for (int i = 0; i < n; ++i) best.row(i) = result.waypoints[i + 1].transpose();
+  double smooth = 0;
+  for (Eigen::Index j = 0; j < dof; ++j) smooth += best.col(j).dot(R * best.col(j));
+  result.cost = step_costs(best).sum() + c.smoothness_weight * smooth;
+  return result;
+}
+
+}  // namespace restock

@@ -1,0 +1,57 @@
+// STOMP, Stochastic Trajectory Optimization for Motion Planning (Kalakrishnan et al., ICRA 2011),
+// the planner the paper uses (section 3.3). Written here: no packaged library offers it.
+// A joint trajectory of fixed length between a start and a goal is improved by noisy rollouts
+// drawn from the inverse of a smoothness (acceleration) metric; each time step is updated by the
+// rollouts' noise weighted by the exponentiated cost they reached there, then smoothed.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/kinematics/serial_chain.h"
+
+namespace restock {
+
+/// STOMP's parameters, with our defaults (docs/planning.md).
+struct StompConfig {
+  int timesteps = 30;              // interior waypoints of the trajectory
+  int max_iterations = 200;
+  int rollouts = 12;               // noisy trajectories per iteration
+  int reused_rollouts = 6;         // the best of the previous iteration re-weighted (importance sampling)
+  double noise_stddev = 0.25;      // rad, of the smooth noise at its widest
+  double sensitivity = 10.0;       // h of the exponentiated cost
+  double clearance_margin_m = 0.03;  // obstacle cost grows as clearance falls below this
+  double obstacle_weight = 100.0;  // per metre of missing clearance, per step
+  double smoothness_weight = 1e-3; // on the acceleration cost theta^T R theta
+  double joint_limit_weight = 100.0;
+  int iterations_after_valid = 3;  // keep improving this long once the trajectory is valid
+  double check_step_rad = 0.02;    // dense validity check: no joint moves more than this between checks
+  uint64_t seed = 1;
+};
+
+/// A planning problem in joint space: limits, endpoints, and the world's clearance (metres;
+/// 0 or less is a collision).
+struct StompProblem {
+  VecX start, goal, lower, upper;
+  std::function<double(const VecX&)> clearance;
+};
+
+struct StompResult {
+  std::vector<VecX> waypoints;  // start, the interior steps, goal
+  int iterations = 0;
+  double min_clearance_m = 0;   // over the dense check
+  double cost = 0;
+};
+
+/// Plans a collision-free, smooth trajectory. Errors: sizes or NaN (kInvalidArgument), an end
+/// in collision (kInvalidArgument, naming which), no valid trajectory within max_iterations
+/// (kNotFound, with the lowest clearance reached).
+Expected<StompResult> PlanStomp(const StompProblem& problem, const StompConfig& config = {});
+
+/// Densely re-checks a path: the lowest clearance at steps of at most `step_rad` per joint.
+double MinClearanceAlong(const std::vector<VecX>& path, const std::function<double(const VecX&)>& clearance,
+                         double step_rad);
+
+}  // namespace restock

@@ -1,0 +1,103 @@
+#include "core/planning/stomp.h"
+
+#include <gtest/gtest.h>
+
+#include "core/planning/collision_world.h"
+
+namespace restock {
+namespace {
+
+// A point in the plane going from (-1, 0) to (1, 0) past a disc of radius 0.3 at the origin:
+// clearance is the distance to the disc.
+StompProblem DiscProblem() {
+  StompProblem p;
+  p.start = Eigen::Vector2d(-1, 0);
+  p.goal = Eigen::Vector2d(1, 0);
+  p.lower = Eigen::Vector2d(-2, -2);
+  p.upper = Eigen::Vector2d(2, 2);
+  p.clearance = [](const VecX& q) { return q.norm() - 0.3; };
+  return p;
+}
+
+TEST(StompTest, GoesAroundAnObstacleOnTheStraightLine) {
+  const auto r = PlanStomp(DiscProblem());
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  const auto& path = r.value().waypoints;
+  EXPECT_EQ(path.front(), DiscProblem().start);
+  EXPECT_EQ(path.back(), DiscProblem().goal);
+  // Re-checked independently, at 1 mm steps: never inside the disc.
+  EXPECT_GT(MinClearanceAlong(path, DiscProblem().clearance, 0.001), 0.0);
+  // Smooth: no step is much longer than the mean one (a straight detour has even steps).
+  double longest = 0, total = 0;
+  for (size_t k = 1; k < path.size(); ++k) {
+    longest = std::max(longest, (path[k] - path[k - 1]).norm());
+    total += (path[k] - path[k - 1]).norm();
+  }
+  EXPECT_LT(longest, 3.0 * total / (path.size() - 1));
+  EXPECT_LT(total, 3.5);  // the detour around the disc is about 2.3 m; straight is 2
+}
+
+TEST(StompTest, SameSeedSamePathAndErrorsAreNamed) {
+  const auto a = PlanStomp(DiscProblem()), b = PlanStomp(DiscProblem());
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a.value().waypoints.size(), b.value().waypoints.size());
+  for (size_t k = 0; k < a.value().waypoints.size(); ++k) EXPECT_EQ(a.value().waypoints[k], b.value().waypoints[k]);
+  StompProblem blocked = DiscProblem();
+  blocked.goal = Eigen::Vector2d(0.1, 0);
+  const auto e = PlanStomp(blocked);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("goal is in collision"), std::string::npos);
+  StompProblem walled = DiscProblem();  // a wall across the whole workspace: no way through
+  walled.clearance = [](const VecX& q) { return std::min(std::fabs(q.x()) - 0.05, q.norm() + 1.0); };
+  StompConfig quick;
+  quick.max_iterations = 20;
+  const auto none = PlanStomp(walled, quick);
+  ASSERT_FALSE(none.ok());
+  EXPECT_EQ(none.error().code, ErrorCode::kNotFound);
+}
+
+// A two-link arm (yaw, then forearm pitch) swings past a ball its forearm would hit on the
+// straight joint-space path: it must lift the forearm over it.
+TEST(StompTest, ArmLiftsItsForearmOverABallInTheCollisionWorld) {
+  SerialChain c;
+  c.base = "base";
+  for (int i = 0; i < 2; ++i) {
+    ChainJoint j;
+    j.name = "j" + std::to_string(i);
+    j.X_PJ.translation() = Vec3(i == 0 ? 0.0 : 0.3, 0, 0);
+    j.axis_J = i == 0 ? Vec3::UnitZ() : Vec3::UnitY();  // yaw, then the forearm's pitch
+    j.lower = -3;
+    j.upper = 3;
+    c.joints.push_back(j);
+  }
+  RobotGeometry g;
+  for (int i = 0; i < 2; ++i) {
+    CollisionShape s;
+    s.type = CollisionShape::Type::kCapsule;
+    s.size = Vec3(0.02, 0.3, 0);
+    s.X_FS.translation() = Vec3(0.15, 0, 0);
+    s.X_FS.linear() = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();
+    g.shapes.push_back({i, s});
+  }
+  CollisionWorld world(c, g);
+  CollisionShape ball;  // where the straight joint path's tip passes
+  ball.type = CollisionShape::Type::kSphere;
+  ball.size = Vec3(0.03, 0, 0);
+  ball.X_FS.translation() = Vec3(0.57, 0.0, 0);
+  ball.name = "ball";
+  world.AddFixture(ball);
+  StompProblem p;
+  p.start = Eigen::Vector2d(-0.8, 0.0);
+  p.goal = Eigen::Vector2d(0.8, 0.0);
+  p.lower = Eigen::Vector2d(-3, -3);
+  p.upper = Eigen::Vector2d(3, 3);
+  p.clearance = [&](const VecX& q) { return world.Clearance(q).clearance_m; };
+  ASSERT_LE(MinClearanceAlong({p.start, p.goal}, p.clearance, 0.01), 0.0);  // straight would hit
+  const auto r = PlanStomp(p);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_GT(MinClearanceAlong(r.value().waypoints, p.clearance, 0.005), 0.0);
+  for (const auto& q : r.value().waypoints) EXPECT_TRUE(c.WithinLimits(q, 1e-12));
+}
+
+}  // namespace
+}  // namespace restock
