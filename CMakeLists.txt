@@ -27,6 +27,7 @@ find_package(OpenMP REQUIRED COMPONENTS CXX)
 find_package(NLopt REQUIRED)         # SLSQP for the IK
 find_package(octomap REQUIRED)
 find_package(fcl 0.7 REQUIRED)
+find_package(ompl 1.5 REQUIRED)
 find_package(orocos_kdl REQUIRED)    # only the IK benchmark's baseline
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
@@ -35,8 +36,8 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(restock_core STATIC ${CORE_SOURCES})
 target_include_directories(restock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} /usr/include/stb)
-target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES})
+target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS} /usr/include/stb)
+target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
 
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)

@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "core/planning/collision_world.h"
+#include "tests/core/planning_worlds.h"
 
 namespace restock {
 namespace {
@@ -59,44 +59,18 @@ TEST(StompTest, SameSeedSamePathAndErrorsAreNamed) {
 // A two-link arm (yaw, then forearm pitch) swings past a ball its forearm would hit on the
 // straight joint-space path: it must lift the forearm over it.
 TEST(StompTest, ArmLiftsItsForearmOverABallInTheCollisionWorld) {
-  SerialChain c;
-  c.base = "base";
-  for (int i = 0; i < 2; ++i) {
-    ChainJoint j;
-    j.name = "j" + std::to_string(i);
-    j.X_PJ.translation() = Vec3(i == 0 ? 0.0 : 0.3, 0, 0);
-    j.axis_J = i == 0 ? Vec3::UnitZ() : Vec3::UnitY();  // yaw, then the forearm's pitch
-    j.lower = -3;
-    j.upper = 3;
-    c.joints.push_back(j);
-  }
-  RobotGeometry g;
-  for (int i = 0; i < 2; ++i) {
-    CollisionShape s;
-    s.type = CollisionShape::Type::kCapsule;
-    s.size = Vec3(0.02, 0.3, 0);
-    s.X_FS.translation() = Vec3(0.15, 0, 0);
-    s.X_FS.linear() = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY()).toRotationMatrix();
-    g.shapes.push_back({i, s});
-  }
-  CollisionWorld world(c, g);
-  CollisionShape ball;  // where the straight joint path's tip passes
-  ball.type = CollisionShape::Type::kSphere;
-  ball.size = Vec3(0.03, 0, 0);
-  ball.X_FS.translation() = Vec3(0.57, 0.0, 0);
-  ball.name = "ball";
-  world.AddFixture(ball);
+  const CollisionWorld world = testing::ForearmOverBallWorld();
   StompProblem p;
-  p.start = Eigen::Vector2d(-0.8, 0.0);
-  p.goal = Eigen::Vector2d(0.8, 0.0);
-  p.lower = Eigen::Vector2d(-3, -3);
-  p.upper = Eigen::Vector2d(3, 3);
+  p.start = testing::kForearmStart;
+  p.goal = testing::kForearmGoal;
+  p.lower = world.chain().Clamp(VecX::Constant(2, -10));
+  p.upper = world.chain().Clamp(VecX::Constant(2, 10));
   p.clearance = [&](const VecX& q) { return world.Clearance(q).clearance_m; };
   ASSERT_LE(MinClearanceAlong({p.start, p.goal}, p.clearance, 0.01), 0.0);  // straight would hit
   const auto r = PlanStomp(p);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_GT(MinClearanceAlong(r.value().waypoints, p.clearance, 0.005), 0.0);
-  for (const auto& q : r.value().waypoints) EXPECT_TRUE(c.WithinLimits(q, 1e-12));
+  for (const auto& q : r.value().waypoints) EXPECT_TRUE(world.chain().WithinLimits(q, 1e-12));
 }
 
 }  // namespace
