@@ -16,10 +16,7 @@ TEST_P(OmplPlannerTest, SolvesTheForearmProblemCollisionFree) {
   SeedOmpl(1);
   const CollisionWorld world = testing::ForearmOverBallWorld();
   OmplProblem p;
-  p.start = testing::kForearmStart;
-  p.goal = testing::kForearmGoal;
-  p.lower = world.chain().Clamp(VecX::Constant(2, -10));
-  p.upper = world.chain().Clamp(VecX::Constant(2, 10));
+  testing::SetForearmEnds(p, world);
   // A 5 mm margin keeps the dense re-check from finding a graze between OMPL's motion checks.
   p.valid = [&](const VecX& q) { return world.Clearance(q).clearance_m > 0.005; };
   OmplOptions o;

@@ -45,4 +45,13 @@ inline CollisionWorld ForearmOverBallWorld() {
 inline const VecX kForearmStart = Eigen::Vector2d(-0.8, 0.0);
 inline const VecX kForearmGoal = Eigen::Vector2d(0.8, 0.0);
 
+// Start, goal and joint limits of the forearm problem, for any planner's problem struct.
+template <typename Problem>
+void SetForearmEnds(Problem& p, const CollisionWorld& world) {
+  p.start = kForearmStart;
+  p.goal = kForearmGoal;
+  p.lower = world.chain().Clamp(VecX::Constant(2, -10));
+  p.upper = world.chain().Clamp(VecX::Constant(2, 10));
+}
+
 }  // namespace restock::testing

@@ -61,10 +61,7 @@ TEST(StompTest, SameSeedSamePathAndErrorsAreNamed) {
 TEST(StompTest, ArmLiftsItsForearmOverABallInTheCollisionWorld) {
   const CollisionWorld world = testing::ForearmOverBallWorld();
   StompProblem p;
-  p.start = testing::kForearmStart;
-  p.goal = testing::kForearmGoal;
-  p.lower = world.chain().Clamp(VecX::Constant(2, -10));
-  p.upper = world.chain().Clamp(VecX::Constant(2, 10));
+  testing::SetForearmEnds(p, world);
   p.clearance = [&](const VecX& q) { return world.Clearance(q).clearance_m; };
   ASSERT_LE(MinClearanceAlong({p.start, p.goal}, p.clearance, 0.01), 0.0);  // straight would hit
   const auto r = PlanStomp(p);
