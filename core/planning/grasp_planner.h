@@ -1,0 +1,50 @@
+// The symmetric grasp planner (paper, section 3.2): grasp frames chosen at run time from the
+// product's localized pose and its symmetry class, ordered by the paper's rules, then kept only
+// if the 55 mm gripper spans the product there, the IK reaches them and nothing collides.
+//
+// Grasp frame G, in the robot base frame B: x is the approach axis (horizontal, from the gripper
+// into the product), z is up (the base's z), y completes a right-handed frame and is the axis the
+// fingers close along. The TCP is placed on G.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/catalog/product_catalog.h"
+#include "core/common/expected.h"
+
+namespace restock {
+
+struct GraspPlannerConfig {
+  double gripper_opening_m = 0.055;  // the gripper's full opening (our world: 55 mm)
+  double clearance_m = 0.003;        // the product must be this much narrower than the opening (ours: 1.5 mm a side)
+  double pad_half_height_m = 0.0125; // half the 25 mm pad: the grasp point stays this far inside the product
+  double top_margin_m = 0.01;        // grasp points this far below the product's top (ours)
+  double near_base_m = 0.45;         // axisymmetric products closer than this (horizontally) get inclined grasps first (ours)
+  std::vector<double> inclinations_deg = {0, 15, -15, 30, -30, 45, -45, 60, -60};  // ours
+};
+
+/// One candidate grasp with why it was ordered there.
+struct GraspCandidate {
+  Pose X_BG = Pose::Identity();
+  double across_m = 0;     // the product's extent along the fingers' closing axis
+  std::string rule;        // "box face", "axisymmetric, inclination 15 deg", "fixed grasp frame"
+};
+
+/// The candidates for a product at X_BO, best first by the paper's rules: for boxes the grasp
+/// point closest to the robot base and highest above the support plane, approach along the
+/// horizontal projection of (centroid - grasp point); for axisymmetric products the near side,
+/// approached frontally, inclined when the product is close to the base; for products without
+/// symmetry the model's fixed grasp frame. Candidates the gripper cannot span are dropped.
+/// Errors: a non-finite pose, or a product without symmetry that lacks a grasp frame.
+Expected<std::vector<GraspCandidate>> GraspCandidates(const ProductSpec& product, const Pose& X_BO,
+                                                      const GraspPlannerConfig& config = {});
+
+/// The first candidate for which `feasible` (IK reachable and collision-free, supplied by the
+/// caller) holds; kNotFound naming how many were tried and the product otherwise.
+Expected<GraspCandidate> PlanGrasp(const ProductSpec& product, const Pose& X_BO,
+                                   const std::function<bool(const Pose& X_BG)>& feasible,
+                                   const GraspPlannerConfig& config = {});
+
+}  // namespace restock

@@ -1,0 +1,85 @@
+#include "core/planning/grasp_planner.h"
+
+#include <gtest/gtest.h>
+
+namespace restock {
+namespace {
+
+const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
+
+ProductSpec Spec(int set, const std::string& label) {
+  return *LoadCatalog(CatalogPath(kAssets, set)).value().Find(label);
+}
+
+// Catalog extents come from float mesh vertices: 1 um is far below any grasp tolerance.
+constexpr double kTol = 1e-6;
+
+// E is 90 x 45 x 190 mm: only its two 45 mm ends fit the gripper; the one nearer the base wins.
+TEST(GraspPlannerTest, BoxIsTakenAtTheNearestFaceThatFitsApproachingInwards) {
+  const ProductSpec e = Spec(2, "E");
+  const Pose X_BO = PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0);
+  const auto c = GraspCandidates(e, X_BO);
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.value().size(), 2u);  // the 90 mm sides are dropped
+  const Pose& first = c.value()[0].X_BG;
+  EXPECT_NEAR(first.translation().x(), 0.5 - 0.045, kTol);  // the -x end, nearer the base
+  EXPECT_NEAR(first.translation().y(), 0.0, kTol);
+  EXPECT_NEAR(first.translation().z(), -0.15 + 0.19 - 0.01 - 0.0125, kTol);  // high, pad inside
+  EXPECT_LT((first.linear().col(0) - Vec3::UnitX()).norm(), kTol);  // approach into the product
+  EXPECT_LT((first.linear().col(2) - Vec3::UnitZ()).norm(), kTol);
+  EXPECT_NEAR(first.linear().determinant(), 1.0, kTol);
+  EXPECT_NEAR(c.value()[0].across_m, 0.045, kTol);
+  EXPECT_NEAR(c.value()[1].X_BG.translation().x(), 0.5 + 0.045, kTol);
+  EXPECT_LT((c.value()[1].X_BG.linear().col(0) + Vec3::UnitX()).norm(), kTol);
+}
+
+TEST(GraspPlannerTest, TurnedBoxIsApproachedAcrossItsNarrowSide) {
+  const ProductSpec e = Spec(2, "E");
+  const auto c = GraspCandidates(e, PoseFromXyzYaw(Vec3(0.5, 0.2, -0.15), M_PI / 2));
+  ASSERT_TRUE(c.ok());
+  ASSERT_EQ(c.value().size(), 2u);
+  for (const auto& g : c.value()) EXPECT_NEAR(std::fabs(g.X_BG.linear().col(0).y()), 1.0, kTol);
+  // The nearer end is the one at y = 0.2 - 0.045.
+  EXPECT_NEAR(c.value()[0].X_BG.translation().y(), 0.2 - 0.045, kTol);
+}
+
+TEST(GraspPlannerTest, CylinderFrontallyWhenFarInclinedWhenNear) {
+  const ProductSpec k = Spec(2, "K");  // 50 mm diameter
+  const auto far = GraspCandidates(k, PoseFromXyzYaw(Vec3(0.6, 0.2, -0.15), 0.7));
+  ASSERT_TRUE(far.ok());
+  ASSERT_FALSE(far.value().empty());
+  const Vec3 frontal = Vec3(0.6, 0.2, 0).normalized();
+  const Pose& g = far.value()[0].X_BG;
+  EXPECT_LT((g.linear().col(0) - frontal).norm(), kTol);  // straight from the base
+  EXPECT_LT((Vec3(g.translation().x(), g.translation().y(), 0) - (Vec3(0.6, 0.2, 0) - 0.025 * frontal)).norm(), kTol);
+  const auto near = GraspCandidates(k, PoseFromXyzYaw(Vec3(0.3, 0.1, -0.15), 0));
+  ASSERT_TRUE(near.ok());
+  const Vec3 frontal_near = Vec3(0.3, 0.1, 0).normalized();
+  const double first_angle = std::acos(std::clamp(near.value()[0].X_BG.linear().col(0).dot(frontal_near), -1.0, 1.0));
+  EXPECT_NEAR(first_angle * 180 / M_PI, 60, 1e-6);  // the widest inclination first
+}
+
+TEST(GraspPlannerTest, FixedFrameTooWideAndFeasibilityFilter) {
+  const ProductSpec spray = Spec(1, "spray_bottle");
+  const Pose X_BO = PoseFromXyzYaw(Vec3(0.5, -0.1, -0.15), 0.3);
+  const auto fixed = GraspCandidates(spray, X_BO);
+  ASSERT_TRUE(fixed.ok());
+  ASSERT_EQ(fixed.value().size(), 1u);
+  EXPECT_TRUE(fixed.value()[0].X_BG.isApprox(X_BO * *spray.X_OG, kTol));
+  // H is 66 mm across: no grasp fits the gripper, and PlanGrasp says so.
+  const auto wide = PlanGrasp(Spec(2, "H"), X_BO, [](const Pose&) { return true; });
+  ASSERT_FALSE(wide.ok());
+  EXPECT_NE(wide.error().message.find("none of the 0 grasps of 'H'"), std::string::npos);
+  // The first candidate unreachable: the second is returned.
+  const ProductSpec e = Spec(2, "E");
+  const Pose X_E = PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0);
+  const auto second = PlanGrasp(e, X_E, [](const Pose& X) { return X.translation().x() > 0.5; });
+  ASSERT_TRUE(second.ok());
+  EXPECT_NEAR(second.value().X_BG.translation().x(), 0.545, kTol);
+  Pose nan = X_E;
+  nan.translation().x() = std::nan("");
+  EXPECT_FALSE(GraspCandidates(e, nan).ok());
+}
+
+}  // namespace
+}  // namespace restock
