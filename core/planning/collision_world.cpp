@@ -91,8 +91,11 @@ struct CollisionWorld::Impl {
     std::unique_ptr<fcl::CollisionObjectd> tree_object;
     if (octree) tree_object = std::make_unique<fcl::CollisionObjectd>(octree, fcl::Transform3d::Identity());
     for (size_t i = 0; i < posed.size(); ++i) {
-      for (const auto& f : fixtures) visit(posed[i], *f.second, f.first.name);
-      if (tree_object) visit(posed[i], *tree_object, std::string("octomap"));
+      // The base's own shapes cannot move: they are checked against the arm only.
+      const bool moves = posed[i].part->joint >= 0;
+      if (moves)
+        for (const auto& f : fixtures) visit(posed[i], *f.second, f.first.name);
+      if (moves && tree_object) visit(posed[i], *tree_object, std::string("octomap"));
       for (size_t j = i + 1; j < posed.size(); ++j)
         if (Checked(*posed[i].part, *posed[j].part)) visit(posed[i], posed[j].object, posed[j].part->name);
     }
@@ -189,10 +192,16 @@ CollisionReport CollisionWorld::Check(const VecX& q) const {
 }
 
 CollisionReport CollisionWorld::Clearance(const VecX& q) const {
+  return Clearance(q, std::numeric_limits<double>::infinity());
+}
+
+CollisionReport CollisionWorld::Clearance(const VecX& q, double cap_m) const {
   CollisionReport r = Check(q);
   const auto posed = impl_->PoseAll(q);
-  r.clearance_m = std::numeric_limits<double>::infinity();
+  r.clearance_m = cap_m;
   impl_->ForEachPair(posed, [&](const Impl::Posed& a, const fcl::CollisionObjectd& b, const std::string& other) {
+    // Boxes apart by more than the cap cannot bring the minimum below it.
+    if (std::isfinite(cap_m) && a.object.getAABB().distance(b.getAABB()) > cap_m) return;
     double d;
     fcl::CollisionRequestd contact_request(16, true);
     fcl::CollisionResultd contacts;
@@ -204,7 +213,8 @@ CollisionReport CollisionWorld::Clearance(const VecX& q) const {
     } else {
       fcl::DistanceRequestd request;
       fcl::DistanceResultd result;
-      d = fcl::distance(&a.object, &b, request, result);
+      // FCL answers -1 for touching shapes it did not report as colliding: call that contact.
+      d = std::max(0.0, fcl::distance(&a.object, &b, request, result));
     }
     if (d < r.clearance_m) {
       r.clearance_m = d;

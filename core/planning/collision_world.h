@@ -70,6 +70,9 @@ class CollisionWorld {
   /// The same with the minimum signed clearance over every checked pair (slower): the distance
   /// when free, minus the deepest penetration depth when colliding.
   CollisionReport Clearance(const VecX& q) const;
+  /// The same, but pairs whose bounding boxes lie farther apart than `cap_m` are skipped and the
+  /// result is at most cap_m: what a planner's clearance cost needs, much faster.
+  CollisionReport Clearance(const VecX& q, double cap_m) const;
 
  private:
   struct Impl;

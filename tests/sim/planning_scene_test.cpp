@@ -1,0 +1,83 @@
+#include "sim/planning_scene.h"
+
+#include <gtest/gtest.h>
+
+#include "core/kinematics/inverse_kinematics.h"
+#include "core/planning/stomp.h"
+#include "tests/sim/test_worlds.h"
+
+namespace restock {
+namespace {
+
+VecX Joints(const World& w) {
+  VecX q(kArmDof);
+  for (int i = 0; i < kArmDof; ++i) q[i] = w.data()->qpos[w.ids().arm_qpos[i]];
+  return q;
+}
+
+// The scene's collision world agrees with the physics: the arm at its initial joints is clear of
+// every fixture, and a TCP pushed 5 cm into the tray deck is a collision with the deck.
+TEST(PlanningSceneTest, InitialPoseIsClearAndTheDeckIsSolid) {
+  auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  w->Reset();
+  auto world = SceneCollisionWorld(*w);
+  ASSERT_TRUE(world.ok()) << world.error().message;
+  const VecX q0 = Joints(*w);
+  const CollisionReport start = world.value().Clearance(q0);
+  EXPECT_FALSE(start.colliding) << start.robot_part << " / " << start.other;
+  EXPECT_GT(start.clearance_m, 0.0);
+  // The TCP approaching straight down (its x axis), 5 cm under the deck top at the tray's centre.
+  const SerialChain& chain = world.value().chain();
+  Pose X = Pose::Identity();
+  X.linear().col(0) = -Vec3::UnitZ();
+  X.linear().col(1) = Vec3::UnitY();
+  X.linear().col(2) = Vec3::UnitX();
+  X.translation() = Vec3(0.5, 0.0, -0.15 - 0.05);
+  const auto ik = SolveIk(chain, 0, X, q0);
+  ASSERT_TRUE(ik.ok()) << ik.error().message;
+  const CollisionReport into = world.value().Check(ik.value().q);
+  EXPECT_TRUE(into.colliding);
+  EXPECT_EQ(into.other, "tray_deck");
+  // 5 cm above the deck the same pose is clear of the deck, and its clearance says by how much.
+  X.translation().z() = -0.15 + 0.10;
+  const auto above = SolveIk(chain, 0, X, ik.value().q);
+  ASSERT_TRUE(above.ok());
+  const CollisionReport over = world.value().Clearance(above.value().q);
+  EXPECT_FALSE(over.colliding) << over.robot_part << " / " << over.other;
+}
+
+// STOMP takes the 7-DOF arm from its initial joints down to 10 cm above the deck, clear of every
+// fixture on a dense re-check.
+TEST(PlanningSceneTest, StompReachesAboveTheTray) {
+  auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  w->Reset();
+  auto world = SceneCollisionWorld(*w);
+  ASSERT_TRUE(world.ok());
+  const SerialChain& chain = world.value().chain();
+  const VecX q0 = Joints(*w);
+  Pose X = Pose::Identity();
+  X.linear().col(0) = -Vec3::UnitZ();
+  X.linear().col(1) = Vec3::UnitY();
+  X.linear().col(2) = Vec3::UnitX();
+  X.translation() = Vec3(0.45, 0.15, -0.05);
+  IkOptions o;
+  o.type = IkSolveType::kDistance;
+  const auto goal = SolveIk(chain, 0, X, q0, o);
+  ASSERT_TRUE(goal.ok()) << goal.error().message;
+  StompProblem p;
+  p.start = q0;
+  p.goal = goal.value().q;
+  p.lower = p.upper = VecX(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    p.lower[i] = chain.joints[i].lower;
+    p.upper[i] = chain.joints[i].upper;
+  }
+  StompConfig c;
+  p.clearance = [&](const VecX& q) { return world.value().Clearance(q, 2 * c.clearance_margin_m).clearance_m; };
+  const auto r = PlanStomp(p, c);
+  ASSERT_TRUE(r.ok()) << r.error().message;
+  EXPECT_GT(MinClearanceAlong(r.value().waypoints, [&](const VecX& q) { return world.value().Clearance(q).clearance_m; }, 0.01), 0.0);
+}
+
+}  // namespace
+}  // namespace restock
