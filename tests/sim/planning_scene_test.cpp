@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "core/kinematics/inverse_kinematics.h"
+#include "core/planning/camera_octomap.h"
 #include "core/planning/stomp.h"
+#include "sim/gl_context.h"
+#include "sim/ground_truth.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -77,6 +80,40 @@ TEST(PlanningSceneTest, StompReachesAboveTheTray) {
   const auto r = PlanStomp(p, c);
   ASSERT_TRUE(r.ok()) << r.error().message;
   EXPECT_GT(MinClearanceAlong(r.value().waypoints, [&](const VecX& q) { return world.value().Clearance(q).clearance_m; }, 0.01), 0.0);
+}
+
+// The workspace camera's OctoMap holds the tray products (they are not fixtures) and not the arm:
+// the initial pose stays clear, and the TCP inside a product's volume collides with the OctoMap.
+TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
+  GlContext gl;
+  MujocoBackend backend(testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml", 0.3), &gl);
+  auto world = SceneCollisionWorld(backend.world());
+  ASSERT_TRUE(world.ok());
+  const VecX q0 = Joints(backend.world());
+  const auto truths = TrueProductPoses(backend.world());
+  // The first tray product whose inside the TCP can reach pointing down.
+  std::optional<IkSolution> inside;
+  for (size_t i = 0; i < backend.world().scenario().tray.size() && !inside; ++i) {
+    const double h = SpecOf(backend.world().scenario().tray[i], backend.world().scenario().catalogs).bounds.max().z();
+    Pose X = Pose::Identity();
+    X.linear().col(0) = -Vec3::UnitZ();
+    X.linear().col(1) = Vec3::UnitY();
+    X.linear().col(2) = Vec3::UnitX();
+    X.translation() = truths[i].X_BO * Vec3(0, 0, 0.6 * h);
+    const auto ik = SolveIk(world.value().chain(), 0, X, q0);
+    if (ik.ok()) inside = ik.value();
+  }
+  ASSERT_TRUE(inside) << "no tray product reachable from above";
+  EXPECT_FALSE(world.value().Check(inside->q).colliding) << "without the OctoMap the product is unknown";
+  const auto kept = UpdateOctomapFromCamera(world.value(), backend, "workspace", q0);
+  ASSERT_TRUE(kept.ok()) << kept.error().message;
+  EXPECT_GT(kept.value(), 1000u);
+  const CollisionReport start = world.value().Check(q0);
+  EXPECT_FALSE(start.colliding) << "the arm's own image: " << start.robot_part << " / " << start.other;
+  const CollisionReport r = world.value().Check(inside->q);
+  EXPECT_TRUE(r.colliding);
+  EXPECT_EQ(r.other, "octomap");
+  EXPECT_FALSE(UpdateOctomapFromCamera(world.value(), backend, "ceiling", q0).ok());
 }
 
 }  // namespace

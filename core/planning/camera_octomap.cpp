@@ -1,0 +1,40 @@
+#include "core/planning/camera_octomap.h"
+
+#include <cmath>
+#include <unordered_set>
+
+#include "core/geometry/camera.h"
+
+namespace restock {
+
+Expected<size_t> UpdateOctomapFromCamera(CollisionWorld& world, RobotBackend& backend, const std::string& camera,
+                                         const VecX& q, const CameraOctomapConfig& c) {
+  const BackendInfo info = backend.Info();
+  const CameraInfo* cam = nullptr;
+  for (const auto& k : info.cameras)
+    if (k.name == camera) cam = &k;
+  if (!cam) return MakeError(ErrorCode::kNotFound, "octomap: the backend has no camera '" + camera + "'");
+  auto frame = backend.CaptureDepth(camera);
+  if (!frame.ok()) return frame.error();
+  const PointCloud cloud_B = Transform(Deproject(frame.value().image), cam->X_BC_nominal);
+  // One point per half-resolution cell: the tree would merge them anyway, and ray casting costs
+  // per point.
+  const double cell = c.resolution_m / 2;
+  const Vec3 eye = cam->X_BC_nominal.translation();
+  std::unordered_set<uint64_t> seen;
+  std::vector<Vec3> points;
+  for (const auto& p : cloud_B.points) {
+    if (!p.allFinite()) continue;
+    const Vec3 x = p.cast<double>();
+    if ((x - eye).norm() > c.max_range_m) continue;
+    const auto key = [&](double v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / cell)) & 0x1fffff); };
+    if (!seen.insert(key(x.x()) | key(x.y()) << 21 | key(x.z()) << 42).second) continue;
+    points.push_back(x);
+  }
+  if (points.empty())
+    return MakeError(ErrorCode::kInvalidArgument, "octomap: camera '" + camera + "' gave no finite point within " +
+                                                      std::to_string(c.max_range_m) + " m");
+  return world.SetOctomap(points, eye, c.resolution_m, q, c.robot_padding_m);
+}
+
+}  // namespace restock
