@@ -5,6 +5,7 @@
 #include "core/kinematics/inverse_kinematics.h"
 #include "core/planning/camera_octomap.h"
 #include "core/planning/stomp.h"
+#include "core/planning/task_planner.h"
 #include "sim/gl_context.h"
 #include "sim/ground_truth.h"
 #include "tests/sim/test_worlds.h"
@@ -114,6 +115,54 @@ TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
   EXPECT_TRUE(r.colliding);
   EXPECT_EQ(r.other, "octomap");
   EXPECT_FALSE(UpdateOctomapFromCamera(world.value(), backend, "ceiling", q0).ok());
+}
+
+// The five phases for a tray product of the default scene to a free spot on board 1 (between J
+// and H): each phase starts where the last ended, and the free motions are collision-free.
+TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
+  auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml", 0.3);
+  auto world = SceneCollisionWorld(*w);
+  ASSERT_TRUE(world.ok());
+  const auto truths = TrueProductPoses(*w);
+  StompConfig stomp;
+  const JointPlanner planner = [&](const VecX& a, const VecX& b) -> Expected<std::vector<VecX>> {
+    StompProblem p;
+    p.start = a;
+    p.goal = b;
+    p.lower = p.upper = VecX(a.size());
+    for (int i = 0; i < a.size(); ++i) {
+      p.lower[i] = world.value().chain().joints[i].lower;
+      p.upper[i] = world.value().chain().joints[i].upper;
+    }
+    p.clearance = [&](const VecX& q) { return world.value().Clearance(q, 2 * stomp.clearance_margin_m).clearance_m; };
+    auto r = PlanStomp(p, stomp);
+    if (!r.ok()) return r.error();
+    return r.value().waypoints;
+  };
+  std::optional<TaskPlan> plan;
+  std::string failures;
+  for (size_t i = 0; i < w->scenario().tray.size() && !plan; ++i) {
+    TaskRequest req;
+    req.q_start = Joints(*w);
+    req.product = SpecOf(w->scenario().tray[i], w->scenario().catalogs);
+    req.X_BO_product = truths[i].X_BO;
+    req.place_point_B = Vec3(-0.55, 0.0, -0.05);
+    req.place_approach_B = -Vec3::UnitX();
+    auto r = PlanTask(world.value(), req, planner);
+    if (r.ok()) plan = r.value();
+    else failures += req.product.label + ": " + r.error().message + "\n";
+  }
+  ASSERT_TRUE(plan) << failures;
+  ASSERT_EQ(plan->phases.size(), 5u);
+  const char* names[] = {"pre-grasp", "grasp", "manipulation", "release", "retreat"};
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(plan->phases[k].name, names[k]);
+    ASSERT_GE(plan->phases[k].waypoints.size(), 2u);
+    if (k > 0) EXPECT_LT((plan->phases[k].waypoints.front() - plan->phases[k - 1].waypoints.back()).norm(), 1e-12) << names[k];
+    for (const auto& q : plan->phases[k].waypoints) EXPECT_TRUE(world.value().chain().WithinLimits(q, 1e-9));
+  }
+  const auto clear = [&](const VecX& q) { return world.value().Clearance(q).clearance_m; };
+  EXPECT_GT(MinClearanceAlong(plan->phases[0].waypoints, clear, 0.01), 0.0);
 }
 
 }  // namespace
