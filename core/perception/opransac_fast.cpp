@@ -1,12 +1,14 @@
 // PCL translation unit: our OPRANSAC. The same Algorithm 1 (gamma sweep per cluster, fitness of
-// equation 2, best cluster wins, delta_fit), organised for speed (docs/perception.md):
-//  - feature correspondences found once per model-cluster pair (the gamma_max nearest target
-//    features of every model point) and reused by every gamma of the sweep;
+// equation 2, best cluster wins, delta_fit), organised for speed and robustness
+// (docs/perception.md):
+//  - correspondences found once per model-cluster pair (the gamma_max nearest model features of
+//    every cluster point, one batched query) and reused by every gamma of the sweep;
 //  - every (cluster, gamma) run is an independent task with its own seeded stream, run in
 //    parallel, so the result is the same on any number of threads;
-//  - hypotheses are scored on a dilated occupancy grid of the cluster (one lookup per point) with
-//    a bail-out once they cannot beat the best, and a run stops when it has not improved for a
-//    while; the winner is then scored exactly (k-d tree, equation 2) and re-fitted to its inliers.
+//  - samples come from the cluster, and PCL's prerejection is applied while pairing them;
+//  - hypotheses are scored as clusters are chosen (visible fitness x coverage) on dilated
+//    occupancy grids, with a bail-out once they cannot come near the best; a run stops when it
+//    has not improved for a while; its best distinct poses are re-fitted and scored exactly.
 #include <flann/flann.hpp>
 #include <pcl/point_types.h>
 
