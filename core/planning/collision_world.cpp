@@ -169,11 +169,19 @@ void CollisionWorld::Attach(const CollisionShape& shape_in_frame, int frame) {
 
 void CollisionWorld::Detach() { impl_->attached.reset(); }
 
-CollisionReport CollisionWorld::Check(const VecX& q) const {
-  if (q.size() != impl_->chain.dof() || !q.allFinite())
+namespace {
+
+void CheckConfiguration(const SerialChain& chain, const VecX& q) {
+  if (q.size() != chain.dof() || !q.allFinite())
     throw RestockError(MakeError(ErrorCode::kInvalidArgument, "collision check: " + std::to_string(q.size()) +
                                                                   " joint values (or a NaN) for " +
-                                                                  std::to_string(impl_->chain.dof()) + " joints"));
+                                                                  std::to_string(chain.dof()) + " joints"));
+}
+
+}  // namespace
+
+CollisionReport CollisionWorld::Check(const VecX& q) const {
+  CheckConfiguration(impl_->chain, q);
   const auto posed = impl_->PoseAll(q);
   CollisionReport r;
   r.clearance_m = std::numeric_limits<double>::infinity();
@@ -196,25 +204,26 @@ CollisionReport CollisionWorld::Clearance(const VecX& q) const {
 }
 
 CollisionReport CollisionWorld::Clearance(const VecX& q, double cap_m) const {
-  CollisionReport r = Check(q);
+  CheckConfiguration(impl_->chain, q);
   const auto posed = impl_->PoseAll(q);
+  CollisionReport r;
   r.clearance_m = cap_m;
   impl_->ForEachPair(posed, [&](const Impl::Posed& a, const fcl::CollisionObjectd& b, const std::string& other) {
     // Boxes apart by more than the cap cannot bring the minimum below it.
     if (std::isfinite(cap_m) && a.object.getAABB().distance(b.getAABB()) > cap_m) return;
-    double d;
-    fcl::CollisionRequestd contact_request(16, true);
-    fcl::CollisionResultd contacts;
-    if (fcl::collide(&a.object, &b, contact_request, contacts) > 0) {
-      // Signed: the deepest penetration, so a planner can tell deeper from shallower.
-      double depth = 0;
-      for (size_t k = 0; k < contacts.numContacts(); ++k) depth = std::max(depth, contacts.getContact(k).penetration_depth);
-      d = -depth;
-    } else {
-      fcl::DistanceRequestd request;
-      fcl::DistanceResultd result;
-      // FCL answers -1 for touching shapes it did not report as colliding: call that contact.
-      d = std::max(0.0, fcl::distance(&a.object, &b, request, result));
+    fcl::DistanceRequestd request;
+    fcl::DistanceResultd result;
+    double d = fcl::distance(&a.object, &b, request, result);
+    if (d <= 0) {
+      // Touching or overlapping: the deepest penetration, so a planner can tell deeper from
+      // shallower (FCL answers -1 for touching shapes it does not call colliding: contact).
+      fcl::CollisionRequestd contact_request(16, true);
+      fcl::CollisionResultd contacts;
+      d = 0;
+      if (fcl::collide(&a.object, &b, contact_request, contacts) > 0) {
+        r.colliding = true;
+        for (size_t k = 0; k < contacts.numContacts(); ++k) d = std::min(d, -contacts.getContact(k).penetration_depth);
+      }
     }
     if (d < r.clearance_m) {
       r.clearance_m = d;
