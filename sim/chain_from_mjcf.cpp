@@ -96,18 +96,42 @@ Expected<SerialChain> ChainFromModel(const mjModel* m, const std::string& base, 
   return chain;
 }
 
+namespace {
+
+Pose WorldPose(const mjtNum* pos, const mjtNum* mat) {
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(pos[0], pos[1], pos[2]);
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
+  return X;
+}
+
+}  // namespace
+
+bool IsCollisionGeom(const mjModel* m, int g) { return m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0; }
+
+Expected<CollisionShape> GeomShape(const mjModel* m, const mjData* d, int g) {
+  const char* gname = mj_id2name(m, mjOBJ_GEOM, g);
+  CollisionShape s;
+  s.name = gname ? gname : std::string(mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[g])) + "_geom" + std::to_string(g);
+  const mjtNum* size = m->geom_size + 3 * g;
+  switch (m->geom_type[g]) {
+    case mjGEOM_BOX: s.type = CollisionShape::Type::kBox; s.size = 2 * Vec3(size[0], size[1], size[2]); break;
+    case mjGEOM_SPHERE: s.type = CollisionShape::Type::kSphere; s.size = Vec3(size[0], 0, 0); break;
+    case mjGEOM_CAPSULE: s.type = CollisionShape::Type::kCapsule; s.size = Vec3(size[0], 2 * size[1], 0); break;
+    case mjGEOM_CYLINDER: s.type = CollisionShape::Type::kCylinder; s.size = Vec3(size[0], 2 * size[1], 0); break;
+    default:
+      return MakeError(ErrorCode::kInvalidArgument, "geom '" + s.name + "' is not a box, sphere, capsule or cylinder");
+  }
+  s.X_FS = WorldPose(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g);
+  return s;
+}
+
 Expected<RobotGeometry> RobotGeometryFromModel(const mjModel* m, const mjData* d, const SerialChain& chain,
                                                const VecX& q) {
   const int base = mj_name2id(m, mjOBJ_BODY, chain.base.c_str());
   if (base < 0) return MakeError(ErrorCode::kNotFound, "robot geometry: no body '" + chain.base + "'");
   if (q.size() != chain.dof()) return MakeError(ErrorCode::kInvalidArgument, "robot geometry: q has the wrong size");
-  auto world_pose = [](const mjtNum* pos, const mjtNum* mat) {
-    Pose X = Pose::Identity();
-    X.translation() = Vec3(pos[0], pos[1], pos[2]);
-    X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
-    return X;
-  };
-  const Pose X_WB = world_pose(d->xpos + 3 * base, d->xmat + 9 * base);
+  const Pose X_WB = WorldPose(d->xpos + 3 * base, d->xmat + 9 * base);
   const std::vector<Pose> X_BJ = JointPoses(chain, q);
   // The chain joint a body moves with: its own or its nearest ancestor's; -1 for the base itself;
   // -2 when it is not below the base at all.
@@ -124,25 +148,13 @@ Expected<RobotGeometry> RobotGeometryFromModel(const mjModel* m, const mjData* d
   };
   RobotGeometry g;
   for (int i = 0; i < m->ngeom; ++i) {
-    if (m->geom_contype[i] == 0 && m->geom_conaffinity[i] == 0) continue;
+    if (!IsCollisionGeom(m, i)) continue;
     const int joint = chain_joint_of(m->geom_bodyid[i]);
     if (joint == -2) continue;
-    const char* gname = mj_id2name(m, mjOBJ_GEOM, i);
-    const std::string name = gname ? gname : std::string(mj_id2name(m, mjOBJ_BODY, m->geom_bodyid[i])) + "_geom" + std::to_string(i);
-    const mjtNum* size = m->geom_size + 3 * i;
-    CollisionShape s;
-    s.name = name;
-    switch (m->geom_type[i]) {
-      case mjGEOM_BOX: s.type = CollisionShape::Type::kBox; s.size = 2 * Vec3(size[0], size[1], size[2]); break;
-      case mjGEOM_SPHERE: s.type = CollisionShape::Type::kSphere; s.size = Vec3(size[0], 0, 0); break;
-      case mjGEOM_CAPSULE: s.type = CollisionShape::Type::kCapsule; s.size = Vec3(size[0], 2 * size[1], 0); break;
-      case mjGEOM_CYLINDER: s.type = CollisionShape::Type::kCylinder; s.size = Vec3(size[0], 2 * size[1], 0); break;
-      default:
-        return MakeError(ErrorCode::kInvalidArgument, "robot geometry: geom '" + name +
-                                                          "' is not a box, sphere, capsule or cylinder");
-    }
-    const Pose X_WG = world_pose(d->geom_xpos + 3 * i, d->geom_xmat + 9 * i);
-    const Pose X_BG = X_WB.inverse() * X_WG;
+    auto shape = GeomShape(m, d, i);
+    if (!shape.ok()) return MakeError(shape.error().code, "robot geometry: " + shape.error().message);
+    CollisionShape s = shape.value();
+    const Pose X_BG = X_WB.inverse() * s.X_FS;
     s.X_FS = joint < 0 ? X_BG : X_BJ[joint].inverse() * X_BG;
     g.shapes.push_back({joint, s});
   }

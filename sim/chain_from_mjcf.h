@@ -24,6 +24,13 @@ Expected<SerialChain> ChainFromModel(const mjModel* model, const std::string& ba
 Expected<SerialChain> LoadChainFromMjcf(const std::string& path, const std::string& base,
                                         const std::vector<std::string>& frames);
 
+/// True for a geom the physics collides (contype or conaffinity set), false for visual-only ones.
+bool IsCollisionGeom(const mjModel* model, int geom);
+
+/// Geom `geom` as a collision shape posed in MuJoCo's world frame (from `data`), named after the
+/// geom or, unnamed, "<body>_geom<index>"; an error naming it unless box, sphere, capsule or cylinder.
+Expected<CollisionShape> GeomShape(const mjModel* model, const mjData* data, int geom);
+
 /// The collision geometry of the chain's links and of everything rigidly below its tip (the
 /// gripper, its fingers where `data` has them now), each shape fixed after its nearest chain
 /// joint. `data` must hold forward kinematics of the model (mj_kinematics) with the chain at

@@ -15,28 +15,24 @@ Expected<std::vector<CollisionShape>> StaticFixtures(const World& world) {
   const mjData* d = world.data();
   std::vector<CollisionShape> out;
   for (int i = 0; i < m->ngeom; ++i) {
-    if (m->geom_bodyid[i] != 0 || (m->geom_contype[i] == 0 && m->geom_conaffinity[i] == 0)) continue;
-    const char* gname = mj_id2name(m, mjOBJ_GEOM, i);
-    CollisionShape s;
-    s.name = gname ? gname : "fixture" + std::to_string(i);
-    s.X_FS.translation() = Vec3(d->geom_xpos + 3 * i);
-    s.X_FS.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * i);
-    const mjtNum* size = m->geom_size + 3 * i;
-    switch (m->geom_type[i]) {
-      case mjGEOM_PLANE:  // a slab under the floor, as wide as the plane's extent (or 8 m)
-        s.type = CollisionShape::Type::kBox;
-        s.size = Vec3(size[0] > 0 ? 2 * size[0] : 8.0, size[1] > 0 ? 2 * size[1] : 8.0, 0.1);
-        s.X_FS.translation() -= s.X_FS.linear().col(2) * 0.05;
-        break;
-      case mjGEOM_BOX: s.type = CollisionShape::Type::kBox; s.size = 2 * Vec3(size[0], size[1], size[2]); break;
-      case mjGEOM_SPHERE: s.type = CollisionShape::Type::kSphere; s.size = Vec3(size[0], 0, 0); break;
-      case mjGEOM_CAPSULE: s.type = CollisionShape::Type::kCapsule; s.size = Vec3(size[0], 2 * size[1], 0); break;
-      case mjGEOM_CYLINDER: s.type = CollisionShape::Type::kCylinder; s.size = Vec3(size[0], 2 * size[1], 0); break;
-      default:
-        return MakeError(ErrorCode::kInvalidArgument, "static fixtures: geom '" + s.name +
-                                                          "' is not a plane, box, sphere, capsule or cylinder");
+    if (m->geom_bodyid[i] != 0 || !IsCollisionGeom(m, i)) continue;
+    if (m->geom_type[i] == mjGEOM_PLANE) {
+      // A slab under the plane, as wide as its extent (or 8 m).
+      const mjtNum* size = m->geom_size + 3 * i;
+      const char* gname = mj_id2name(m, mjOBJ_GEOM, i);
+      CollisionShape s;
+      s.name = gname ? gname : "plane" + std::to_string(i);
+      s.type = CollisionShape::Type::kBox;
+      s.size = Vec3(size[0] > 0 ? 2 * size[0] : 8.0, size[1] > 0 ? 2 * size[1] : 8.0, 0.1);
+      s.X_FS.translation() = Vec3(d->geom_xpos + 3 * i);
+      s.X_FS.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->geom_xmat + 9 * i);
+      s.X_FS.translation() -= s.X_FS.linear().col(2) * 0.05;
+      out.push_back(s);
+      continue;
     }
-    out.push_back(s);
+    auto shape = GeomShape(m, d, i);
+    if (!shape.ok()) return MakeError(shape.error().code, "static fixtures: " + shape.error().message);
+    out.push_back(shape.value());
   }
   return out;
 }

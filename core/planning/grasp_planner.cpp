@@ -6,18 +6,6 @@
 namespace restock {
 namespace {
 
-// Grasp frame at p_B approaching along the horizontal direction `approach_B`, z up.
-Pose GraspFrame(const Vec3& p_B, Vec3 approach_B) {
-  approach_B.z() = 0;
-  approach_B.normalize();
-  Pose X = Pose::Identity();
-  X.linear().col(0) = approach_B;
-  X.linear().col(2) = Vec3::UnitZ();
-  X.linear().col(1) = Vec3::UnitZ().cross(approach_B);
-  X.translation() = p_B;
-  return X;
-}
-
 // Height of the grasp point above the product's base: as high as the pad allows.
 double GraspHeight(const ProductSpec& p, const GraspPlannerConfig& c) {
   const double h = p.bounds.max().z();
@@ -42,7 +30,7 @@ std::vector<GraspCandidate> BoxCandidates(const ProductSpec& p, const Pose& X_BO
     const Vec3 p_B = X_BO * f.point_O;
     GraspCandidate g;
     // Approach along the horizontal projection of (centroid - grasp point): into the face.
-    g.X_BG = GraspFrame(p_B, centroid_B - p_B);
+    g.X_BG = ApproachFrame(p_B, centroid_B - p_B);
     g.across_m = f.across;
     g.rule = "box face";
     // The paper's order: closest to the robot base, then highest above the support plane.
@@ -71,7 +59,7 @@ std::vector<GraspCandidate> AxisymmetricCandidates(const ProductSpec& p, const P
     const Vec3 approach = Eigen::AngleAxisd(deg * M_PI / 180, Vec3::UnitZ()) * frontal;
     GraspCandidate g;
     // The near one of the two grasp points on the line of approach through the axis (Figure 15).
-    g.X_BG = GraspFrame(axis_B - radius * approach, approach);
+    g.X_BG = ApproachFrame(axis_B - radius * approach, approach);
     g.across_m = 2 * radius;
     g.rule = "axisymmetric, inclination " + std::to_string(static_cast<int>(deg)) + " deg";
     out.push_back(g);
@@ -80,6 +68,18 @@ std::vector<GraspCandidate> AxisymmetricCandidates(const ProductSpec& p, const P
 }
 
 }  // namespace
+
+Pose ApproachFrame(const Vec3& p_B, const Vec3& approach_B) {
+  Vec3 x = approach_B;
+  x.z() = 0;
+  x.normalize();
+  Pose X = Pose::Identity();
+  X.linear().col(0) = x;
+  X.linear().col(2) = Vec3::UnitZ();
+  X.linear().col(1) = Vec3::UnitZ().cross(x);
+  X.translation() = p_B;
+  return X;
+}
 
 Expected<std::vector<GraspCandidate>> GraspCandidates(const ProductSpec& p, const Pose& X_BO,
                                                       const GraspPlannerConfig& c) {

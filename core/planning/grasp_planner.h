@@ -25,6 +25,10 @@ struct GraspPlannerConfig {
   std::vector<double> inclinations_deg = {0, 15, -15, 30, -30, 45, -45, 60, -60};  // ours
 };
 
+/// The frame at p_B whose x axis is the horizontal part of `approach_B` and whose z is up: the
+/// grasp frame convention above, used for grasps and for placing.
+Pose ApproachFrame(const Vec3& p_B, const Vec3& approach_B);
+
 /// One candidate grasp with why it was ordered there.
 struct GraspCandidate {
   Pose X_BG = Pose::Identity();

@@ -96,10 +96,7 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const J
   if (approach_place.norm() < 1e-9)
     return MakeError(ErrorCode::kInvalidArgument, "release: the place approach direction is not horizontal");
   approach_place.normalize();
-  Pose X_BT_place = Pose::Identity();
-  X_BT_place.linear().col(0) = approach_place;
-  X_BT_place.linear().col(2) = Vec3::UnitZ();
-  X_BT_place.linear().col(1) = Vec3::UnitZ().cross(approach_place);
+  Pose X_BT_place = ApproachFrame(Vec3::Zero(), approach_place);
   X_BT_place.translation() = r.place_point_B + Vec3(0, 0, r.place_height_m) - X_BT_place.linear() * X_TO.translation();
   auto q_lift = solve(Shifted(X_BT_grasp, Vec3(0, 0, r.lift_m)), q_grasp);
   if (!q_lift.ok()) return PhaseError("manipulation (lift)", q_lift.error());

@@ -13,6 +13,16 @@
 namespace restock {
 namespace {
 
+// The TCP at p approaching straight down (its x axis), fingers closing along the base's y.
+Pose TcpDownAt(const Vec3& p) {
+  Pose X = Pose::Identity();
+  X.linear().col(0) = -Vec3::UnitZ();
+  X.linear().col(1) = Vec3::UnitY();
+  X.linear().col(2) = Vec3::UnitX();
+  X.translation() = p;
+  return X;
+}
+
 VecX Joints(const World& w) {
   VecX q(kArmDof);
   for (int i = 0; i < kArmDof; ++i) q[i] = w.data()->qpos[w.ids().arm_qpos[i]];
@@ -32,11 +42,7 @@ TEST(PlanningSceneTest, InitialPoseIsClearAndTheDeckIsSolid) {
   EXPECT_GT(start.clearance_m, 0.0);
   // The TCP approaching straight down (its x axis), 5 cm under the deck top at the tray's centre.
   const SerialChain& chain = world.value().chain();
-  Pose X = Pose::Identity();
-  X.linear().col(0) = -Vec3::UnitZ();
-  X.linear().col(1) = Vec3::UnitY();
-  X.linear().col(2) = Vec3::UnitX();
-  X.translation() = Vec3(0.5, 0.0, -0.15 - 0.05);
+  Pose X = TcpDownAt(Vec3(0.5, 0.0, -0.15 - 0.05));
   const auto ik = SolveIk(chain, 0, X, q0);
   ASSERT_TRUE(ik.ok()) << ik.error().message;
   const CollisionReport into = world.value().Check(ik.value().q);
@@ -59,11 +65,7 @@ TEST(PlanningSceneTest, StompReachesAboveTheTray) {
   ASSERT_TRUE(world.ok());
   const SerialChain& chain = world.value().chain();
   const VecX q0 = Joints(*w);
-  Pose X = Pose::Identity();
-  X.linear().col(0) = -Vec3::UnitZ();
-  X.linear().col(1) = Vec3::UnitY();
-  X.linear().col(2) = Vec3::UnitX();
-  X.translation() = Vec3(0.45, 0.15, -0.05);
+  const Pose X = TcpDownAt(Vec3(0.45, 0.15, -0.05));
   IkOptions o;
   o.type = IkSolveType::kDistance;
   const auto goal = SolveIk(chain, 0, X, q0, o);
@@ -96,11 +98,7 @@ TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
   std::optional<IkSolution> inside;
   for (size_t i = 0; i < backend.world().scenario().tray.size() && !inside; ++i) {
     const double h = SpecOf(backend.world().scenario().tray[i], backend.world().scenario().catalogs).bounds.max().z();
-    Pose X = Pose::Identity();
-    X.linear().col(0) = -Vec3::UnitZ();
-    X.linear().col(1) = Vec3::UnitY();
-    X.linear().col(2) = Vec3::UnitX();
-    X.translation() = truths[i].X_BO * Vec3(0, 0, 0.6 * h);
+    const Pose X = TcpDownAt(truths[i].X_BO * Vec3(0, 0, 0.6 * h));
     const auto ik = SolveIk(world.value().chain(), 0, X, q0);
     if (ik.ok()) inside = ik.value();
   }
