@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "cli/verbs.h"
+#include "core/common/statistics.h"
 #include "core/io/pcd_io.h"
 #include "core/perception/recognizer.h"
 #include "core/viz/picture.h"
@@ -52,21 +53,6 @@ struct Trial {
   nlohmann::json clusters = nlohmann::json::array();  // per cluster: its true label and scores
 };
 
-struct Stats {
-  double min = 0, median = 0, mean = 0, max = 0;
-};
-Stats Summarize(std::vector<double> v) {
-  Stats s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  s.min = v.front();
-  s.max = v.back();
-  s.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-  double sum = 0;
-  for (double x : v) sum += x;
-  s.mean = sum / v.size();
-  return s;
-}
 nlohmann::json TrialJson(const Trial& t) {
   nlohmann::json j = {{"scene_seed", t.scene_seed}, {"target", t.target}, {"chosen", t.chosen},
                       {"recognized", t.recognized}, {"correct", t.correct}, {"fitness", t.fitness},
@@ -77,7 +63,7 @@ nlohmann::json TrialJson(const Trial& t) {
   return j;
 }
 
-nlohmann::json ToJson(const Stats& s) {
+nlohmann::json ToJson(const Summary& s) {
   return {{"min", s.min}, {"median", s.median}, {"mean", s.mean}, {"max", s.max}};
 }
 
@@ -172,12 +158,12 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
   };
   matrix("Chosen cluster, regardless of fitness (Table 2)", counts_any, false);
   matrix("Confusion matrix with fitness > delta_fit, UR = unrecognized (Tables 3 and 9)", counts, true);
-  const Stats s_scene = Summarize(ts), s_op = Summarize(to), s_icp = Summarize(ti);
+  const Summary s_scene = Summarize(ts), s_op = Summarize(to), s_icp = Summarize(ti);
   std::cout << "\nExecution times per recognition [s] (Table 8)\n\n| step | min | median | mean | max |\n|---|---|---|---|---|\n";
-  for (auto [name, st] : {std::pair<const char*, Stats>{"whole scene", s_scene}, {"OPRANSAC", s_op}, {"ICP", s_icp}})
+  for (auto [name, st] : {std::pair<const char*, Summary>{"whole scene", s_scene}, {"OPRANSAC", s_op}, {"ICP", s_icp}})
     std::cout << "| " << name << " | " << std::setprecision(3) << st.min << " | " << st.median << " | " << st.mean
               << " | " << st.max << " |\n";
-  const Stats s_trans = Summarize(trans), s_rot = Summarize(rot);
+  const Summary s_trans = Summarize(trans), s_rot = Summarize(rot);
   std::cout << "\nPose error of correct recognitions: median " << std::setprecision(2) << s_trans.median << " mm, "
             << s_rot.median << " deg (symmetry-aware)\n";
 
@@ -250,14 +236,11 @@ void RunBench(const BenchOptions& opt) {
       opt.scenario.empty() ? RepositoryRoot() + "/scenes/bench_set" + std::to_string(opt.set) + ".yaml" : opt.scenario;
   auto catalog = LoadCatalog(CatalogPath(paths.assets_dir, opt.set));
   if (!catalog.ok()) throw RestockError(catalog.error());
-  ModelLibrary models;
-  std::vector<std::string> labels;
-  for (const auto& p : catalog.value().products) {
-    auto pc = ReadPcModel(p.pc_model_path);
-    if (!pc.ok()) throw RestockError(pc.error());
-    if (Status s = models.Add(p.label, pc.value(), config); !s.ok()) throw RestockError(s.error());
-    labels.push_back(p.label);
-  }
+  auto library = LibraryFromCatalog(catalog.value(), config);
+  if (!library.ok()) throw RestockError(library.error());
+  const ModelLibrary& models = library.value();
+  std::vector<std::string> labels;  // in the catalog's order, as the paper's tables
+  for (const auto& p : catalog.value().products) labels.push_back(p.label);
   std::cout << "# restock bench recognition: set " << opt.set << ", scenes " << opt.seed << ".." << opt.seed + scenes - 1
             << " of " << scenario_file << ", " << std::thread::hardware_concurrency() << " hardware threads\n";
   // Every finished trial is appended to <out>/trials_<method>.jsonl at once: a crash or a kill
@@ -379,9 +362,7 @@ void RunBench(const BenchOptions& opt) {
 
 }  // namespace
 
-void AddBenchVerb(CLI::App& app) {
-  auto* bench = app.add_subcommand("bench", "Benchmarks that print the paper's tables for our world");
-  bench->require_subcommand(1);
+void AddBenchRecognitionVerb(CLI::App* bench) {
   auto opt = std::make_shared<BenchOptions>();
   auto* rec = bench->add_subcommand("recognition", "Recognition and localization rates, confusion matrices and times "
                                                    "(paper, Tables 1-3, 8, 9)");

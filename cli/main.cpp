@@ -10,6 +10,7 @@ int main(int argc, char** argv) {
   restock::AddRenderVerb(app);
   restock::AddAssetsVerb(app);
   restock::AddRecognizeVerb(app);
+  restock::AddPlanVerb(app);
   restock::AddBenchVerb(app);
   try {
     app.parse(argc, argv);

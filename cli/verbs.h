@@ -8,6 +8,11 @@ namespace restock {
 void AddRenderVerb(CLI::App& app);
 void AddAssetsVerb(CLI::App& app);
 void AddRecognizeVerb(CLI::App& app);
+void AddPlanVerb(CLI::App& app);
 void AddBenchVerb(CLI::App& app);
+
+// The benchmarks under `restock bench`.
+void AddBenchRecognitionVerb(CLI::App* bench);
+void AddBenchPlanningVerb(CLI::App* bench);
 
 }  // namespace restock

@@ -1,6 +1,8 @@
 #include "sim/planning_scene.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 #include "sim/chain_from_mjcf.h"
 
@@ -40,15 +42,81 @@ Expected<std::vector<CollisionShape>> StaticFixtures(const World& world) {
 Expected<CollisionWorld> SceneCollisionWorld(const World& world) {
   auto chain = ArmChain(world);
   if (!chain.ok()) return chain.error();
-  VecX q(chain.value().dof());
-  for (int i = 0; i < q.size(); ++i) q[i] = world.data()->qpos[world.ids().arm_qpos[i]];
-  auto geometry = RobotGeometryFromModel(world.model(), world.data(), chain.value(), q);
+  auto geometry = RobotGeometryFromModel(world.model(), world.data(), chain.value(), ArmJoints(world));
   if (!geometry.ok()) return geometry.error();
   auto fixtures = StaticFixtures(world);
   if (!fixtures.ok()) return fixtures.error();
   CollisionWorld w(chain.value(), geometry.value());
   for (const auto& f : fixtures.value()) w.AddFixture(f);
   return w;
+}
+
+VecX ArmJoints(const World& world) {
+  VecX q(kArmDof);
+  for (int i = 0; i < kArmDof; ++i) q[i] = world.data()->qpos[world.ids().arm_qpos[i]];
+  return q;
+}
+
+void ShowArmAt(World& world, const VecX& q) {
+  if (q.size() != kArmDof || !q.allFinite())
+    throw RestockError(MakeError(ErrorCode::kInvalidArgument, "show arm: " + std::to_string(q.size()) +
+                                                                  " joint values for " + std::to_string(kArmDof) +
+                                                                  ", or a NaN"));
+  for (int i = 0; i < kArmDof; ++i) world.data()->qpos[world.ids().arm_qpos[i]] = q[i];
+  mj_forward(world.model(), world.data());
+}
+
+Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board) {
+  const FixtureLayout& L = world.layout();
+  if (board < 0 || board >= static_cast<int>(L.shelf_board_z.size()))
+    return MakeError(ErrorCode::kInvalidArgument, "shelf board " + std::to_string(board) + " does not exist (0.." +
+                                                      std::to_string(L.shelf_board_z.size() - 1) + ")");
+  // Occupied stretches: each stocked product's bounding box as placed, projected on y.
+  std::vector<ShelfGap> taken;
+  for (const auto& p : world.scenario().shelf) {
+    if (!p.X_BO || std::fabs(p.X_BO->translation().z() - L.shelf_board_z[board]) > 0.05) continue;
+    const Eigen::AlignedBox3d& b = SpecOf(p, world.scenario().catalogs).bounds;
+    double lo = 1e9, hi = -1e9;
+    for (int c = 0; c < 8; ++c) {
+      const double y = (*p.X_BO * b.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c))).y();
+      lo = std::min(lo, y), hi = std::max(hi, y);
+    }
+    taken.push_back({lo, hi});
+  }
+  std::sort(taken.begin(), taken.end(), [](const ShelfGap& a, const ShelfGap& b) { return a.y_min < b.y_min; });
+  std::vector<ShelfGap> gaps;
+  double from = -L.shelf_width / 2;
+  for (const auto& t : taken) {
+    if (t.y_min > from) gaps.push_back({from, t.y_min});
+    from = std::max(from, t.y_max);
+  }
+  if (L.shelf_width / 2 > from) gaps.push_back({from, L.shelf_width / 2});
+  return gaps;
+}
+
+Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, std::optional<double> y,
+                               double depth_m) {
+  auto gaps = FreeShelfGaps(world, board);
+  if (!gaps.ok()) return gaps.error();
+  const FixtureLayout& L = world.layout();
+  if (!(depth_m >= radius_m && depth_m <= L.shelf_depth - radius_m))
+    return MakeError(ErrorCode::kInvalidArgument, "shelf place: depth " + std::to_string(depth_m) +
+                                                      " m leaves no room for a product of radius " +
+                                                      std::to_string(radius_m) + " m");
+  const auto at = [&](double yy) { return Vec3(L.shelf_front_x - depth_m, yy, L.shelf_board_z[board]); };
+  if (y) {
+    for (const auto& g : gaps.value())
+      if (*y - radius_m >= g.y_min && *y + radius_m <= g.y_max) return at(*y);
+    return MakeError(ErrorCode::kInvalidArgument, "shelf place: y " + std::to_string(*y) + " on board " +
+                                                      std::to_string(board) + " overlaps a stocked product or a side");
+  }
+  const ShelfGap* widest = nullptr;
+  for (const auto& g : gaps.value())
+    if (!widest || g.width() > widest->width()) widest = &g;
+  if (!widest || widest->width() < 2 * radius_m)
+    return MakeError(ErrorCode::kNotFound, "shelf place: no gap on board " + std::to_string(board) + " fits a " +
+                                               std::to_string(2 * radius_m) + " m wide product");
+  return at(0.5 * (widest->y_min + widest->y_max));
 }
 
 }  // namespace restock

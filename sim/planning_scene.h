@@ -3,6 +3,9 @@
 // uses. Products are not fixtures: the planner learns them from the workspace camera (OctoMap).
 #pragma once
 
+#include <optional>
+#include <vector>
+
 #include "core/common/expected.h"
 #include "core/planning/collision_world.h"
 #include "sim/world.h"
@@ -20,5 +23,28 @@ Expected<std::vector<CollisionShape>> StaticFixtures(const World& world);
 /// The collision world of the scene: the arm (at its configuration in `world` for the fingers)
 /// and the static fixtures; no OctoMap yet.
 Expected<CollisionWorld> SceneCollisionWorld(const World& world);
+
+/// The arm's joint positions in the world now.
+VecX ArmJoints(const World& world);
+
+/// Puts the arm at q and recomputes every pose without stepping the physics (for pictures).
+/// Precondition (checked, throws RestockError): q has one finite value per arm joint.
+void ShowArmAt(World& world, const VecX& q);
+
+/// A free stretch of a shelf board along y, between stocked products or a product and a side.
+struct ShelfGap {
+  double y_min = 0, y_max = 0;
+  double width() const { return y_max - y_min; }
+};
+
+/// The free stretches of board `board`, from the stocked products' footprints (their bounding
+/// boxes as placed) and the board's ends. Errors: no such board.
+Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board);
+
+/// Where a product of footprint radius `radius_m` goes on board `board`, `depth_m` behind the
+/// front: at `y` when given (an error if it overlaps a stocked product or a side, naming it), else
+/// in the middle of the widest gap (an error when none is wide enough).
+Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, std::optional<double> y,
+                               double depth_m = 0.15);
 
 }  // namespace restock

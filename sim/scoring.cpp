@@ -4,6 +4,8 @@
 #include <cmath>
 #include <vector>
 
+#include "core/catalog/product_symmetry.h"
+
 namespace restock {
 
 int ClusterInstance(const Points& cluster_B, const std::vector<ProductTruth>& truths,
@@ -35,21 +37,6 @@ double Yaw(const Mat3& R) { return std::atan2(R(1, 0), R(0, 0)); }
 double WrapDeg(double a, double period) {
   a = std::fmod(std::fabs(a), period);
   return std::min(a, period - a);
-}
-
-// The rotations (signed axis permutations) that map a box of these extents onto itself; equal
-// extents within 1 mm count as equal.
-std::vector<Mat3> BoxSymmetries(const Vec3& size) {
-  std::vector<Mat3> out;
-  const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
-  for (const auto& p : perms)
-    for (int signs = 0; signs < 8; ++signs) {
-      Mat3 S = Mat3::Zero();
-      for (int r = 0; r < 3; ++r) S(r, p[r]) = (signs >> r) & 1 ? -1.0 : 1.0;
-      if (S.determinant() < 0 || S.isIdentity()) continue;
-      if (((S.cwiseAbs() * size) - size).cwiseAbs().maxCoeff() <= 0.001) out.push_back(S);
-    }
-  return out;
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "core/perception/recognizer.h"
 
+#include "core/io/pcd_io.h"
+
 #include <algorithm>
 #include <chrono>
 #include <optional>
@@ -179,6 +181,16 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   r.icp_iterations = refined.value().iterations;
   r.X_CO = X_BC.inverse().matrix().cast<float>() * r.X_BO;
   return r;
+}
+
+Expected<ModelLibrary> LibraryFromCatalog(const ProductCatalog& catalog, const PipelineConfig& config) {
+  ModelLibrary library;
+  for (const auto& p : catalog.products) {
+    auto pc = ReadPcModel(p.pc_model_path);
+    if (!pc.ok()) return pc.error();
+    if (Status s = library.Add(p.label, pc.value(), config); !s.ok()) return s.error();
+  }
+  return library;
 }
 
 }  // namespace restock

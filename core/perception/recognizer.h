@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/catalog/product_catalog.h"
 #include "core/common/expected.h"
 #include "core/geometry/camera.h"
 #include "core/perception/opransac.h"
@@ -26,6 +27,10 @@ class ModelLibrary {
  private:
   std::map<std::string, DescribedCloud> models_;
 };
+
+/// Every product of a catalog, its PC-model read from the catalog's file and prepared. Errors
+/// name the file or the label.
+Expected<ModelLibrary> LibraryFromCatalog(const ProductCatalog& catalog, const PipelineConfig& config);
 
 /// Wall time of each stage [s].
 struct StageTimes {

@@ -1,11 +1,20 @@
 #include "core/planning/camera_octomap.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_set>
 
 #include "core/geometry/camera.h"
 
 namespace restock {
+
+LeftOutBox AroundProduct(const ProductSpec& spec, const Pose& X_BO, double padding_m) {
+  LeftOutBox b;
+  b.X_BK = X_BO;
+  b.X_BK.translation() = X_BO * spec.bounds.center();
+  b.half_extents = spec.bounds.sizes() / 2 + Vec3::Constant(padding_m);
+  return b;
+}
 
 Expected<size_t> UpdateOctomapFromCamera(CollisionWorld& world, RobotBackend& backend, const std::string& camera,
                                          const VecX& q, const CameraOctomapConfig& c) {
@@ -27,6 +36,10 @@ Expected<size_t> UpdateOctomapFromCamera(CollisionWorld& world, RobotBackend& ba
     if (!p.allFinite()) continue;
     const Vec3 x = p.cast<double>();
     if ((x - eye).norm() > c.max_range_m) continue;
+    const bool left_out = std::any_of(c.left_out.begin(), c.left_out.end(), [&](const LeftOutBox& b) {
+      return ((b.X_BK.inverse() * x).cwiseAbs() - b.half_extents).maxCoeff() <= 0;
+    });
+    if (left_out) continue;
     const auto key = [&](double v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / cell)) & 0x1fffff); };
     if (!seen.insert(key(x.x()) | key(x.y()) << 21 | key(x.z()) << 42).second) continue;
     points.push_back(x);
@@ -34,7 +47,7 @@ Expected<size_t> UpdateOctomapFromCamera(CollisionWorld& world, RobotBackend& ba
   if (points.empty())
     return MakeError(ErrorCode::kInvalidArgument, "octomap: camera '" + camera + "' gave no finite point within " +
                                                       std::to_string(c.max_range_m) + " m");
-  return world.SetOctomap(points, eye, c.resolution_m, q, c.robot_padding_m);
+  return world.SetOctomap(points, eye, c.resolution_m, q, c.robot_padding_m, c.fixture_padding_m);
 }
 
 }  // namespace restock

@@ -4,16 +4,30 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "core/backend/robot_backend.h"
+#include "core/catalog/product_catalog.h"
 #include "core/planning/collision_world.h"
 
 namespace restock {
 
+/// A box of space whose points stay out of the map (the product about to be grasped: the planner
+/// would otherwise see it as an obstacle the fingers must not touch).
+struct LeftOutBox {
+  Pose X_BK = Pose::Identity();    // the box's centre and axes in the base frame
+  Vec3 half_extents = Vec3::Zero();
+};
+
+/// The bounding box of a product at X_BO, grown by `padding_m` on every side.
+LeftOutBox AroundProduct(const ProductSpec& spec, const Pose& X_BO, double padding_m);
+
 struct CameraOctomapConfig {
   double resolution_m = 0.02;     // ours: a fifth of the 0.1 m gaps the arm passes through
   double robot_padding_m = 0.03;  // ours: covers the camera's mounting error and the depth noise
+  double fixture_padding_m = 0.04;  // ours: 2.5 sigma of the Kinect-like depth noise at 2.5 m
   double max_range_m = 3.0;       // ours: farther points are the room, not the workspace
+  std::vector<LeftOutBox> left_out;
 };
 
 /// Captures `camera` and replaces the world's OctoMap with its cloud, the robot being at q.

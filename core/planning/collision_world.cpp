@@ -40,6 +40,51 @@ bool NearShape(const CollisionShape& s, const Pose& X_BS, const Vec3& p_B, doubl
   return false;
 }
 
+// Distance between two objects, or minus the deepest penetration when they overlap, so a
+// planner can tell deeper from shallower (FCL answers -1 for touching shapes it does not call
+// colliding: contact, 0).
+double SignedDistance(const fcl::CollisionObjectd& a, const fcl::CollisionObjectd& b, bool* colliding) {
+  fcl::DistanceRequestd request;
+  fcl::DistanceResultd result;
+  double d = fcl::distance(&a, &b, request, result);
+  if (d > 0) return d;
+  fcl::CollisionRequestd contact_request(16, true);
+  fcl::CollisionResultd contacts;
+  d = 0;
+  if (fcl::collide(&a, &b, contact_request, contacts) > 0) {
+    *colliding = true;
+    for (size_t k = 0; k < contacts.numContacts(); ++k) d = std::min(d, -contacts.getContact(k).penetration_depth);
+  }
+  return d;
+}
+
+// Broadphase callbacks over the map's voxels: the first collision (with a contact point), and
+// the least signed distance below a cap (returned through `dist`, which prunes the traversal).
+struct VoxelCollision {
+  bool colliding = false;
+  Vec3 where = Vec3::Zero();
+};
+bool VoxelCollisionCallback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data) {
+  auto* hit = static_cast<VoxelCollision*>(data);
+  fcl::CollisionRequestd request(1, true);
+  fcl::CollisionResultd result;
+  if (fcl::collide(a, b, request, result) > 0) {
+    hit->colliding = true;
+    hit->where = result.getContact(0).pos;
+  }
+  return hit->colliding;  // true stops the traversal
+}
+struct VoxelDistance {
+  double best;
+  bool colliding = false;
+};
+bool VoxelDistanceCallback(fcl::CollisionObjectd* a, fcl::CollisionObjectd* b, void* data, double& dist) {
+  auto* near = static_cast<VoxelDistance*>(data);
+  near->best = std::min(near->best, SignedDistance(*a, *b, &near->colliding));
+  dist = near->best;
+  return false;
+}
+
 struct Part {
   std::string name;
   int joint = -1;  // -1: the base
@@ -54,7 +99,11 @@ struct CollisionWorld::Impl {
   RobotGeometry robot;
   std::vector<Part> parts;
   std::vector<std::pair<CollisionShape, std::unique_ptr<fcl::CollisionObjectd>>> fixtures;
-  std::shared_ptr<fcl::OcTreed> octree;
+  // The OctoMap's occupied leaves as boxes in an FCL broadphase tree, so distance queries prune
+  // by bounding boxes and stop at a cap (FCL's own shape-octree distance visits far too many
+  // cells for a planner's cost function).
+  std::vector<std::unique_ptr<fcl::CollisionObjectd>> voxels;
+  std::unique_ptr<fcl::DynamicAABBTreeCollisionManagerd> voxel_tree;
   std::optional<Part> attached;  // its shape posed in its joint's frame
 
   // Pose of a part at the joint poses X_BJ.
@@ -88,14 +137,11 @@ struct CollisionWorld::Impl {
 
   template <typename Visit>
   void ForEachPair(const std::vector<Posed>& posed, Visit&& visit) const {
-    std::unique_ptr<fcl::CollisionObjectd> tree_object;
-    if (octree) tree_object = std::make_unique<fcl::CollisionObjectd>(octree, fcl::Transform3d::Identity());
     for (size_t i = 0; i < posed.size(); ++i) {
       // The base's own shapes cannot move: they are checked against the arm only.
       const bool moves = posed[i].part->joint >= 0;
       if (moves)
         for (const auto& f : fixtures) visit(posed[i], *f.second, f.first.name);
-      if (moves && tree_object) visit(posed[i], *tree_object, std::string("octomap"));
       for (size_t j = i + 1; j < posed.size(); ++j)
         if (Checked(*posed[i].part, *posed[j].part)) visit(posed[i], posed[j].object, posed[j].part->name);
     }
@@ -128,7 +174,7 @@ void CollisionWorld::AddFixture(const CollisionShape& shape_B) {
 }
 
 Expected<size_t> CollisionWorld::SetOctomap(const std::vector<Vec3>& points_B, const Vec3& sensor_B, double resolution_m,
-                                            const VecX& q_robot, double robot_padding_m) {
+                                            const VecX& q_robot, double robot_padding_m, double fixture_padding_m) {
   if (!(resolution_m > 0)) return MakeError(ErrorCode::kInvalidArgument, "octomap: resolution must be positive");
   if (!sensor_B.allFinite()) return MakeError(ErrorCode::kInvalidArgument, "octomap: the sensor origin is not finite");
   if (q_robot.size() != impl_->chain.dof() || !q_robot.allFinite())
@@ -146,13 +192,30 @@ Expected<size_t> CollisionWorld::SetOctomap(const std::vector<Vec3>& points_B, c
     for (size_t k = 0; k < impl_->parts.size() && !robot; ++k)
       robot = NearShape(impl_->parts[k].shape, X_BS[k], p, robot_padding_m);
     if (robot) continue;
+    const bool fixture = std::any_of(impl_->fixtures.begin(), impl_->fixtures.end(), [&](const auto& f) {
+      return NearShape(f.first, f.first.X_FS, p, fixture_padding_m);
+    });
+    if (fixture) continue;
     cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()), static_cast<float>(p.z()));
     ++kept;
   }
   auto tree = std::make_shared<octomap::OcTree>(resolution_m);
   tree->insertPointCloud(cloud, octomap::point3d(static_cast<float>(sensor_B.x()), static_cast<float>(sensor_B.y()),
                                                   static_cast<float>(sensor_B.z())));
-  impl_->octree = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(tree));
+  impl_->voxels.clear();
+  impl_->voxel_tree = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
+  std::vector<fcl::CollisionObjectd*> objects;
+  for (auto it = tree->begin_leafs(), end = tree->end_leafs(); it != end; ++it) {
+    if (!tree->isNodeOccupied(*it)) continue;
+    const double size = it.getSize();
+    fcl::Transform3d X = fcl::Transform3d::Identity();
+    X.translation() = Vec3(it.getX(), it.getY(), it.getZ());
+    impl_->voxels.push_back(std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Boxd>(size, size, size), X));
+    impl_->voxels.back()->computeAABB();
+    objects.push_back(impl_->voxels.back().get());
+  }
+  impl_->voxel_tree->registerObjects(objects);
+  impl_->voxel_tree->setup();
   return kept;
 }
 
@@ -194,8 +257,26 @@ CollisionReport CollisionWorld::Check(const VecX& q) const {
       r.clearance_m = 0;
       r.robot_part = a.part->name;
       r.other = other;
+      // Where, for the error messages: asked only once a collision is known (it costs more).
+      fcl::CollisionRequestd contact_request(1, true);
+      fcl::CollisionResultd contacts;
+      if (fcl::collide(&a.object, &b, contact_request, contacts) > 0) r.where_B = contacts.getContact(0).pos;
     }
   });
+  if (r.colliding || !impl_->voxel_tree) return r;
+  for (const auto& a : posed) {
+    if (a.part->joint < 0) continue;  // the base cannot move out of the map's way
+    VoxelCollision hit;
+    impl_->voxel_tree->collide(const_cast<fcl::CollisionObjectd*>(&a.object), &hit, &VoxelCollisionCallback);
+    if (hit.colliding) {
+      r.colliding = true;
+      r.clearance_m = 0;
+      r.robot_part = a.part->name;
+      r.other = "octomap";
+      r.where_B = hit.where;
+      break;
+    }
+  }
   return r;
 }
 
@@ -211,26 +292,27 @@ CollisionReport CollisionWorld::Clearance(const VecX& q, double cap_m) const {
   impl_->ForEachPair(posed, [&](const Impl::Posed& a, const fcl::CollisionObjectd& b, const std::string& other) {
     // Boxes apart by more than the cap cannot bring the minimum below it.
     if (std::isfinite(cap_m) && a.object.getAABB().distance(b.getAABB()) > cap_m) return;
-    fcl::DistanceRequestd request;
-    fcl::DistanceResultd result;
-    double d = fcl::distance(&a.object, &b, request, result);
-    if (d <= 0) {
-      // Touching or overlapping: the deepest penetration, so a planner can tell deeper from
-      // shallower (FCL answers -1 for touching shapes it does not call colliding: contact).
-      fcl::CollisionRequestd contact_request(16, true);
-      fcl::CollisionResultd contacts;
-      d = 0;
-      if (fcl::collide(&a.object, &b, contact_request, contacts) > 0) {
-        r.colliding = true;
-        for (size_t k = 0; k < contacts.numContacts(); ++k) d = std::min(d, -contacts.getContact(k).penetration_depth);
-      }
-    }
+    bool colliding = false;
+    const double d = SignedDistance(a.object, b, &colliding);
+    r.colliding = r.colliding || colliding;
     if (d < r.clearance_m) {
       r.clearance_m = d;
       r.robot_part = a.part->name;
       r.other = other;
     }
   });
+  if (!impl_->voxel_tree) return r;
+  for (const auto& a : posed) {
+    if (a.part->joint < 0) continue;
+    VoxelDistance near{r.clearance_m};
+    impl_->voxel_tree->distance(const_cast<fcl::CollisionObjectd*>(&a.object), &near, &VoxelDistanceCallback);
+    if (near.best < r.clearance_m) {
+      r.clearance_m = near.best;
+      r.colliding = r.colliding || near.colliding;
+      r.robot_part = a.part->name;
+      r.other = "octomap";
+    }
+  }
   return r;
 }
 

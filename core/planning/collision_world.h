@@ -39,6 +39,7 @@ struct CollisionReport {
   double clearance_m = 0;  // Check: 0 when colliding; Clearance: min signed distance (negative:
                            // the deepest penetration)
   std::string robot_part, other;
+  Vec3 where_B = Vec3::Zero();  // Check: a contact point of the colliding pair (base frame)
 };
 
 class CollisionWorld {
@@ -54,10 +55,12 @@ class CollisionWorld {
   void AddFixture(const CollisionShape& shape_B);
 
   /// Replaces the OctoMap by one built from `points_B` (rays from `sensor_B`, resolution in m),
-  /// leaving out points within `robot_padding_m` of the robot at q_robot (its own image).
-  /// Errors: non-positive resolution, NaN sensor, wrong q size. Returns the points kept.
+  /// leaving out points within `robot_padding_m` of the robot at q_robot (its own image) and
+  /// within `fixture_padding_m` of a fixture (modelled exactly already; its noisy image would
+  /// stand proud of it). Errors: non-positive resolution, NaN sensor, wrong q size. Returns the
+  /// points kept.
   Expected<size_t> SetOctomap(const std::vector<Vec3>& points_B, const Vec3& sensor_B, double resolution_m,
-                              const VecX& q_robot, double robot_padding_m);
+                              const VecX& q_robot, double robot_padding_m, double fixture_padding_m = 0);
 
   /// Attaches a carried object to chain frame `frame` (checked with the robot's parts, but not
   /// against the links it touches: the last `self_exclusion` links); Detach removes it.

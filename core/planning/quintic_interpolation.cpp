@@ -31,6 +31,7 @@ struct Quintic {
     v = c[1] + s * (2 * c[2] + s * (3 * c[3] + s * (4 * c[4] + s * 5 * c[5])));
     a = 2 * c[2] + s * (6 * c[3] + s * (12 * c[4] + s * 20 * c[5]));
   }
+  double Jerk(double s) const { return 6 * c[3] + s * (24 * c[4] + s * 60 * c[5]); }
 };
 
 Quintic SegmentOf(const QuinticTrajectory& t, size_t k, int joint) {
@@ -151,6 +152,43 @@ SampledTrajectory Sample(QuinticTrajectory t, double period_s) {
     out.qdd.push_back(qdd);
   }
   return out;
+}
+
+JerkStats MeasureJerk(const QuinticTrajectory& t) {
+  JerkStats out;
+  if (t.waypoints.size() < 2) return out;
+  const int dof = static_cast<int>(t.waypoints[0].size());
+  double integral = 0;  // of the jerk norm over time, each sample standing for an equal slice
+  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) {
+    std::vector<Quintic> joints;
+    for (int j = 0; j < dof; ++j) joints.push_back(SegmentOf(t, k, j));
+    const double T = t.knot_times[k + 1] - t.knot_times[k];
+    for (int i = 0; i <= kCheckSamples; ++i) {
+      double sq = 0;
+      for (const Quintic& q : joints) sq += q.Jerk(T * i / kCheckSamples) * q.Jerk(T * i / kCheckSamples);
+      out.max = std::max(out.max, std::sqrt(sq));
+      integral += std::sqrt(sq) * T / (kCheckSamples + 1);
+    }
+  }
+  out.mean = t.duration() > 0 ? integral / t.duration() : 0;
+  return out;
+}
+
+Expected<MotionLimits> ChainMotionLimits(const SerialChain& chain, double time_to_full_speed_s) {
+  if (!(time_to_full_speed_s > 0))
+    return MakeError(ErrorCode::kInvalidArgument, "motion limits: the time to full speed must be positive");
+  MotionLimits m;
+  m.max_velocity.resize(chain.dof());
+  m.max_acceleration.resize(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    const double v = chain.joints[i].max_velocity;
+    if (!(v > 0))
+      return MakeError(ErrorCode::kInvalidArgument, "motion limits: joint '" + chain.joints[i].name +
+                                                        "' has no speed limit in the robot description");
+    m.max_velocity[i] = v;
+    m.max_acceleration[i] = v / time_to_full_speed_s;
+  }
+  return m;
 }
 
 }  // namespace restock

@@ -17,6 +17,10 @@ struct MotionLimits {
   VecX max_acceleration;
 };
 
+/// The chain's speed limits (from the robot description) and accelerations that reach them in
+/// `time_to_full_speed_s`. Errors name a joint without a speed limit.
+Expected<MotionLimits> ChainMotionLimits(const SerialChain& chain, double time_to_full_speed_s);
+
 /// A piecewise-quintic joint trajectory through waypoints at knot times.
 struct QuinticTrajectory {
   std::vector<double> knot_times;  // (waypoints), from 0
@@ -46,5 +50,12 @@ void Evaluate(const QuinticTrajectory& trajectory, double t, VecX& q, VecX& qd, 
 /// Samples at `period_s` (default 50 Hz); the duration is first stretched to a whole number of
 /// periods (which only lowers speeds and accelerations) so the last sample is the last waypoint.
 SampledTrajectory Sample(QuinticTrajectory trajectory, double period_s = 0.02);
+
+/// Smoothness of a timed trajectory: the Euclidean norm of the joint jerk (rad/s^3), its time
+/// average and its maximum over a dense sampling of every segment.
+struct JerkStats {
+  double mean = 0, max = 0;
+};
+JerkStats MeasureJerk(const QuinticTrajectory& trajectory);
 
 }  // namespace restock

@@ -30,22 +30,26 @@ Mat Straight(const VecX& a, const VecX& b, int n) {
   return theta;
 }
 
-}  // namespace
-
-double MinClearanceAlong(const std::vector<VecX>& path, const std::function<double(const VecX&)>& clearance,
-                         double step_rad) {
-  double lowest = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < path.size(); ++k) {
-    if (k == 0) {
-      lowest = std::min(lowest, clearance(path[0]));
-      continue;
-    }
-    const double span = (path[k] - path[k - 1]).cwiseAbs().maxCoeff();
-    const int steps = std::max(1, static_cast<int>(std::ceil(span / step_rad)));
-    for (int s = 1; s <= steps; ++s) lowest = std::min(lowest, clearance(path[k - 1] + (path[k] - path[k - 1]) * (double(s) / steps)));
+// The polyline start, via..., goal sampled at n interior points evenly spaced by arc length.
+Mat ThroughVia(const VecX& start, const std::vector<VecX>& via, const VecX& goal, int n) {
+  std::vector<VecX> pts = {start};
+  pts.insert(pts.end(), via.begin(), via.end());
+  pts.push_back(goal);
+  std::vector<double> at = {0};
+  for (size_t k = 1; k < pts.size(); ++k) at.push_back(at.back() + (pts[k] - pts[k - 1]).norm());
+  Mat theta(n, start.size());
+  size_t seg = 1;
+  for (int i = 0; i < n; ++i) {
+    const double s = at.back() * (i + 1.0) / (n + 1);
+    while (seg + 1 < pts.size() && at[seg] < s) ++seg;
+    const double len = at[seg] - at[seg - 1];
+    const double t = len > 0 ? (s - at[seg - 1]) / len : 0;
+    theta.row(i) = (pts[seg - 1] + t * (pts[seg] - pts[seg - 1])).transpose();
   }
-  return lowest;
+  return theta;
 }
+
+}  // namespace
 
 Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
   const Eigen::Index dof = p.start.size();
@@ -53,6 +57,9 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
       !p.goal.allFinite())
     return MakeError(ErrorCode::kInvalidArgument, "STOMP: start, goal and limits must have the same finite size");
   if (!p.clearance) return MakeError(ErrorCode::kInvalidArgument, "STOMP: no clearance function");
+  for (size_t k = 0; k < p.via.size(); ++k)
+    if (p.via[k].size() != dof || !p.via[k].allFinite())
+      return MakeError(ErrorCode::kInvalidArgument, "STOMP: via point " + std::to_string(k) + " has the wrong size or a NaN");
   if (c.timesteps < 2 || c.rollouts < 1 || c.max_iterations < 1)
     return MakeError(ErrorCode::kInvalidArgument, "STOMP: timesteps >= 2, rollouts and iterations >= 1");
   if (p.clearance(p.start) <= 0) return MakeError(ErrorCode::kInvalidArgument, "STOMP: the start is in collision");
@@ -98,7 +105,7 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
       for (Eigen::Index j = 0; j < dof; ++j) theta(i, j) = std::clamp(theta(i, j), p.lower[j], p.upper[j]);
   };
 
-  Mat theta = Straight(p.start, p.goal, n);
+  Mat theta = p.via.empty() ? Straight(p.start, p.goal, n) : ThroughVia(p.start, p.via, p.goal, n);
   struct Rollout {
     Mat noise;      // (n x dof)
     VecX costs;     // (n)

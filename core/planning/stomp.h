@@ -11,6 +11,7 @@
 
 #include "core/common/expected.h"
 #include "core/kinematics/serial_chain.h"
+#include "core/planning/joint_path.h"
 
 namespace restock {
 
@@ -36,6 +37,7 @@ struct StompConfig {
 struct StompProblem {
   VecX start, goal, lower, upper;
   std::function<double(const VecX&)> clearance;
+  std::vector<VecX> via;  // the initial trajectory passes through these (empty: a straight line)
 };
 
 struct StompResult {
@@ -49,9 +51,5 @@ struct StompResult {
 /// in collision (kInvalidArgument, naming which), no valid trajectory within max_iterations
 /// (kNotFound, with the lowest clearance reached).
 Expected<StompResult> PlanStomp(const StompProblem& problem, const StompConfig& config = {});
-
-/// Densely re-checks a path: the lowest clearance at steps of at most `step_rad` per joint.
-double MinClearanceAlong(const std::vector<VecX>& path, const std::function<double(const VecX&)>& clearance,
-                         double step_rad);
 
 }  // namespace restock

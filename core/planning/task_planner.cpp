@@ -1,9 +1,12 @@
 #include "core/planning/task_planner.h"
 
+#include "core/catalog/product_symmetry.h"
 #include "core/kinematics/inverse_kinematics.h"
 #include "core/planning/stomp.h"
 
 #include <cmath>
+#include <cstdio>
+#include <random>
 
 namespace restock {
 namespace {
@@ -14,81 +17,141 @@ Pose Shifted(const Pose& X, const Vec3& d_B) {
   return out;
 }
 
+// "part with other at x, y, z m", for error messages.
+std::string Describe(const CollisionReport& c) {
+  char at[64];
+  std::snprintf(at, sizeof(at), " at %.3f, %.3f, %.3f m", c.where_B.x(), c.where_B.y(), c.where_B.z());
+  return c.robot_part + " with " + c.other + at;
+}
+
 Error PhaseError(const std::string& phase, const Error& e) { return MakeError(e.code, phase + ": " + e.message); }
 
 }  // namespace
 
-Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const JointPlanner& planner,
+Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, const JointPlanner& planner,
                             const GraspPlannerConfig& grasp_config) {
   const SerialChain& chain = world.chain();
+  // Perception may return any pose equivalent under the product's symmetry: plan with the
+  // upright one, so the grasp is taken from the side and the product lands standing.
+  TaskRequest r = request;
+  r.X_BO_product = UprightEquivalent(r.product, request.X_BO_product);
   if (r.q_start.size() != chain.dof() || !r.q_start.allFinite())
     return MakeError(ErrorCode::kInvalidArgument, "task: the start has " + std::to_string(r.q_start.size()) +
                                                       " joint values for " + std::to_string(chain.dof()));
-  auto clear = [&](const VecX& q) { return world.Clearance(q, 0.05).clearance_m; };
   IkOptions ik;
   ik.type = IkSolveType::kDistance;
   // IK near a seed, collision-free: the seed as given, then turned so the first joint faces the
   // target (reaching behind the robot from a pose facing the tray folds the arm onto itself
-  // otherwise), each with a few IK streams (ours).
+  // otherwise), each with a few IK streams; when those solutions all collide (an obstacle where
+  // the nearest arm posture puts the forearm), seeds scattered ever wider around both, so the
+  // IK lands elsewhere on the arm's self-motion (ours: 4 streams, 12 scattered seeds, 0.2-1.2 rad).
   auto solve = [&](const Pose& X, const VecX& seed) -> Expected<VecX> {
     VecX facing = seed;
     facing[0] = std::atan2(X.translation().y(), X.translation().x());
     facing = chain.Clamp(facing);
+    std::vector<std::pair<VecX, int>> seeds = {{seed, 4}, {facing, 4}};  // (seed, IK streams)
+    std::mt19937_64 rng(r.ik_seed);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    for (int k = 0; k < 12; ++k) {
+      const double spread = 0.2 + 0.1 * k;
+      VecX q = (k % 2 ? facing : seed);
+      for (int j = 0; j < q.size(); ++j) q[j] += spread * unit(rng);
+      seeds.push_back({chain.Clamp(q), 1});
+    }
     std::string why = "no IK solution";
-    for (const VecX& s0 : {seed, facing})
-      for (uint64_t stream = 1; stream <= 4; ++stream) {
+    for (const auto& [s0, streams] : seeds)
+      for (int stream = 1; stream <= streams; ++stream) {
         IkOptions o = ik;
-        o.seed = stream;
+        o.seed = static_cast<uint64_t>(stream);
         auto s = SolveIk(chain, r.tcp_frame, X, s0, o);
         if (!s.ok()) {
-          why = s.error().message;
+          if (why == "no IK solution") why = s.error().message;
           continue;
         }
         const CollisionReport c = world.Check(s.value().q);
         if (!c.colliding) return s.value().q;
-        why = "the IK solutions collide (" + c.robot_part + " with " + c.other + ")";
+        why = "the IK solutions collide (" + Describe(c) + ")";
       }
     return MakeError(ErrorCode::kNotFound, why);
   };
-  // A straight joint move, checked densely.
-  auto straight = [&](const std::string& phase, const VecX& a, const VecX& b) -> Expected<TaskPhase> {
-    const double d = MinClearanceAlong({a, b}, clear, r.check_step_rad);
-    if (d <= 0) return MakeError(ErrorCode::kNotFound, phase + ": the straight move collides");
-    return TaskPhase{phase, {a, b}};
+  // A straight line of the TCP to X_to: poses every `cartesian_step_m` (rotation by slerp),
+  // each solved by the IK from the last solution, every joint segment checked densely (ours:
+  // what MoveIt's Cartesian paths do for approach and retreat).
+  auto cartesian = [&](const std::string& phase, const VecX& q_from, const Pose& X_to) -> Expected<std::vector<VecX>> {
+    const Pose X_from = ForwardKinematics(chain, q_from, r.tcp_frame);
+    const Eigen::Quaterniond q0(X_from.linear()), q1(X_to.linear());
+    const double length = (X_to.translation() - X_from.translation()).norm() + 0.1 * q0.angularDistance(q1);
+    const int steps = std::max(1, static_cast<int>(std::ceil(length / r.cartesian_step_m)));
+    std::vector<VecX> path = {q_from};
+    for (int k = 1; k <= steps; ++k) {
+      const double t = double(k) / steps;
+      Pose X = Pose::Identity();
+      X.linear() = q0.slerp(t, q1).toRotationMatrix();
+      X.translation() = X_from.translation() + t * (X_to.translation() - X_from.translation());
+      IkOptions o;
+      auto s = SolveIk(chain, r.tcp_frame, X, path.back(), o);
+      if (!s.ok()) return MakeError(ErrorCode::kNotFound, phase + ": the straight move leaves the arm's reach at step " +
+                                                              std::to_string(k) + "/" + std::to_string(steps));
+      if ((s.value().q - path.back()).cwiseAbs().maxCoeff() > r.max_joint_step_rad)
+        return MakeError(ErrorCode::kNotFound, phase + ": the straight move needs a joint jump at step " +
+                                                   std::to_string(k) + "/" + std::to_string(steps) + " (a singularity)");
+      const VecX& a = path.back();
+      const VecX& b = s.value().q;
+      const int checks = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / r.check_step_rad)));
+      for (int c = 1; c <= checks; ++c) {
+        const CollisionReport report = world.Check(a + (b - a) * (double(c) / checks));
+        if (report.colliding)
+          return MakeError(ErrorCode::kNotFound, phase + ": the straight move collides at step " + std::to_string(k) +
+                                                     "/" + std::to_string(steps) + " (" + Describe(report) + ")");
+      }
+      path.push_back(b);
+    }
+    return path;
   };
 
   TaskPlan plan;
-  // Grasp: the first grasp frame whose pre-grasp and grasp the IK reaches without collision.
-  VecX q_pre, q_grasp;
+  // Grasp: the first grasp frame whose pre-grasp the IK reaches without collision and from which
+  // a straight approach reaches the grasp.
+  VecX q_pre;
+  std::vector<VecX> approach;
+  std::string why_not;  // each candidate's failure, for the error
+  int candidate = 0;
   auto grasp = PlanGrasp(r.product, r.X_BO_product, [&](const Pose& X_BG) {
-    const Vec3 back = -r.approach_m * X_BG.linear().col(0);
-    auto pre = solve(Shifted(X_BG, back), r.q_start);
-    if (!pre.ok()) return false;
-    auto at = solve(X_BG, pre.value());
-    if (!at.ok()) return false;
+    ++candidate;
+    auto fail = [&](const std::string& why) {
+      why_not += (why_not.empty() ? "" : "; ") + std::string("candidate ") + std::to_string(candidate) + ": " + why;
+      return false;
+    };
+    auto pre = solve(Shifted(X_BG, -r.approach_m * X_BG.linear().col(0)), r.q_start);
+    if (!pre.ok()) return fail("pre-grasp pose: " + pre.error().message);
+    auto in = cartesian("grasp", pre.value(), X_BG);
+    if (!in.ok()) return fail(in.error().message);
     q_pre = pre.value();
-    q_grasp = at.value();
+    approach = in.value();
     return true;
   }, grasp_config);
-  if (!grasp.ok()) return PhaseError("pre-grasp", grasp.error());
+  if (!grasp.ok())
+    return PhaseError("pre-grasp", why_not.empty() ? grasp.error()
+                                                   : MakeError(grasp.error().code, grasp.error().message + " (" + why_not + ")"));
   plan.grasp = grasp.value();
-
   auto to_pre = planner(r.q_start, q_pre);
   if (!to_pre.ok()) return PhaseError("pre-grasp", to_pre.error());
   plan.phases.push_back({"pre-grasp", to_pre.value()});
-  auto in = straight("grasp", q_pre, q_grasp);
-  if (!in.ok()) return in.error();
-  plan.phases.push_back(in.value());
+  plan.phases.push_back({"grasp", approach});
+  const VecX q_grasp = approach.back();
 
-  // Manipulation: attach, lift, carry to the pre-place pose, with the product as held.
+  // Manipulation: attach, lift, carry to the pre-place pose, with the product as held: its
+  // bounding box less a small margin, so resting on its support at the lift is no collision.
   const Pose X_BT_grasp = ForwardKinematics(chain, q_grasp, r.tcp_frame);
   const Pose X_TO = X_BT_grasp.inverse() * r.X_BO_product;  // product in the TCP frame, as held
   CollisionShape held;
   held.type = CollisionShape::Type::kBox;
-  held.size = r.product.bounds.sizes();
+  held.size = (r.product.bounds.sizes() - Vec3::Constant(2 * r.held_margin_m)).cwiseMax(0.001);
   held.X_FS = X_TO;
   held.X_FS.translation() += X_TO.linear() * r.product.bounds.center();
   held.name = "carried " + r.product.label;
+  plan.carried = held;
+  plan.carried_frame = r.tcp_frame;
   // The TCP at the place: approach frame (x along the final move, z up), so the product, upright
   // in the grasp, stands upright with its base centre over the place point.
   Vec3 approach_place = r.place_approach_B;
@@ -98,31 +161,62 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const J
   approach_place.normalize();
   Pose X_BT_place = ApproachFrame(Vec3::Zero(), approach_place);
   X_BT_place.translation() = r.place_point_B + Vec3(0, 0, r.place_height_m) - X_BT_place.linear() * X_TO.translation();
-  auto q_lift = solve(Shifted(X_BT_grasp, Vec3(0, 0, r.lift_m)), q_grasp);
-  if (!q_lift.ok()) return PhaseError("manipulation (lift)", q_lift.error());
+  // Pre-place: back along the approach and a little higher, so the carry ends clear of the board.
+  const Pose X_BT_preplace = Shifted(X_BT_place, -r.place_approach_m * approach_place + Vec3(0, 0, r.preplace_rise_m));
   world.Attach(held, r.tcp_frame);
-  auto q_preplace = solve(Shifted(X_BT_place, -r.approach_m * approach_place), q_lift.value());
-  auto q_place = q_preplace.ok() ? solve(X_BT_place, q_preplace.value()) : Expected<VecX>(q_preplace.error());
-  if (!q_place.ok()) {
-    world.Detach();
-    return PhaseError("release", q_place.error());
-  }
-  auto carry = planner(q_lift.value(), q_preplace.value());
-  auto down = straight("release", q_preplace.value(), q_place.value());
+  // Everything carried is planned with the product attached; detached on every way out.
+  auto carried = [&]() -> Expected<std::pair<std::vector<VecX>, std::vector<VecX>>> {
+    auto lift = cartesian("manipulation (lift)", q_grasp, Shifted(X_BT_grasp, Vec3(0, 0, r.lift_m)));
+    if (!lift.ok()) return lift.error();
+    auto q_preplace = solve(X_BT_preplace, lift.value().back());
+    if (!q_preplace.ok()) return PhaseError("release (pre-place pose)", q_preplace.error());
+    auto down = cartesian("release", q_preplace.value(), X_BT_place);
+    if (!down.ok()) return down.error();
+    auto carry = planner(lift.value().back(), q_preplace.value());
+    if (!carry.ok()) return PhaseError("manipulation", carry.error());
+    std::vector<VecX> moves = lift.value();
+    moves.insert(moves.end(), carry.value().begin() + 1, carry.value().end());
+    return std::make_pair(moves, down.value());
+  }();
   world.Detach();
-  if (!carry.ok()) return PhaseError("manipulation", carry.error());
-  if (!down.ok()) return down.error();
-  std::vector<VecX> manipulation = {q_grasp};
-  manipulation.insert(manipulation.end(), carry.value().begin(), carry.value().end());
-  plan.phases.push_back({"manipulation", manipulation});
-  plan.phases.push_back(down.value());
+  if (!carried.ok()) return carried.error();
+  plan.phases.push_back({"manipulation", carried.value().first, true});
+  plan.phases.push_back({"release", carried.value().second, true});
   // Retreat: back out along the approach, the product left on the shelf.
-  auto q_retreat = solve(Shifted(X_BT_place, -r.approach_m * approach_place), q_place.value());
-  if (!q_retreat.ok()) return PhaseError("retreat", q_retreat.error());
-  auto out = straight("retreat", q_place.value(), q_retreat.value());
+  const VecX q_place = carried.value().second.back();
+  auto out = cartesian("retreat", q_place, Shifted(X_BT_place, -r.approach_m * approach_place));
   if (!out.ok()) return out.error();
-  plan.phases.push_back(out.value());
+  plan.phases.push_back({"retreat", out.value()});
   return plan;
+}
+
+std::vector<double> PhaseClearances(CollisionWorld& world, const TaskPlan& plan, double step_rad) {
+  std::vector<double> out;
+  for (const auto& phase : plan.phases) {
+    if (phase.carrying) world.Attach(plan.carried, plan.carried_frame);
+    out.push_back(MinClearanceAlong(phase.waypoints, [&](const VecX& q) { return world.Clearance(q).clearance_m; },
+                                    step_rad));
+    world.Detach();
+  }
+  return out;
+}
+
+Expected<TimedTaskPlan> TimeTaskPlan(const TaskPlan& plan, const MotionLimits& limits, double period_s) {
+  TimedTaskPlan out;
+  out.samples.period_s = period_s;
+  for (size_t k = 0; k < plan.phases.size(); ++k) {
+    auto fit = FitQuintic(plan.phases[k].waypoints, limits);
+    if (!fit.ok()) return PhaseError(plan.phases[k].name, fit.error());
+    const SampledTrajectory s = Sample(fit.value(), period_s);
+    for (size_t i = out.samples.q.empty() ? 0 : 1; i < s.q.size(); ++i) {
+      out.samples.q.push_back(s.q[i]);
+      out.samples.qd.push_back(s.qd[i]);
+      out.samples.qdd.push_back(s.qdd[i]);
+      out.phase_of_sample.push_back(static_cast<int>(k));
+    }
+    out.phases.push_back(std::move(fit).value());
+  }
+  return out;
 }
 
 }  // namespace restock

@@ -12,11 +12,10 @@
 #include "core/common/expected.h"
 #include "core/planning/collision_world.h"
 #include "core/planning/grasp_planner.h"
+#include "core/planning/joint_planners.h"
+#include "core/planning/quintic_interpolation.h"
 
 namespace restock {
-
-/// A joint-space planner from start to goal in the world (STOMP, an OMPL planner, ...).
-using JointPlanner = std::function<Expected<std::vector<VecX>>(const VecX& start, const VecX& goal)>;
 
 struct TaskRequest {
   VecX q_start;
@@ -26,19 +25,28 @@ struct TaskRequest {
   Vec3 place_approach_B = -Vec3::UnitX(); // horizontal direction of the final move into the shelf
   double place_height_m = 0.005;         // released this far above its support (ours)
   int tcp_frame = 0;                     // the chain frame placed on the grasp frame
-  double approach_m = 0.10;              // pre-grasp / pre-place stand-off along the approach (ours)
-  double lift_m = 0.03;                  // lift before carrying (ours)
+  double approach_m = 0.10;              // pre-grasp and retreat stand-off along the approach (ours)
+  double place_approach_m = 0.10;        // pre-place stand-off: callers put it outside the shelf
+  double lift_m = 0.05;                  // lift before carrying (ours)
+  double preplace_rise_m = 0.02;         // the pre-place pose this much above the place (ours)
   double check_step_rad = 0.01;          // dense collision check of straight moves (ours)
+  double cartesian_step_m = 0.01;        // straight TCP moves solved every centimetre (ours)
+  double max_joint_step_rad = 0.25;      // a larger joint change per step is a singularity (ours)
+  double held_margin_m = 0.003;          // the carried box is this much smaller on every side (ours)
+  uint64_t ik_seed = 1;                  // the scattered IK seeds' random stream
 };
 
 struct TaskPhase {
   std::string name;             // "pre-grasp", "grasp", "manipulation", "release", "retreat"
   std::vector<VecX> waypoints;  // joint positions, from the previous phase's end
+  bool carrying = false;        // the product is held (manipulation, release)
 };
 
 struct TaskPlan {
   GraspCandidate grasp;
   std::vector<TaskPhase> phases;
+  CollisionShape carried;       // the product as held, in the TCP frame
+  int carried_frame = 0;        // the chain frame holding it
 };
 
 /// Plans the five phases. The carried product is attached to the world for the manipulation
@@ -46,5 +54,22 @@ struct TaskPlan {
 /// an IK failure, a collision on a straight move, the planner's own error).
 Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, const JointPlanner& planner,
                             const GraspPlannerConfig& grasp_config = {});
+
+/// The lowest clearance of each phase on a dense re-check (steps of at most `step_rad` per
+/// joint), with the carried product attached for the phases that carry it.
+std::vector<double> PhaseClearances(CollisionWorld& world, const TaskPlan& plan, double step_rad = 0.01);
+
+/// A plan timed for the controller: each phase a quintic from rest to rest (the gripper acts
+/// between phases), sampled at a fixed period and laid end to end.
+struct TimedTaskPlan {
+  std::vector<QuinticTrajectory> phases;
+  SampledTrajectory samples;         // every phase, back to back (a phase's first sample, equal to
+                                     // the last one's end, is not repeated)
+  std::vector<int> phase_of_sample;  // index into the plan's phases, per sample
+};
+
+/// Times every phase within `limits` and samples it at `period_s` (the controller's 50 Hz).
+/// Errors come from the interpolation (limits, sizes).
+Expected<TimedTaskPlan> TimeTaskPlan(const TaskPlan& plan, const MotionLimits& limits, double period_s = 0.02);
 
 }  // namespace restock

@@ -1,0 +1,376 @@
+// `restock bench planning`: the paper's Figure 17a for our world. Five motion problems typical of
+// the task (reaching into the tray among products, lifting, entering the shelf opening between
+// stocked products, placing close to them, retreating), drawn anew in every trial, each solved by
+// STOMP and the eleven OMPL planners on the same collision world (fixtures and the workspace
+// camera's OctoMap), every answer re-checked densely.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <unistd.h>
+
+#include "cli/planning_setup.h"
+#include "cli/verbs.h"
+#include "core/common/statistics.h"
+#include "core/kinematics/inverse_kinematics.h"
+#include "core/viz/charts.h"
+#include "sim/ground_truth.h"
+#include "sim/planning_scene.h"
+
+namespace restock {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct PlanningBenchOptions {
+  int trials = 50;  // as the paper
+  uint64_t seed = 1;
+  std::string scenario;
+  std::vector<std::string> planners;  // default: all
+  double ompl_time_s = 1.0;
+  std::string json;
+  std::string out;
+};
+
+const char* const kScenarios[] = {"reach into tray", "lift", "enter shelf", "place near stock", "retreat"};
+constexpr int kScenarioCount = 5;
+constexpr double kLiftHeight = 0.20;  // ours: "lifting" raises the product 20 cm off the tray
+constexpr double kRecheckStep = 0.005;  // ours: rad per joint between re-checked states
+
+// One motion problem of a trial: endpoints and whether the product is held.
+struct Problem {
+  int scenario = 0;
+  VecX start, goal;
+  bool carrying = false;
+};
+
+// One planner's answer to one problem.
+struct Run {
+  std::string planner;
+  int trial = 0, scenario = 0;
+  bool solved = false;  // the planner returned a path
+  bool valid = false;   // and it re-checks collision-free within limits
+  double time_s = 0, length_rad = 0, jerk_mean = 0, jerk_max = 0, clearance_m = 0;
+  std::string error;
+};
+
+nlohmann::json RunJson(const Run& r) {
+  return {{"planner", r.planner}, {"trial", r.trial}, {"scenario", kScenarios[r.scenario]}, {"solved", r.solved},
+          {"valid", r.valid}, {"time_s", r.time_s}, {"path_length_rad", r.length_rad}, {"jerk_mean", r.jerk_mean},
+          {"jerk_max", r.jerk_max}, {"min_clearance_m", r.clearance_m}, {"error", r.error}};
+}
+
+// A joint planner that only joins its ends: PlanTask with it yields the task's key configurations
+// without planning any free motion.
+Expected<std::vector<VecX>> JoinEnds(const VecX& a, const VecX& b) { return std::vector<VecX>{a, b}; }
+
+// Stocked products' gaps on board 1; the place goes next to a neighbour, 2 cm from it.
+std::optional<double> PlaceNextToStock(const World& world, double radius, std::mt19937_64& rng) {
+  auto gaps = FreeShelfGaps(world, 1);
+  if (!gaps.ok()) return std::nullopt;
+  std::vector<double> spots;
+  for (const auto& g : gaps.value()) {
+    if (g.width() < 2 * (radius + kPlaceSideClearance)) continue;
+    const double lo = g.y_min + radius + kPlaceSideClearance, hi = g.y_max - radius - kPlaceSideClearance;
+    if (std::fabs(lo) < 0.35) spots.push_back(lo);  // ours: |y| < 0.35 m stays within the arm's reach
+    if (std::fabs(hi) < 0.35) spots.push_back(hi);
+  }
+  if (spots.empty()) return std::nullopt;
+  return spots[std::uniform_int_distribution<size_t>(0, spots.size() - 1)(rng)];
+}
+
+// The five problems of one scene, from the key configurations of a task that moves one tray
+// product to the shelf. Returns nothing when no tray product has a feasible task here.
+struct TrialSetup {
+  std::vector<Problem> problems;
+  std::string target;
+  TaskPlan task;
+  std::optional<CollisionWorld> world;  // mapped with the target cut out
+};
+std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, std::string* why) {
+  const World& w = backend.world();
+  const auto truths = TrueProductPoses(w);
+  std::mt19937_64 rng(seed);
+  std::vector<size_t> order(w.scenario().tray.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  for (size_t i : order) {
+    const ProductPlacement& p = w.scenario().tray[i];
+    if (p.role != "tray") continue;
+    const ProductSpec& spec = SpecOf(p, w.scenario().catalogs);
+    CollisionWorld world = MappedCollisionWorld(backend, {AroundProduct(spec, truths[i].X_BO, kLeftOutPadding)});
+    const SerialChain& chain = world.chain();
+    const auto y = PlaceNextToStock(w, FootprintRadius(spec), rng);
+    if (!y) continue;
+    auto place = ShelfPlacePoint(w, 1, FootprintRadius(spec) + 0.005, *y, kPlaceDepth);
+    if (!place.ok()) continue;
+    TaskRequest req;
+    req.q_start = ArmJoints(w);
+    req.product = spec;
+    req.X_BO_product = truths[i].X_BO;
+    req.place_point_B = place.value();
+    req.ik_seed = seed;
+    auto task = PlanTask(world, req, &JoinEnds);
+    if (!task.ok()) {
+      *why += p.label + ": " + task.error().message + "\n";
+      continue;
+    }
+    const TaskPlan& t = task.value();
+    const VecX q_pre = t.phases[0].waypoints.back(), q_grasp = t.phases[1].waypoints.back();
+    const VecX q_preplace = t.phases[3].waypoints.front(), q_place = t.phases[3].waypoints.back();
+    const VecX q_retreat = t.phases[4].waypoints.back();  // backed out of the shelf, gripper open
+    // The lift's goal: the grasp pose 20 cm higher, product held.
+    world.Attach(t.carried, t.carried_frame);
+    Pose X_up = ForwardKinematics(chain, q_grasp, t.carried_frame);
+    X_up.translation().z() += kLiftHeight;
+    IkOptions o;
+    o.type = IkSolveType::kDistance;
+    auto up = SolveIk(chain, t.carried_frame, X_up, q_grasp, o);
+    const bool up_ok = up.ok() && !world.Check(up.value().q).colliding;
+    world.Detach();
+    if (!up_ok) {
+      *why += p.label + ": the lifted pose is out of reach or collides\n";
+      continue;
+    }
+    TrialSetup s;
+    s.target = p.label;
+    s.task = t;
+    s.world.emplace(std::move(world));
+    s.problems = {{0, req.q_start, q_pre, false},
+                  {1, q_grasp, up.value().q, true},
+                  {2, up.value().q, q_preplace, true},
+                  {3, q_preplace, q_place, true},
+                  {4, q_retreat, req.q_start, false}};
+    return s;
+  }
+  return std::nullopt;
+}
+
+// Solves one problem with one planner and judges the answer on a dense re-check.
+Run Solve(const std::string& name, const Problem& problem, CollisionWorld& world, const TaskPlan& task,
+          const JointPlannerOptions& options, const MotionLimits& limits) {
+  Run run;
+  run.planner = name;
+  run.scenario = problem.scenario;
+  if (problem.carrying) world.Attach(task.carried, task.carried_frame);
+  auto planner = MakeJointPlanner(name, world, options);
+  const auto t0 = Clock::now();
+  auto path = planner.value()(problem.start, problem.goal);
+  run.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
+  if (!path.ok()) {
+    run.error = path.error().message;
+  } else {
+    run.solved = true;
+    const auto& q = path.value();
+    bool within = true;
+    for (const auto& x : q) within = within && world.chain().WithinLimits(x, 1e-9);
+    run.clearance_m = MinClearanceAlong(q, [&](const VecX& x) { return world.Clearance(x, 0.25).clearance_m; }, kRecheckStep);
+    run.valid = within && run.clearance_m > 0;
+    if (!run.valid) run.error = within ? "the path collides on the dense re-check" : "the path leaves the joint limits";
+    run.length_rad = JointPathLength(q);
+    auto fit = FitQuintic(q, limits);
+    if (fit.ok()) {
+      const JerkStats j = MeasureJerk(fit.value());
+      run.jerk_mean = j.mean;
+      run.jerk_max = j.max;
+    }
+  }
+  world.Detach();
+  return run;
+}
+
+// OMPL's benchmark log (ompl::tools::Benchmark::saveResultsToStream, OMPL 1.5), so that
+// ompl_benchmark_statistics.py and Planner Arena read our runs.
+void WriteOmplLog(const std::string& path, const std::vector<std::string>& planners, const std::vector<Run>& runs,
+                  const PlanningBenchOptions& opt, double total_s) {
+  std::ofstream f(path);
+  if (!f) ThrowInvalid("cannot write '" + path + "'");
+  char host[256] = "unknown";
+  gethostname(host, sizeof(host) - 1);
+  const std::time_t now = std::time(nullptr);
+  char date[64];
+  std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
+  f << "OMPL version 1.5.2\nExperiment restock_planning\nRunning on " << host << "\nStarting at " << date << "\n";
+  f << "<<<|\nrestock bench planning: " << opt.trials << " trials x " << kScenarioCount
+    << " scenarios, scenario file " << opt.scenario << "\n|>>>\n<<<|\n|>>>\n";
+  f << opt.seed << " is the random seed\n" << opt.ompl_time_s << " seconds per run\n4096 MB per run\n";
+  f << opt.trials * kScenarioCount << " runs per planner\n" << total_s << " seconds spent to collect the data\n";
+  f << "1 enum type\nstatus|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|"
+       "Approximate solution|Exact solution|Crash|Abort|Infeasible\n";
+  f << planners.size() << " planners\n";
+  for (const auto& name : planners) {
+    f << "geometric_" << name << "\n0 common properties\n";
+    f << "8 properties for each run\nclearance REAL\njerk max REAL\nscenario INTEGER\nsolution length REAL\n"
+         "solved BOOLEAN\nstatus ENUM\ntime REAL\ntrial INTEGER\n";
+    size_t n = 0;
+    for (const auto& r : runs) n += r.planner == name;
+    f << n << " runs\n";
+    for (const auto& r : runs) {
+      if (r.planner != name) continue;
+      f << (r.solved ? std::to_string(r.clearance_m) : "") << "; " << (r.solved ? std::to_string(r.jerk_max) : "")
+        << "; " << r.scenario << "; " << (r.solved ? std::to_string(r.length_rad) : "") << "; " << (r.valid ? 1 : 0)
+        << "; " << (r.valid ? 6 : 4) << "; " << r.time_s << "; " << r.trial << "; \n";
+    }
+    f << ".\n";
+  }
+}
+
+void RunPlanningBench(PlanningBenchOptions opt) {
+  if (opt.trials < 1) ThrowInvalid("--trials must be at least 1");
+  if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/default.yaml";
+  const std::vector<std::string> known = JointPlannerNames();
+  if (opt.planners.empty()) opt.planners = known;
+  for (const auto& p : opt.planners)
+    if (std::find(known.begin(), known.end(), p) == known.end()) {
+      std::string list;
+      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
+      ThrowInvalid("--planners: '" + p + "' is not one of " + list);
+    }
+  SeedOmpl(opt.seed);
+  const WorldPaths paths = DefaultWorldPaths();
+  std::ofstream log;
+  if (!opt.out.empty()) {
+    std::filesystem::create_directories(opt.out);
+    log.open(opt.out + "/runs.jsonl");  // every run as it finishes: a kill loses nothing done
+  }
+  std::cout << "# restock bench planning: " << opt.trials << " trials x " << kScenarioCount << " scenarios, seeds "
+            << opt.seed << ".." << opt.seed + opt.trials - 1 << " of " << opt.scenario << ", OMPL time limit "
+            << opt.ompl_time_s << " s\n";
+  GlContext gl;
+  std::vector<Run> runs;
+  int skipped = 0;
+  const auto t_all = Clock::now();
+  for (int t = 0; t < opt.trials; ++t) {
+    const uint64_t seed = opt.seed + t;
+    Scenario s = LoadScenario(opt.scenario, paths.assets_dir);
+    OverrideSeed(s, seed);
+    SceneCapture capture = CaptureScene(std::move(s), paths, gl);
+    MujocoBackend& backend = *capture.backend;
+    // The planner knows the target's pose (this benchmark measures planning, not perception).
+    std::string why;
+    auto drawn = DrawProblems(backend, seed, &why);
+    if (!drawn) {
+      ++skipped;
+      std::cerr << "trial " << t + 1 << " (seed " << seed << "): no feasible task, skipped\n" << why;
+      continue;
+    }
+    CollisionWorld& world = *drawn->world;
+    auto limits = ChainMotionLimits(world.chain(), kTimeToFullSpeedS);
+    if (!limits.ok()) throw RestockError(limits.error());
+    // The retreat leaves from beside the product just placed: it stands where the place put it.
+    for (const auto& problem : drawn->problems) {
+      if (problem.scenario == 4) {
+        CollisionShape placed = drawn->task.carried;
+        placed.X_FS = ForwardKinematics(world.chain(), drawn->problems[3].goal, drawn->task.carried_frame) * placed.X_FS;
+        placed.name = "placed " + drawn->target;
+        world.AddFixture(placed);
+      }
+      for (const auto& name : opt.planners) {
+        JointPlannerOptions po;
+        po.stomp.seed = seed;
+        po.ompl.time_limit_s = opt.ompl_time_s;
+        Run r = Solve(name, problem, world, drawn->task, po, limits.value());
+        r.trial = t;
+        if (log.is_open()) log << RunJson(r).dump() << std::endl;
+        runs.push_back(r);
+      }
+    }
+    std::cerr << "trial " << t + 1 << "/" << opt.trials << " (seed " << seed << ", target " << drawn->target
+              << ") done\n";
+  }
+  const double total_s = std::chrono::duration<double>(Clock::now() - t_all).count();
+
+  // The table: per planner over every problem, then success per scenario.
+  nlohmann::json out;
+  out["trials"] = opt.trials;
+  out["trials_skipped"] = skipped;
+  out["seed"] = opt.seed;
+  out["ompl_time_limit_s"] = opt.ompl_time_s;
+  std::cout << "\n| planner | success | time median [s] | time p95 [s] | path length median [rad] | jerk mean "
+               "[rad/s^3] | jerk max [rad/s^3] | min clearance median [mm] |\n|---|---|---|---|---|---|---|---|\n";
+  std::vector<double> rates;
+  for (const auto& name : opt.planners) {
+    std::vector<double> times, lengths, jerk_mean, jerk_max, clearance;
+    int valid = 0, n = 0;
+    for (const auto& r : runs) {
+      if (r.planner != name) continue;
+      ++n;
+      times.push_back(r.time_s);
+      if (!r.valid) continue;
+      ++valid;
+      lengths.push_back(r.length_rad);
+      jerk_mean.push_back(r.jerk_mean);
+      jerk_max.push_back(r.jerk_max);
+      clearance.push_back(r.clearance_m);
+    }
+    const double rate = n ? double(valid) / n : 0;
+    rates.push_back(100 * rate);
+    const Summary t = Summarize(times), l = Summarize(lengths), jm = Summarize(jerk_mean), jx = Summarize(jerk_max),
+                  c = Summarize(clearance);
+    std::cout << std::fixed << "| " << name << " | " << std::setprecision(1) << 100 * rate << "% | "
+              << std::setprecision(3) << t.median << " | " << t.p95 << " | " << l.median << " | "
+              << std::setprecision(1) << jm.mean << " | " << jx.max << " | " << c.median * 1000 << " |\n";
+    nlohmann::json per_scenario;
+    for (int k = 0; k < kScenarioCount; ++k) {
+      int ok = 0, m = 0;
+      for (const auto& r : runs)
+        if (r.planner == name && r.scenario == k) ++m, ok += r.valid;
+      per_scenario[kScenarios[k]] = m ? double(ok) / m : 0.0;
+    }
+    out["planners"][name] = {{"success_rate", rate}, {"runs", n}, {"time_s_median", t.median},
+                             {"time_s_p95", t.p95}, {"path_length_median", l.median},
+                             {"jerk_mean", jm.mean}, {"jerk_max", jx.max},
+                             {"min_clearance_m_median", c.median}, {"success_by_scenario", per_scenario}};
+  }
+  std::cout << "\nsuccess by scenario:\n| planner |";
+  for (const char* s : kScenarios) std::cout << " " << s << " |";
+  std::cout << "\n|---|---|---|---|---|---|\n";
+  for (const auto& name : opt.planners) {
+    std::cout << "| " << name << " |";
+    for (const char* s : kScenarios)
+      std::cout << " " << std::setprecision(0) << 100 * out["planners"][name]["success_by_scenario"][s].get<double>()
+                << "% |";
+    std::cout << "\n";
+  }
+  std::cout << "\n" << runs.size() << " runs in " << std::setprecision(0) << total_s << " s; " << skipped
+            << " trials skipped (no feasible task)\n";
+  if (!opt.out.empty()) {
+    const Status st = WritePng(BarChart(opt.planners, rates, "planning success over five scenarios (" +
+                                                                 std::to_string(opt.trials) + " trials)",
+                                        "success [%]", 100),
+                               opt.out + "/success_rates.png");
+    if (!st.ok()) throw RestockError(st.error());
+    WriteOmplLog(opt.out + "/ompl_benchmark.log", opt.planners, runs, opt, total_s);
+  }
+  if (!opt.json.empty()) {
+    std::ofstream f(opt.json);
+    if (!f) ThrowInvalid("cannot write --json file '" + opt.json + "'");
+    f << out.dump(2) << "\n";
+  }
+}
+
+}  // namespace
+
+void AddBenchPlanningVerb(CLI::App* bench) {
+  auto opt = std::make_shared<PlanningBenchOptions>();
+  auto* verb = bench->add_subcommand("planning", "Planner success, time, path length, smoothness and clearance on "
+                                                 "five task scenarios (paper, Figure 17a)");
+  verb->add_option("--trials", opt->trials, "Trials per scenario (default 50, as the paper)")->check(CLI::PositiveNumber);
+  verb->add_option("--seed", opt->seed, "First trial seed; trials use S .. S+N-1 (default 1)");
+  verb->add_option("--scenario", opt->scenario, "Scene template (default: scenes/default.yaml)")->check(CLI::ExistingFile);
+  verb->add_option("--planners", opt->planners, "Planners to run (default: STOMP and the eleven OMPL planners)")
+      ->delimiter(',');
+  verb->add_option("--ompl-time", opt->ompl_time_s, "OMPL planners' time limit per problem [s] (default 1)")
+      ->check(CLI::PositiveNumber);
+  verb->add_option("--json", opt->json, "Write the results as one JSON object to this file");
+  verb->add_option("--out", opt->out, "Folder for runs.jsonl, success_rates.png and ompl_benchmark.log");
+  verb->callback([opt] { RunPlanningBench(*opt); });
+}
+
+}  // namespace restock

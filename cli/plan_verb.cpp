@@ -1,0 +1,218 @@
+// `restock plan`: the five task phases (section 3.3) for a target product, planned from the pose
+// perception returns, timed to the controller's 50 Hz, written as CSV, a joint plot, a picture
+// of the end-effector path and plan.json.
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "cli/planning_setup.h"
+#include "cli/verbs.h"
+#include "core/viz/charts.h"
+#include "sim/planning_scene.h"
+#include "sim/scene_decorations.h"
+
+namespace restock {
+namespace {
+
+struct PlanOptions {
+  std::string scenario;
+  std::optional<uint64_t> seed;
+  std::string target;
+  std::string planner = "STOMP";
+  std::string method = "fast";
+  std::string out;
+  int board = 1;
+  std::optional<double> place_y;
+};
+
+const std::array<Rgb, 5> kPhaseColours = {Rgb{30, 120, 220}, Rgb{20, 170, 80}, Rgb{230, 140, 20}, Rgb{200, 40, 40},
+                                          Rgb{140, 60, 200}};
+
+void Check(const Status& s) {
+  if (!s.ok()) throw RestockError(s.error());
+}
+
+// time_s, phase, then each joint's position, velocity and acceleration.
+void WriteTrajectoryCsv(const std::filesystem::path& path, const TaskPlan& plan, const TimedTaskPlan& timed,
+                        const SerialChain& chain) {
+  std::ofstream f(path);
+  if (!f) ThrowInvalid("cannot write '" + path.string() + "'");
+  f << "time_s,phase";
+  for (const char* kind : {"q", "qd", "qdd"})
+    for (const auto& j : chain.joints) f << "," << kind << "_" << j.name;
+  f << "\n" << std::setprecision(9);
+  const SampledTrajectory& s = timed.samples;
+  for (size_t k = 0; k < s.q.size(); ++k) {
+    f << k * s.period_s << "," << plan.phases[timed.phase_of_sample[k]].name;
+    for (const auto* v : {&s.q[k], &s.qd[k], &s.qdd[k]})
+      for (int j = 0; j < v->size(); ++j) f << "," << (*v)[j];
+    f << "\n";
+  }
+}
+
+// Joint positions over time, the phase boundaries marked.
+Image JointPlot(const TaskPlan& plan, const TimedTaskPlan& timed, const SerialChain& chain) {
+  std::vector<Series> series(chain.dof());
+  for (int j = 0; j < chain.dof(); ++j) {
+    series[j].name = chain.joints[j].name;
+    series[j].colour = LabelColour(j + 1);
+  }
+  std::vector<VerticalMark> marks;
+  const SampledTrajectory& s = timed.samples;
+  for (size_t k = 0; k < s.q.size(); ++k) {
+    for (int j = 0; j < chain.dof(); ++j) {
+      series[j].x.push_back(k * s.period_s);
+      series[j].y.push_back(s.q[k][j]);
+    }
+    if (k == 0 || timed.phase_of_sample[k] != timed.phase_of_sample[k - 1])
+      marks.push_back({k * s.period_s, plan.phases[timed.phase_of_sample[k]].name});
+  }
+  return LineChart(series, "joint positions at 50 Hz", "time [s]", "q [rad]", marks);
+}
+
+// The scene from the side with the arm at the grasp, the TCP's path coloured by phase.
+Image PathPicture(MujocoBackend& backend, const TaskPlan& plan, const TimedTaskPlan& timed, const SerialChain& chain,
+                  int tcp, const Vec3& place_B) {
+  World& world = backend.mutable_world();
+  const VecX q_before = ArmJoints(world);
+  ShowArmAt(world, plan.phases[1].waypoints.back());
+  std::vector<Vec3> path;
+  for (const auto& q : timed.samples.q) path.push_back(ForwardKinematics(chain, q, tcp).translation());
+  auto decorate = [&](mjvScene& scene) {
+    for (size_t k = 1; k < path.size(); ++k) {
+      const Rgb c = kPhaseColours[timed.phase_of_sample[k] % kPhaseColours.size()];
+      AddSegment(scene, path[k - 1], path[k], {c[0] / 255.f, c[1] / 255.f, c[2] / 255.f, 1}, 0.004);
+    }
+    AddMarker(scene, plan.grasp.X_BG.translation(), {0.1f, 0.8f, 0.2f, 1}, 0.012);
+    AddMarker(scene, place_B, {0.9f, 0.1f, 0.1f, 1}, 0.012);
+  };
+  Image img = backend.renderer()->RenderColourFrom(Vec3(0.35, -1.75, 1.0), Vec3(0.0, 0.0, -0.1), 1280, 720, decorate);
+  ShowArmAt(world, q_before);
+  DrawText(img, 10, 10, "TCP path by phase; green: grasp point, red: place point", {255, 255, 255}, 2);
+  for (size_t k = 0; k < plan.phases.size(); ++k)
+    DrawText(img, 10, 36 + 20 * static_cast<int>(k), plan.phases[k].name, kPhaseColours[k % kPhaseColours.size()], 2);
+  return img;
+}
+
+nlohmann::json PoseJson(const Pose& X) {
+  std::vector<double> v;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) v.push_back(X.matrix()(r, c));
+  return v;
+}
+
+nlohmann::json VecJson(const VecX& q) { return std::vector<double>(q.data(), q.data() + q.size()); }
+
+void RunPlan(const PlanOptions& opt) {
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanningSetupOptions so;
+  so.scenario = opt.scenario;
+  so.seed = opt.seed;
+  so.method = opt.method;
+  PlanningSetup setup = PreparePlanning(so, opt.target);
+  const SerialChain& chain = setup.collision().chain();
+  const int tcp = chain.FrameIndex("tcp").value();
+  const ProductSpec& spec = *setup.target_spec;
+  auto place = ShelfPlacePoint(setup.backend().world(), opt.board, FootprintRadius(spec) + kPlaceSideClearance,
+                               opt.place_y, kPlaceDepth);
+  if (!place.ok()) throw RestockError(place.error());
+
+  JointPlannerOptions po;
+  po.stomp.seed = setup.seed;
+  auto planner = MakeJointPlanner(opt.planner, setup.collision(), po);
+  if (!planner.ok()) throw RestockError(planner.error());
+  SeedOmpl(setup.seed);
+  TaskRequest request;
+  request.q_start = setup.q_start;
+  request.product = spec;
+  request.X_BO_product = setup.X_BO_perceived;
+  request.place_point_B = place.value();
+  request.place_approach_B = -Vec3::UnitX();  // into the shelf, which opens towards the robot
+  request.tcp_frame = tcp;
+  // The carry ends with the product outside the shelf; the release slides it in straight.
+  request.place_approach_m = 0.10;
+  const auto t_plan = std::chrono::steady_clock::now();
+  auto plan = PlanTask(setup.collision(), request, planner.value());
+  const double plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_plan).count();
+  if (!plan.ok())
+    throw RestockError(MakeError(plan.error().code, "plan for '" + opt.target + "' with " + opt.planner + ": " +
+                                                        plan.error().message));
+  auto limits = ChainMotionLimits(chain, kTimeToFullSpeedS);
+  if (!limits.ok()) throw RestockError(limits.error());
+  auto timed = TimeTaskPlan(plan.value(), limits.value());
+  if (!timed.ok()) throw RestockError(timed.error());
+  const std::vector<double> clearances = PhaseClearances(setup.collision(), plan.value());
+
+  const std::filesystem::path out(opt.out);
+  std::filesystem::create_directories(out);
+  WriteTrajectoryCsv(out / "trajectory.csv", plan.value(), timed.value(), chain);
+  Check(WritePng(JointPlot(plan.value(), timed.value(), chain), (out / "joints.png").string()));
+  Check(WritePng(PathPicture(*setup.capture.backend, plan.value(), timed.value(), chain, tcp, place.value()),
+                 (out / "scene_path.png").string()));
+
+  nlohmann::json j;
+  j["scenario"] = setup.backend().world().scenario().file;
+  j["seed"] = setup.seed;
+  j["target"] = opt.target;
+  j["planner"] = opt.planner;
+  j["perception"] = {{"method", opt.method}, {"fitness", setup.recognition.fitness},
+                     {"T_base_object", PoseJson(setup.X_BO_perceived)},
+                     {"octomap_points", setup.octomap_points}};
+  j["grasp"] = {{"rule", plan.value().grasp.rule}, {"T_base_grasp", PoseJson(plan.value().grasp.X_BG)}};
+  j["place_point_base"] = {place.value().x(), place.value().y(), place.value().z()};
+  j["plan_time_s"] = plan_s;
+  j["period_s"] = timed.value().samples.period_s;
+  j["samples"] = timed.value().samples.q.size();
+  double start = 0;
+  nlohmann::json phases = nlohmann::json::array();
+  for (size_t k = 0; k < plan.value().phases.size(); ++k) {
+    const TaskPhase& p = plan.value().phases[k];
+    const double duration = timed.value().phases[k].duration();
+    const JerkStats jerk = MeasureJerk(timed.value().phases[k]);
+    nlohmann::json waypoints = nlohmann::json::array();
+    for (const auto& q : p.waypoints) waypoints.push_back(VecJson(q));
+    phases.push_back({{"name", p.name}, {"carrying", p.carrying}, {"start_s", start}, {"duration_s", duration},
+                      {"path_length_rad", JointPathLength(p.waypoints)}, {"min_clearance_m", clearances[k]},
+                      {"jerk_mean", jerk.mean}, {"jerk_max", jerk.max}, {"waypoints", waypoints}});
+    start += duration;
+  }
+  j["phases"] = phases;
+  j["duration_s"] = start;
+  j["total_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::ofstream(out / "plan.json") << j.dump(2) << "\n";
+  std::cout << "plan for " << opt.target << " with " << opt.planner << ": " << plan.value().grasp.rule << " grasp, "
+            << plan.value().phases.size() << " phases planned in " << std::fixed << std::setprecision(3) << plan_s
+            << " s, " << start << " s of motion at 50 Hz (" << timed.value().samples.q.size() << " samples)\n";
+  for (size_t k = 0; k < plan.value().phases.size(); ++k)
+    std::cout << "  " << std::left << std::setw(13) << plan.value().phases[k].name << std::right
+              << " duration " << timed.value().phases[k].duration() << " s, clearance " << clearances[k] * 1000
+              << " mm\n";
+  std::cout << "wrote " << out.string() << ": trajectory.csv joints.png scene_path.png plan.json\n";
+}
+
+}  // namespace
+
+void AddPlanVerb(CLI::App& app) {
+  auto opt = std::make_shared<PlanOptions>();
+  opt->scenario = RepositoryRoot() + "/scenes/default.yaml";
+  auto* verb = app.add_subcommand("plan", "Plan the five task phases (pre-grasp, grasp, manipulation, release, "
+                                          "retreat) for a target product from its perceived pose to the shelf");
+  verb->add_option("--scenario", opt->scenario, "Scenario YAML file (default: scenes/default.yaml)")->check(CLI::ExistingFile);
+  verb->add_option("--seed", opt->seed, "Override the scenario's seed");
+  verb->add_option("--target", opt->target, "Label of the tray product to move")->required();
+  verb->add_option("--planner", opt->planner, "STOMP (default) or an OMPL planner: BKPIECE, EST, KPIECE, LBKPIECE, "
+                                              "PRM, PRMstar, RRTConnect, RRT, RRTstar, SBL, TRRT");
+  verb->add_option("--method", opt->method, "OPRANSAC implementation for the perception: fast (default) | paper")
+      ->check(CLI::IsMember({"fast", "paper"}));
+  verb->add_option("--board", opt->board, "Shelf board to place on (0 is the lowest; default 1)");
+  verb->add_option("--place-y", opt->place_y, "Place at this y on the board [m] (default: the widest free gap)");
+  verb->add_option("--out", opt->out, "Folder to write trajectory.csv, joints.png, scene_path.png, plan.json")
+      ->required();
+  verb->callback([opt] { RunPlan(*opt); });
+}
+
+}  // namespace restock

@@ -1,0 +1,57 @@
+// What `restock plan` and `restock bench planning` both start from: a simulated scene, the
+// planner's collision world for it with the OctoMap from the workspace camera, and (for `plan`)
+// the target's pose as perception finds it.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "core/perception/recognizer.h"
+#include "core/planning/camera_octomap.h"
+#include "core/planning/task_planner.h"
+#include "sim/scene_capture.h"
+
+namespace restock {
+
+constexpr double kTimeToFullSpeedS = 0.5;     // ours: accelerations reach full speed in 0.5 s
+constexpr double kPlaceSideClearance = 0.02;  // ours: a place keeps 2 cm from its neighbours
+constexpr double kPlaceDepth = 0.15;          // ours: places stand 15 cm behind the shelf front, as stocked ones
+constexpr double kLeftOutPadding = 0.04;      // ours: the target's box left out of the OctoMap, grown 4 cm (2.5 sigma of the depth noise)
+
+/// Half the horizontal diagonal of a product's bounding box: its footprint's radius when turned.
+double FootprintRadius(const ProductSpec& spec);
+
+/// The scene's collision world (fixtures from the model) with the OctoMap of the scenario's
+/// `workspace` camera, the products in `left_out` cut out of it. Without a workspace camera the
+/// map stays empty and a note says so. Throws RestockError on a failed capture.
+CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
+                                    size_t* octomap_points = nullptr);
+
+struct PlanningSetupOptions {
+  std::string scenario;
+  std::optional<uint64_t> seed;
+  std::string method = "fast";  // OPRANSAC implementation
+};
+
+/// A scene ready to plan in. Owns its GL context, declared first so it outlives the renderer.
+struct PlanningSetup {
+  std::unique_ptr<GlContext> gl;
+  SceneCapture capture;
+  uint64_t seed = 0;
+  const ProductSpec* target_spec = nullptr;
+  Recognition recognition;
+  Pose X_BO_perceived = Pose::Identity();
+  VecX q_start;
+  size_t octomap_points = 0;
+  std::optional<CollisionWorld> collision_world;
+  MujocoBackend& backend() { return *capture.backend; }
+  CollisionWorld& collision() { return *collision_world; }
+};
+
+/// Builds the scene, calibrates the tray camera, recognizes and localizes `target` on the tray
+/// (section 2), and maps the workspace leaving the target out. Throws RestockError naming what
+/// failed: an unknown target, a target that is not recognized.
+PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::string& target);
+
+}  // namespace restock

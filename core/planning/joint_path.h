@@ -1,0 +1,19 @@
+// Measures of a joint-space path (waypoints joined by straight segments), shared by the planners,
+// the task planner and the benchmark.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "core/kinematics/serial_chain.h"
+
+namespace restock {
+
+/// Densely re-checks a path: the lowest clearance at steps of at most `step_rad` per joint.
+double MinClearanceAlong(const std::vector<VecX>& path, const std::function<double(const VecX&)>& clearance,
+                         double step_rad);
+
+/// Length of the path in joint space: the sum of its segments' Euclidean lengths (rad).
+double JointPathLength(const std::vector<VecX>& path);
+
+}  // namespace restock

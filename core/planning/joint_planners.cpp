@@ -1,0 +1,106 @@
+#include "core/planning/joint_planners.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/kinematics/inverse_kinematics.h"
+
+namespace restock {
+namespace {
+
+void ChainLimits(const SerialChain& chain, VecX& lower, VecX& upper) {
+  lower.resize(chain.dof());
+  upper.resize(chain.dof());
+  for (int i = 0; i < chain.dof(); ++i) {
+    lower[i] = chain.joints[i].lower;
+    upper[i] = chain.joints[i].upper;
+  }
+}
+
+}  // namespace
+
+Expected<std::vector<VecX>> RaisedPath(const CollisionWorld& world, const VecX& start, const VecX& goal, double rise_m) {
+  const SerialChain& chain = world.chain();
+  if (chain.frames.empty()) return MakeError(ErrorCode::kInvalidArgument, "via points: the chain has no frame");
+  const Pose Xs = ForwardKinematics(chain, start, 0), Xg = ForwardKinematics(chain, goal, 0);
+  const Vec3 ps = Xs.translation(), pg = Xg.translation();
+  const double top = std::max(ps.z(), pg.z()) + rise_m;
+  // Straight up from the start, then about the base's z axis half the way the first joint turns,
+  // at the mean radius, its orientation turned likewise.
+  const double turn = goal[0] - start[0];
+  const double angle = std::atan2(ps.y(), ps.x()) + 0.5 * turn;
+  const double radius = 0.5 * (ps.head<2>().norm() + pg.head<2>().norm());
+  Pose up = Xs;
+  up.translation().z() = top;
+  Pose mid = Pose::Identity();
+  mid.linear() = Eigen::AngleAxisd(0.5 * turn, Vec3::UnitZ()).toRotationMatrix() * Xs.linear();
+  mid.translation() = Vec3(radius * std::cos(angle), radius * std::sin(angle), top);
+  IkOptions o;
+  o.type = IkSolveType::kDistance;
+  std::vector<VecX> via;
+  VecX seed = start;
+  for (const Pose& X : {up, mid}) {
+    auto ik = SolveIk(chain, 0, X, seed, o);
+    if (!ik.ok()) return ik.error();
+    if (world.Check(ik.value().q).colliding)
+      return MakeError(ErrorCode::kNotFound, "via points: a raised via point collides");
+    via.push_back(ik.value().q);
+    seed = chain.Clamp(0.5 * (ik.value().q + goal));
+  }
+  return via;
+}
+
+std::vector<std::string> JointPlannerNames() {
+  std::vector<std::string> names = {"STOMP"};
+  for (const auto& n : OmplPlannerNames()) names.push_back(n);
+  return names;
+}
+
+Expected<JointPlanner> MakeJointPlanner(const std::string& name, const CollisionWorld& world,
+                                        const JointPlannerOptions& options) {
+  const CollisionWorld* w = &world;
+  if (name == "STOMP") {
+    const StompConfig config = options.stomp;
+    const std::vector<double> rises = options.stomp_via_rises_m;
+    return JointPlanner([w, config, rises](const VecX& start, const VecX& goal) -> Expected<std::vector<VecX>> {
+      StompProblem p;
+      p.start = start;
+      p.goal = goal;
+      ChainLimits(w->chain(), p.lower, p.upper);
+      // Pairs farther apart than twice the margin cost nothing: skip their distance queries.
+      const double cap = 2 * config.clearance_margin_m;
+      p.clearance = [w, cap](const VecX& q) { return w->Clearance(q, cap).clearance_m; };
+      // The straight line first, then lifted paths (RaisedPath), each with an equal share of the
+      // iterations: STOMP refines well but does not escape a start deep inside obstacles.
+      StompConfig share = config;
+      share.max_iterations = std::max(1, config.max_iterations / static_cast<int>(1 + rises.size()));
+      auto r = PlanStomp(p, share);
+      for (size_t k = 0; k < rises.size() && !r.ok() && r.error().code == ErrorCode::kNotFound; ++k) {
+        auto via = RaisedPath(*w, start, goal, rises[k]);
+        if (!via.ok()) continue;
+        p.via = via.value();
+        share.seed = config.seed + k + 1;
+        r = PlanStomp(p, share);
+      }
+      if (!r.ok()) return r.error();
+      return std::move(r).value().waypoints;
+    });
+  }
+  const auto& known = OmplPlannerNames();
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
+    std::string list;
+    for (const auto& n : JointPlannerNames()) list += (list.empty() ? "" : ", ") + n;
+    return MakeError(ErrorCode::kNotFound, "planner '" + name + "' is not one of " + list);
+  }
+  const OmplOptions ompl = options.ompl;
+  return JointPlanner([w, name, ompl](const VecX& start, const VecX& goal) -> Expected<std::vector<VecX>> {
+    OmplProblem p;
+    p.start = start;
+    p.goal = goal;
+    ChainLimits(w->chain(), p.lower, p.upper);
+    p.valid = [w](const VecX& q) { return !w->Check(q).colliding; };
+    return PlanOmpl(name, p, ompl);
+  });
+}
+
+}  // namespace restock

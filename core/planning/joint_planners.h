@@ -1,0 +1,43 @@
+// Joint-space planners by name behind one signature, so the task planner, `restock plan` and the
+// planning benchmark swap STOMP and the eleven OMPL planners freely (OMPL's Planner idea).
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/planning/collision_world.h"
+#include "core/planning/ompl_planners.h"
+#include "core/planning/stomp.h"
+
+namespace restock {
+
+/// A joint-space planner from start to goal: waypoints from start to goal, or why not.
+using JointPlanner = std::function<Expected<std::vector<VecX>>(const VecX& start, const VecX& goal)>;
+
+/// Every planner name: "STOMP", then OmplPlannerNames() ("BKPIECE", ..., "TRRT").
+std::vector<std::string> JointPlannerNames();
+
+struct JointPlannerOptions {
+  StompConfig stomp;
+  // STOMP starts from the straight line; if that fails, from a path lifted by each of these
+  // heights first (RaisedPath, ours), the iterations shared equally.
+  std::vector<double> stomp_via_rises_m = {0.15, 0.30};
+  OmplOptions ompl;
+};
+
+/// Via points for an initial trajectory that lifts first: frame 0 (the TCP) straight above the
+/// start, then turned half-way about the base's z axis as the first joint turns, at the mean
+/// radius; both `rise_m` above the higher end, each solved by the IK (distance to the previous).
+/// Errors: no IK solution, or a via point in collision.
+Expected<std::vector<VecX>> RaisedPath(const CollisionWorld& world, const VecX& start, const VecX& goal, double rise_m);
+
+/// The planner named `name` on `world`, within the chain's joint limits. The world is borrowed
+/// and must outlive the planner; what is attached or mapped when it is called is what it avoids.
+/// STOMP plans on the clearance (capped at twice its margin), the OMPL planners on the yes/no
+/// check. Errors: an unknown name (kNotFound, listing the known ones).
+Expected<JointPlanner> MakeJointPlanner(const std::string& name, const CollisionWorld& world,
+                                        const JointPlannerOptions& options = {});
+
+}  // namespace restock
