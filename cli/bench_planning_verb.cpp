@@ -66,10 +66,6 @@ nlohmann::json RunJson(const Run& r) {
           {"jerk_max", r.jerk_max}, {"min_clearance_m", r.clearance_m}, {"error", r.error}};
 }
 
-// A joint planner that only joins its ends: PlanTask with it yields the task's key configurations
-// without planning any free motion.
-Expected<std::vector<VecX>> JoinEnds(const VecX& a, const VecX& b) { return std::vector<VecX>{a, b}; }
-
 // Stocked products' gaps on board 1; the place goes next to a neighbour, 2 cm from it.
 std::optional<double> PlaceNextToStock(const World& world, double radius, std::mt19937_64& rng) {
   auto gaps = FreeShelfGaps(world, 1);
@@ -90,7 +86,7 @@ std::optional<double> PlaceNextToStock(const World& world, double radius, std::m
 struct TrialSetup {
   std::vector<Problem> problems;
   std::string target;
-  TaskPlan task;
+  TaskKeyframes task;
   std::optional<CollisionWorld> world;  // mapped with the target cut out
 };
 std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, std::string* why) {
@@ -116,15 +112,15 @@ std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, st
     req.X_BO_product = truths[i].X_BO;
     req.place_point_B = place.value();
     req.ik_seed = seed;
-    auto task = PlanTask(world, req, &JoinEnds);
+    auto task = PlanTaskKeyframes(world, req);
     if (!task.ok()) {
       *why += p.label + ": " + task.error().message + "\n";
       continue;
     }
-    const TaskPlan& t = task.value();
-    const VecX q_pre = t.phases[0].waypoints.back(), q_grasp = t.phases[1].waypoints.back();
-    const VecX q_preplace = t.phases[3].waypoints.front(), q_place = t.phases[3].waypoints.back();
-    const VecX q_retreat = t.phases[4].waypoints.back();  // backed out of the shelf, gripper open
+    const TaskKeyframes& t = task.value();
+    const VecX q_pre = t.approach.front(), q_grasp = t.approach.back();
+    const VecX q_preplace = t.release.front(), q_place = t.release.back();
+    const VecX q_retreat = t.retreat.back();  // backed out of the shelf, gripper open
     // The lift's goal: the grasp pose 20 cm higher, product held.
     world.Attach(t.carried, t.carried_frame);
     Pose X_up = ForwardKinematics(chain, q_grasp, t.carried_frame);
@@ -153,7 +149,7 @@ std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, st
 }
 
 // Solves one problem with one planner and judges the answer on a dense re-check.
-Run Solve(const std::string& name, const Problem& problem, CollisionWorld& world, const TaskPlan& task,
+Run Solve(const std::string& name, const Problem& problem, CollisionWorld& world, const TaskKeyframes& task,
           const JointPlannerOptions& options, const MotionLimits& limits) {
   Run run;
   run.planner = name;

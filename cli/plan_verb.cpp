@@ -1,6 +1,7 @@
 // `restock plan`: the five task phases (section 3.3) for a target product, planned from the pose
 // perception returns, timed to the controller's 50 Hz, written as CSV, a joint plot, a picture
 // of the end-effector path and plan.json.
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -109,6 +110,12 @@ nlohmann::json VecJson(const VecX& q) { return std::vector<double>(q.data(), q.d
 
 void RunPlan(const PlanOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
+  const auto names = JointPlannerNames();
+  if (std::find(names.begin(), names.end(), opt.planner) == names.end()) {
+    std::string list;
+    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
+    ThrowInvalid("--planner '" + opt.planner + "' is not one of " + list);
+  }
   PlanningSetupOptions so;
   so.scenario = opt.scenario;
   so.seed = opt.seed;

@@ -93,12 +93,21 @@ Expected<JointPlanner> MakeJointPlanner(const std::string& name, const Collision
     return MakeError(ErrorCode::kNotFound, "planner '" + name + "' is not one of " + list);
   }
   const OmplOptions ompl = options.ompl;
-  return JointPlanner([w, name, ompl](const VecX& start, const VecX& goal) -> Expected<std::vector<VecX>> {
+  const double margin = options.ompl_margin_m;
+  return JointPlanner([w, name, ompl, margin](const VecX& start, const VecX& goal) -> Expected<std::vector<VecX>> {
     OmplProblem p;
     p.start = start;
     p.goal = goal;
     ChainLimits(w->chain(), p.lower, p.upper);
-    p.valid = [w](const VecX& q) { return !w->Check(q).colliding; };
+    // A state is valid with `margin` to spare, so that what passes between OMPL's motion checks
+    // does not graze; within 0.05 rad of the start or goal (which may lie closer) only a
+    // collision makes it invalid.
+    p.valid = [w, margin, start, goal](const VecX& q) {
+      const bool near_end = (q - start).cwiseAbs().maxCoeff() < 0.05 || (q - goal).cwiseAbs().maxCoeff() < 0.05;
+      if (margin <= 0 || near_end) return !w->Check(q).colliding;
+      const CollisionReport r = w->Clearance(q, margin);
+      return !r.colliding && r.clearance_m >= margin;
+    };
     return PlanOmpl(name, p, ompl);
   });
 }

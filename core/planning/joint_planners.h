@@ -25,6 +25,8 @@ struct JointPlannerOptions {
   // heights first (RaisedPath, ours), the iterations shared equally.
   std::vector<double> stomp_via_rises_m = {0.15, 0.30};
   OmplOptions ompl;
+  double ompl_margin_m = 0.005;  // OMPL's states keep this clearance but near the ends (ours: its
+                                 // motion checks are sparse; STOMP gets its margin from its cost)
 };
 
 /// Via points for an initial trajectory that lifts first: frame 0 (the TCP) straight above the

@@ -158,7 +158,7 @@ JerkStats MeasureJerk(const QuinticTrajectory& t) {
   JerkStats out;
   if (t.waypoints.size() < 2) return out;
   const int dof = static_cast<int>(t.waypoints[0].size());
-  double integral = 0;  // of the jerk norm over time, each sample standing for an equal slice
+  double integral = 0;  // of the jerk norm over time
   for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) {
     std::vector<Quintic> joints;
     for (int j = 0; j < dof; ++j) joints.push_back(SegmentOf(t, k, j));
@@ -167,7 +167,8 @@ JerkStats MeasureJerk(const QuinticTrajectory& t) {
       double sq = 0;
       for (const Quintic& q : joints) sq += q.Jerk(T * i / kCheckSamples) * q.Jerk(T * i / kCheckSamples);
       out.max = std::max(out.max, std::sqrt(sq));
-      integral += std::sqrt(sq) * T / (kCheckSamples + 1);
+      const double weight = (i == 0 || i == kCheckSamples) ? 0.5 : 1.0;  // the trapezoid rule
+      integral += weight * std::sqrt(sq) * T / kCheckSamples;
     }
   }
   out.mean = t.duration() > 0 ? integral / t.duration() : 0;

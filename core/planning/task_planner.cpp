@@ -24,12 +24,26 @@ std::string Describe(const CollisionReport& c) {
   return c.robot_part + " with " + c.other + at;
 }
 
+// The first collision along a path checked every `step_rad` per joint (none: not colliding).
+CollisionReport FirstCollision(const CollisionWorld& world, const std::vector<VecX>& path, double step_rad) {
+  for (size_t k = 1; k < path.size(); ++k) {
+    const VecX& a = path[k - 1];
+    const VecX& b = path[k];
+    const int checks = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / step_rad)));
+    for (int c = 1; c <= checks; ++c) {
+      const CollisionReport report = world.Check(a + (b - a) * (double(c) / checks));
+      if (report.colliding) return report;
+    }
+  }
+  return CollisionReport{};
+}
+
 Error PhaseError(const std::string& phase, const Error& e) { return MakeError(e.code, phase + ": " + e.message); }
 
 }  // namespace
 
-Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, const JointPlanner& planner,
-                            const GraspPlannerConfig& grasp_config) {
+Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskRequest& request,
+                                          const GraspPlannerConfig& grasp_config) {
   const SerialChain& chain = world.chain();
   // Perception may return any pose equivalent under the product's symmetry: plan with the
   // upright one, so the grasp is taken from the side and the product lands standing.
@@ -95,21 +109,16 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, c
       if ((s.value().q - path.back()).cwiseAbs().maxCoeff() > r.max_joint_step_rad)
         return MakeError(ErrorCode::kNotFound, phase + ": the straight move needs a joint jump at step " +
                                                    std::to_string(k) + "/" + std::to_string(steps) + " (a singularity)");
-      const VecX& a = path.back();
-      const VecX& b = s.value().q;
-      const int checks = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / r.check_step_rad)));
-      for (int c = 1; c <= checks; ++c) {
-        const CollisionReport report = world.Check(a + (b - a) * (double(c) / checks));
-        if (report.colliding)
-          return MakeError(ErrorCode::kNotFound, phase + ": the straight move collides at step " + std::to_string(k) +
-                                                     "/" + std::to_string(steps) + " (" + Describe(report) + ")");
-      }
-      path.push_back(b);
+      const CollisionReport hit = FirstCollision(world, {path.back(), s.value().q}, r.check_step_rad);
+      if (hit.colliding)
+        return MakeError(ErrorCode::kNotFound, phase + ": the straight move collides at step " + std::to_string(k) + "/" +
+                                                   std::to_string(steps) + " (" + Describe(hit) + ")");
+      path.push_back(s.value().q);
     }
     return path;
   };
 
-  TaskPlan plan;
+  TaskKeyframes keys;
   // Grasp: the first grasp frame whose pre-grasp the IK reaches without collision and from which
   // a straight approach reaches the grasp.
   VecX q_pre;
@@ -133,11 +142,8 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, c
   if (!grasp.ok())
     return PhaseError("pre-grasp", why_not.empty() ? grasp.error()
                                                    : MakeError(grasp.error().code, grasp.error().message + " (" + why_not + ")"));
-  plan.grasp = grasp.value();
-  auto to_pre = planner(r.q_start, q_pre);
-  if (!to_pre.ok()) return PhaseError("pre-grasp", to_pre.error());
-  plan.phases.push_back({"pre-grasp", to_pre.value()});
-  plan.phases.push_back({"grasp", approach});
+  keys.grasp = grasp.value();
+  keys.approach = approach;
   const VecX q_grasp = approach.back();
 
   // Manipulation: attach, lift, carry to the pre-place pose, with the product as held: its
@@ -150,8 +156,8 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, c
   held.X_FS = X_TO;
   held.X_FS.translation() += X_TO.linear() * r.product.bounds.center();
   held.name = "carried " + r.product.label;
-  plan.carried = held;
-  plan.carried_frame = r.tcp_frame;
+  keys.carried = held;
+  keys.carried_frame = r.tcp_frame;
   // The TCP at the place: approach frame (x along the final move, z up), so the product, upright
   // in the grasp, stands upright with its base centre over the place point.
   Vec3 approach_place = r.place_approach_B;
@@ -164,29 +170,59 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, c
   // Pre-place: back along the approach and a little higher, so the carry ends clear of the board.
   const Pose X_BT_preplace = Shifted(X_BT_place, -r.place_approach_m * approach_place + Vec3(0, 0, r.preplace_rise_m));
   world.Attach(held, r.tcp_frame);
-  // Everything carried is planned with the product attached; detached on every way out.
-  auto carried = [&]() -> Expected<std::pair<std::vector<VecX>, std::vector<VecX>>> {
+  // The carried moves are checked with the product attached; detached on every way out.
+  auto carried = [&]() -> Status {
     auto lift = cartesian("manipulation (lift)", q_grasp, Shifted(X_BT_grasp, Vec3(0, 0, r.lift_m)));
     if (!lift.ok()) return lift.error();
     auto q_preplace = solve(X_BT_preplace, lift.value().back());
     if (!q_preplace.ok()) return PhaseError("release (pre-place pose)", q_preplace.error());
     auto down = cartesian("release", q_preplace.value(), X_BT_place);
     if (!down.ok()) return down.error();
-    auto carry = planner(lift.value().back(), q_preplace.value());
-    if (!carry.ok()) return PhaseError("manipulation", carry.error());
-    std::vector<VecX> moves = lift.value();
-    moves.insert(moves.end(), carry.value().begin() + 1, carry.value().end());
-    return std::make_pair(moves, down.value());
+    keys.lift = lift.value();
+    keys.release = down.value();
+    return Status::Ok();
   }();
   world.Detach();
   if (!carried.ok()) return carried.error();
-  plan.phases.push_back({"manipulation", carried.value().first, true});
-  plan.phases.push_back({"release", carried.value().second, true});
   // Retreat: back out along the approach, the product left on the shelf.
-  const VecX q_place = carried.value().second.back();
-  auto out = cartesian("retreat", q_place, Shifted(X_BT_place, -r.approach_m * approach_place));
+  auto out = cartesian("retreat", keys.release.back(), Shifted(X_BT_place, -r.approach_m * approach_place));
   if (!out.ok()) return out.error();
-  plan.phases.push_back({"retreat", out.value()});
+  keys.retreat = out.value();
+  return keys;
+}
+
+Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const JointPlanner& planner,
+                            const GraspPlannerConfig& grasp_config) {
+  auto keys = PlanTaskKeyframes(world, r, grasp_config);
+  if (!keys.ok()) return keys.error();
+  const TaskKeyframes& k = keys.value();
+  // The planner's answer, re-checked densely: sparse motion checks can miss a graze.
+  auto plan_free = [&](const std::string& phase, const VecX& a, const VecX& b) -> Expected<std::vector<VecX>> {
+    auto path = planner(a, b);
+    if (!path.ok()) return PhaseError(phase, path.error());
+    const CollisionReport hit = FirstCollision(world, path.value(), r.check_step_rad);
+    if (hit.colliding)
+      return MakeError(ErrorCode::kNotFound, phase + ": the planned path collides on the dense re-check (" +
+                                                 Describe(hit) + ")");
+    return path;
+  };
+  auto to_pre = plan_free("pre-grasp", r.q_start, k.approach.front());
+  if (!to_pre.ok()) return to_pre.error();
+  world.Attach(k.carried, k.carried_frame);
+  auto carry = plan_free("manipulation", k.lift.back(), k.release.front());
+  world.Detach();
+  if (!carry.ok()) return carry.error();
+  TaskPlan plan;
+  plan.grasp = k.grasp;
+  plan.carried = k.carried;
+  plan.carried_frame = k.carried_frame;
+  std::vector<VecX> manipulation = k.lift;
+  manipulation.insert(manipulation.end(), carry.value().begin() + 1, carry.value().end());
+  plan.phases = {{"pre-grasp", to_pre.value(), false},
+                 {"grasp", k.approach, false},
+                 {"manipulation", manipulation, true},
+                 {"release", k.release, true},
+                 {"retreat", k.retreat, false}};
   return plan;
 }
 

@@ -49,9 +49,28 @@ struct TaskPlan {
   int carried_frame = 0;        // the chain frame holding it
 };
 
-/// Plans the five phases. The carried product is attached to the world for the manipulation
-/// phase and detached after. Errors name the phase that failed and why (no reachable grasp,
-/// an IK failure, a collision on a straight move, the planner's own error).
+/// Everything of the task but its two free motions: the grasp chosen and the straight TCP moves
+/// between the key configurations (each a line of joint waypoints, checked densely).
+struct TaskKeyframes {
+  GraspCandidate grasp;
+  std::vector<VecX> approach;  // pre-grasp to grasp
+  std::vector<VecX> lift;      // grasp to lifted, carrying
+  std::vector<VecX> release;   // pre-place to place, carrying
+  std::vector<VecX> retreat;   // place to backed out, the product left
+  CollisionShape carried;      // the product as held, in the TCP frame
+  int carried_frame = 0;
+};
+
+/// The key configurations of the task: the first grasp candidate whose pre-grasp the IK reaches
+/// without collision and from which a straight approach reaches the grasp, then the lift, the
+/// pre-place, the release and the retreat. Errors name the phase and why.
+Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskRequest& request,
+                                          const GraspPlannerConfig& grasp_config = {});
+
+/// Plans the five phases: the keyframes, then the planner from the start to the pre-grasp and,
+/// the product attached, from the lift to the pre-place; each answer re-checked densely. Errors
+/// name the phase that failed and why (no reachable grasp, an IK failure, a collision on a
+/// straight move, the planner's own error, a planned path that grazes).
 Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, const JointPlanner& planner,
                             const GraspPlannerConfig& grasp_config = {});
 

@@ -113,9 +113,34 @@ TEST(CollisionWorldTest, OctomapFromACloudWithoutTheRobotsOwnPoints) {
   const CollisionReport carried = w.Check(VecX::Zero(2));
   EXPECT_TRUE(carried.colliding);
   EXPECT_EQ(carried.robot_part, "product");
+  // The contact lies where the box's end meets the wall's voxels.
+  EXPECT_NEAR(carried.where_B.x(), 0.70, 0.02 + kDistanceTol);
+  EXPECT_LE(std::abs(carried.where_B.y()), 0.02 + kDistanceTol);
   w.Detach();
+  // Capped: the wall 8 cm away reads as the 5 cm cap.
+  EXPECT_DOUBLE_EQ(w.Clearance(VecX::Zero(2), 0.05).clearance_m, 0.05);
   EXPECT_FALSE(w.Check(VecX::Zero(2)).colliding);
   EXPECT_FALSE(w.SetOctomap(cloud, Vec3(2, 0, 0), 0, VecX::Zero(2), 0.01).ok());
+}
+
+// Points on a fixture's surface (a board the camera sees) stay out of the map when within the
+// fixture padding: the board is modelled exactly, its noisy image would stand proud of it.
+TEST(CollisionWorldTest, OctomapLeavesOutWhatFixturesExplain) {
+  CollisionWorld w(PlanarChain(), PlanarGeometry(1));
+  w.AddFixture(Box(Vec3(0.45, 0, -0.30), Vec3(0.3, 0.3, 0.02), "board"));  // top at z = -0.29
+  std::vector<Vec3> cloud;
+  for (double x = 0.32; x <= 0.58; x += 0.01)
+    for (double y = -0.1; y <= 0.1; y += 0.01) cloud.emplace_back(x, y, -0.29 + 0.01 * std::sin(40 * x + 30 * y));
+  cloud.emplace_back(0.45, 0.0, -0.20);  // a product's point 9 cm above the board stays
+  const auto kept = w.SetOctomap(cloud, Vec3(0.45, 0, 1.0), 0.02, VecX::Zero(2), 0.01, 0.03);
+  ASSERT_TRUE(kept.ok());
+  EXPECT_EQ(kept.value(), 1u);
+  // Without padding only the points inside the board go.
+  size_t above = 0;
+  for (const auto& p : cloud) above += p.z() > -0.29;
+  const auto all = w.SetOctomap(cloud, Vec3(0.45, 0, 1.0), 0.02, VecX::Zero(2), 0.01, 0.0);
+  EXPECT_EQ(all.value(), above);
+  EXPECT_GT(above, 100u);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 
 namespace restock {
@@ -97,6 +98,41 @@ TEST(QuinticTest, DuplicatesOneWaypointAndBadInput) {
   zero.max_acceleration[2] = 0;
   EXPECT_NE(FitQuintic(path, zero).error().message.find("joint 2"), std::string::npos);
   EXPECT_FALSE(FitQuintic({VecX::Zero(2)}, Limits()).ok());
+}
+
+// One rest-to-rest segment x(s) = d (10 s^3 - 15 s^4 + 6 s^5), s = t / T: its jerk is
+// d (60 - 360 s + 360 s^2) / T^3, largest (60 d / T^3) at both ends, and its mean magnitude over
+// the segment is (40 / sqrt 3) d / T^3 (the integral of |60 - 360 s + 360 s^2| over [0, 1]).
+TEST(QuinticTest, JerkOfOneSegmentMatchesTheClosedForm) {
+  const double d = 0.8;
+  const auto t = FitQuintic({VecX::Zero(1), VecX::Constant(1, d)}, {VecX::Constant(1, 1.0), VecX::Constant(1, 2.0)});
+  ASSERT_TRUE(t.ok());
+  ASSERT_EQ(t.value().waypoints.size(), 2u);
+  const double T = t.value().duration();
+  const JerkStats j = MeasureJerk(t.value());
+  EXPECT_NEAR(j.max, 60 * d / (T * T * T), 1e-9 * j.max);
+  // The trapezoid rule on 65 samples approximates the mean to well under 1%.
+  EXPECT_NEAR(j.mean, 40 / std::sqrt(3.0) * d / (T * T * T), 0.01 * j.mean);
+}
+
+// The robot description's speed limits, and accelerations that reach them in the given time.
+TEST(QuinticTest, ChainMotionLimitsFromTheDescription) {
+  SerialChain chain;
+  for (double v : {2.0, 3.0}) {
+    ChainJoint j;
+    j.name = "j" + std::to_string(chain.dof());
+    j.max_velocity = v;
+    chain.joints.push_back(j);
+  }
+  const auto m = ChainMotionLimits(chain, 0.5);
+  ASSERT_TRUE(m.ok());
+  EXPECT_DOUBLE_EQ(m.value().max_velocity[1], 3.0);
+  EXPECT_DOUBLE_EQ(m.value().max_acceleration[1], 6.0);
+  chain.joints[1].max_velocity = 0;
+  const auto none = ChainMotionLimits(chain, 0.5);
+  ASSERT_FALSE(none.ok());
+  EXPECT_NE(none.error().message.find("'j1'"), std::string::npos);
+  EXPECT_FALSE(ChainMotionLimits(chain, 0).ok());
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "core/planning/camera_octomap.h"
 #include "core/planning/stomp.h"
 #include "core/planning/task_planner.h"
+#include "sim/mujoco_backend.h"
 #include "sim/gl_context.h"
 #include "sim/ground_truth.h"
 #include "tests/sim/test_worlds.h"
@@ -23,11 +24,6 @@ Pose TcpDownAt(const Vec3& p) {
   return X;
 }
 
-VecX Joints(const World& w) {
-  VecX q(kArmDof);
-  for (int i = 0; i < kArmDof; ++i) q[i] = w.data()->qpos[w.ids().arm_qpos[i]];
-  return q;
-}
 
 // The scene's collision world agrees with the physics: the arm at its initial joints is clear of
 // every fixture, and a TCP pushed 5 cm into the tray deck is a collision with the deck.
@@ -36,7 +32,7 @@ TEST(PlanningSceneTest, InitialPoseIsClearAndTheDeckIsSolid) {
   w->Reset();
   auto world = SceneCollisionWorld(*w);
   ASSERT_TRUE(world.ok()) << world.error().message;
-  const VecX q0 = Joints(*w);
+  const VecX q0 = ArmJoints(*w);
   const CollisionReport start = world.value().Clearance(q0);
   EXPECT_FALSE(start.colliding) << start.robot_part << " / " << start.other;
   EXPECT_GT(start.clearance_m, 0.0);
@@ -64,7 +60,7 @@ TEST(PlanningSceneTest, StompReachesAboveTheTray) {
   auto world = SceneCollisionWorld(*w);
   ASSERT_TRUE(world.ok());
   const SerialChain& chain = world.value().chain();
-  const VecX q0 = Joints(*w);
+  const VecX q0 = ArmJoints(*w);
   const Pose X = TcpDownAt(Vec3(0.45, 0.15, -0.05));
   IkOptions o;
   o.type = IkSolveType::kDistance;
@@ -92,7 +88,7 @@ TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
   MujocoBackend backend(testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml", 0.3), &gl);
   auto world = SceneCollisionWorld(backend.world());
   ASSERT_TRUE(world.ok());
-  const VecX q0 = Joints(backend.world());
+  const VecX q0 = ArmJoints(backend.world());
   const auto truths = TrueProductPoses(backend.world());
   // The first tray product whose inside the TCP can reach pointing down.
   std::optional<IkSolution> inside;
@@ -115,52 +111,119 @@ TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
   EXPECT_FALSE(UpdateOctomapFromCamera(world.value(), backend, "ceiling", q0).ok());
 }
 
-// The five phases for a tray product of the default scene to a free spot on board 1 (between J
-// and H): each phase starts where the last ended, and the free motions are collision-free.
+// The five phases for a tray product of the default scene to the middle of board 1's widest gap
+// (between J and H), in the world the workspace camera maps with the target cut out: each phase
+// starts where the last ended, stays within limits and clear of everything on a dense re-check
+// with the product attached while carried; the approach is a straight line of the TCP; the
+// plan, timed at 50 Hz, keeps every joint within its speed limit.
 TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
+  SeedOmpl(1);
+  GlContext gl;
+  MujocoBackend backend(testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml", 0.3), &gl);
+  const World& w = backend.world();
+  const auto truths = TrueProductPoses(w);
+  const auto place = ShelfPlacePoint(w, 1, 0.1, std::nullopt);
+  ASSERT_TRUE(place.ok()) << place.error().message;
+  std::optional<TaskPlan> plan;
+  std::optional<CollisionWorld> world;
+  std::string failures;
+  for (size_t i = 0; i < w.scenario().tray.size() && !plan; ++i) {
+    const ProductSpec& spec = SpecOf(w.scenario().tray[i], w.scenario().catalogs);
+    world.emplace(SceneCollisionWorld(w).value());
+    CameraOctomapConfig map;
+    map.left_out = {AroundProduct(spec, truths[i].X_BO, 0.04)};
+    ASSERT_TRUE(UpdateOctomapFromCamera(*world, backend, "workspace", ArmJoints(w), map).ok());
+    TaskRequest req;
+    req.q_start = ArmJoints(w);
+    req.product = spec;
+    req.X_BO_product = truths[i].X_BO;
+    req.place_point_B = place.value();
+    // RRTConnect: in this scene STOMP does not find the carry of the one feasible product (F);
+    // how often it does is the planning benchmark's business.
+    auto r = PlanTask(*world, req, MakeJointPlanner("RRTConnect", *world).value());
+    if (r.ok()) plan = r.value();
+    else failures += spec.label + ": " + r.error().message + "\n";
+  }
+  ASSERT_TRUE(plan) << failures;
+  const SerialChain& chain = world->chain();
+  ASSERT_EQ(plan->phases.size(), 5u);
+  const char* names[] = {"pre-grasp", "grasp", "manipulation", "release", "retreat"};
+  const std::vector<double> clearances = PhaseClearances(*world, *plan, 0.005);
+  for (size_t k = 0; k < 5; ++k) {
+    EXPECT_EQ(plan->phases[k].name, names[k]);
+    EXPECT_EQ(plan->phases[k].carrying, k == 2 || k == 3) << names[k];
+    ASSERT_GE(plan->phases[k].waypoints.size(), 2u);
+    if (k > 0) EXPECT_LT((plan->phases[k].waypoints.front() - plan->phases[k - 1].waypoints.back()).norm(), 1e-12) << names[k];
+    for (const auto& q : plan->phases[k].waypoints) EXPECT_TRUE(chain.WithinLimits(q, 1e-9));
+    EXPECT_GT(clearances[k], 0.0) << names[k] << " (" << failures << ")";
+  }
+  // The grasp approach: every waypoint's TCP on the line from the pre-grasp to the grasp (IK
+  // tolerance 1e-5 m), the grasp frame reached.
+  const auto& in = plan->phases[1].waypoints;
+  const Vec3 a = ForwardKinematics(chain, in.front(), 0).translation(), b = ForwardKinematics(chain, in.back(), 0).translation();
+  EXPECT_NEAR((b - a).norm(), 0.10, 1e-4);
+  EXPECT_LT((b - plan->grasp.X_BG.translation()).norm(), 1e-4);
+  for (const auto& q : in) {
+    const Vec3 p = ForwardKinematics(chain, q, 0).translation();
+    EXPECT_LT(((p - a) - (p - a).dot((b - a).normalized()) * (b - a).normalized()).norm(), 1e-4);
+  }
+  // Timed at 50 Hz: from the start to the retreat's end, no joint faster than its limit.
+  const MotionLimits limits = ChainMotionLimits(chain, 0.5).value();
+  const auto timed = TimeTaskPlan(*plan, limits);
+  ASSERT_TRUE(timed.ok()) << timed.error().message;
+  const SampledTrajectory& s = timed.value().samples;
+  EXPECT_DOUBLE_EQ(s.period_s, 0.02);
+  EXPECT_LT((s.q.front() - plan->phases.front().waypoints.front()).norm(), 1e-12);
+  EXPECT_LT((s.q.back() - plan->phases.back().waypoints.back()).norm(), 1e-12);
+  ASSERT_EQ(timed.value().phase_of_sample.size(), s.q.size());
+  for (size_t k = 1; k < s.q.size(); ++k) {
+    EXPECT_GE(timed.value().phase_of_sample[k], timed.value().phase_of_sample[k - 1]);
+    for (int j = 0; j < chain.dof(); ++j)
+      ASSERT_LE(std::abs(s.q[k][j] - s.q[k - 1][j]), limits.max_velocity[j] * s.period_s * 1.001) << "sample " << k;
+  }
+}
+
+// A place the arm cannot reach is an error naming the phase, not a crash or a bad plan.
+TEST(PlanningSceneTest, UnreachablePlaceIsAnErrorNamingThePhase) {
   auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml", 0.3);
   auto world = SceneCollisionWorld(*w);
   ASSERT_TRUE(world.ok());
   const auto truths = TrueProductPoses(*w);
-  StompConfig stomp;
-  const JointPlanner planner = [&](const VecX& a, const VecX& b) -> Expected<std::vector<VecX>> {
-    StompProblem p;
-    p.start = a;
-    p.goal = b;
-    p.lower = p.upper = VecX(a.size());
-    for (int i = 0; i < a.size(); ++i) {
-      p.lower[i] = world.value().chain().joints[i].lower;
-      p.upper[i] = world.value().chain().joints[i].upper;
-    }
-    p.clearance = [&](const VecX& q) { return world.value().Clearance(q, 2 * stomp.clearance_margin_m).clearance_m; };
-    auto r = PlanStomp(p, stomp);
-    if (!r.ok()) return r.error();
-    return r.value().waypoints;
-  };
-  std::optional<TaskPlan> plan;
-  std::string failures;
-  for (size_t i = 0; i < w->scenario().tray.size() && !plan; ++i) {
+  std::string messages;
+  for (size_t i = 0; i < w->scenario().tray.size(); ++i) {
     TaskRequest req;
-    req.q_start = Joints(*w);
+    req.q_start = ArmJoints(*w);
     req.product = SpecOf(w->scenario().tray[i], w->scenario().catalogs);
     req.X_BO_product = truths[i].X_BO;
-    req.place_point_B = Vec3(-0.55, 0.0, -0.05);
-    req.place_approach_B = -Vec3::UnitX();
-    auto r = PlanTask(world.value(), req, planner);
-    if (r.ok()) plan = r.value();
-    else failures += req.product.label + ": " + r.error().message + "\n";
+    req.place_point_B = Vec3(-2.0, 0.0, -0.05);  // two metres behind the robot
+    const auto r = PlanTask(world.value(), req, MakeJointPlanner("RRTConnect", world.value()).value());
+    ASSERT_FALSE(r.ok());
+    messages += r.error().message + "\n";
   }
-  ASSERT_TRUE(plan) << failures;
-  ASSERT_EQ(plan->phases.size(), 5u);
-  const char* names[] = {"pre-grasp", "grasp", "manipulation", "release", "retreat"};
-  for (size_t k = 0; k < 5; ++k) {
-    EXPECT_EQ(plan->phases[k].name, names[k]);
-    ASSERT_GE(plan->phases[k].waypoints.size(), 2u);
-    if (k > 0) EXPECT_LT((plan->phases[k].waypoints.front() - plan->phases[k - 1].waypoints.back()).norm(), 1e-12) << names[k];
-    for (const auto& q : plan->phases[k].waypoints) EXPECT_TRUE(world.value().chain().WithinLimits(q, 1e-9));
-  }
-  const auto clear = [&](const VecX& q) { return world.value().Clearance(q).clearance_m; };
-  EXPECT_GT(MinClearanceAlong(plan->phases[0].waypoints, clear, 0.01), 0.0);
+  EXPECT_NE(messages.find("release (pre-place pose): IK"), std::string::npos) << messages;
+}
+
+// Board 1 of the default scene holds J (70 mm square at y = -0.2) and H (66 mm across at 0.2):
+// three free stretches; the widest one's middle is the default place; a place on J is refused.
+TEST(PlanningSceneTest, FreeShelfGapsBetweenStockedProducts) {
+  auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  const auto gaps = FreeShelfGaps(*w, 1);
+  ASSERT_TRUE(gaps.ok());
+  ASSERT_EQ(gaps.value().size(), 3u);
+  EXPECT_NEAR(gaps.value()[0].y_min, -0.5, 1e-9);
+  EXPECT_NEAR(gaps.value()[0].y_max, -0.235, 1e-3);
+  EXPECT_NEAR(gaps.value()[1].y_min, -0.165, 1e-3);
+  EXPECT_NEAR(gaps.value()[1].y_max, 0.167, 1e-3);
+  EXPECT_NEAR(gaps.value()[2].y_min, 0.233, 1e-3);
+  const auto middle = ShelfPlacePoint(*w, 1, 0.05, std::nullopt);
+  ASSERT_TRUE(middle.ok());
+  EXPECT_NEAR(middle.value().x(), -0.45 - 0.15, 1e-9);
+  EXPECT_NEAR(middle.value().y(), 0.001, 1e-3);
+  EXPECT_NEAR(middle.value().z(), -0.05, 1e-9);
+  const auto on_j = ShelfPlacePoint(*w, 1, 0.05, -0.2);
+  ASSERT_FALSE(on_j.ok());
+  EXPECT_NE(on_j.error().message.find("overlaps"), std::string::npos);
+  EXPECT_FALSE(FreeShelfGaps(*w, 7).ok());
 }
 
 }  // namespace
