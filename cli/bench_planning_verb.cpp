@@ -8,11 +8,9 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
-#include <sstream>
 #include <unistd.h>
 
 #include "cli/planning_setup.h"
@@ -100,12 +98,12 @@ std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, st
     const ProductPlacement& p = w.scenario().tray[i];
     if (p.role != "tray") continue;
     const ProductSpec& spec = SpecOf(p, w.scenario().catalogs);
-    CollisionWorld world = MappedCollisionWorld(backend, {AroundProduct(spec, truths[i].X_BO, kLeftOutPadding)});
-    const SerialChain& chain = world.chain();
     const auto y = PlaceNextToStock(w, FootprintRadius(spec), rng);
     if (!y) continue;
     auto place = ShelfPlacePoint(w, 1, FootprintRadius(spec) + 0.005, *y, kPlaceDepth);
     if (!place.ok()) continue;
+    CollisionWorld world = MappedCollisionWorld(backend, {AroundProduct(spec, truths[i].X_BO, kLeftOutPadding)});
+    const SerialChain& chain = world.chain();
     TaskRequest req;
     req.q_start = ArmJoints(w);
     req.product = spec;
@@ -119,7 +117,7 @@ std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, st
     }
     const TaskKeyframes& t = task.value();
     const VecX q_pre = t.approach.front(), q_grasp = t.approach.back();
-    const VecX q_preplace = t.release.front(), q_place = t.release.back();
+    const VecX q_preplace = t.release.front(), q_place = t.release.back();  // next to the stock
     const VecX q_retreat = t.retreat.back();  // backed out of the shelf, gripper open
     // The lift's goal: the grasp pose 20 cm higher, product held.
     world.Attach(t.carried, t.carried_frame);

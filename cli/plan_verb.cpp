@@ -140,8 +140,6 @@ void RunPlan(const PlanOptions& opt) {
   request.place_point_B = place.value();
   request.place_approach_B = -Vec3::UnitX();  // into the shelf, which opens towards the robot
   request.tcp_frame = tcp;
-  // The carry ends with the product outside the shelf; the release slides it in straight.
-  request.place_approach_m = 0.10;
   const auto t_plan = std::chrono::steady_clock::now();
   auto plan = PlanTask(setup.collision(), request, planner.value());
   const double plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_plan).count();

@@ -1,6 +1,7 @@
 #include "core/planning/joint_planners.h"
 
 #include <algorithm>
+#include <functional>
 #include <cmath>
 
 #include "core/kinematics/inverse_kinematics.h"
@@ -18,6 +19,28 @@ void ChainLimits(const SerialChain& chain, VecX& lower, VecX& upper) {
 }
 
 }  // namespace
+
+Expected<std::vector<VecX>> StraightTcpPath(const CollisionWorld& world, const VecX& start, const VecX& goal,
+                                            int points) {
+  const SerialChain& chain = world.chain();
+  if (chain.frames.empty()) return MakeError(ErrorCode::kInvalidArgument, "via points: the chain has no frame");
+  const Pose Xs = ForwardKinematics(chain, start, 0), Xg = ForwardKinematics(chain, goal, 0);
+  const Eigen::Quaterniond qs(Xs.linear()), qg(Xg.linear());
+  IkOptions o;
+  o.type = IkSolveType::kDistance;
+  std::vector<VecX> via;
+  for (int k = 1; k <= points; ++k) {
+    const double t = double(k) / (points + 1);
+    Pose X = Pose::Identity();
+    X.linear() = qs.slerp(t, qg).toRotationMatrix();
+    X.translation() = (1 - t) * Xs.translation() + t * Xg.translation();
+    // Seeded on the joint-space line, so the arm keeps its posture along the way.
+    auto ik = SolveIk(chain, 0, X, chain.Clamp((1 - t) * start + t * goal), o);
+    if (ik.ok()) via.push_back(ik.value().q);  // a point out of reach is left out
+  }
+  if (via.empty()) return MakeError(ErrorCode::kNotFound, "via points: the TCP's straight line is out of reach");
+  return via;
+}
 
 Expected<std::vector<VecX>> RaisedPath(const CollisionWorld& world, const VecX& start, const VecX& goal, double rise_m) {
   const SerialChain& chain = world.chain();
@@ -70,17 +93,23 @@ Expected<JointPlanner> MakeJointPlanner(const std::string& name, const Collision
       // Pairs farther apart than twice the margin cost nothing: skip their distance queries.
       const double cap = 2 * config.clearance_margin_m;
       p.clearance = [w, cap](const VecX& q) { return w->Clearance(q, cap).clearance_m; };
-      // The straight line first, then lifted paths (RaisedPath), each with an equal share of the
-      // iterations: STOMP refines well but does not escape a start deep inside obstacles.
+      // Initial trajectories in turn, each with an equal share of the iterations: the straight
+      // joint line, the TCP's straight line, then lifted paths (STOMP refines well but does not
+      // escape a start deep inside obstacles).
+      std::vector<std::function<Expected<std::vector<VecX>>()>> starts = {
+          [] { return Expected<std::vector<VecX>>(std::vector<VecX>{}); },
+          [&] { return StraightTcpPath(*w, start, goal, 3); }};
+      for (double rise : rises) starts.push_back([&, rise] { return RaisedPath(*w, start, goal, rise); });
       StompConfig share = config;
-      share.max_iterations = std::max(1, config.max_iterations / static_cast<int>(1 + rises.size()));
-      auto r = PlanStomp(p, share);
-      for (size_t k = 0; k < rises.size() && !r.ok() && r.error().code == ErrorCode::kNotFound; ++k) {
-        auto via = RaisedPath(*w, start, goal, rises[k]);
+      share.max_iterations = std::max(1, config.max_iterations / static_cast<int>(starts.size()));
+      Expected<StompResult> r = MakeError(ErrorCode::kNotFound, "STOMP: no initial trajectory");
+      for (size_t k = 0; k < starts.size(); ++k) {
+        auto via = starts[k]();
         if (!via.ok()) continue;
         p.via = via.value();
-        share.seed = config.seed + k + 1;
+        share.seed = config.seed + k;
         r = PlanStomp(p, share);
+        if (r.ok() || r.error().code != ErrorCode::kNotFound) break;
       }
       if (!r.ok()) return r.error();
       return std::move(r).value().waypoints;

@@ -21,13 +21,20 @@ std::vector<std::string> JointPlannerNames();
 
 struct JointPlannerOptions {
   StompConfig stomp;
-  // STOMP starts from the straight line; if that fails, from a path lifted by each of these
-  // heights first (RaisedPath, ours), the iterations shared equally.
+  // STOMP starts from the straight joint line; if that fails, from the TCP's straight line
+  // (StraightTcpPath), then from a path lifted by each of these heights first (RaisedPath); the
+  // iterations shared equally (ours).
   std::vector<double> stomp_via_rises_m = {0.15, 0.30};
   OmplOptions ompl;
   double ompl_margin_m = 0.005;  // OMPL's states keep this clearance but near the ends (ours: its
                                  // motion checks are sparse; STOMP gets its margin from its cost)
 };
+
+/// Via points along the straight line of frame 0 (the TCP) from start to goal: `points` poses
+/// evenly spaced (rotation by slerp), each solved by the IK from the joint-space line; those out
+/// of reach are left out. Errors: none in reach.
+Expected<std::vector<VecX>> StraightTcpPath(const CollisionWorld& world, const VecX& start, const VecX& goal,
+                                            int points);
 
 /// Via points for an initial trajectory that lifts first: frame 0 (the TCP) straight above the
 /// start, then turned half-way about the base's z axis as the first joint turns, at the mean

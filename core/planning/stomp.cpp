@@ -115,6 +115,20 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
   StompResult result;
   int valid_for = -1;
   double lowest = -std::numeric_limits<double>::infinity();
+  // A trajectory checked densely: kept when valid and clearer than the last valid one; true once
+  // STOMP has improved on the first valid one long enough.
+  auto accept = [&](const Mat& t) {
+    const std::vector<VecX> path = to_path(t);
+    const double d = MinClearanceAlong(path, p.clearance, c.check_step_rad);
+    lowest = std::max(lowest, d);
+    if (d <= 0) return false;
+    if (valid_for < 0 || d >= result.min_clearance_m) {
+      result.waypoints = path;
+      result.min_clearance_m = d;
+    }
+    return ++valid_for >= c.iterations_after_valid;
+  };
+  accept(theta);  // the initial trajectory may be valid already: never lose it to the noise
   for (int it = 0; it < c.max_iterations; ++it) {
     std::vector<Rollout> rollouts;
     // Reused rollouts keep their trajectory (theta_old + noise = theta + noise'), costs recomputed.
@@ -163,17 +177,8 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
     rollouts.resize(std::min<size_t>(rollouts.size(), static_cast<size_t>(c.reused_rollouts)));
     kept = std::move(rollouts);
 
-    const std::vector<VecX> path = to_path(theta);
-    const double d = MinClearanceAlong(path, p.clearance, c.check_step_rad);
-    lowest = std::max(lowest, d);
     result.iterations = it + 1;
-    if (d > 0) {
-      if (valid_for < 0 || d >= result.min_clearance_m) {
-        result.waypoints = path;
-        result.min_clearance_m = d;
-      }
-      if (++valid_for >= c.iterations_after_valid) break;
-    }
+    if (accept(theta)) break;
   }
   if (result.waypoints.empty())
     return MakeError(ErrorCode::kNotFound, "STOMP: no collision-free trajectory in " + std::to_string(c.max_iterations) +

@@ -121,7 +121,6 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
   TaskKeyframes keys;
   // Grasp: the first grasp frame whose pre-grasp the IK reaches without collision and from which
   // a straight approach reaches the grasp.
-  VecX q_pre;
   std::vector<VecX> approach;
   std::string why_not;  // each candidate's failure, for the error
   int candidate = 0;
@@ -135,7 +134,6 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
     if (!pre.ok()) return fail("pre-grasp pose: " + pre.error().message);
     auto in = cartesian("grasp", pre.value(), X_BG);
     if (!in.ok()) return fail(in.error().message);
-    q_pre = pre.value();
     approach = in.value();
     return true;
   }, grasp_config);

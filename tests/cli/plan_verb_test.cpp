@@ -13,14 +13,14 @@ namespace {
 
 namespace fs = std::filesystem;
 using restock::testing::RunRestock;
+using restock::testing::FreshTempDir;
 using restock::testing::Slurp;
 
 // F from the tray of the default scene to the shelf (its one feasible product there): five
 // phases in plan.json, the 50 Hz CSV continuous within the SIA5F's joint speed limits, and the
 // pictures written.
 TEST(PlanVerbTest, PlansTheFivePhasesFromThePerceivedPose) {
-  const fs::path dir = fs::temp_directory_path() / "restock_plan_verb_test";
-  fs::remove_all(dir);
+  const fs::path dir = FreshTempDir("restock_plan_verb_test");
   ASSERT_EQ(RunRestock("plan --target F --planner RRTConnect --out " + dir.string(), dir.string() + ".log"), 0)
       << Slurp(dir.string() + ".log");
   for (const char* f : {"trajectory.csv", "joints.png", "scene_path.png", "plan.json"})
@@ -66,8 +66,7 @@ TEST(PlanVerbTest, BadTargetOrPlannerIsNamed) {
 
 // One trial of two planners: the JSON's planners map, the OMPL log OMPL's tools read, the chart.
 TEST(PlanVerbTest, BenchPlanningWritesTheTablesOmplReads) {
-  const fs::path dir = fs::temp_directory_path() / "restock_bench_planning_test";
-  fs::remove_all(dir);
+  const fs::path dir = FreshTempDir("restock_bench_planning_test");
   ASSERT_EQ(RunRestock("bench planning --trials 1 --planners STOMP,RRTConnect --ompl-time 0.5 --json " +
                            (dir / "planning.json").string() + " --out " + dir.string(),
                        dir.string() + ".log"),

@@ -14,14 +14,14 @@ namespace {
 
 namespace fs = std::filesystem;
 using restock::testing::RunRestock;
+using restock::testing::FreshTempDir;
 using restock::testing::Slurp;
 
 
 const std::string kRoot = RESTOCK_SOURCE_DIR;
 
 TEST(RecognizeVerbTest, SimulatedAndRecordedRunsFindTheSameProduct) {
-  const fs::path dir = fs::temp_directory_path() / "restock_recognize_verb_test";
-  fs::remove_all(dir);
+  const fs::path dir = FreshTempDir("restock_recognize_verb_test");
   // The simulated scene, its pictures and result.json.
   ASSERT_EQ(RunRestock("recognize --target K --method fast --out " + (dir / "sim").string(), dir.string() + "_sim.log"), 0)
       << Slurp(dir.string() + "_sim.log");

@@ -12,12 +12,12 @@ namespace {
 
 namespace fs = std::filesystem;
 using restock::testing::RunRestock;
+using restock::testing::FreshTempDir;
 using restock::testing::Slurp;
 
 
 TEST(RenderVerbTest, DefaultScenarioWritesEveryPictureAndTheSceneRecord) {
-  const fs::path out = fs::temp_directory_path() / "restock_render_verb_test";
-  fs::remove_all(out);
+  const fs::path out = FreshTempDir("restock_render_verb_test");
   ASSERT_EQ(RunRestock("render --out " + out.string(), out.string() + ".log"), 0) << Slurp(out.string() + ".log");
   for (const char* f : {"colour_tray.png", "colour_workspace.png", "depth_tray.png", "depth_workspace.png",
                         "segmentation_tray.png", "segmentation_workspace.png", "cloud_tray_base.png",

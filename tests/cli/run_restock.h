@@ -14,6 +14,13 @@ inline int RunRestock(const std::string& args, const std::filesystem::path& log)
   return WEXITSTATUS(std::system(cmd.c_str()));
 }
 
+/// An empty folder under the system's temporary directory (emptied if it exists).
+inline std::filesystem::path FreshTempDir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
 inline std::string Slurp(const std::filesystem::path& p) {
   std::ifstream in(p);
   return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());

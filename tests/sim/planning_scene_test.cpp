@@ -153,7 +153,9 @@ TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
     EXPECT_EQ(plan->phases[k].name, names[k]);
     EXPECT_EQ(plan->phases[k].carrying, k == 2 || k == 3) << names[k];
     ASSERT_GE(plan->phases[k].waypoints.size(), 2u);
-    if (k > 0) EXPECT_LT((plan->phases[k].waypoints.front() - plan->phases[k - 1].waypoints.back()).norm(), 1e-12) << names[k];
+    if (k > 0) {
+      EXPECT_LT((plan->phases[k].waypoints.front() - plan->phases[k - 1].waypoints.back()).norm(), 1e-12) << names[k];
+    }
     for (const auto& q : plan->phases[k].waypoints) EXPECT_TRUE(chain.WithinLimits(q, 1e-9));
     EXPECT_GT(clearances[k], 0.0) << names[k] << " (" << failures << ")";
   }
