@@ -6,12 +6,10 @@
 namespace restock {
 namespace {
 
-// Peak speed and acceleration of a rest-to-rest quintic over distance d in time T are
-// 1.875 d / T and 5.7735 d / T^2: the first guess of each segment's duration.
-constexpr double kPeakVelocity = 1.875;
-constexpr double kPeakAcceleration = 5.7735026918962576;
 // Samples per segment for the dense limit check (ours).
 constexpr int kCheckSamples = 64;
+// Rounds of per-segment stretching before the uniform stretch that guarantees the limits (ours).
+constexpr int kStretchRounds = 30;
 
 // Coefficients of x(s) = sum c_k s^k on s in [0, T] from position, velocity and acceleration at
 // both ends.
@@ -54,21 +52,32 @@ void SetKnotVelocities(QuinticTrajectory& t) {
     }
 }
 
-// Largest ratio of |velocity| and sqrt(|acceleration|) to their limits over a dense check.
+// Largest ratio of |velocity| and sqrt(|acceleration|) to their limits over a dense check of
+// segment k.
+double SegmentRatio(const QuinticTrajectory& t, size_t k, const MotionLimits& limits) {
+  double worst = 0;
+  for (int j = 0; j < t.waypoints[0].size(); ++j) {
+    const Quintic q = SegmentOf(t, k, j);
+    const double T = t.knot_times[k + 1] - t.knot_times[k];
+    for (int i = 0; i <= kCheckSamples; ++i) {
+      double x, v, a;
+      q.At(T * i / kCheckSamples, x, v, a);
+      worst = std::max({worst, std::fabs(v) / limits.max_velocity[j], std::sqrt(std::fabs(a) / limits.max_acceleration[j])});
+    }
+  }
+  return worst;
+}
+
 double WorstRatio(const QuinticTrajectory& t, const MotionLimits& limits) {
   double worst = 0;
-  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k)
-    for (int j = 0; j < t.waypoints[0].size(); ++j) {
-      const Quintic q = SegmentOf(t, k, j);
-      const double T = t.knot_times[k + 1] - t.knot_times[k];
-      for (int i = 0; i <= kCheckSamples; ++i) {
-        double x, v, a;
-        q.At(T * i / kCheckSamples, x, v, a);
-        worst = std::max({worst, std::fabs(v) / limits.max_velocity[j],
-                          std::sqrt(std::fabs(a) / limits.max_acceleration[j])});
-      }
-    }
+  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) worst = std::max(worst, SegmentRatio(t, k, limits));
   return worst;
+}
+
+// Stretches segment k by s (later knots move by the added time).
+void StretchSegment(QuinticTrajectory& t, size_t k, double s) {
+  const double added = (s - 1) * (t.knot_times[k + 1] - t.knot_times[k]);
+  for (size_t i = k + 1; i < t.knot_times.size(); ++i) t.knot_times[i] += added;
 }
 
 void ScaleTime(QuinticTrajectory& t, double s) {
@@ -102,17 +111,29 @@ Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const
     if (!t.waypoints.empty() && (waypoints[k] - t.waypoints.back()).cwiseAbs().maxCoeff() < 1e-12) continue;
     t.waypoints.push_back(waypoints[k]);
   }
-  // First durations: each segment as if rest-to-rest at the slowest joint's limits.
+  // First durations: each segment at the slowest joint's full speed; then every segment that
+  // breaks a limit is stretched by its own ratio, knot velocities recomputed, until none does
+  // (dense paths cruise through their knots instead of stopping at each, ours).
   t.knot_times.assign(1, 0.0);
   for (size_t k = 1; k < t.waypoints.size(); ++k) {
-    double T = 0;
-    for (Eigen::Index j = 0; j < dof; ++j) {
-      const double d = std::fabs(t.waypoints[k][j] - t.waypoints[k - 1][j]);
-      T = std::max({T, kPeakVelocity * d / limits.max_velocity[j], std::sqrt(kPeakAcceleration * d / limits.max_acceleration[j])});
-    }
+    double T = 1e-6;
+    for (Eigen::Index j = 0; j < dof; ++j)
+      T = std::max(T, std::fabs(t.waypoints[k][j] - t.waypoints[k - 1][j]) / limits.max_velocity[j]);
     t.knot_times.push_back(t.knot_times.back() + T);
   }
   SetKnotVelocities(t);
+  for (int round = 0; round < kStretchRounds; ++round) {
+    bool stretched = false;
+    for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) {
+      const double ratio = SegmentRatio(t, k, limits);
+      if (ratio > 1) {
+        StretchSegment(t, k, ratio * 1.001);
+        stretched = true;
+      }
+    }
+    if (!stretched) break;
+    SetKnotVelocities(t);
+  }
   // Knot velocities scale with 1/time, so a uniform stretch by the worst ratio meets every limit
   // the dense check sees; a little margin covers what falls between its samples.
   const double worst = WorstRatio(t, limits);
