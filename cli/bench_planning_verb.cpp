@@ -191,10 +191,11 @@ void WriteOmplLog(const std::string& path, const std::vector<std::string>& plann
   char date[64];
   std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
   f << "OMPL version 1.5.2\nExperiment restock_planning\nRunning on " << host << "\nStarting at " << date << "\n";
-  f << "<<<|\nrestock bench planning: " << opt.trials << " trials x " << kScenarioCount
+  const size_t per_planner = planners.empty() ? 0 : runs.size() / planners.size();
+  f << "<<<|\nrestock bench planning: " << per_planner / kScenarioCount << " trials x " << kScenarioCount
     << " scenarios, scenario file " << opt.scenario << "\n|>>>\n<<<|\n|>>>\n";
   f << opt.seed << " is the random seed\n" << opt.ompl_time_s << " seconds per run\n4096 MB per run\n";
-  f << opt.trials * kScenarioCount << " runs per planner\n" << total_s << " seconds spent to collect the data\n";
+  f << per_planner << " runs per planner\n" << total_s << " seconds spent to collect the data\n";
   f << "1 enum type\nstatus|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|"
        "Approximate solution|Exact solution|Crash|Abort|Infeasible\n";
   f << planners.size() << " planners\n";
@@ -233,15 +234,18 @@ void RunPlanningBench(PlanningBenchOptions opt) {
     std::filesystem::create_directories(opt.out);
     log.open(opt.out + "/runs.jsonl");  // every run as it finishes: a kill loses nothing done
   }
-  std::cout << "# restock bench planning: " << opt.trials << " trials x " << kScenarioCount << " scenarios, seeds "
-            << opt.seed << ".." << opt.seed + opt.trials - 1 << " of " << opt.scenario << ", OMPL time limit "
+  std::cout << "# restock bench planning: " << opt.trials << " trials x " << kScenarioCount << " scenarios, seeds from "
+            << opt.seed << " of " << opt.scenario << ", OMPL time limit "
             << opt.ompl_time_s << " s\n";
   GlContext gl;
   std::vector<Run> runs;
   int skipped = 0;
   const auto t_all = Clock::now();
-  for (int t = 0; t < opt.trials; ++t) {
-    const uint64_t seed = opt.seed + t;
+  // Seeds whose scene has no feasible task are skipped and replaced by the next, so N trials are
+  // N solved scenes (up to 3 N seeds).
+  int t = 0;
+  uint64_t seed = opt.seed;
+  for (; t < opt.trials && seed < opt.seed + 3 * static_cast<uint64_t>(opt.trials); ++seed) {
     Scenario s = LoadScenario(opt.scenario, paths.assets_dir);
     OverrideSeed(s, seed);
     SceneCapture capture = CaptureScene(std::move(s), paths, gl);
@@ -251,7 +255,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
     auto drawn = DrawProblems(backend, seed, &why);
     if (!drawn) {
       ++skipped;
-      std::cerr << "trial " << t + 1 << " (seed " << seed << "): no feasible task, skipped\n" << why;
+      std::cerr << "seed " << seed << ": no feasible task, skipped\n" << why;
       continue;
     }
     CollisionWorld& world = *drawn->world;
@@ -277,13 +281,18 @@ void RunPlanningBench(PlanningBenchOptions opt) {
     }
     std::cerr << "trial " << t + 1 << "/" << opt.trials << " (seed " << seed << ", target " << drawn->target
               << ") done\n";
+    ++t;
   }
+  if (t < opt.trials)
+    std::cerr << "restock: only " << t << " of " << opt.trials << " trials had a feasible task in seeds " << opt.seed
+              << ".." << seed - 1 << "\n";
   const double total_s = std::chrono::duration<double>(Clock::now() - t_all).count();
 
   // The table: per planner over every problem, then success per scenario.
   nlohmann::json out;
-  out["trials"] = opt.trials;
-  out["trials_skipped"] = skipped;
+  out["trials"] = t;
+  out["seeds_skipped"] = skipped;
+  out["last_seed"] = seed - 1;
   out["seed"] = opt.seed;
   out["ompl_time_limit_s"] = opt.ompl_time_s;
   std::cout << "\n| planner | success | time median [s] | time p95 [s] | path length median [rad] | jerk mean "
@@ -332,11 +341,11 @@ void RunPlanningBench(PlanningBenchOptions opt) {
                 << "% |";
     std::cout << "\n";
   }
-  std::cout << "\n" << runs.size() << " runs in " << std::setprecision(0) << total_s << " s; " << skipped
-            << " trials skipped (no feasible task)\n";
+  std::cout << "\n" << runs.size() << " runs in " << std::setprecision(0) << total_s << " s; " << t << " trials, seeds "
+            << opt.seed << ".." << seed - 1 << " (" << skipped << " skipped: no feasible task)\n";
   if (!opt.out.empty()) {
     const Status st = WritePng(BarChart(opt.planners, rates, "planning success over five scenarios (" +
-                                                                 std::to_string(opt.trials) + " trials)",
+                                                                 std::to_string(t) + " trials)",
                                         "success [%]", 100),
                                opt.out + "/success_rates.png");
     if (!st.ok()) throw RestockError(st.error());
@@ -356,7 +365,7 @@ void AddBenchPlanningVerb(CLI::App* bench) {
   auto* verb = bench->add_subcommand("planning", "Planner success, time, path length, smoothness and clearance on "
                                                  "five task scenarios (paper, Figure 17a)");
   verb->add_option("--trials", opt->trials, "Trials per scenario (default 50, as the paper)")->check(CLI::PositiveNumber);
-  verb->add_option("--seed", opt->seed, "First trial seed; trials use S .. S+N-1 (default 1)");
+  verb->add_option("--seed", opt->seed, "First scene seed (default 1); seeds whose scene has no feasible task are skipped");
   verb->add_option("--scenario", opt->scenario, "Scene template (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--planners", opt->planners, "Planners to run (default: STOMP and the eleven OMPL planners)")
       ->delimiter(',');

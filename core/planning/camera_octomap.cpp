@@ -31,13 +31,15 @@ Expected<size_t> UpdateOctomapFromCamera(CollisionWorld& world, RobotBackend& ba
   const double cell = c.resolution_m / 2;
   const Vec3 eye = cam->X_BC_nominal.translation();
   std::unordered_set<uint64_t> seen;
+  std::vector<std::pair<Pose, Vec3>> X_KB;  // each left-out box's inverse pose and half extents
+  for (const auto& b : c.left_out) X_KB.emplace_back(b.X_BK.inverse(), b.half_extents);
   std::vector<Vec3> points;
   for (const auto& p : cloud_B.points) {
     if (!p.allFinite()) continue;
     const Vec3 x = p.cast<double>();
     if ((x - eye).norm() > c.max_range_m) continue;
-    const bool left_out = std::any_of(c.left_out.begin(), c.left_out.end(), [&](const LeftOutBox& b) {
-      return ((b.X_BK.inverse() * x).cwiseAbs() - b.half_extents).maxCoeff() <= 0;
+    const bool left_out = std::any_of(X_KB.begin(), X_KB.end(), [&](const auto& box) {
+      return ((box.first * x).cwiseAbs() - box.second).maxCoeff() <= 0;
     });
     if (left_out) continue;
     const auto key = [&](double v) { return static_cast<uint64_t>(static_cast<int64_t>(std::floor(v / cell)) & 0x1fffff); };

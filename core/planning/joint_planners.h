@@ -44,8 +44,8 @@ Expected<std::vector<VecX>> RaisedPath(const CollisionWorld& world, const VecX& 
 
 /// The planner named `name` on `world`, within the chain's joint limits. The world is borrowed
 /// and must outlive the planner; what is attached or mapped when it is called is what it avoids.
-/// STOMP plans on the clearance (capped at twice its margin), the OMPL planners on the yes/no
-/// check. Errors: an unknown name (kNotFound, listing the known ones).
+/// STOMP plans on the clearance (capped at twice its margin), the OMPL planners on states with
+/// `ompl_margin_m` of clearance. Errors: an unknown name (kNotFound, listing the known ones).
 Expected<JointPlanner> MakeJointPlanner(const std::string& name, const CollisionWorld& world,
                                         const JointPlannerOptions& options = {});
 

@@ -28,7 +28,7 @@ struct StompConfig {
   double smoothness_weight = 1e-3; // on the acceleration cost theta^T R theta
   double joint_limit_weight = 100.0;
   int iterations_after_valid = 3;  // keep improving this long once the trajectory is valid
-  double check_step_rad = 0.02;    // dense validity check: no joint moves more than this between checks
+  double check_step_rad = 0.005;   // dense validity check: no joint moves more than this between checks
   uint64_t seed = 1;
 };
 

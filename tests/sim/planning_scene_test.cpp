@@ -92,7 +92,9 @@ TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
   const auto truths = TrueProductPoses(backend.world());
   // The first tray product whose inside the TCP can reach pointing down.
   std::optional<IkSolution> inside;
+  size_t product = 0;
   for (size_t i = 0; i < backend.world().scenario().tray.size() && !inside; ++i) {
+    product = i;
     const double h = SpecOf(backend.world().scenario().tray[i], backend.world().scenario().catalogs).bounds.max().z();
     const Pose X = TcpDownAt(truths[i].X_BO * Vec3(0, 0, 0.6 * h));
     const auto ik = SolveIk(world.value().chain(), 0, X, q0);
@@ -108,6 +110,12 @@ TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
   const CollisionReport r = world.value().Check(inside->q);
   EXPECT_TRUE(r.colliding);
   EXPECT_EQ(r.other, "octomap");
+  // With that product's box (grown 4 cm) left out of the map, as before a grasp, it is free.
+  CameraOctomapConfig cut;
+  const auto& placement = backend.world().scenario().tray[product];
+  cut.left_out = {AroundProduct(SpecOf(placement, backend.world().scenario().catalogs), truths[product].X_BO, 0.04)};
+  ASSERT_TRUE(UpdateOctomapFromCamera(world.value(), backend, "workspace", q0, cut).ok());
+  EXPECT_FALSE(world.value().Check(inside->q).colliding) << world.value().Check(inside->q).other;
   EXPECT_FALSE(UpdateOctomapFromCamera(world.value(), backend, "ceiling", q0).ok());
 }
 
