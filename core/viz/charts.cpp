@@ -101,7 +101,9 @@ Image BarChart(const std::vector<std::string>& labels, const std::vector<double>
     const int top = static_cast<int>(a.At(0, v).y());
     for (int v2 = top; v2 < a.bottom; ++v2)
       for (int u = u0; u < u1; ++u) img.Set(u, v2, Turbo(0.15 + 0.7 * v / a.y1));
-    DrawText(img, u0, top - 12, Number(values[i]), kInk, 1);
+    char value[32];
+    std::snprintf(value, sizeof(value), "%.1f", values[i]);
+    DrawText(img, u0, top - 12, value, kInk, 1);
     DrawText(img, u0, a.bottom + 8, labels[i], kInk, 1);
   }
   return img;
