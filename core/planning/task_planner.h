@@ -1,7 +1,7 @@
 // The five task phases of section 3.3: pre-grasp, grasp, manipulation (carry to the shelf target),
-// release, retreat, each planned from the pose perception returned. Free motions go through a
-// joint-space planner (STOMP by default); the short approach and retreat moves are straight in
-// joint space between IK solutions chosen near each other, checked for collisions densely.
+// release, retreat, each planned from the pose perception returned. The two free motions go
+// through a joint-space planner (STOMP by default); the approach, lift, release and retreat are
+// straight lines of the TCP, solved by the IK every centimetre and checked densely.
 #pragma once
 
 #include <functional>
@@ -26,7 +26,7 @@ struct TaskRequest {
   double place_height_m = 0.005;         // released this far above its support (ours)
   int tcp_frame = 0;                     // the chain frame placed on the grasp frame
   double approach_m = 0.10;              // pre-grasp and retreat stand-off along the approach (ours)
-  double place_approach_m = 0.10;        // pre-place stand-off: callers put it outside the shelf
+  double place_approach_m = 0.10;        // pre-place stand-off along the place approach (ours)
   double lift_m = 0.05;                  // lift before carrying (ours)
   double preplace_rise_m = 0.02;         // the pre-place pose this much above the place (ours)
   double check_step_rad = 0.01;          // dense collision check of straight moves (ours)
