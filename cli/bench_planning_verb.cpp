@@ -219,14 +219,9 @@ void WriteOmplLog(const std::string& path, const std::vector<std::string>& plann
 void RunPlanningBench(PlanningBenchOptions opt) {
   if (opt.trials < 1) ThrowInvalid("--trials must be at least 1");
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/default.yaml";
-  const std::vector<std::string> known = JointPlannerNames();
-  if (opt.planners.empty()) opt.planners = known;
+  if (opt.planners.empty()) opt.planners = JointPlannerNames();
   for (const auto& p : opt.planners)
-    if (std::find(known.begin(), known.end(), p) == known.end()) {
-      std::string list;
-      for (const auto& k : known) list += (list.empty() ? "" : ", ") + k;
-      ThrowInvalid("--planners: '" + p + "' is not one of " + list);
-    }
+    if (Status s = CheckPlannerName(p); !s.ok()) ThrowInvalid("--planners: " + s.error().message);
   SeedOmpl(opt.seed);
   const WorldPaths paths = DefaultWorldPaths();
   std::ofstream log;

@@ -1,7 +1,6 @@
 // `restock plan`: the five task phases (section 3.3) for a target product, planned from the pose
 // perception returns, timed to the controller's 50 Hz, written as CSV, a joint plot, a picture
 // of the end-effector path and plan.json.
-#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -10,6 +9,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli/json_records.h"
 #include "cli/planning_setup.h"
 #include "cli/verbs.h"
 #include "core/viz/charts.h"
@@ -99,23 +99,11 @@ Image PathPicture(MujocoBackend& backend, const TaskPlan& plan, const TimedTaskP
   return img;
 }
 
-nlohmann::json PoseJson(const Pose& X) {
-  std::vector<double> v;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) v.push_back(X.matrix()(r, c));
-  return v;
-}
-
 nlohmann::json VecJson(const VecX& q) { return std::vector<double>(q.data(), q.data() + q.size()); }
 
 void RunPlan(const PlanOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
-  const auto names = JointPlannerNames();
-  if (std::find(names.begin(), names.end(), opt.planner) == names.end()) {
-    std::string list;
-    for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-    ThrowInvalid("--planner '" + opt.planner + "' is not one of " + list);
-  }
+  if (Status s = CheckPlannerName(opt.planner); !s.ok()) ThrowInvalid("--planner: " + s.error().message);
   PlanningSetupOptions so;
   so.scenario = opt.scenario;
   so.seed = opt.seed;
@@ -165,9 +153,9 @@ void RunPlan(const PlanOptions& opt) {
   j["target"] = opt.target;
   j["planner"] = opt.planner;
   j["perception"] = {{"method", opt.method}, {"fitness", setup.recognition.fitness},
-                     {"T_base_object", PoseJson(setup.X_BO_perceived)},
+                     {"T_base_object", RowMajorJson(setup.X_BO_perceived.matrix())},
                      {"octomap_points", setup.octomap_points}};
-  j["grasp"] = {{"rule", plan.value().grasp.rule}, {"T_base_grasp", PoseJson(plan.value().grasp.X_BG)}};
+  j["grasp"] = {{"rule", plan.value().grasp.rule}, {"T_base_grasp", RowMajorJson(plan.value().grasp.X_BG.matrix())}};
   j["place_point_base"] = {place.value().x(), place.value().y(), place.value().z()};
   j["plan_time_s"] = plan_s;
   j["period_s"] = timed.value().samples.period_s;

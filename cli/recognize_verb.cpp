@@ -6,6 +6,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "cli/json_records.h"
 #include "cli/verbs.h"
 #include "core/io/model_files.h"
 #include "core/io/pcd_io.h"
@@ -82,13 +83,6 @@ void WritePictures(const std::filesystem::path& out, const PointCloud& scene_B, 
   }
 }
 
-nlohmann::json MatrixJson(const Eigen::Matrix4f& M) {
-  std::vector<double> v;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) v.push_back(M(r, c));
-  return v;
-}
-
 // The segmentation's stage times completed with the target's, and the total since t0.
 StageTimes WithTargetTimes(StageTimes times, const Recognition& r, std::chrono::steady_clock::time_point t0) {
   times.opransac = r.times.opransac;
@@ -105,15 +99,15 @@ void WriteResult(const RecognizeOptions& opt, const Recognition& r, const SceneS
   if (calibration)
     j["calibration"] = {{"trans_error_mm", calibration->trans_error_m * 1000},
                         {"rot_error_deg", calibration->rot_error_deg},
-                        {"T_base_camera", MatrixJson(calibration->X_BC.matrix().cast<float>())}};
+                        {"T_base_camera", RowMajorJson(calibration->X_BC.matrix())}};
   j["target"] = r.target;
   j["method"] = opt.method;
   j["recognized"] = r.recognized;
   j["fitness"] = r.fitness;
   j["score"] = r.score;
   j["cluster"] = {{"index", r.cluster}, {"points", r.cluster_points}, {"count", seg.clusters.size()}};
-  j["T_camera_object"] = MatrixJson(r.X_CO);
-  j["T_base_object"] = MatrixJson(r.X_BO);
+  j["T_camera_object"] = RowMajorJson(r.X_CO);
+  j["T_base_object"] = RowMajorJson(r.X_BO);
   j["time_s"] = {{"pass_through", times.pass_through}, {"plane", times.plane}, {"clusters", times.clusters},
                  {"describe_clusters", times.describe_clusters}, {"opransac", times.opransac},
                  {"verify", times.verify}, {"icp", times.icp}, {"total", times.total}};
@@ -197,14 +191,17 @@ void RunRecognize(const RecognizeOptions& opt) {
   const MujocoBackend& backend = *capture.backend;
   const DepthImage& depth = capture.frame.image;
 
-  ModelLibrary models;
+  const ProductCatalog& catalog = backend.world().scenario().catalogs.front();
+  auto library = LibraryFromCatalog(catalog, config);
+  if (!library.ok()) throw RestockError(library.error());
+  const ModelLibrary& models = library.value();
+  // The target's PC-model as sampled, for the picture of Figure 12 (none for an unknown label:
+  // recognition then names the known ones).
   OrientedCloud target_raw;
-  for (const auto& p : backend.world().scenario().catalogs.front().products) {
-    auto pc = ReadPcModel(p.pc_model_path);
+  if (const ProductSpec* spec = catalog.Find(opt.target)) {
+    auto pc = ReadPcModel(spec->pc_model_path);
     if (!pc.ok()) throw RestockError(pc.error());
-    const Status s = models.Add(p.label, pc.value(), config);
-    if (!s.ok()) throw RestockError(s.error());
-    if (p.label == opt.target) target_raw = pc.value();
+    target_raw = pc.value();
   }
   StageTimes times;
   const auto t0 = std::chrono::steady_clock::now();

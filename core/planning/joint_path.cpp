@@ -6,18 +6,25 @@
 
 namespace restock {
 
+bool VisitAlong(const std::vector<VecX>& path, double step_rad, const std::function<bool(const VecX&)>& visit) {
+  if (path.empty() || !visit(path[0])) return false;
+  for (size_t k = 1; k < path.size(); ++k) {
+    const VecX& a = path[k - 1];
+    const VecX& b = path[k];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / step_rad)));
+    for (int s = 1; s <= steps; ++s)
+      if (!visit(a + (b - a) * (double(s) / steps))) return false;
+  }
+  return true;
+}
+
 double MinClearanceAlong(const std::vector<VecX>& path, const std::function<double(const VecX&)>& clearance,
                          double step_rad) {
   double lowest = std::numeric_limits<double>::infinity();
-  for (size_t k = 0; k < path.size(); ++k) {
-    if (k == 0) {
-      lowest = std::min(lowest, clearance(path[0]));
-      continue;
-    }
-    const double span = (path[k] - path[k - 1]).cwiseAbs().maxCoeff();
-    const int steps = std::max(1, static_cast<int>(std::ceil(span / step_rad)));
-    for (int s = 1; s <= steps; ++s) lowest = std::min(lowest, clearance(path[k - 1] + (path[k] - path[k - 1]) * (double(s) / steps)));
-  }
+  VisitAlong(path, step_rad, [&](const VecX& q) {
+    lowest = std::min(lowest, clearance(q));
+    return true;
+  });
   return lowest;
 }
 

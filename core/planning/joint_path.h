@@ -9,6 +9,11 @@
 
 namespace restock {
 
+/// Visits the path's first state, then states along each segment at steps of at most `step_rad`
+/// per joint, up to and including its end; stops as soon as `visit` returns false. Returns
+/// whether every state was visited (false for an empty path).
+bool VisitAlong(const std::vector<VecX>& path, double step_rad, const std::function<bool(const VecX&)>& visit);
+
 /// Densely re-checks a path: the lowest clearance at steps of at most `step_rad` per joint.
 double MinClearanceAlong(const std::vector<VecX>& path, const std::function<double(const VecX&)>& clearance,
                          double step_rad);

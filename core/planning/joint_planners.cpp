@@ -79,6 +79,14 @@ std::vector<std::string> JointPlannerNames() {
   return names;
 }
 
+Status CheckPlannerName(const std::string& name) {
+  const std::vector<std::string> known = JointPlannerNames();
+  if (std::find(known.begin(), known.end(), name) != known.end()) return Status::Ok();
+  std::string list;
+  for (const auto& n : known) list += (list.empty() ? "" : ", ") + n;
+  return MakeError(ErrorCode::kNotFound, "planner '" + name + "' is not one of " + list);
+}
+
 Expected<JointPlanner> MakeJointPlanner(const std::string& name, const CollisionWorld& world,
                                         const JointPlannerOptions& options) {
   const CollisionWorld* w = &world;
@@ -115,12 +123,7 @@ Expected<JointPlanner> MakeJointPlanner(const std::string& name, const Collision
       return std::move(r).value().waypoints;
     });
   }
-  const auto& known = OmplPlannerNames();
-  if (std::find(known.begin(), known.end(), name) == known.end()) {
-    std::string list;
-    for (const auto& n : JointPlannerNames()) list += (list.empty() ? "" : ", ") + n;
-    return MakeError(ErrorCode::kNotFound, "planner '" + name + "' is not one of " + list);
-  }
+  if (Status s = CheckPlannerName(name); !s.ok()) return s.error();
   const OmplOptions ompl = options.ompl;
   const double margin = options.ompl_margin_m;
   return JointPlanner([w, name, ompl, margin](const VecX& start, const VecX& goal) -> Expected<std::vector<VecX>> {

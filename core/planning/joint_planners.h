@@ -19,6 +19,9 @@ using JointPlanner = std::function<Expected<std::vector<VecX>>(const VecX& start
 /// Every planner name: "STOMP", then OmplPlannerNames() ("BKPIECE", ..., "TRRT").
 std::vector<std::string> JointPlannerNames();
 
+/// Whether `name` is a planner; the error (kNotFound) lists the known ones.
+Status CheckPlannerName(const std::string& name);
+
 struct JointPlannerOptions {
   StompConfig stomp;
   // STOMP starts from the straight joint line; if that fails, from the TCP's straight line

@@ -26,16 +26,12 @@ std::string Describe(const CollisionReport& c) {
 
 // The first collision along a path checked every `step_rad` per joint (none: not colliding).
 CollisionReport FirstCollision(const CollisionWorld& world, const std::vector<VecX>& path, double step_rad) {
-  for (size_t k = 1; k < path.size(); ++k) {
-    const VecX& a = path[k - 1];
-    const VecX& b = path[k];
-    const int checks = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / step_rad)));
-    for (int c = 1; c <= checks; ++c) {
-      const CollisionReport report = world.Check(a + (b - a) * (double(c) / checks));
-      if (report.colliding) return report;
-    }
-  }
-  return CollisionReport{};
+  CollisionReport hit;
+  VisitAlong(path, step_rad, [&](const VecX& q) {
+    hit = world.Check(q);
+    return !hit.colliding;
+  });
+  return hit;
 }
 
 Error PhaseError(const std::string& phase, const Error& e) { return MakeError(e.code, phase + ": " + e.message); }
