@@ -1,0 +1,63 @@
+#include "core/control/reactive_motion.h"
+
+#include <cmath>
+#include <string>
+
+namespace restock {
+
+ReactiveMotionController::ReactiveMotionController(const SerialChain& chain, const std::array<int, 4>& sensor_frames,
+                                                   const ReactiveMotionConfig& config, double period_s)
+    : chain_(chain), frames_(sensor_frames), config_(config) {
+  for (int i = 0; i < 4; ++i) {
+    if (sensor_frames[i] < 0 || sensor_frames[i] >= static_cast<int>(chain.frames.size()))
+      ThrowInvalid("reactive control: sensor " + std::to_string(i + 1) + " frame index " +
+                   std::to_string(sensor_frames[i]) + " is not a frame of the chain");
+    const ProximityTrigger& t = config.triggers[i];
+    if (!(t.on_m > 0 && t.on_m < t.off_m))
+      ThrowInvalid("reactive control: sensor " + std::to_string(i + 1) + " thresholds d_m = " +
+                   std::to_string(t.on_m) + " m, d_M = " + std::to_string(t.off_m) + " m need 0 < d_m < d_M");
+  }
+  if (!(config.alpha_nm > 0) || !(config.beta_rad_per_nm > 0) || !(config.cutoff_hz > 0) || !(period_s > 0) ||
+      !(config.min_distance_m > 0))
+    ThrowInvalid("reactive control: alpha, beta, the cut-off, the floor distance and the period must be positive");
+  // Discrete first-order low-pass: y += (1 - exp(-2 pi f_c T)) (x - y).
+  smoothing_ = 1 - std::exp(-2 * M_PI * config.cutoff_hz * period_s);
+  Reset();
+}
+
+void ReactiveMotionController::Reset() {
+  active_ = {};
+  filtered_ = VecX::Zero(chain_.dof());
+}
+
+Expected<ReactiveMotionOutput> ReactiveMotionController::Step(const VecX& q, const ProximityReading& reading) {
+  if (q.size() != chain_.dof() || !q.allFinite())
+    return MakeError(ErrorCode::kInvalidArgument, "reactive control: joint state has " + std::to_string(q.size()) +
+                                                      " entries or a non-finite one (the chain has " +
+                                                      std::to_string(chain_.dof()) + ")");
+  ReactiveMotionOutput out;
+  out.raw_delta_q = VecX::Zero(chain_.dof());
+  for (int i = 0; i < 4; ++i) {
+    const double d = reading.in_range[i] ? reading.distance_m[i] : HUGE_VAL;
+    if (std::isnan(d))
+      return MakeError(ErrorCode::kInvalidArgument, "reactive control: proximity sensor " + std::to_string(i + 1) +
+                                                        " reads NaN");
+    // Eq. 3: the trigger with hysteresis.
+    if (!active_[i] && d < config_.triggers[i].on_m) active_[i] = true;
+    else if (active_[i] && d > config_.triggers[i].off_m) active_[i] = false;
+    out.active[i] = active_[i];
+    out.force_B[i] = Vec3::Zero();
+    if (!active_[i]) continue;
+    // Eq. 4 in the sensor frame, rotated into the base frame; eq. 5 through the linear Jacobian.
+    const Vec3 f_S(0, 0, -config_.alpha_nm / std::max(d, config_.min_distance_m));
+    const Pose X_BS = ForwardKinematics(chain_, q, frames_[i]);
+    out.force_B[i] = X_BS.rotation() * f_S;
+    const Jacobian6 J = FrameJacobian(chain_, q, frames_[i]);
+    out.raw_delta_q += config_.beta_rad_per_nm * J.topRows<3>().transpose() * out.force_B[i];
+  }
+  filtered_ += smoothing_ * (out.raw_delta_q - filtered_);
+  out.delta_q = filtered_;
+  return out;
+}
+
+}  // namespace restock

@@ -1,0 +1,262 @@
+#include "core/control/executor.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/core/control_fixtures.h"
+
+namespace restock {
+namespace {
+
+using testing::PlanarArm;
+
+constexpr double kPeriod = 0.02;
+
+// A backend with an ideal arm (each set point reached within the cycle unless a joint is stuck),
+// a gripper holding a product of `width` when squeezed, scripted proximity readings and faults.
+class FakeBackend final : public RobotBackend {
+ public:
+  explicit FakeBackend(const SerialChain& chain) {
+    for (const auto& j : chain.joints) info_.joints.push_back({j.name, j.lower, j.upper, j.max_velocity});
+    info_.command_period_s = kPeriod;
+    info_.gripper_max_force_n = 40;
+    q_.assign(chain.dof(), 0.0);
+    target_ = q_;
+  }
+  const BackendInfo& Info() const override { return info_; }
+  double Now() const override { return cycle * kPeriod; }
+  Expected<JointState> ReadJointState() override {
+    if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
+    return JointState{Now(), q_, std::vector<double>(q_.size(), 0.0)};
+  }
+  Status SendJointCommand(const JointCommand& c) override {
+    if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
+    if (cycle == reject_at && !rejected) {
+      rejected = true;
+      return MakeError(ErrorCode::kInvalidArgument, "fake rejects joint E");
+    }
+    if (Status s = ValidateJointCommand(info_, c, &target_); !s.ok()) return s;
+    target_ = c.position_rad;
+    commands.push_back(c.position_rad);
+    return Status::Ok();
+  }
+  Expected<ProximityReading> ReadProximity() override {
+    if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
+    ProximityReading r;
+    r.distance_m = {0.3, 0.3, 0.3, 0.3};
+    if (obstacle_from >= 0 && cycle >= obstacle_from && cycle < obstacle_to) {
+      r.distance_m[1] = 0.04;
+      r.in_range[1] = true;
+    }
+    return r;
+  }
+  Expected<GripperReading> ReadGripper() override {
+    if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
+    // Force mode squeezes the product (or closes fully without one); opening mode stops the
+    // fingers at the product and presses it with the opening loop's 2000 N/m spring.
+    GripperReading g;
+    g.stamp_s = Now();
+    double fn = 0;
+    if (gripper.mode == GripperCommand::Mode::kForce) {
+      g.opening_m = width;
+      fn = width > 0 ? gripper.force_n : 0;
+    } else {
+      g.opening_m = std::max(width, gripper.opening_m);
+      fn = width > gripper.opening_m ? 2000 * (width - gripper.opening_m) : 0;
+    }
+    for (auto& p : g.pads) {
+      p.normal_force_n = fn;
+      p.tangential_force_n = Eigen::Vector2d(0, fn > 0 ? load_n : 0.0);
+      p.torsional_moment_nm = nan_torsion ? std::nan("") : 0.0;
+    }
+    return g;
+  }
+  Status SendGripperCommand(const GripperCommand& c) override {
+    if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
+    gripper = c;
+    gripper_log.push_back(c);
+    return Status::Ok();
+  }
+  Expected<DepthFrame> CaptureDepth(const std::string&) override {
+    return MakeError(ErrorCode::kUnavailable, "no cameras");
+  }
+  Expected<double> WaitForNextCycle() override {
+    if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
+    for (size_t i = 0; i < q_.size(); ++i)
+      if (static_cast<int>(i) != stuck_joint || cycle < stuck_from) q_[i] = target_[i];
+    ++cycle;
+    if (drop_at >= 0 && cycle >= drop_at) width = 0;
+    return Now();
+  }
+
+  int cycle = 0;
+  int lose_at = -1, reject_at = -1, stuck_joint = -1, stuck_from = 0, drop_at = -1;
+  int obstacle_from = -1, obstacle_to = -1;
+  double width = 0.04, load_n = 0.8;
+  bool nan_torsion = false, rejected = false;
+  GripperCommand gripper;
+  std::vector<std::vector<double>> commands;
+  std::vector<GripperCommand> gripper_log;
+
+ private:
+  bool lost() const { return lose_at >= 0 && cycle >= lose_at; }
+  BackendInfo info_;
+  std::vector<double> q_, target_;
+};
+
+// Five phases like the task's, each a short joint move; the product is carried in phases 2-3.
+struct PlanFixture {
+  SerialChain chain = PlanarArm();
+  TaskPlan plan;
+  TimedTaskPlan timed;
+  PlanFixture() {
+    const char* names[5] = {"pre-grasp", "grasp", "manipulation", "release", "retreat"};
+    const bool carrying[5] = {false, false, true, true, false};
+    VecX q = VecX::Zero(3);
+    for (int p = 0; p < 5; ++p) {
+      TaskPhase ph;
+      ph.name = names[p];
+      ph.carrying = carrying[p];
+      ph.waypoints.push_back(q);
+      q += Eigen::Vector3d(0.3, -0.2, 0.1) * (p % 2 ? -1 : 1);
+      ph.waypoints.push_back(q);
+      plan.phases.push_back(ph);
+    }
+    MotionLimits limits;
+    limits.max_velocity = VecX::Constant(3, 1.0);
+    limits.max_acceleration = VecX::Constant(3, 2.0);
+    timed = TimeTaskPlan(plan, limits, kPeriod).value();
+  }
+};
+
+ExecutorConfig NoReactive() {
+  ExecutorConfig c;
+  c.reactive = false;
+  return c;
+}
+
+TEST(ExecutorTest, StreamsEverySetPointAndDrivesTheGripperByPhase) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  ASSERT_EQ(r.stop, ExecutionStop::kCompleted) << r.message;
+  // Every sample is commanded once in order, plus holds at the plan's own points.
+  size_t moves = 0;
+  for (const auto& s : r.log) moves += s.action == "move";
+  EXPECT_EQ(moves, f.timed.samples.q.size());
+  EXPECT_LT(r.max_tracking_error_rad.maxCoeff(), 1e-12);  // the fake arm is ideal
+  // Gripper: open first, closed under force while carrying, opened before the retreat.
+  EXPECT_EQ(b.gripper_log.front().mode, GripperCommand::Mode::kOpening);
+  EXPECT_EQ(b.gripper_log.front().opening_m, b.Info().gripper_max_opening_m);
+  bool forced_in_carry = true, open_in_retreat = true;
+  int closes = 0, releases = 0;
+  for (size_t k = 0; k < r.log.size(); ++k) {
+    const ExecutionSample& s = r.log[k];
+    closes += s.action == "close";
+    releases += s.action == "release";
+    if (s.action == "move" && f.plan.phases[s.phase].carrying) forced_in_carry &= s.grip_command_n > 0;
+    if (s.phase == 4 && s.action == "move") open_in_retreat &= s.grip_command_n == 0;
+  }
+  EXPECT_GT(closes, 0);
+  EXPECT_EQ(releases, static_cast<int>(std::ceil(NoReactive().release_wait_s / kPeriod)));
+  EXPECT_TRUE(forced_in_carry);
+  EXPECT_TRUE(open_in_retreat);
+  EXPECT_EQ(b.gripper.mode, GripperCommand::Mode::kOpening);
+  // The grasp force follows the static law on the fake's 0.8 N load: 1.1 x 0.8 / mu.
+  size_t k3 = 0;
+  while (!(r.log[k3].action == "move" && r.log[k3].phase == 3)) ++k3;
+  const ExecutionSample& carry = r.log[k3];
+  EXPECT_NEAR(carry.static_n, 1.1 * 0.8 / NoReactive().grasp.pad.mu, 1e-6);
+}
+
+TEST(ExecutorTest, ALostLinkStopsAndSaysSo) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  b.lose_at = 40;
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(r.stop, ExecutionStop::kLinkLost);
+  EXPECT_NE(r.message.find("fake link lost"), std::string::npos);
+  EXPECT_EQ(static_cast<int>(r.log.size()), 40);  // every finished cycle kept
+}
+
+TEST(ExecutorTest, ARejectedCommandHoldsTheLastAcceptedSetPoint) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  b.reject_at = 25;
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(r.stop, ExecutionStop::kCommandRejected);
+  EXPECT_NE(r.message.find("joint E"), std::string::npos);
+  ASSERT_GE(b.commands.size(), 2u);
+  EXPECT_EQ(b.commands.back(), b.commands[b.commands.size() - 2]);  // held, not moved on
+}
+
+TEST(ExecutorTest, AStuckJointIsATrackingErrorNamingTheJoint) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  b.stuck_joint = 1;
+  b.stuck_from = 5;
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(r.stop, ExecutionStop::kTrackingError);
+  EXPECT_NE(r.message.find("joint j1"), std::string::npos);
+  EXPECT_GT(r.max_tracking_error_rad[1], NoReactive().max_tracking_error_rad);
+  EXPECT_EQ(r.max_tracking_error_rad[0], 0);
+  // The gripper was never opened after the stop: the last command is the one it had.
+  EXPECT_EQ(b.gripper_log.size(), r.log.size() + 1);
+}
+
+TEST(ExecutorTest, NoProductBetweenThePadsIsNoContact) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  b.width = 0;
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(r.stop, ExecutionStop::kNoContact);
+  EXPECT_EQ(r.last_phase, 2);
+}
+
+TEST(ExecutorTest, AProductLostWhileCarriedIsAGraspLost) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  const ExecutionResult full = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  int carry_cycle = 0;
+  while (!(full.log[carry_cycle].action == "move" && full.log[carry_cycle].phase == 2)) ++carry_cycle;
+  FakeBackend drop(f.chain);
+  drop.drop_at = carry_cycle + 10;
+  const ExecutionResult r = ExecuteTaskPlan(drop, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(r.stop, ExecutionStop::kGraspLost);
+  EXPECT_NE(r.message.find("grasp lost"), std::string::npos);
+}
+
+TEST(ExecutorTest, ANonFiniteReadingIsABadReading) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  b.nan_torsion = true;
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(r.stop, ExecutionStop::kBadReading);
+  EXPECT_NE(r.message.find("not finite"), std::string::npos);
+}
+
+TEST(ExecutorTest, TheReactiveLayerBendsThePlanWithinTheLimitsAndReturns) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  b.obstacle_from = 20;
+  b.obstacle_to = 40;
+  ExecutorConfig c;
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, c);
+  ASSERT_EQ(r.stop, ExecutionStop::kCompleted) << r.message;
+  double max_dev = 0;
+  for (size_t k = 0; k < r.log.size(); ++k) {
+    const ExecutionSample& s = r.log[k];
+    max_dev = std::max(max_dev, (s.q_command - s.q_planned).norm());
+    if (k > 0) {
+      const VecX step = (s.q_command - r.log[k - 1].q_command).cwiseAbs();
+      for (int j = 0; j < 3; ++j) EXPECT_LE(step[j], c.speed_fraction * 2.0 * kPeriod + 1e-12);
+    }
+    if (static_cast<int>(k) >= 20 && static_cast<int>(k) < 40) EXPECT_TRUE(s.trigger[1]);
+  }
+  EXPECT_GT(max_dev, 1e-3);                                    // the plan was bent
+  EXPECT_LT((r.log.back().q_command - r.log.back().q_planned).norm(), 1e-4);  // and rejoined
+}
+
+}  // namespace
+}  // namespace restock

@@ -1,0 +1,118 @@
+#include "core/control/reactive_motion.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+#include "tests/core/control_fixtures.h"
+
+namespace restock {
+namespace {
+
+using testing::PlanarArm;
+
+constexpr double kPeriod = 0.02;
+constexpr double kFdStep = 1e-6;   // central differences for the independent Jacobian
+constexpr double kFdTol = 1e-7;    // rad
+
+ProximityReading Far() {
+  ProximityReading r;
+  r.distance_m = {0.3, 0.3, 0.3, 0.3};
+  r.in_range = {false, false, false, false};
+  return r;
+}
+
+ProximityReading Sensor(int i, double d) {
+  ProximityReading r = Far();
+  r.distance_m[i] = d;
+  r.in_range[i] = true;
+  return r;
+}
+
+TEST(ReactiveMotionTest, TheTriggerSwitchesOnBelowDmAndOffAboveDM) {
+  const SerialChain arm = PlanarArm();
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, kPeriod);
+  const VecX q = Eigen::Vector3d(0.3, 0.5, -0.4);
+  // Sensor 1: d_m = 50 mm, d_M = 100 mm.
+  const std::pair<double, bool> steps[] = {{0.20, false}, {0.06, false}, {0.049, true}, {0.08, true},
+                                           {0.099, true}, {0.101, false}, {0.08, false}, {0.03, true}};
+  for (const auto& [d, on] : steps) EXPECT_EQ(ctl.Step(q, Sensor(0, d)).value().active[0], on) << "d = " << d;
+  // Sensor 3 has the paper's wider band: 70 / 170 mm.
+  ctl.Reset();
+  EXPECT_TRUE(ctl.Step(q, Sensor(2, 0.065)).value().active[2]);
+  EXPECT_TRUE(ctl.Step(q, Sensor(2, 0.16)).value().active[2]);
+  EXPECT_FALSE(ctl.Step(q, Sensor(2, 0.175)).value().active[2]);
+}
+
+TEST(ReactiveMotionTest, EquationFiveWithAnIndependentJacobian) {
+  const SerialChain arm = PlanarArm();
+  ReactiveMotionConfig cfg;
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, cfg, kPeriod);
+  const VecX q = Eigen::Vector3d(0.3, 0.5, -0.4);
+  const double d = 0.04;
+  const ReactiveMotionOutput out = ctl.Step(q, Sensor(1, d)).value();
+  // f = alpha / d along -z of sensor 2: 0.005 N m / 0.04 m = 0.125 N.
+  EXPECT_NEAR(out.force_B[1].norm(), cfg.alpha_nm / d, 1e-12);
+  EXPECT_NEAR(out.force_B[1].norm(), 0.125, 1e-12);
+  // Linear Jacobian of the sensor origin by central differences of forward kinematics.
+  Eigen::Matrix<double, 3, 3> Jv;
+  for (int j = 0; j < 3; ++j) {
+    VecX a = q, b = q;
+    a[j] += kFdStep;
+    b[j] -= kFdStep;
+    Jv.col(j) = (ForwardKinematics(arm, a, 1).translation() - ForwardKinematics(arm, b, 1).translation()) /
+                (2 * kFdStep);
+  }
+  const Vec3 z_sensor = ForwardKinematics(arm, q, 1).linear().col(2);
+  const VecX expected = cfg.beta_rad_per_nm * Jv.transpose() * (-cfg.alpha_nm / d * z_sensor);
+  for (int j = 0; j < 3; ++j) EXPECT_NEAR(out.raw_delta_q[j], expected[j], kFdTol);
+  // The displacement moves the sensor away from what it sees (against its +z).
+  EXPECT_LT((Jv * out.raw_delta_q).dot(z_sensor), 0);
+  // Two sensors at once superpose.
+  ctl.Reset();
+  ProximityReading both = Sensor(1, d);
+  both.distance_m[3] = 0.03;
+  both.in_range[3] = true;
+  const VecX sum = ctl.Step(q, both).value().raw_delta_q;
+  ctl.Reset();
+  const VecX only4 = ctl.Step(q, Sensor(3, 0.03)).value().raw_delta_q;
+  EXPECT_NEAR((sum - expected - only4).norm(), 0, kFdTol);
+}
+
+TEST(ReactiveMotionTest, TheLowPassHasItsNamedCutOff) {
+  const SerialChain arm = PlanarArm();
+  ReactiveMotionConfig cfg;
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, cfg, kPeriod);
+  const VecX q = Eigen::Vector3d(0.3, 0.5, -0.4);
+  // A held trigger is a step in delta_q; a first-order filter of cut-off f_c reaches 1 - 1/e of
+  // it after one time constant 1 / (2 pi f_c) (80 ms at 2 Hz: four periods).
+  const double tau = 1 / (2 * M_PI * cfg.cutoff_hz);
+  const int n = static_cast<int>(std::round(tau / kPeriod));
+  ReactiveMotionOutput out;
+  for (int k = 0; k < n; ++k) out = ctl.Step(q, Sensor(0, 0.04)).value();
+  const double ratio = out.delta_q.norm() / out.raw_delta_q.norm();
+  EXPECT_NEAR(ratio, 1 - std::exp(-n * kPeriod / tau), 1e-9);
+  EXPECT_NEAR(ratio, 1 - std::exp(-1), 0.03);
+  // Released, it decays back to zero: the arm returns to its plan.
+  for (int k = 0; k < 100; ++k) out = ctl.Step(q, Far()).value();
+  EXPECT_LT(out.delta_q.norm(), 1e-6);
+  EXPECT_EQ(out.raw_delta_q.norm(), 0);
+}
+
+TEST(ReactiveMotionTest, BadInputsAreErrorsAndBadSettingsThrow) {
+  const SerialChain arm = PlanarArm();
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, kPeriod);
+  EXPECT_FALSE(ctl.Step(Eigen::Vector2d(0, 0), Far()).ok());
+  EXPECT_FALSE(ctl.Step(Eigen::Vector3d(0, std::nan(""), 0), Far()).ok());
+  auto nan = ctl.Step(Eigen::Vector3d(0, 0, 0), Sensor(2, std::nan("")));
+  ASSERT_FALSE(nan.ok());
+  EXPECT_NE(nan.error().message.find("sensor 3"), std::string::npos);
+  ReactiveMotionConfig inverted;
+  inverted.triggers[1] = {0.2, 0.1};
+  EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 3}, inverted, kPeriod), RestockError);
+  EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 9}, {}, kPeriod), RestockError);
+}
+
+}  // namespace
+}  // namespace restock
