@@ -111,7 +111,7 @@ Expected<GripperReading> MujocoBackend::ReadGripper() {
   GripperReading g;
   g.stamp_s = d->time;
   g.opening_m = d->qpos[ids.finger_qpos[0]] + d->qpos[ids.finger_qpos[1]];
-  for (int k = 0; k < 2; ++k) g.pads[k] = ReadPad(m, d, ids.pad_geom[k], ids.pad_site[k], taxels_);
+  for (int k = 0; k < 2; ++k) g.pads[k] = ReadPad(m, d, ids.pad_geom[k], ids.pad_site[k], taxels_, pad_law_);
   return g;
 }
 
@@ -182,6 +182,9 @@ void MujocoBackend::StepPhysics(double alpha) {
     d->ctrl[ids.finger_actuator[k]] = std::clamp(f + d->qfrc_bias[ids.finger_dof[k]],
                                                  -kFingerMaxForce, kFingerMaxForce);
   }
+  // The pads' torsional friction for this step from their normal force after the last one.
+  for (int k = 0; k < 2; ++k)
+    world_->SetTorsionalFriction(ids.pad_geom[k], PadTorsionalFriction(m, d, ids.pad_geom[k], pad_law_));
   mj_step(m, d);
   // A diverged step, or contacts dropped for lack of room, would be silent garbage: stop here.
   if (d->warning[mjWARN_BADQACC].number > 0) fault_ = "simulation diverged (MuJoCo reported bad accelerations)";

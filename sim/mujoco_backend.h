@@ -45,6 +45,7 @@ class MujocoBackend final : public RobotBackend {
   std::unique_ptr<Renderer> renderer_;
   BackendInfo info_;
   TaxelGrid taxels_;
+  PadContactLaw pad_law_;
   std::vector<double> setpoint_from_, setpoint_to_;  // interpolated across the current cycle
   GripperCommand gripper_;
   std::mt19937_64 noise_rng_;

@@ -5,9 +5,37 @@
 #include <cmath>
 
 namespace restock {
+namespace {
+
+constexpr int kTaxelSubsamples = 5;  // per taxel side, to integrate the patch pressure
+
+// Normal force of contact i on its geom1-geom2 pair (MuJoCo's first force component).
+double ContactNormalForce(const mjModel* m, const mjData* d, int i) {
+  mjtNum f6[6];
+  mj_contactForce(m, d, i, f6);
+  return std::max<mjtNum>(0, f6[0]);
+}
+
+}  // namespace
+
+double PadContactRadius(const PadContactLaw& law, double normal_force_n) {
+  return law.delta_m * std::pow(std::max(normal_force_n, law.min_force_n), law.gamma);
+}
+
+double PadTorsionalFriction(const mjModel* m, const mjData* d, int pad_geom, const PadContactLaw& law) {
+  double fn = 0, mu = 0;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    if (c.geom1 != pad_geom && c.geom2 != pad_geom) continue;
+    fn += ContactNormalForce(m, d, i);
+    mu = std::max<double>(mu, c.friction[0]);
+  }
+  if (mu == 0) mu = m->geom_friction[3 * pad_geom];  // no contact yet: the pad's own
+  return 2 * law.xi_nu * mu * PadContactRadius(law, fn);
+}
 
 PadReading ReadPad(const mjModel* m, const mjData* d, int pad_geom, int pad_site,
-                   const TaxelGrid& grid) {
+                   const TaxelGrid& grid, const PadContactLaw& law) {
   using V3 = Eigen::Vector3d;
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R_WP(d->site_xmat + 9 * pad_site);
   const V3 p_WP(d->site_xpos + 3 * pad_site);
@@ -15,7 +43,7 @@ PadReading ReadPad(const mjModel* m, const mjData* d, int pad_geom, int pad_site
   PadReading out;
   out.taxel_pressure_pa.assign(static_cast<size_t>(grid.rows) * grid.cols, 0.0f);
   std::vector<double> taxel_force(out.taxel_pressure_pa.size(), 0.0);
-  const double sigma = 0.5 * grid.pitch_m;  // each contact spreads over about one taxel
+  std::vector<double> w(taxel_force.size());
 
   for (int i = 0; i < d->ncon; ++i) {
     const mjContact& c = d->contact[i];
@@ -32,20 +60,27 @@ PadReading ReadPad(const mjModel* m, const mjData* d, int pad_geom, int pad_site
     const V3 f_P = R_WP.transpose() * f_W;
     force_P += f_P;
     torque_P += r_P.cross(f_P) + R_WP.transpose() * tau_W;
-    // Spread this contact's normal load over the taxel grid with a Gaussian kernel.
+    // Spread this contact's normal load over the taxels as the law's pressure over its patch.
     const double fn = std::max(0.0, -f_P.z());
     if (fn <= 0) continue;
+    const double a = PadContactRadius(law, fn);
     double wsum = 0;
-    std::vector<double> w(taxel_force.size());
     for (int r = 0; r < grid.rows; ++r)
       for (int col = 0; col < grid.cols; ++col) {
         const double tx = (0.5 * (grid.rows - 1) - r) * grid.pitch_m;   // row 0 at +x (tip)
         const double ty = (col - 0.5 * (grid.cols - 1)) * grid.pitch_m;
-        const double e = (std::pow(r_P.x() - tx, 2) + std::pow(r_P.y() - ty, 2)) / (2 * sigma * sigma);
-        w[r * grid.cols + col] = std::exp(-e);
-        wsum += w[r * grid.cols + col];
+        double cell = 0;
+        for (int u = 0; u < kTaxelSubsamples; ++u)
+          for (int v = 0; v < kTaxelSubsamples; ++v) {
+            const double x = tx + ((u + 0.5) / kTaxelSubsamples - 0.5) * grid.pitch_m;
+            const double y = ty + ((v + 0.5) / kTaxelSubsamples - 0.5) * grid.pitch_m;
+            const double rho = std::hypot(x - r_P.x(), y - r_P.y()) / a;
+            if (rho < 1) cell += std::pow(1 - std::pow(rho, 4), 0.25);
+          }
+        w[r * grid.cols + col] = cell;
+        wsum += cell;
       }
-    if (wsum <= 0) continue;
+    if (wsum <= 0) continue;  // the patch lies off the taxel grid
     for (size_t k = 0; k < w.size(); ++k) taxel_force[k] += fn * w[k] / wsum;
   }
   const double taxel_area = grid.pitch_m * grid.pitch_m;

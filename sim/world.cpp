@@ -121,6 +121,13 @@ void World::Reset() {
   mj_forward(m, d);
 }
 
+void World::SetTorsionalFriction(int geom, double mu_torsion_m) {
+  if (geom < 0 || geom >= model_->ngeom || !(mu_torsion_m >= 0) || !std::isfinite(mu_torsion_m))
+    ThrowInvalid("torsional friction " + std::to_string(mu_torsion_m) + " m for geom " + std::to_string(geom) +
+                 " (the model has " + std::to_string(model_->ngeom) + ")");
+  model_->geom_friction[3 * geom + 1] = mu_torsion_m;
+}
+
 void World::Settle(double seconds) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();

@@ -49,6 +49,11 @@ class World {
   const FixtureLayout& layout() const { return layout_; }
   const WorldIds& ids() const { return ids_; }
 
+  /// Sets a geom's torsional friction coefficient [m]: the one model field changed at run time,
+  /// for the pads' soft-contact law (sim/soft_pads.h), since MuJoCo mixes a contact's friction
+  /// from its geoms after every collision. Precondition (checked): a valid geom, a finite value >= 0.
+  void SetTorsionalFriction(int geom, double mu_torsion_m);
+
   /// Puts the arm at the scenario's initial joints, gripper open, products at rest; runs forward.
   void Reset();
 

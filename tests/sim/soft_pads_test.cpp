@@ -1,5 +1,7 @@
 #include "sim/soft_pads.h"
 
+#include "core/control/limit_surface.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -135,6 +137,140 @@ TEST(SoftPadsTest, TaxelsAddUpToTheNormalForce) {
     EXPECT_NEAR(total, pad.normal_force_n, 0.02 * pad.normal_force_n);
   }
   EXPECT_NEAR(r.value().opening_m, 0.045, 0.002);  // the pads rest on the 45 mm product
+}
+
+}  // namespace
+}  // namespace restock
+
+namespace restock {
+namespace {
+
+constexpr double kComOffset_m = 0.04;    // the issue: gripped 4 cm from the centre of mass
+constexpr double kHeldTurn_deg = 2.0;    // holding: turns less than this in 1 s
+constexpr double kTurned_deg = 10.0;     // slipping: turns more than this in 1 s
+
+// Product I lying on its side (its 120 mm length along world x, 45 mm across the pads), its centre
+// of mass 4 cm beyond the pad centres along x, so gravity twists it about the pads' normal (y).
+struct OffsetGrasp {
+  std::unique_ptr<MujocoBackend> backend;
+  int body = -1;
+  double mass = 0, mu = 0;
+};
+
+OffsetGrasp GripOffCentre(double firm_force_n, double offset_m) {
+  OffsetGrasp g;
+  g.backend = std::make_unique<MujocoBackend>(testing::BuildWorld(testing::DataFile("grasp.yaml")), nullptr);
+  testing::MoveArmTo(*g.backend, std::vector<double>(7, 0.0), 0.3);
+  World& w = g.backend->mutable_world();
+  const mjModel* m = w.model();
+  mjData* d = w.data();
+  g.body = w.ids().products.at(0).body;
+  const ProductSpec& spec = SpecOf(w.scenario().tray.at(0), w.scenario().catalogs);
+  g.mass = spec.mass_kg;
+  g.mu = spec.friction;
+  const Vec3 tcp(d->site_xpos + 3 * w.ids().tcp_site);
+  const Vec3 com = tcp + Vec3(offset_m, 0, 0);
+  // A quarter turn about y takes the product's z (its length) to world x; its centre of mass sits
+  // half its length along that axis from its base-centre origin.
+  const Vec3 origin = com - Vec3(spec.bounds.center().z(), 0, 0);
+  const int q = m->jnt_qposadr[m->body_jntadr[g.body]];
+  const int v = m->jnt_dofadr[m->body_jntadr[g.body]];
+  for (int k = 0; k < 3; ++k) d->qpos[q + k] = origin[k];
+  d->qpos[q + 3] = std::sqrt(0.5);
+  d->qpos[q + 4] = 0;
+  d->qpos[q + 5] = std::sqrt(0.5);
+  d->qpos[q + 6] = 0;
+  for (int k = 0; k < 6; ++k) d->qvel[v + k] = 0;
+  mj_forward(m, d);
+  GripperCommand firm;
+  firm.mode = GripperCommand::Mode::kForce;
+  firm.force_n = firm_force_n;
+  EXPECT_TRUE(g.backend->SendGripperCommand(firm).ok());
+  for (int k = 0; k < 15; ++k) EXPECT_TRUE(g.backend->WaitForNextCycle().ok());
+  return g;
+}
+
+// The product's rotation about world y since `R0`, in degrees.
+double TurnDeg(const OffsetGrasp& g, const Eigen::Matrix3d& R0) {
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(g.backend->world().data()->xmat + 9 * g.body);
+  const Eigen::AngleAxisd turn(Eigen::Matrix3d(R) * R0.transpose());
+  return std::fabs(turn.angle() * turn.axis().y()) * 180 / M_PI;
+}
+
+double TurnUnder(double force_n, double offset_m = kComOffset_m) {
+  OffsetGrasp g = GripOffCentre(30.0, offset_m);
+  const Eigen::Matrix3d R0 =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g.backend->world().data()->xmat + 9 * g.body);
+  GripperCommand test;
+  test.mode = GripperCommand::Mode::kForce;
+  test.force_n = force_n;
+  EXPECT_TRUE(g.backend->SendGripperCommand(test).ok());
+  for (int k = 0; k < 50; ++k) EXPECT_TRUE(g.backend->WaitForNextCycle().ok());
+  return TurnDeg(g, R0);
+}
+
+// Per pad the load is half the weight and half the gravity moment about the grasp axis.
+struct PadLoad {
+  double ft = 0, tau = 0, mu = 0;
+};
+PadLoad OffsetLoad(double offset_m = kComOffset_m) {
+  const Scenario s = LoadScenario(testing::DataFile("grasp.yaml"), DefaultWorldPaths().assets_dir);
+  const ProductSpec& spec = SpecOf(s.tray.at(0), s.catalogs);
+  const double weight = spec.mass_kg * 9.81;
+  return {weight / 2, weight * offset_m / 2, spec.friction};
+}
+
+TEST(PadContactLawTest, TheTorsionalLimitGrowsAsTheSoftContactLawSays) {
+  const PadContactLaw law;
+  // 2 xi nu mu a f_n with a = delta f_n^gamma: the limit at 20 N over the limit at 2 N.
+  const double ratio = (20 * PadContactRadius(law, 20)) / (2 * PadContactRadius(law, 2));
+  EXPECT_NEAR(ratio, std::pow(10.0, 1 + law.gamma), 1e-9);
+  EXPECT_NEAR(PadContactRadius(law, 1.0), law.delta_m, 1e-15);
+}
+
+TEST(PadContactLawTest, AnOffCentreGripTurnsAtTheTranslationalMinimumAndHoldsAtTheLimitSurfaceForce) {
+  const PadLoad load = OffsetLoad();
+  const double translational = load.ft / load.mu;
+  // The LS force of the true load (core/control/limit_surface.h), with the controller's margin.
+  SoftPadModel pad;
+  pad.mu = load.mu;
+  const LimitSurface ls(4);
+  const double ls_force = MinimumNormalForce(ls, pad, load.ft, load.tau).value().normal_force_n;
+  const double turned = TurnUnder(translational);
+  const double held = TurnUnder(1.1 * ls_force);
+  std::cout << "[measured] per pad f_t " << load.ft << " N, tau " << load.tau << " N m; f_t/mu " << translational
+            << " N turns " << turned << " deg; 1.1 x LS " << 1.1 * ls_force << " N turns " << held << " deg in 1 s\n";
+  EXPECT_GT(turned, kTurned_deg);
+  EXPECT_LT(held, kHeldTurn_deg);
+}
+
+// The least force that holds a load in MuJoCo's elliptic cone with the law's torsional friction:
+// (f_t / (mu f))^2 + (tau / (mu_t(f) f))^2 = 1, mu_t(f) = 2 xi nu mu delta f^gamma (bisection).
+double EllipseOnsetForce(const PadLoad& load, const PadContactLaw& law) {
+  auto inside = [&](double f) {
+    const double mu_t = 2 * law.xi_nu * load.mu * PadContactRadius(law, f);
+    return std::pow(load.ft / (load.mu * f), 2) + std::pow(load.tau / (mu_t * f), 2) <= 1;
+  };
+  double lo = 1e-3, hi = 1e3;
+  for (int k = 0; k < 100; ++k) (inside(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
+  return hi;
+}
+
+TEST(PadContactLawTest, TheOnsetOfTurningFollowsThePowerLawAtTwoLoads) {
+  // At 2 cm and 6 cm the onset forces differ by (3)^(1 / (1 + gamma)), not 3 as with a constant
+  // torsional friction; a constant 3 mm would hold the 2 cm grip at 0.9 x the law's onset.
+  constexpr double kBand = 0.10;
+  const PadContactLaw law;
+  for (double offset : {0.02, 0.06}) {
+    const PadLoad load = OffsetLoad(offset);
+    const double onset = EllipseOnsetForce(load, law);
+    const double below = TurnUnder((1 - kBand) * onset, offset), above = TurnUnder((1 + kBand) * onset, offset);
+    std::cout << "[measured] offset " << offset * 100 << " cm: onset " << onset << " N; at -10% turns " << below
+              << " deg, at +10% " << above << " deg in 1 s\n";
+    EXPECT_GT(below, kTurned_deg) << "offset " << offset;
+    EXPECT_LT(above, kHeldTurn_deg) << "offset " << offset;
+  }
+  EXPECT_GT((1 - kBand) * EllipseOnsetForce(OffsetLoad(0.02), law) * 0.003, OffsetLoad(0.02).tau);
 }
 
 }  // namespace
