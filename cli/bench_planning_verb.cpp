@@ -98,9 +98,9 @@ std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, st
     const ProductPlacement& p = w.scenario().tray[i];
     if (p.role != "tray") continue;
     const ProductSpec& spec = SpecOf(p, w.scenario().catalogs);
-    const auto y = PlaceNextToStock(w, FootprintRadius(spec), rng);
+    const auto y = PlaceNextToStock(w, spec.FootprintRadius(), rng);
     if (!y) continue;
-    auto place = ShelfPlacePoint(w, 1, FootprintRadius(spec) + 0.005, *y, kPlaceDepth);
+    auto place = ShelfPlacePoint(w, 1, spec.FootprintRadius() + 0.005, *y, kPlaceDepth);
     if (!place.ok()) continue;
     CollisionWorld world = MappedCollisionWorld(backend, {AroundProduct(spec, truths[i].X_BO, kLeftOutPadding)});
     const SerialChain& chain = world.chain();

@@ -112,7 +112,7 @@ void RunPlan(const PlanOptions& opt) {
   const SerialChain& chain = setup.collision().chain();
   const int tcp = chain.FrameIndex("tcp").value();
   const ProductSpec& spec = *setup.target_spec;
-  auto place = ShelfPlacePoint(setup.backend().world(), opt.board, FootprintRadius(spec) + kPlaceSideClearance,
+  auto place = ShelfPlacePoint(setup.backend().world(), opt.board, spec.FootprintRadius() + kPlaceSideClearance,
                                opt.place_y, kPlaceDepth);
   if (!place.ok()) throw RestockError(place.error());
 

@@ -7,8 +7,6 @@
 
 namespace restock {
 
-double FootprintRadius(const ProductSpec& spec) { return 0.5 * spec.bounds.sizes().head<2>().norm(); }
-
 CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
                                     size_t* octomap_points) {
   auto world = SceneCollisionWorld(backend.world());

@@ -14,13 +14,7 @@
 
 namespace restock {
 
-constexpr double kTimeToFullSpeedS = 0.5;     // ours: accelerations reach full speed in 0.5 s
-constexpr double kPlaceSideClearance = 0.02;  // ours: a place keeps 2 cm from its neighbours
-constexpr double kPlaceDepth = 0.15;          // ours: places stand 15 cm behind the shelf front, as stocked ones
 constexpr double kLeftOutPadding = 0.04;      // ours: the target's box left out of the OctoMap, grown 4 cm (2.5 sigma of the depth noise)
-
-/// Half the horizontal diagonal of a product's bounding box: its footprint's radius when turned.
-double FootprintRadius(const ProductSpec& spec);
 
 /// The scene's collision world (fixtures from the model) with the OctoMap of the scenario's
 /// `workspace` camera, the products in `left_out` cut out of it. Without a workspace camera the

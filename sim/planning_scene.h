@@ -12,6 +12,10 @@
 
 namespace restock {
 
+constexpr double kTimeToFullSpeedS = 0.5;     // ours: accelerations reach full speed in 0.5 s
+constexpr double kPlaceSideClearance = 0.02;  // ours: a place keeps 2 cm from its neighbours
+constexpr double kPlaceDepth = 0.15;          // ours: places stand 15 cm behind the shelf front, as stocked ones
+
 /// The robot's chain from `base_link` to `tcp` with `tool0` and `prox1`..`prox4` (the frames the
 /// planner and the reactive controller use).
 Expected<SerialChain> ArmChain(const World& world);

@@ -266,13 +266,6 @@ Pose NominalCameraPose(const CameraConfig& c) {
 
 namespace {
 
-// Radius of the circle that holds a product's footprint whatever its yaw.
-double FootprintRadius(const ProductSpec& spec) {
-  const Eigen::Vector3d lo = spec.bounds.min(), hi = spec.bounds.max();
-  const double rx = std::max(std::fabs(lo.x()), std::fabs(hi.x()));
-  const double ry = std::max(std::fabs(lo.y()), std::fabs(hi.y()));
-  return std::hypot(rx, ry);
-}
 
 // True when a product standing at xy is wholly inside the camera's image (with a 2% border):
 // the bounding cylinder of its footprint, sampled at 16 points on its bottom and top rims.
@@ -361,7 +354,7 @@ void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
   std::vector<double> radius(s.tray.size());
   std::vector<double> height(s.tray.size());
   for (size_t i = 0; i < s.tray.size(); ++i) {
-    radius[i] = FootprintRadius(SpecOf(s.tray[i], catalogs));
+    radius[i] = SpecOf(s.tray[i], catalogs).FootprintRadius();
     height[i] = SpecOf(s.tray[i], catalogs).bounds.max().z();
   }
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return radius[a] > radius[b]; });

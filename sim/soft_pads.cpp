@@ -34,6 +34,17 @@ double PadTorsionalFriction(const mjModel* m, const mjData* d, int pad_geom, con
   return 2 * law.xi_nu * mu * PadContactRadius(law, fn);
 }
 
+double PadHoldingForce(const PadContactLaw& law, double mu, double ft, double tau) {
+  auto holds = [&](double f) {
+    const double mu_t = 2 * law.xi_nu * mu * PadContactRadius(law, f);
+    return std::pow(ft / (mu * f), 2) + std::pow(tau / (mu_t * f), 2) <= 1;
+  };
+  if (ft <= 0 && tau <= 0) return 0;
+  double lo = 1e-6, hi = 1e4;
+  for (int k = 0; k < 200 && hi - lo > 1e-9 * hi; ++k) (holds(0.5 * (lo + hi)) ? hi : lo) = 0.5 * (lo + hi);
+  return hi;
+}
+
 PadReading ReadPad(const mjModel* m, const mjData* d, int pad_geom, int pad_site,
                    const TaxelGrid& grid, const PadContactLaw& law) {
   using V3 = Eigen::Vector3d;

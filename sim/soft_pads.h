@@ -36,6 +36,11 @@ double PadContactRadius(const PadContactLaw& law, double normal_force_n);
 /// sliding friction: 2 xi nu mu a(f_n) (World::SetTorsionalFriction applies it).
 double PadTorsionalFriction(const mjModel* m, const mjData* d, int pad_geom, const PadContactLaw& law);
 
+/// The least normal force at which one pad holds a tangential load f_t and a moment tau in the
+/// simulator: MuJoCo's elliptic cone (f_t / (mu f))^2 + (tau / (mu_t(f) f))^2 <= 1 with the law's
+/// mu_t(f) = 2 xi nu mu a(f), solved by bisection. The judge's "static minimum" of a grasp.
+double PadHoldingForce(const PadContactLaw& law, double mu, double tangential_force_n, double torsional_moment_nm);
+
 /// Sums every contact on `pad_geom` into the wrench the object applies to the pad, expressed in the
 /// pad site's frame, and spreads each contact's normal force over the taxels as the law's pressure
 /// over its patch.

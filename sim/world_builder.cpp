@@ -188,7 +188,7 @@ std::string BuildWorldXml(const Scenario& s, const FixtureLayout& layout, const 
   std::ostringstream x;
   x << "<mujoco model=\"restock:" << s.name << "\">\n";
   x << "  <option timestep=\"" << Num(s.timestep_s)
-    << "\" cone=\"elliptic\" impratio=\"10\" solver=\"Newton\" iterations=\"50\" noslip_iterations=\"10\"/>\n";
+    << "\" cone=\"elliptic\" impratio=\"10\" solver=\"Newton\" iterations=\"50\" noslip_iterations=\"30\" noslip_tolerance=\"1e-9\"/>\n";
   // Constraint rows: condim-6 pads and boxes standing on four corners; 2.2.2 allocates njmax^2.
   x << "  <size njmax=\"1000\" nconmax=\"250\"/>\n";
   x << "  <visual>\n    <global offwidth=\"" << off_w << "\" offheight=\"" << off_h << "\"/>\n"

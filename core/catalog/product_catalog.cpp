@@ -17,6 +17,11 @@ const char* ToString(Symmetry s) {
   return "?";
 }
 
+double ProductSpec::FootprintRadius() const {
+  const Eigen::Vector3d lo = bounds.min(), hi = bounds.max();
+  return std::hypot(std::max(std::fabs(lo.x()), std::fabs(hi.x())), std::max(std::fabs(lo.y()), std::fabs(hi.y())));
+}
+
 double ProductSpec::GraspWidth() const {
   const Eigen::Vector3d extent = bounds.sizes();
   return std::min(extent.x(), extent.y());

@@ -44,6 +44,8 @@ struct ProductSpec {
 
   /// Smallest horizontal extent: what the gripper must span to take the product upright.
   double GraspWidth() const;
+  /// Radius of the circle about the origin that holds the footprint whatever the yaw.
+  double FootprintRadius() const;
 };
 
 /// A whole set as loaded from its file.

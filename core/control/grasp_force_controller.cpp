@@ -95,7 +95,8 @@ Expected<GraspForceOutput> GraspForceController::Step(const GripperReading& read
 
   // G(s) = K_i / (s + K_i / K_dc), discretised exactly for an input held over the period.
   const DynamicForceGains& g = config_.dynamic;
-  const double e = std::max(0.0, std::fabs(out.slip.slip_velocity_rad_s) - g.dead_zone_rad_s);
+  const double e = std::max(0.0, std::fabs(out.slip.slip_velocity_rad_s) - g.dead_zone_rad_s) +
+                   g.saturation_weight * std::max(0.0, out.slip.saturation - 1 / config_.safety_factor);
   const double decay = std::exp(-g.ki / g.kdc * period_s_);
   integrator_n_ = decay * integrator_n_ + g.kdc * (1 - decay) * e;
   const double headroom = std::max(0.0, config_.max_force_n - out.static_n);

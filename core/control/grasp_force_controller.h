@@ -1,9 +1,12 @@
 // Reactive grasp control (paper, section 4, eq. 6): the grasp force f_n = f_ns + f_nd.
 //   f_ns  static part: the larger of the two pads' limit-surface forces for the load each measures
 //         (core/control/limit_surface.h), times a safety factor, floored at a minimum;
-//   f_nd  dynamic part: the pre-sliding observer's slip velocity w (core/control/slip_observer.h)
-//         through G(s) = K_i / (s + K_i / K_dc) plus a proportional term K_p, saturated so that
-//         f_ns + f_nd stays within the gripper's force, with anti-windup.
+//   f_nd  dynamic part: the pre-sliding observer's (core/control/slip_observer.h) signal
+//         e = max(0, |w| - dead zone) + W max(0, s - 1 / safety factor), its slip velocity w and the
+//         saturation s of its bristles, through G(s) = K_i / (s + K_i / K_dc) plus a proportional
+//         term K_p, saturated so that f_ns + f_nd stays within the gripper's force, with
+//         anti-windup. The saturation term is ours: once a pad slides its measured load is capped at
+//         the friction limit, so f_ns alone can only climb by its safety factor per period.
 // The same class also runs the benchmark's baselines: the static part alone, or a constant force.
 #pragma once
 
@@ -32,6 +35,7 @@ struct DynamicForceGains {
   double kdc = 35;                // DC gain K_dc [N s / rad] (ref. [2]'s code: dyn_integrator_dc_gain)
   double kp = 13;                 // proportional gain [N s / rad] (ref. [2]'s code: dyn_p_gain)
   double dead_zone_rad_s = 0.0;   // |w| below it counts as no slip
+  double saturation_weight = 5;   // weight of the bristle saturation above 1 / safety factor (ours)
 };
 
 struct GraspForceConfig {

@@ -86,6 +86,7 @@ Expected<SlipEstimate> SlipObserver::Step(const GeneralizedLoad& load) {
   inertia_ = config_.inertia_kgm2 + config_.mass_kg * load.cor_m * load.cor_m;
   SlipEstimate out;
   out.slip_velocity_rad_s = x_[0];
+  for (int i = 0; i < 2; ++i) out.saturation = std::max(out.saturation, std::fabs(s0 * x_[1 + i]) / limit_[i]);
   out.residual_nm = {innovation[0], innovation[1]};
   return out;
 }

@@ -44,6 +44,8 @@ struct GeneralizedLoad {
 /// The filter's estimate after one period.
 struct SlipEstimate {
   double slip_velocity_rad_s = 0;     // w
+  double saturation = 0;              // max_i sigma0 z_i / g_i: each bristle's deflection over its
+                                      // sliding value (1: the pad slides), the pre-sliding measure
   std::array<double, 2> residual_nm{};  // y_i - predicted y_i, before the update
 };
 

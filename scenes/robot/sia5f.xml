@@ -18,15 +18,16 @@
     <default class="gripper">
       <geom type="box" group="2" contype="1" conaffinity="1" rgba="0.25 0.25 0.27 1"/>
     </default>
-    <!-- Soft sensorized pad: a 3 mm dome over the 25 x 25 mm face, so it touches a product at one
-         point, compliant, with torsional and rolling friction (condim 6). Sliding friction comes
+    <!-- Soft sensorized pad: a 25 x 25 mm face that touches a product at one point (the simulator
+         merges a box-box patch into its centre), compliant, with torsional and rolling friction
+         (condim 6). Sliding friction comes
          from the product (the pad's is lower, MuJoCo takes the maximum). The torsional friction
          given here is only the start: the backend sets it every physics step from the soft-contact
          law, 2 xi nu mu a with a = delta f_n^gamma (docs/world.md). solmix makes the pad's
          solref/solimp dominate the mixed contact parameters. -->
     <default class="pad">
-      <geom type="ellipsoid" group="2" contype="1" conaffinity="1" condim="6"
-            friction="0.1 0.003 0.0001" solref="0.01 1" solimp="0.9 0.99 0.004 0.5 2"
+      <geom type="sphere" group="2" contype="1" conaffinity="1" condim="6"
+            friction="0.1 0.003 0.0001" solref="0.004 1" solimp="0.9 0.99 0.002 0.5 2"
             solmix="1000" rgba="0.9 0.55 0.1 1"/>
     </default>
   </default>
@@ -84,7 +85,7 @@
                                  limited="true" damping="5" armature="0.01"/>
                           <inertial pos="0 0.01 0.035" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
                           <geom class="gripper" size="0.0125 0.006 0.035" pos="0 0.01 0.035"/>
-                          <geom name="pad_left" class="pad" size="0.0125 0.003 0.0125" pos="0 0.003 0.055"/>
+                          <geom name="pad_left" class="pad" size="0.0125" pos="0 0.0125 0.055"/>
                           <site name="pad_left" pos="0 0 0.055" xyaxes="0 0 1 -1 0 0" size="0.003"/>
                         </body>
                         <body name="finger_right" pos="0 0 0.06">
@@ -92,7 +93,7 @@
                                  limited="true" damping="5" armature="0.01"/>
                           <inertial pos="0 -0.01 0.035" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
                           <geom class="gripper" size="0.0125 0.006 0.035" pos="0 -0.01 0.035"/>
-                          <geom name="pad_right" class="pad" size="0.0125 0.003 0.0125" pos="0 -0.003 0.055"/>
+                          <geom name="pad_right" class="pad" size="0.0125" pos="0 -0.0125 0.055"/>
                           <site name="pad_right" pos="0 0 0.055" xyaxes="0 0 1 1 0 0" size="0.003"/>
                         </body>
                       </body>
@@ -133,6 +134,13 @@
     <exclude body1="link_b" body2="gripper"/>
     <exclude body1="link_t" body2="gripper"/>
   </contact>
+
+  <!-- The fingers ride one drive, as on a parallel gripper's belt or rack: they stay symmetric, so
+       a held product cannot drift along the grasp axis when the squeeze is force-controlled. -->
+  <equality>
+    <joint name="finger_coupling" joint1="finger_left" joint2="finger_right" polycoef="0 1 0 0 0"
+           solref="0.005 1"/>
+  </equality>
 
   <!-- Joint servos: PD on the commanded position (force = kp (q_cmd - q) - kv qdot), torque
        limited; the backend adds gravity compensation as the robot controller does. -->
