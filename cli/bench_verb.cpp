@@ -8,6 +8,7 @@ void AddBenchVerb(CLI::App& app) {
   bench->require_subcommand(1);
   AddBenchRecognitionVerb(bench);
   AddBenchPlanningVerb(bench);
+  AddBenchGraspVerb(bench);
 }
 
 }  // namespace restock

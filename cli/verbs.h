@@ -14,5 +14,6 @@ void AddBenchVerb(CLI::App& app);
 // The benchmarks under `restock bench`.
 void AddBenchRecognitionVerb(CLI::App* bench);
 void AddBenchPlanningVerb(CLI::App* bench);
+void AddBenchGraspVerb(CLI::App* bench);
 
 }  // namespace restock

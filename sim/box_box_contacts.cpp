@@ -25,22 +25,6 @@ bool OnBox(const mjModel* m, const mjData* d, int g, const mjtNum* pos, mjtNum s
   return true;
 }
 
-// A soft pad (the only condim-6 geoms) touches a box over a patch; the soft-contact law models
-// that patch as one contact at its centre, so the corner contacts merge into one: at the mean
-// point, as deep as the deepest, with the deepest's frame (all share the face normal).
-int MergeIntoOne(mjContact* con, int n) {
-  if (n <= 1) return n;
-  int deepest = 0;
-  mjtNum pos[3] = {0, 0, 0};
-  for (int k = 0; k < n; ++k) {
-    if (con[k].dist < con[deepest].dist) deepest = k;
-    for (int a = 0; a < 3; ++a) pos[a] += con[k].pos[a] / n;
-  }
-  con[0] = con[deepest];
-  for (int a = 0; a < 3; ++a) con[0].pos[a] = pos[a];
-  return 1;
-}
-
 int GuardedBoxBox(const mjModel* m, const mjData* d, mjContact* con, int g1, int g2, mjtNum margin) {
   const int n = original_box_box(m, d, con, g1, g2, margin);
   const mjtNum* s1 = m->geom_size + 3 * g1;
@@ -54,7 +38,6 @@ int GuardedBoxBox(const mjModel* m, const mjData* d, mjContact* con, int g1, int
     if (kept != k) con[kept] = con[k];
     ++kept;
   }
-  if (m->geom_condim[g1] == 6 || m->geom_condim[g2] == 6) return MergeIntoOne(con, kept);
   return kept;
 }
 

@@ -119,10 +119,8 @@ Expected<CollisionShape> GeomShape(const mjModel* m, const mjData* d, int g) {
     case mjGEOM_SPHERE: s.type = CollisionShape::Type::kSphere; s.size = Vec3(size[0], 0, 0); break;
     case mjGEOM_CAPSULE: s.type = CollisionShape::Type::kCapsule; s.size = Vec3(size[0], 2 * size[1], 0); break;
     case mjGEOM_CYLINDER: s.type = CollisionShape::Type::kCylinder; s.size = Vec3(size[0], 2 * size[1], 0); break;
-    // A dome-shaped fingertip pad: its bounding box, a conservative stand-in for the planner.
-    case mjGEOM_ELLIPSOID: s.type = CollisionShape::Type::kBox; s.size = 2 * Vec3(size[0], size[1], size[2]); break;
     default:
-      return MakeError(ErrorCode::kInvalidArgument, "geom '" + s.name + "' is not a box, sphere, capsule, cylinder or ellipsoid");
+      return MakeError(ErrorCode::kInvalidArgument, "geom '" + s.name + "' is not a box, sphere, capsule or cylinder");
   }
   s.X_FS = WorldPose(d->geom_xpos + 3 * g, d->geom_xmat + 9 * g);
   return s;

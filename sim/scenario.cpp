@@ -239,8 +239,9 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
     const Field p = root["physics"];
     p.RequireKeysIn({"timestep_s"});
     s.timestep_s = p.Get("timestep_s", s.timestep_s);
-    if (s.timestep_s != 0.001 && s.timestep_s != 0.002)
-      p["timestep_s"].Fail("must be 0.001 or 0.002 (1 ms or 2 ms physics), got " +
+    // A whole number of steps per 20 ms command period.
+    if (s.timestep_s != 0.0005 && s.timestep_s != 0.001 && s.timestep_s != 0.002)
+      p["timestep_s"].Fail("must be 0.0005, 0.001 or 0.002 (0.5, 1 or 2 ms physics), got " +
                            p["timestep_s"].ValueText());
   }
   s.initial_joints_rad = {0.0, 0.0, 0.0, 0.0, 0.0, -1.2, 0.0};  // ready pose above the tray, tool tilted down

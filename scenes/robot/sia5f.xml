@@ -18,9 +18,9 @@
     <default class="gripper">
       <geom type="box" group="2" contype="1" conaffinity="1" rgba="0.25 0.25 0.27 1"/>
     </default>
-    <!-- Soft sensorized pad: a 25 x 25 mm face that touches a product at one point (the simulator
-         merges a box-box patch into its centre), compliant, with torsional and rolling friction
-         (condim 6). Sliding friction comes
+    <!-- Soft sensorized pad: a 12.5 mm sphere whose crown is the pad face, so it touches a product
+         at one point as the soft-finger model has it (a box pad's corners would add lever torque),
+         compliant, with torsional and rolling friction (condim 6). Sliding friction comes
          from the product (the pad's is lower, MuJoCo takes the maximum). The torsional friction
          given here is only the start: the backend sets it every physics step from the soft-contact
          law, 2 xi nu mu a with a = delta f_n^gamma (docs/world.md). solmix makes the pad's

@@ -1,0 +1,13 @@
+// What every benchmark prints beside its table so it can be reproduced: the command as run, the
+// machine and its thread count, and the code's version.
+#pragma once
+
+#include <string>
+
+namespace restock {
+
+/// "host NAME, N hardware threads, restock VERSION" (VERSION from git describe when CMake configured, or
+/// "unknown").
+std::string MachineLine();
+
+}  // namespace restock
