@@ -26,6 +26,7 @@ namespace {
 const char* const kControllers[] = {"slipping", "static", "constant_min", "constant_max"};
 constexpr int kControllerCount = 4;
 constexpr double kGripperMaxForceN = 40.0;  // MujocoBackend's finger drive limit
+constexpr double kFirmTurnDeg = 5.0;  // ours: the maximum force held the product firmly if it turned less
 
 struct GraspBenchOptions {
   std::vector<std::string> products{"E", "F", "I", "K"};
@@ -41,7 +42,10 @@ struct GraspBenchOptions {
 struct Run {
   std::string product, controller;
   uint64_t seed = 0;
-  bool holdable = true;  // the gripper's maximum force held it (else the grasp is beyond any control)
+  // The gripper's maximum force held the product through the whole trial, turning it less than
+  // kFirmTurnDeg; otherwise the grasp is beyond any grasp-force control and the trial is reported
+  // apart.
+  bool holdable = true;
   GraspTrialResult result;
   double static_min_n = 0;  // the trial's, from the constant_max run
   double floor_slip_mm = 0; // constant_max's slip on the trial: the simulator's creep floor
@@ -141,13 +145,16 @@ void RunGraspBench(GraspBenchOptions opt) {
       }
       const Run& max_run = trial_runs.back();
       for (Run& r : trial_runs) {
-        r.holdable = !max_run.result.dropped;
+        r.holdable = max_run.result.execution.stop == ExecutionStop::kCompleted && !max_run.result.dropped &&
+                     max_run.result.slip_deg < kFirmTurnDeg;
         r.static_min_n = max_run.result.static_min_n;
         r.floor_slip_mm = max_run.result.slip_mm;
         if (log.is_open()) log << RunJson(r).dump() << std::endl;
       }
       std::cerr << product << " trial " << done + 1 << "/" << opt.trials << " (seed " << seed << ")"
-                << (max_run.result.dropped ? ": beyond the gripper (40 N dropped it)" : "") << "\n";
+                << (trial_runs.front().holdable ? "" : ": beyond the gripper (40 N did not hold it firmly: " +
+                                                          std::string(ToString(max_run.result.execution.stop)) + ")")
+                << "\n";
       for (Run& r : trial_runs) runs.push_back(std::move(r));
       ++done;
     }
@@ -164,8 +171,8 @@ void RunGraspBench(GraspBenchOptions opt) {
     if (r.controller == std::string("slipping")) ++trials, holdable += r.holdable;
   out["trials"] = trials;
   out["trials_holdable"] = holdable;
-  std::cout << "\n" << trials << " trials (" << holdable << " holdable: 40 N kept the product; the rest are beyond "
-            << "any grasp force and left out of the table)\n\n";
+  std::cout << "\n" << trials << " trials (" << holdable << " holdable: 40 N carried the product through, turning it "
+            << "less than " << kFirmTurnDeg << " deg; the rest are beyond any grasp force and left out of the table)\n\n";
   std::cout << "| controller | drop rate | drops, all trials | slip median [mm] | slip max [mm] | over floor max [mm] | "
                "slip median [deg] | slip max [deg] | grip mean [N] | grip peak [N] | grip / static minimum |\n"
                "|---|---|---|---|---|---|---|---|---|---|---|\n";

@@ -1,31 +1,9 @@
 #include "cli/planning_setup.h"
 
-#include <iostream>
-
 #include "sim/camera_calibration.h"
 #include "sim/planning_scene.h"
 
 namespace restock {
-
-CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
-                                    size_t* octomap_points) {
-  auto world = SceneCollisionWorld(backend.world());
-  if (!world.ok()) throw RestockError(world.error());
-  bool has_workspace = false;
-  for (const auto& c : backend.Info().cameras) has_workspace = has_workspace || c.name == "workspace";
-  size_t points = 0;
-  if (has_workspace) {
-    CameraOctomapConfig config;
-    config.left_out = left_out;
-    auto kept = UpdateOctomapFromCamera(world.value(), backend, "workspace", ArmJoints(backend.world()), config);
-    if (!kept.ok()) throw RestockError(kept.error());
-    points = kept.value();
-  } else {
-    std::cerr << "restock: the scenario has no 'workspace' camera: planning without an OctoMap (products unseen)\n";
-  }
-  if (octomap_points) *octomap_points = points;
-  return std::move(world).value();
-}
 
 PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::string& target) {
   const WorldPaths paths = DefaultWorldPaths();

@@ -10,17 +10,10 @@
 #include "core/perception/recognizer.h"
 #include "core/planning/camera_octomap.h"
 #include "core/planning/task_planner.h"
+#include "sim/planning_scene.h"
 #include "sim/scene_capture.h"
 
 namespace restock {
-
-constexpr double kLeftOutPadding = 0.04;      // ours: the target's box left out of the OctoMap, grown 4 cm (2.5 sigma of the depth noise)
-
-/// The scene's collision world (fixtures from the model) with the OctoMap of the scenario's
-/// `workspace` camera, the products in `left_out` cut out of it. Without a workspace camera the
-/// map stays empty and a note says so. Throws RestockError on a failed capture.
-CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
-                                    size_t* octomap_points = nullptr);
 
 struct PlanningSetupOptions {
   std::string scenario;

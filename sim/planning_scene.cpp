@@ -1,8 +1,11 @@
 #include "sim/planning_scene.h"
 
+#include "sim/ground_truth.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "sim/chain_from_mjcf.h"
 
@@ -49,6 +52,39 @@ Expected<CollisionWorld> SceneCollisionWorld(const World& world) {
   CollisionWorld w(chain.value(), geometry.value());
   for (const auto& f : fixtures.value()) w.AddFixture(f);
   return w;
+}
+
+std::vector<LeftOutBox> UnmappedStock(const World& world, double padding_m) {
+  std::vector<LeftOutBox> boxes;
+  const auto truths = TrueProductPoses(world);
+  for (const ProductPlacement& p : world.scenario().shelf) {
+    if (!p.unmapped) continue;
+    for (const ProductTruth& t : truths)
+      if (t.instance == p.instance) boxes.push_back(AroundProduct(SpecOf(p, world.scenario().catalogs), t.X_BO, padding_m));
+  }
+  return boxes;
+}
+
+CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
+                                    size_t* octomap_points) {
+  auto world = SceneCollisionWorld(backend.world());
+  if (!world.ok()) throw RestockError(world.error());
+  bool has_workspace = false;
+  for (const auto& c : backend.Info().cameras) has_workspace = has_workspace || c.name == "workspace";
+  size_t points = 0;
+  if (has_workspace) {
+    CameraOctomapConfig config;
+    config.left_out = left_out;
+    // Stock the scenario marks unmapped is cut from the cloud too, grown as the target's box.
+    for (const LeftOutBox& b : UnmappedStock(backend.world(), kLeftOutPadding)) config.left_out.push_back(b);
+    auto kept = UpdateOctomapFromCamera(world.value(), backend, "workspace", ArmJoints(backend.world()), config);
+    if (!kept.ok()) throw RestockError(kept.error());
+    points = kept.value();
+  } else {
+    std::cerr << "restock: the scenario has no 'workspace' camera: planning without an OctoMap (products unseen)\n";
+  }
+  if (octomap_points) *octomap_points = points;
+  return std::move(world).value();
 }
 
 VecX ArmJoints(const World& world) {

@@ -7,7 +7,9 @@
 #include <vector>
 
 #include "core/common/expected.h"
+#include "core/planning/camera_octomap.h"
 #include "core/planning/collision_world.h"
+#include "sim/mujoco_backend.h"
 #include "sim/world.h"
 
 namespace restock {
@@ -27,6 +29,19 @@ Expected<std::vector<CollisionShape>> StaticFixtures(const World& world);
 /// The collision world of the scene: the arm (at its configuration in `world` for the fingers)
 /// and the static fixtures; no OctoMap yet.
 Expected<CollisionWorld> SceneCollisionWorld(const World& world);
+
+/// The stock the scenario marks `unmapped`, as boxes around its true poses grown by `padding_m`:
+/// what the workspace camera's map leaves out (the simulator's stand-in for stock it misses).
+std::vector<LeftOutBox> UnmappedStock(const World& world, double padding_m);
+
+constexpr double kLeftOutPadding = 0.04;      // ours: the target's box left out of the OctoMap, grown 4 cm (2.5 sigma of the depth noise)
+
+/// The scene's collision world (fixtures from the model) with the OctoMap of the scenario's
+/// `workspace` camera, the products in `left_out` and the scenario's unmapped stock cut out of it.
+/// Without a workspace camera the
+/// map stays empty and a note says so. Throws RestockError on a failed capture.
+CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
+                                    size_t* octomap_points = nullptr);
 
 /// The arm's joint positions in the world now.
 VecX ArmJoints(const World& world);

@@ -202,7 +202,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
     const Field shelf = root["shelf"];
     for (size_t i = 0; i < shelf.Size(); ++i) {
       const Field e = shelf.At(i);
-      e.RequireKeysIn({"board", "label", "y", "depth"});
+      e.RequireKeysIn({"board", "label", "y", "depth", "unmapped"});
       RequireLabel(main_set, e["label"]);
       const FixtureLayout layout;
       const int board = static_cast<int>(
@@ -214,6 +214,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
                          "shelf", {}, {}, {}};
       p.X_BO = PoseFromXyzYaw(
           Vec3(layout.shelf_front_x - depth, y, layout.shelf_board_z[board]), 0.0);
+      p.unmapped = e.Get("unmapped", false);
       s.shelf.push_back(p);
     }
   }

@@ -57,6 +57,7 @@ struct ProductPlacement {
   std::optional<Pose> X_BO;      // resolved by PlaceProducts
   std::optional<Eigen::Vector2d> fixed_xy;  // tray position asked for in the file [m, base frame]
   std::optional<double> fixed_yaw_deg;      // and its yaw
+  bool unmapped = false;         // shelf stock the workspace camera misses: left out of the map
 };
 
 /// A parsed, validated scenario; placement not yet applied.

@@ -119,6 +119,46 @@ TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
   EXPECT_FALSE(UpdateOctomapFromCamera(world.value(), backend, "ceiling", q0).ok());
 }
 
+// Stock marked `unmapped` is missing from the workspace camera's map, stock beside it is not: a
+// probe box filling a product's volume (above the board, a fixture) meets the map at J, not at H,
+// and at H again once the flag is cleared.
+TEST(PlanningSceneTest, UnmappedStockIsLeftOutOfTheMap) {
+  // The probe of `label`'s volume against the map built with or without the scenario's flag.
+  auto probe = [](bool keep_flag, const std::string& label) {
+    GlContext gl;
+    const WorldPaths paths = DefaultWorldPaths();
+    Scenario s = LoadScenario(testing::DataFile("unmapped_stock.yaml"), paths.assets_dir);
+    if (!keep_flag)
+      for (auto& p : s.shelf) p.unmapped = false;
+    auto w = World::Build(s, paths);
+    w->Settle(0.3);
+    MujocoBackend backend(std::move(w), &gl);
+    CollisionWorld world = MappedCollisionWorld(backend, {});
+    const VecX q0 = ArmJoints(backend.world());
+    const int tcp = world.chain().FrameIndex("tcp").value();
+    const Pose X_BT = ForwardKinematics(world.chain(), q0, tcp);
+    EXPECT_EQ(UnmappedStock(backend.world(), kLeftOutPadding).size(), keep_flag ? 1u : 0u);
+    for (const ProductTruth& t : TrueProductPoses(backend.world())) {
+      if (t.label != label || t.role != "shelf") continue;
+      const ProductSpec& spec = *backend.world().scenario().catalogs.front().Find(label);
+      CollisionShape box;
+      box.type = CollisionShape::Type::kBox;
+      box.size = spec.bounds.sizes() - Vec3(0.01, 0.01, 0.03);  // clear of the board it stands on
+      box.X_FS = X_BT.inverse() * t.X_BO * Eigen::Translation3d(spec.bounds.center() + Vec3(0, 0, 0.01));
+      world.Attach(box, tcp);
+      return world.Check(q0);
+    }
+    ADD_FAILURE() << "no shelf product " << label;
+    return CollisionReport{};
+  };
+  const CollisionReport mapped = probe(true, "J"), unmapped = probe(true, "H"), unflagged = probe(false, "H");
+  EXPECT_TRUE(mapped.colliding);
+  EXPECT_EQ(mapped.other, "octomap");
+  EXPECT_FALSE(unmapped.colliding) << unmapped.robot_part << " / " << unmapped.other;
+  EXPECT_TRUE(unflagged.colliding) << "the camera sees H when it is not marked unmapped";
+  EXPECT_EQ(unflagged.other, "octomap");
+}
+
 // The five phases for a tray product of the default scene to the middle of board 1's widest gap
 // (between J and H), in the world the workspace camera maps with the target cut out: each phase
 // starts where the last ended, stays within limits and clear of everything on a dense re-check

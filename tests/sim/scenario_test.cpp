@@ -175,6 +175,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"not_a_number", kHead + "tray: {products: [E], margin_m: wide}\n", "tray.margin_m", "'wide'"},
         BadCase{"timestep", kHead + "tray: {products: [E]}\nphysics: {timestep_s: 0.005}\n",
                 "physics.timestep_s", "0.005"},
+        BadCase{"unmapped", kHead + "tray: {products: [E]}\nshelf: [{board: 1, label: A, y: 0.0, unmapped: maybe}]\n",
+                "shelf[0].unmapped", "maybe"},
         BadCase{"off_tray", kHead + "tray: {products: [{label: E, xy: [3.0, 0.0]}]}\n", "tray.products",
                 "3.0"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return info.param.name; });
