@@ -9,6 +9,7 @@ void AddBenchVerb(CLI::App& app) {
   AddBenchRecognitionVerb(bench);
   AddBenchPlanningVerb(bench);
   AddBenchGraspVerb(bench);
+  AddBenchReactiveVerb(bench);
 }
 
 }  // namespace restock

@@ -15,5 +15,6 @@ void AddBenchVerb(CLI::App& app);
 void AddBenchRecognitionVerb(CLI::App* bench);
 void AddBenchPlanningVerb(CLI::App* bench);
 void AddBenchGraspVerb(CLI::App* bench);
+void AddBenchReactiveVerb(CLI::App* bench);
 
 }  // namespace restock

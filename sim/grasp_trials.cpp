@@ -41,24 +41,6 @@ std::unique_ptr<World> SettledWorld(const GraspTrialOptions& o) {
   return w;
 }
 
-// Every product but the target as a box fixture at its true pose: the controller benchmark plans
-// with what is there, not with what a camera makes of it.
-void AddOtherProducts(CollisionWorld& world, const World& w, const std::string& target) {
-  for (const ProductTruth& t : TrueProductPoses(w)) {
-    if (t.instance == target) continue;
-    const ProductSpec* spec = nullptr;
-    for (const auto& c : w.scenario().catalogs)
-      if (c.set_id == t.set_id) spec = c.Find(t.label);
-    if (!spec) continue;
-    CollisionShape box;
-    box.type = CollisionShape::Type::kBox;
-    box.size = spec->bounds.sizes();
-    box.X_FS = t.X_BO * Eigen::Translation3d(spec->bounds.center());
-    box.name = t.instance;
-    world.AddFixture(box);
-  }
-}
-
 std::vector<DisturbancePulse> DrawPulses(const GraspTrialOptions& o, double weight_n) {
   std::mt19937_64 rng(o.seed ^ kPulseStream);
   std::normal_distribution<double> gauss(0, 1);
@@ -111,20 +93,6 @@ void TruncateToHold(TaskPlan& plan, TimedTaskPlan& timed, double hold_s) {
   }
 }
 
-Pose BodyPose(const mjData* d, int body) {
-  Pose X = Pose::Identity();
-  X.translation() = Vec3(d->xpos + 3 * body);
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body);
-  return X;
-}
-
-Pose SitePose(const mjData* d, int site) {
-  Pose X = Pose::Identity();
-  X.translation() = Vec3(d->site_xpos + 3 * site);
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
-  return X;
-}
-
 // The judge's least holding force for the product at rest in the grasp now: per pad, half the
 // weight's component in the pad plane and half the gravity moment about the grasp axis.
 double StaticMinimum(const World& w, int body, double mass, double mu) {
@@ -153,7 +121,8 @@ Expected<GraspTrialPlan> PlanGraspTrial(const GraspTrialOptions& options) {
     if (t.instance == options.product) X_BO = t.X_BO;
   auto world = SceneCollisionWorld(*w);
   if (!world.ok()) return world.error();
-  AddOtherProducts(world.value(), *w, options.product);
+  // Every product but the target, at its true pose: this benchmark measures the grasp controller.
+  AddTrueProductBoxes(world.value(), *w, [&](const ProductTruth& t) { return t.instance != options.product; });
   const SerialChain& chain = world.value().chain();
   auto place = ShelfPlacePoint(*w, 1, spec.FootprintRadius() + kPlaceSideClearance, std::nullopt, kPlaceDepth);
   if (!place.ok()) return place.error();
@@ -203,7 +172,7 @@ GraspTrialResult RunGraspTrial(const GraspTrialPlan& trial, const GraspForceConf
   const double period = backend.Info().command_period_s;
   auto hook = [&](const ExecutionSample& s) {
     mjData* d = w.data();
-    const Pose X_TO = SitePose(d, w.ids().tcp_site).inverse() * BodyPose(d, body);
+    const Pose X_TO = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, body);
     if (!lifted && s.action == "move" && s.phase == 2) {
       lifted = true;
       X_TO_0 = X_TO;

@@ -4,6 +4,22 @@
 
 namespace restock {
 
+Pose BodyPose(const World& world, int body) {
+  const mjData* d = world.data();
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(d->xpos + 3 * body);
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body);
+  return X;
+}
+
+Pose SitePose(const World& world, int site) {
+  const mjData* d = world.data();
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(d->site_xpos + 3 * site);
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
+  return X;
+}
+
 std::vector<ProductTruth> TrueProductPoses(const World& world) {
   const mjData* d = world.data();
   std::vector<ProductTruth> out;

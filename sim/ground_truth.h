@@ -19,6 +19,10 @@ struct ProductTruth {
 };
 std::vector<ProductTruth> TrueProductPoses(const World& world);
 
+/// The pose of a body's frame, or of a site, in the world (the robot base) frame, as simulated now.
+Pose BodyPose(const World& world, int body);
+Pose SitePose(const World& world, int site);
+
 /// Per-pixel product instance index into TrueProductPoses (-1: not a product).
 std::vector<int> InstanceLabels(const World& world, const SegmentationImage& seg);
 

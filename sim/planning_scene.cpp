@@ -54,6 +54,23 @@ Expected<CollisionWorld> SceneCollisionWorld(const World& world) {
   return w;
 }
 
+void AddTrueProductBoxes(CollisionWorld& collision, const World& world,
+                         const std::function<bool(const ProductTruth&)>& include) {
+  for (const ProductTruth& t : TrueProductPoses(world)) {
+    if (!include(t)) continue;
+    const ProductSpec* spec = nullptr;
+    for (const auto& c : world.scenario().catalogs)
+      if (c.set_id == t.set_id) spec = c.Find(t.label);
+    if (!spec) continue;
+    CollisionShape box;
+    box.type = CollisionShape::Type::kBox;
+    box.size = spec->bounds.sizes();
+    box.X_FS = t.X_BO * Eigen::Translation3d(spec->bounds.center());
+    box.name = t.instance;
+    collision.AddFixture(box);
+  }
+}
+
 std::vector<LeftOutBox> UnmappedStock(const World& world, double padding_m) {
   std::vector<LeftOutBox> boxes;
   const auto truths = TrueProductPoses(world);

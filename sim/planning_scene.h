@@ -3,12 +3,14 @@
 // uses. Products are not fixtures: the planner learns them from the workspace camera (OctoMap).
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <vector>
 
 #include "core/common/expected.h"
 #include "core/planning/camera_octomap.h"
 #include "core/planning/collision_world.h"
+#include "sim/ground_truth.h"
 #include "sim/mujoco_backend.h"
 #include "sim/world.h"
 
@@ -29,6 +31,11 @@ Expected<std::vector<CollisionShape>> StaticFixtures(const World& world);
 /// The collision world of the scene: the arm (at its configuration in `world` for the fingers)
 /// and the static fixtures; no OctoMap yet.
 Expected<CollisionWorld> SceneCollisionWorld(const World& world);
+
+/// Every product `include` accepts, as a box fixture at its true pose: for benchmarks that plan or
+/// judge with what is there rather than what a camera makes of it.
+void AddTrueProductBoxes(CollisionWorld& collision, const World& world,
+                         const std::function<bool(const ProductTruth&)>& include);
 
 /// The stock the scenario marks `unmapped`, as boxes around its true poses grown by `padding_m`:
 /// what the workspace camera's map leaves out (the simulator's stand-in for stock it misses).

@@ -64,6 +64,7 @@ class Execution {
   Gripper gripper_ = Gripper::kOpen;
   double closing_target_m_ = 0, contact_opening_m_ = 0;
   std::vector<double> last_command_;
+  std::vector<double> last_step_;  // the last set point's change, for the acceleration limit
   double t0_ = 0;
   ExecutionResult result_;
 };
@@ -90,6 +91,7 @@ bool Execution::Start(const VecX& q0) {
     return Stop(ExecutionStop::kTrackingError, m.str());
   }
   last_command_ = ToStd(q);
+  last_step_.assign(q.size(), 0.0);
   GripperCommand open;
   open.opening_m = backend_.Info().gripper_max_opening_m;
   if (Status s = backend_.SendGripperCommand(open); !s.ok())
@@ -114,14 +116,18 @@ bool Execution::ArmCommand(const VecX& q_planned, const VecX& q_measured, Execut
   VecX q = q_planned + s.delta_q;
   for (int i = 0; i < q.size(); ++i) {
     const JointInfo& j = info.joints[i];
-    const double step = config_.speed_fraction * j.max_velocity_rad_s * period_;
+    const double max_step = config_.speed_fraction * j.max_velocity_rad_s * period_;
+    const double max_change = j.max_velocity_rad_s / config_.time_to_full_speed_s * period_ * period_;
     q[i] = std::clamp(q[i], j.lower_rad + config_.limit_margin_rad, j.upper_rad - config_.limit_margin_rad);
-    q[i] = std::clamp(q[i], last_command_[i] - step, last_command_[i] + step);
+    const double step = std::clamp(std::clamp(q[i] - last_command_[i], last_step_[i] - max_change,
+                                              last_step_[i] + max_change), -max_step, max_step);
+    q[i] = std::clamp(last_command_[i] + step, j.lower_rad, j.upper_rad);
   }
   s.q_command = q;
   if (Status st = backend_.SendJointCommand({ToStd(q)}); !st.ok())
     return Stop(st.error().code == ErrorCode::kLinkLost ? ExecutionStop::kLinkLost : ExecutionStop::kCommandRejected,
                 st.error().message);
+  for (int i = 0; i < q.size(); ++i) last_step_[i] = q[i] - last_command_[i];
   last_command_ = ToStd(q);
   return true;
 }

@@ -1,0 +1,190 @@
+// `restock bench reactive`: the proximity layer (paper, section 3.4) on and off on the same
+// placements beside stock the map does not contain (sim/reactive_trials.h): how often the gripper
+// or the product touches the stock or the shelf, how close it comes, and where the product ends up.
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/bench_context.h"
+#include "cli/verbs.h"
+#include "core/common/statistics.h"
+#include "core/viz/charts.h"
+#include "sim/reactive_trials.h"
+#include "sim/world.h"
+
+namespace restock {
+namespace {
+
+struct ReactiveBenchOptions {
+  int trials = 50;
+  uint64_t seed = 1;
+  std::string scenario;
+  std::string json;
+  std::string out;
+};
+
+struct Run {
+  uint64_t seed = 0;
+  bool reactive = false;
+  double gap_m = 0, slant_deg = 0;
+  ReactiveTrialResult result;
+};
+
+nlohmann::json RunJson(const Run& r) {
+  const ReactiveTrialResult& g = r.result;
+  return {{"seed", r.seed}, {"reactive", r.reactive}, {"gap_mm", r.gap_m * 1000}, {"slant_deg", r.slant_deg},
+          {"stop", ToString(g.execution.stop)}, {"collided", g.collided}, {"first_contact", g.first_contact},
+          {"peak_contact_n", g.peak_contact_n}, {"min_distance_mm", g.min_distance_m * 1000},
+          {"placement_error_mm", g.placement_error_m * 1000}};
+}
+
+// Figure 22b: the four distances through the place and the retreat, with both thresholds.
+Image DistancePlot(const ExecutionResult& e, const ReactiveMotionConfig& c) {
+  const std::array<Rgb, 4> colours = {Rgb{30, 90, 220}, Rgb{20, 160, 80}, Rgb{220, 50, 40}, Rgb{150, 90, 200}};
+  std::vector<Series> series;
+  for (int i = 0; i < 4; ++i) {
+    Series s{"d" + std::to_string(i + 1) + " [mm]", {}, {}, colours[i]};
+    Series lo{"d_m" + std::to_string(i + 1), {}, {}, colours[i]}, hi{"d_M" + std::to_string(i + 1), {}, {}, colours[i]};
+    for (const ExecutionSample& x : e.log) {
+      if (x.phase < 3) continue;
+      s.x.push_back(x.t_s);
+      s.y.push_back(1000 * x.proximity_m[i]);
+    }
+    lo.x = hi.x = {s.x.empty() ? 0 : s.x.front(), s.x.empty() ? 1 : s.x.back()};
+    lo.y = {1000 * c.triggers[i].on_m, 1000 * c.triggers[i].on_m};
+    hi.y = {1000 * c.triggers[i].off_m, 1000 * c.triggers[i].off_m};
+    series.push_back(s);
+    series.push_back(lo);
+    series.push_back(hi);
+  }
+  return LineChart(series, "proximity distances through the place and retreat, with d_m and d_M (Figure 22b)",
+                   "time [s]", "distance [mm]");
+}
+
+// Figure 23: planned and actual S, L, E through the place.
+Image JointPlot(const ExecutionResult& e) {
+  const char* names[3] = {"S", "L", "E"};
+  const std::array<Rgb, 3> colours = {Rgb{30, 90, 220}, Rgb{20, 160, 80}, Rgb{220, 50, 40}};
+  std::vector<Series> series;
+  for (int j = 0; j < 3; ++j) {
+    Series planned{std::string(names[j]) + " planned", {}, {}, Rgb{150, 150, 150}};
+    Series actual{std::string(names[j]) + " actual", {}, {}, colours[j]};
+    for (const ExecutionSample& x : e.log) {
+      if (x.phase < 3) continue;
+      planned.x.push_back(x.t_s);
+      planned.y.push_back(x.q_planned[j]);
+      actual.x.push_back(x.t_s);
+      actual.y.push_back(x.q_measured[j]);
+    }
+    series.push_back(planned);
+    series.push_back(actual);
+  }
+  return LineChart(series, "planned and actual joints S, L, E through the place (Figure 23)", "time [s]", "q [rad]");
+}
+
+void RunReactiveBench(ReactiveBenchOptions opt) {
+  if (opt.trials < 1) ThrowInvalid("--trials must be at least 1");
+  if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/bench_reactive.yaml";
+  std::ofstream log;
+  if (!opt.out.empty()) {
+    std::filesystem::create_directories(opt.out);
+    log.open(opt.out + "/runs.jsonl");  // every run as it finishes
+  }
+  std::ostringstream command;
+  command << "restock bench reactive --trials " << opt.trials << " --seed " << opt.seed;
+  std::cout << "# " << command.str() << "\n# " << MachineLine() << "; scene " << opt.scenario << "\n";
+  std::vector<Run> runs;
+  std::vector<uint64_t> skipped;
+  int done = 0;
+  uint64_t seed = opt.seed;
+  for (; done < opt.trials && seed < opt.seed + 3 * static_cast<uint64_t>(opt.trials); ++seed) {
+    ReactiveTrialOptions to;
+    to.scenario = opt.scenario;
+    to.seed = seed;
+    auto trial = PlanReactiveTrial(to);
+    if (!trial.ok()) {
+      skipped.push_back(seed);
+      std::cerr << "seed " << seed << ": no plan (" << trial.error().message.substr(0, 120) << "...), skipped\n";
+      continue;
+    }
+    for (bool reactive : {false, true}) {
+      Run r;
+      r.seed = seed;
+      r.reactive = reactive;
+      r.gap_m = trial.value().gap_m;
+      r.slant_deg = trial.value().slant_deg;
+      r.result = RunReactiveTrial(trial.value(), reactive);
+      if (log.is_open()) log << RunJson(r).dump() << std::endl;
+      runs.push_back(std::move(r));
+    }
+    std::cerr << "trial " << ++done << "/" << opt.trials << " (seed " << seed << ") done\n";
+  }
+  nlohmann::json out;
+  out["command"] = command.str();
+  out["machine"] = MachineLine();
+  out["seeds"] = {opt.seed, seed - 1};
+  out["seeds_skipped"] = skipped;
+  out["trials"] = done;
+  std::cout << "\n" << done << " trials, seeds " << opt.seed << ".." << seed - 1 << " (" << skipped.size()
+            << " skipped: no plan); contact threshold " << kReactiveContactThresholdN << " N\n\n"
+            << "| reactive layer | collision rate | completed | grasp lost | min distance median [mm] | "
+               "placement error median [mm] |\n|---|---|---|---|---|---|\n";
+  for (bool reactive : {false, true}) {
+    std::vector<double> dist, err;
+    int n = 0, hits = 0, completed = 0, lost = 0;
+    for (const Run& r : runs) {
+      if (r.reactive != reactive) continue;
+      ++n;
+      hits += r.result.collided;
+      completed += r.result.execution.stop == ExecutionStop::kCompleted;
+      lost += r.result.execution.stop == ExecutionStop::kGraspLost;
+      dist.push_back(r.result.min_distance_m * 1000);
+      err.push_back(r.result.placement_error_m * 1000);
+    }
+    const Summary d = Summarize(dist), e = Summarize(err);
+    const double rate = n ? double(hits) / n : 0;
+    std::cout << std::fixed << std::setprecision(1) << "| " << (reactive ? "on" : "off") << " | " << 100 * rate << "% ("
+              << hits << "/" << n << ") | " << completed << "/" << n << " | " << lost << "/" << n << " | " << d.median
+              << " | " << e.median << " |\n";
+    out[reactive ? "with_reactive" : "without_reactive"] = {
+        {"collision_rate", rate}, {"min_distance_mm_median", d.median}, {"placement_error_mm_median", e.median},
+        {"completed", completed}, {"grasp_lost", lost}, {"runs", n}};
+  }
+  if (!opt.out.empty())
+    for (const Run& r : runs) {
+      if (!r.reactive) continue;
+      const ReactiveMotionConfig config;
+      for (const auto& [image, name] : {std::pair{DistancePlot(r.result.execution, config), "distances.png"},
+                                        std::pair{JointPlot(r.result.execution), "joints.png"}}) {
+        const Status st = WritePng(image, opt.out + "/" + name);
+        if (!st.ok()) throw RestockError(st.error());
+      }
+      break;
+    }
+  if (!opt.json.empty()) {
+    std::ofstream f(opt.json);
+    if (!f) ThrowInvalid("cannot write --json file '" + opt.json + "'");
+    f << out.dump(2) << "\n";
+  }
+}
+
+}  // namespace
+
+void AddBenchReactiveVerb(CLI::App* bench) {
+  auto opt = std::make_shared<ReactiveBenchOptions>();
+  auto* verb = bench->add_subcommand("reactive", "The proximity layer on and off on placements beside stock the map "
+                                                 "misses (section 3.4, Figures 22-23)");
+  verb->add_option("--trials", opt->trials, "Trials (default 50)")->check(CLI::PositiveNumber);
+  verb->add_option("--seed", opt->seed, "First trial seed (default 1); seeds without a plan are skipped");
+  verb->add_option("--scenario", opt->scenario, "Trial scene (default: scenes/bench_reactive.yaml)")
+      ->check(CLI::ExistingFile);
+  verb->add_option("--json", opt->json, "Write the results as one JSON object to this file");
+  verb->add_option("--out", opt->out, "Folder for runs.jsonl, distances.png and joints.png");
+  verb->callback([opt] { RunReactiveBench(*opt); });
+}
+
+}  // namespace restock

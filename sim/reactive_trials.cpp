@@ -1,0 +1,209 @@
+#include "sim/reactive_trials.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "core/planning/joint_planners.h"
+#include "sim/chain_from_mjcf.h"
+#include "sim/ground_truth.h"
+#include "sim/mujoco_backend.h"
+#include "sim/planning_scene.h"
+
+namespace restock {
+namespace {
+
+constexpr double kSettleS = 0.5;               // products at rest before anything moves (ours)
+constexpr double kProductSettleS = 1.0;        // after the run, before the placement is judged (ours)
+constexpr int kPlaceBoard = 1;
+constexpr uint64_t kOffsetStream = 0x7eac7eacULL;  // the trial's offsets, apart from IK and STOMP
+
+// The scenario with the unmapped stock moved to `stock_y`.
+Scenario TrialScenario(const ReactiveTrialOptions& o, double stock_y) {
+  Scenario s = LoadScenario(o.scenario, DefaultWorldPaths().assets_dir);
+  OverrideSeed(s, o.seed);
+  auto stock = std::find_if(s.shelf.begin(), s.shelf.end(), [](const ProductPlacement& p) { return p.unmapped; });
+  if (s.tray.empty() || stock == s.shelf.end())
+    ThrowInvalid(o.scenario + ": a reactive trial needs a tray product and an 'unmapped: true' shelf product");
+  stock->X_BO->translation().y() = stock_y;
+  return s;
+}
+
+// The trial's draws: where the stock stands, the gap beside it, the side and the slant.
+struct Draw {
+  double stock_y = 0, gap = 0, slant_deg = 0;
+  int side = 1;
+};
+Draw DrawOffsets(const ReactiveTrialOptions& o) {
+  std::mt19937_64 rng(o.seed ^ kOffsetStream);
+  Draw d;
+  d.stock_y = std::uniform_real_distribution<double>(-0.12, 0.12)(rng);
+  d.gap = std::uniform_real_distribution<double>(o.gap_min_m, o.gap_max_m)(rng);
+  d.slant_deg = std::uniform_real_distribution<double>(o.slant_min_deg, o.slant_max_deg)(rng);
+  d.side = std::bernoulli_distribution(0.5)(rng) ? 1 : -1;
+  return d;
+}
+
+std::unique_ptr<World> SettledWorld(const ReactiveTrialOptions& o, double stock_y) {
+  auto w = World::Build(TrialScenario(o, stock_y), DefaultWorldPaths());
+  w->Settle(kSettleS);
+  return w;
+}
+
+const ProductPlacement& UnmappedPlacement(const World& w) {
+  for (const auto& p : w.scenario().shelf)
+    if (p.unmapped) return p;
+  ThrowInvalid("reactive trial: no unmapped stock");
+}
+
+// True if `body` belongs to the robot (a descendant of base_link).
+bool IsRobotBody(const mjModel* m, int body, int base) {
+  for (int b = body; b > 0; b = m->body_parentid[b])
+    if (b == base) return true;
+  return false;
+}
+
+}  // namespace
+
+Expected<ReactiveTrialPlan> PlanReactiveTrial(const ReactiveTrialOptions& options) {
+  const Draw draw = DrawOffsets(options);
+  const std::unique_ptr<World> w = SettledWorld(options, draw.stock_y);
+  const ProductPlacement& target = w->scenario().tray.front();
+  const ProductSpec& spec = SpecOf(target, w->scenario().catalogs);
+  const ProductPlacement& stock = UnmappedPlacement(*w);
+  const ProductSpec& stock_spec = SpecOf(stock, w->scenario().catalogs);
+  Pose X_BO = Pose::Identity();
+  for (const ProductTruth& t : TrueProductPoses(*w))
+    if (t.instance == target.instance) X_BO = t.X_BO;
+  // The planner knows every product but the target and the unmapped stock (the map misses it).
+  auto world = SceneCollisionWorld(*w);
+  if (!world.ok()) return world.error();
+  AddTrueProductBoxes(world.value(), *w, [&](const ProductTruth& t) {
+    return t.instance != target.instance && t.instance != stock.instance;
+  });
+  ReactiveTrialPlan trial;
+  trial.options = options;
+  trial.gap_m = draw.gap;
+  trial.slant_deg = draw.slant_deg;
+  trial.side = draw.side;
+  const FixtureLayout& L = w->layout();
+  const double stock_half_y = stock_spec.bounds.sizes().y() / 2, product_half = spec.GraspWidth() / 2;
+  trial.place_point_B = Vec3(L.shelf_front_x - options.place_depth_m,
+                             draw.stock_y - draw.side * (stock_half_y + draw.gap + product_half),
+                             L.shelf_board_z[kPlaceBoard]);
+  const double a = draw.slant_deg * M_PI / 180;
+  TaskRequest request;
+  request.q_start = ArmJoints(*w);
+  request.product = spec;
+  request.X_BO_product = X_BO;
+  request.place_point_B = trial.place_point_B;
+  request.place_approach_B = Vec3(-std::cos(a), draw.side * std::sin(a), 0);  // slanting towards the stock
+  request.tcp_frame = world.value().chain().FrameIndex("tcp").value();
+  request.ik_seed = options.seed;
+  JointPlannerOptions po;
+  po.stomp.seed = options.seed;
+  auto planner = MakeJointPlanner("STOMP", world.value(), po);
+  if (!planner.ok()) return planner.error();
+  auto plan = PlanTask(world.value(), request, planner.value());
+  if (!plan.ok()) return plan.error();
+  auto limits = ChainMotionLimits(world.value().chain(), kTimeToFullSpeedS);
+  if (!limits.ok()) return limits.error();
+  auto timed = TimeTaskPlan(plan.value(), limits.value());
+  if (!timed.ok()) return timed.error();
+  trial.plan = std::move(plan).value();
+  trial.timed = std::move(timed).value();
+  return trial;
+}
+
+ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reactive) {
+  const Draw draw = DrawOffsets(trial.options);
+  MujocoBackend backend(SettledWorld(trial.options, draw.stock_y), nullptr);
+  World& w = backend.mutable_world();
+  const mjModel* m = w.model();
+  const SerialChain chain = ArmChain(w).value();
+  const ProductPlacement& target = w.scenario().tray.front();
+  int product = -1;
+  std::vector<int> stock_bodies;
+  for (const auto& p : w.ids().products) {
+    if (p.instance == target.instance) product = p.body;
+    if (p.role == "shelf") stock_bodies.push_back(p.body);
+  }
+  const int base = w.ids().base_body;
+  // The judge's distance world: the robot, the stock and the shelf's walls and boards but the one
+  // the product is placed on, all at their true poses.
+  CollisionWorld judge(chain, RobotGeometryFromModel(m, w.data(), chain, ArmJoints(w)).value());
+  for (const CollisionShape& f : StaticFixtures(w).value())
+    if (f.name.rfind("shelf", 0) == 0 && f.name != "shelf_board_" + std::to_string(kPlaceBoard)) judge.AddFixture(f);
+  AddTrueProductBoxes(judge, w, [](const ProductTruth& t) { return t.role == "shelf"; });
+  const int tcp_frame = chain.FrameIndex("tcp").value();
+
+  ReactiveTrialResult r;
+  r.min_distance_m = HUGE_VAL;
+  bool attached = false;
+  auto hook = [&](const ExecutionSample& s) {
+    const mjData* d = w.data();
+    // Contacts of the robot, or of the held product with the stock, above the threshold.
+    for (int i = 0; i < d->ncon; ++i) {
+      const mjContact& c = d->contact[i];
+      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+      auto is_stock = [&](int b) { return std::find(stock_bodies.begin(), stock_bodies.end(), b) != stock_bodies.end(); };
+      // The shelf's walls and boards; the product may rest on the board it is placed on.
+      auto is_shelf = [&](int geom, bool allow_place_board) {
+        const char* n = m->geom_bodyid[geom] == 0 ? mj_id2name(m, mjOBJ_GEOM, geom) : nullptr;
+        const std::string name = n ? n : "";
+        return name.rfind("shelf", 0) == 0 &&
+               !(allow_place_board && name == "shelf_board_" + std::to_string(kPlaceBoard));
+      };
+      const bool robot_hit = (IsRobotBody(m, b1, base) && (is_stock(b2) || is_shelf(c.geom2, false))) ||
+                             (IsRobotBody(m, b2, base) && (is_stock(b1) || is_shelf(c.geom1, false)));
+      const bool product_hit = (b1 == product && (is_stock(b2) || is_shelf(c.geom2, true))) ||
+                               (b2 == product && (is_stock(b1) || is_shelf(c.geom1, true)));
+      if (!robot_hit && !product_hit) continue;
+      mjtNum f6[6];
+      mj_contactForce(m, d, i, f6);
+      if (f6[0] > r.peak_contact_n) r.peak_contact_n = f6[0];
+      if (f6[0] > kReactiveContactThresholdN && !r.collided) {
+        r.collided = true;
+        const char* n1 = mj_id2name(m, mjOBJ_GEOM, c.geom1);
+        const char* n2 = mj_id2name(m, mjOBJ_GEOM, c.geom2);
+        r.first_contact = std::string(n1 ? n1 : mj_id2name(m, mjOBJ_BODY, b1)) + " / " +
+                          (n2 ? n2 : mj_id2name(m, mjOBJ_BODY, b2));
+      }
+    }
+    // The true distance in the shelf: the release carrying the product as it sits in the hand now.
+    if (s.phase < 3) return;
+    if (s.phase == 3 && !attached) {
+      const ProductSpec& spec = SpecOf(target, w.scenario().catalogs);
+      CollisionShape held;
+      held.type = CollisionShape::Type::kBox;
+      held.size = spec.bounds.sizes();
+      held.X_FS = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, product) *
+                  Eigen::Translation3d(spec.bounds.center());
+      held.name = "held product";
+      judge.Attach(held, tcp_frame);
+      attached = true;
+    }
+    if (s.phase == 4 && attached) {
+      judge.Detach();
+      attached = false;
+    }
+    const double dist = judge.Clearance(s.q_measured).clearance_m;
+    r.min_distance_m = std::min(r.min_distance_m, dist);
+    r.t_s.push_back(s.t_s);
+    r.distance_m.push_back(dist);
+  };
+  ExecutorConfig ec;
+  ec.reactive = reactive;
+  ec.grasp.pad.mu = SpecOf(target, w.scenario().catalogs).friction;
+  r.execution = ExecuteTaskPlan(backend, chain, trial.plan, trial.timed, ec, hook);
+  // Let the product come to rest, then judge where it stands.
+  for (int k = 0; k < static_cast<int>(kProductSettleS / backend.Info().command_period_s); ++k)
+    if (!backend.WaitForNextCycle().ok()) break;
+  const Vec3 base_B = BodyPose(w, product).translation();
+  r.placement_error_m = (base_B - trial.place_point_B).head<2>().norm();
+  if (!std::isfinite(r.min_distance_m)) r.min_distance_m = 0;
+  return r;
+}
+
+}  // namespace restock
