@@ -2,7 +2,10 @@
 
 #include <unistd.h>
 
+#include <fstream>
 #include <thread>
+
+#include "core/common/expected.h"
 
 namespace restock {
 
@@ -16,6 +19,12 @@ std::string MachineLine() {
 #endif
   return "host " + std::string(host) + ", " + std::to_string(std::thread::hardware_concurrency()) +
          " hardware threads, restock " + version;
+}
+
+void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
+  std::ofstream f(path);
+  if (!f) ThrowInvalid("cannot write --json file '" + path + "'");
+  f << j.dump(2) << "\n";
 }
 
 }  // namespace restock

@@ -2,6 +2,7 @@
 // machine and its thread count, and the code's version.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <string>
 
 namespace restock {
@@ -9,5 +10,8 @@ namespace restock {
 /// "host NAME, N hardware threads, restock VERSION" (VERSION from git describe when CMake configured, or
 /// "unknown").
 std::string MachineLine();
+
+/// Writes `j` to the --json file `path`; throws RestockError naming it when it cannot.
+void WriteJsonFile(const std::string& path, const nlohmann::json& j);
 
 }  // namespace restock

@@ -223,11 +223,7 @@ void RunGraspBench(GraspBenchOptions opt) {
       break;
     }
   }
-  if (!opt.json.empty()) {
-    std::ofstream f(opt.json);
-    if (!f) ThrowInvalid("cannot write --json file '" + opt.json + "'");
-    f << out.dump(2) << "\n";
-  }
+  if (!opt.json.empty()) WriteJsonFile(opt.json, out);
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "cli/planning_setup.h"
+#include "cli/bench_context.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
 #include "core/kinematics/inverse_kinematics.h"
@@ -346,11 +347,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
     if (!st.ok()) throw RestockError(st.error());
     WriteOmplLog(opt.out + "/ompl_benchmark.log", opt.planners, runs, opt, total_s);
   }
-  if (!opt.json.empty()) {
-    std::ofstream f(opt.json);
-    if (!f) ThrowInvalid("cannot write --json file '" + opt.json + "'");
-    f << out.dump(2) << "\n";
-  }
+  if (!opt.json.empty()) WriteJsonFile(opt.json, out);
 }
 
 }  // namespace

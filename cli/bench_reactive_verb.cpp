@@ -165,11 +165,7 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
       }
       break;
     }
-  if (!opt.json.empty()) {
-    std::ofstream f(opt.json);
-    if (!f) ThrowInvalid("cannot write --json file '" + opt.json + "'");
-    f << out.dump(2) << "\n";
-  }
+  if (!opt.json.empty()) WriteJsonFile(opt.json, out);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cli/bench_context.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
 #include "core/io/pcd_io.h"
@@ -353,11 +354,7 @@ void RunBench(const BenchOptions& opt) {
   }
   out["calibration"] = {{"trans_error_mm", calibration.trans_error_m * 1000},
                         {"rot_error_deg", calibration.rot_error_deg}};
-  if (!opt.json.empty()) {
-    std::ofstream f(opt.json);
-    if (!f) ThrowInvalid("cannot write --json file '" + opt.json + "'");
-    f << out.dump(2) << "\n";
-  }
+  if (!opt.json.empty()) WriteJsonFile(opt.json, out);
 }
 
 }  // namespace

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <random>
 
-#include "core/planning/joint_planners.h"
 #include "sim/ground_truth.h"
 #include "sim/mujoco_backend.h"
 #include "sim/planning_scene.h"
@@ -133,18 +132,10 @@ Expected<GraspTrialPlan> PlanGraspTrial(const GraspTrialOptions& options) {
   request.place_point_B = place.value();
   request.tcp_frame = chain.FrameIndex("tcp").value();
   request.ik_seed = options.seed;
-  JointPlannerOptions po;
-  po.stomp.seed = options.seed;
-  auto planner = MakeJointPlanner("STOMP", world.value(), po);
-  if (!planner.ok()) return planner.error();
-  auto plan = PlanTask(world.value(), request, planner.value());
-  if (!plan.ok()) return plan.error();
-  auto limits = ChainMotionLimits(chain, kTimeToFullSpeedS);
-  if (!limits.ok()) return limits.error();
-  auto timed = TimeTaskPlan(plan.value(), limits.value());
-  if (!timed.ok()) return timed.error();
-  trial.plan = std::move(plan).value();
-  trial.timed = std::move(timed).value();
+  auto task = PlanTimedTask(world.value(), request, options.seed);
+  if (!task.ok()) return task.error();
+  trial.plan = std::move(task.value().plan);
+  trial.timed = std::move(task.value().timed);
   trial.pulses = DrawPulses(options, spec.mass_kg * kGravity);
   const double hold_s = kPulseLeadS + options.pulses * kPulseSpacingS + kHoldTailS;
   TruncateToHold(trial.plan, trial.timed, hold_s);

@@ -4,20 +4,24 @@
 
 namespace restock {
 
-Pose BodyPose(const World& world, int body) {
-  const mjData* d = world.data();
+namespace {
+
+// A pose from MuJoCo's position (3) and row-major rotation (9) arrays.
+Pose PoseOf(const mjtNum* pos, const mjtNum* mat) {
   Pose X = Pose::Identity();
-  X.translation() = Vec3(d->xpos + 3 * body);
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->xmat + 9 * body);
+  X.translation() = Vec3(pos);
+  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(mat);
   return X;
 }
 
+}  // namespace
+
+Pose BodyPose(const World& world, int body) {
+  return PoseOf(world.data()->xpos + 3 * body, world.data()->xmat + 9 * body);
+}
+
 Pose SitePose(const World& world, int site) {
-  const mjData* d = world.data();
-  Pose X = Pose::Identity();
-  X.translation() = Vec3(d->site_xpos + 3 * site);
-  X.linear() = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * site);
-  return X;
+  return PoseOf(world.data()->site_xpos + 3 * site, world.data()->site_xmat + 9 * site);
 }
 
 std::vector<ProductTruth> TrueProductPoses(const World& world) {

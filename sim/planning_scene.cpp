@@ -7,6 +7,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "core/planning/joint_planners.h"
 #include "sim/chain_from_mjcf.h"
 
 namespace restock {
@@ -102,6 +103,20 @@ CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<Le
   }
   if (octomap_points) *octomap_points = points;
   return std::move(world).value();
+}
+
+Expected<TimedTask> PlanTimedTask(CollisionWorld& world, const TaskRequest& request, uint64_t seed) {
+  JointPlannerOptions po;
+  po.stomp.seed = seed;
+  auto planner = MakeJointPlanner("STOMP", world, po);
+  if (!planner.ok()) return planner.error();
+  auto plan = PlanTask(world, request, planner.value());
+  if (!plan.ok()) return plan.error();
+  auto limits = ChainMotionLimits(world.chain(), kTimeToFullSpeedS);
+  if (!limits.ok()) return limits.error();
+  auto timed = TimeTaskPlan(plan.value(), limits.value());
+  if (!timed.ok()) return timed.error();
+  return TimedTask{std::move(plan).value(), std::move(timed).value()};
 }
 
 VecX ArmJoints(const World& world) {

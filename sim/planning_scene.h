@@ -10,6 +10,7 @@
 #include "core/common/expected.h"
 #include "core/planning/camera_octomap.h"
 #include "core/planning/collision_world.h"
+#include "core/planning/task_planner.h"
 #include "sim/ground_truth.h"
 #include "sim/mujoco_backend.h"
 #include "sim/world.h"
@@ -49,6 +50,14 @@ constexpr double kLeftOutPadding = 0.04;      // ours: the target's box left out
 /// map stays empty and a note says so. Throws RestockError on a failed capture.
 CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
                                     size_t* octomap_points = nullptr);
+
+/// A task planned with seeded STOMP and timed at the controller's 50 Hz within the chain's limits
+/// (kTimeToFullSpeedS): what the trials of the grasp and reactive benchmarks execute.
+struct TimedTask {
+  TaskPlan plan;
+  TimedTaskPlan timed;
+};
+Expected<TimedTask> PlanTimedTask(CollisionWorld& world, const TaskRequest& request, uint64_t seed);
 
 /// The arm's joint positions in the world now.
 VecX ArmJoints(const World& world);

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <random>
 
-#include "core/planning/joint_planners.h"
 #include "sim/chain_from_mjcf.h"
 #include "sim/ground_truth.h"
 #include "sim/mujoco_backend.h"
@@ -101,18 +100,10 @@ Expected<ReactiveTrialPlan> PlanReactiveTrial(const ReactiveTrialOptions& option
   request.place_approach_B = Vec3(-std::cos(a), draw.side * std::sin(a), 0);  // slanting towards the stock
   request.tcp_frame = world.value().chain().FrameIndex("tcp").value();
   request.ik_seed = options.seed;
-  JointPlannerOptions po;
-  po.stomp.seed = options.seed;
-  auto planner = MakeJointPlanner("STOMP", world.value(), po);
-  if (!planner.ok()) return planner.error();
-  auto plan = PlanTask(world.value(), request, planner.value());
-  if (!plan.ok()) return plan.error();
-  auto limits = ChainMotionLimits(world.value().chain(), kTimeToFullSpeedS);
-  if (!limits.ok()) return limits.error();
-  auto timed = TimeTaskPlan(plan.value(), limits.value());
-  if (!timed.ok()) return timed.error();
-  trial.plan = std::move(plan).value();
-  trial.timed = std::move(timed).value();
+  auto task = PlanTimedTask(world.value(), request, options.seed);
+  if (!task.ok()) return task.error();
+  trial.plan = std::move(task.value().plan);
+  trial.timed = std::move(task.value().timed);
   return trial;
 }
 

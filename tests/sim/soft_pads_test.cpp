@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <functional>
 #include <iostream>
 
 #include "sim/mujoco_backend.h"
@@ -24,9 +26,11 @@ struct Grasp {
   double mass = 0, friction = 0;
 };
 
-// Arm at its zero pose (pads' normals horizontal), product I teleported between the open pads,
-// then the gripper squeezes with `force_n` per pad.
-Grasp GraspProductI(double force_n) {
+// Arm at its zero pose (pads' normals horizontal), product I teleported to `origin` (its base
+// centre) turned by `turn`, between the open pads; the gripper squeezes with `force_n` per pad for
+// `cycles` cycles.
+Grasp GraspProductIAt(const std::function<Vec3(const Vec3& tcp, const ProductSpec&)>& origin,
+                      const Eigen::Quaterniond& turn, double force_n, int cycles) {
   Grasp g;
   g.backend = std::make_unique<MujocoBackend>(testing::BuildWorld(testing::DataFile("grasp.yaml")), nullptr);
   testing::MoveArmTo(*g.backend, std::vector<double>(7, 0.0), 0.3);
@@ -37,23 +41,29 @@ Grasp GraspProductI(double force_n) {
   const ProductSpec& spec = SpecOf(w.scenario().tray.at(0), w.scenario().catalogs);
   g.mass = spec.mass_kg;
   g.friction = spec.friction;
-  // Box I is 0.07 x 0.045 x 0.12: stand it so its 45 mm side spans the pads (world y).
-  const Vec3 tcp(d->site_xpos + 3 * w.ids().tcp_site);
+  const Vec3 p = origin(Vec3(d->site_xpos + 3 * w.ids().tcp_site), spec);
   const int q = m->jnt_qposadr[m->body_jntadr[g.body]];
   const int v = m->jnt_dofadr[m->body_jntadr[g.body]];
-  d->qpos[q + 0] = tcp.x();
-  d->qpos[q + 1] = tcp.y();
-  d->qpos[q + 2] = tcp.z() - 0.06;  // product origin is its base centre; half height 0.06
-  d->qpos[q + 3] = 1;
-  d->qpos[q + 4] = d->qpos[q + 5] = d->qpos[q + 6] = 0;
+  for (int k = 0; k < 3; ++k) d->qpos[q + k] = p[k];
+  d->qpos[q + 3] = turn.w();
+  d->qpos[q + 4] = turn.x();
+  d->qpos[q + 5] = turn.y();
+  d->qpos[q + 6] = turn.z();
   for (int k = 0; k < 6; ++k) d->qvel[v + k] = 0;
   mj_forward(m, d);
   GripperCommand cmd;
   cmd.mode = GripperCommand::Mode::kForce;
   cmd.force_n = force_n;
   EXPECT_TRUE(g.backend->SendGripperCommand(cmd).ok());
-  EXPECT_TRUE(g.backend->WaitForNextCycle().ok());  // pads close on the product
+  for (int k = 0; k < cycles; ++k) EXPECT_TRUE(g.backend->WaitForNextCycle().ok());
   return g;
+}
+
+// Box I is 0.07 x 0.045 x 0.12 standing so its 45 mm side spans the pads (world y), centred on
+// the TCP (its origin is its base centre; half height 0.06); one cycle for the pads to close.
+Grasp GraspProductI(double force_n) {
+  return GraspProductIAt([](const Vec3& tcp, const ProductSpec&) { return Vec3(tcp - Vec3(0, 0, 0.06)); },
+                         Eigen::Quaterniond::Identity(), force_n, 1);
 }
 
 double Height(const Grasp& g) { return g.backend->world().data()->xpos[3 * g.body + 2]; }
@@ -150,55 +160,26 @@ constexpr double kHeldTurn_deg = 2.0;    // holding: turns less than this in 1 s
 constexpr double kTurned_deg = 10.0;     // slipping: turns more than this in 1 s
 
 // Product I lying on its side (its 120 mm length along world x, 45 mm across the pads), its centre
-// of mass 4 cm beyond the pad centres along x, so gravity twists it about the pads' normal (y).
-struct OffsetGrasp {
-  std::unique_ptr<MujocoBackend> backend;
-  int body = -1;
-  double mass = 0, mu = 0;
-};
-
-OffsetGrasp GripOffCentre(double firm_force_n, double offset_m) {
-  OffsetGrasp g;
-  g.backend = std::make_unique<MujocoBackend>(testing::BuildWorld(testing::DataFile("grasp.yaml")), nullptr);
-  testing::MoveArmTo(*g.backend, std::vector<double>(7, 0.0), 0.3);
-  World& w = g.backend->mutable_world();
-  const mjModel* m = w.model();
-  mjData* d = w.data();
-  g.body = w.ids().products.at(0).body;
-  const ProductSpec& spec = SpecOf(w.scenario().tray.at(0), w.scenario().catalogs);
-  g.mass = spec.mass_kg;
-  g.mu = spec.friction;
-  const Vec3 tcp(d->site_xpos + 3 * w.ids().tcp_site);
-  const Vec3 com = tcp + Vec3(offset_m, 0, 0);
-  // A quarter turn about y takes the product's z (its length) to world x; its centre of mass sits
-  // half its length along that axis from its base-centre origin.
-  const Vec3 origin = com - Vec3(spec.bounds.center().z(), 0, 0);
-  const int q = m->jnt_qposadr[m->body_jntadr[g.body]];
-  const int v = m->jnt_dofadr[m->body_jntadr[g.body]];
-  for (int k = 0; k < 3; ++k) d->qpos[q + k] = origin[k];
-  d->qpos[q + 3] = std::sqrt(0.5);
-  d->qpos[q + 4] = 0;
-  d->qpos[q + 5] = std::sqrt(0.5);
-  d->qpos[q + 6] = 0;
-  for (int k = 0; k < 6; ++k) d->qvel[v + k] = 0;
-  mj_forward(m, d);
-  GripperCommand firm;
-  firm.mode = GripperCommand::Mode::kForce;
-  firm.force_n = firm_force_n;
-  EXPECT_TRUE(g.backend->SendGripperCommand(firm).ok());
-  for (int k = 0; k < 15; ++k) EXPECT_TRUE(g.backend->WaitForNextCycle().ok());
-  return g;
+// of mass `offset_m` beyond the pad centres along x, so gravity twists it about the pads' normal
+// (y). A quarter turn about y takes the product's z (its length) to world x; its centre of mass
+// sits half its length along that axis from its base-centre origin.
+Grasp GripOffCentre(double firm_force_n, double offset_m) {
+  return GraspProductIAt(
+      [offset_m](const Vec3& tcp, const ProductSpec& spec) {
+        return Vec3(tcp + Vec3(offset_m - spec.bounds.center().z(), 0, 0));
+      },
+      Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 2, Vec3::UnitY())), firm_force_n, 15);
 }
 
 // The product's rotation about world y since `R0`, in degrees.
-double TurnDeg(const OffsetGrasp& g, const Eigen::Matrix3d& R0) {
+double TurnDeg(const Grasp& g, const Eigen::Matrix3d& R0) {
   const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(g.backend->world().data()->xmat + 9 * g.body);
   const Eigen::AngleAxisd turn(Eigen::Matrix3d(R) * R0.transpose());
   return std::fabs(turn.angle() * turn.axis().y()) * 180 / M_PI;
 }
 
 double TurnUnder(double force_n, double offset_m = kComOffset_m) {
-  OffsetGrasp g = GripOffCentre(30.0, offset_m);
+  Grasp g = GripOffCentre(30.0, offset_m);
   const Eigen::Matrix3d R0 =
       Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(g.backend->world().data()->xmat + 9 * g.body);
   GripperCommand test;
