@@ -18,8 +18,9 @@
     <default class="gripper">
       <geom type="box" group="2" contype="1" conaffinity="1" rgba="0.25 0.25 0.27 1"/>
     </default>
-    <!-- Soft sensorized pad: an 8 mm sphere whose crown is the pad face (its back flush with the
-         finger's outer side), so it touches a product
+    <!-- Soft sensorized pad: a 10 mm sphere whose crown is the pad face (its back 4 mm past the
+         finger's outer side; an 8 mm one, flush, let products turn out of the grasp in the grasp
+         benchmark), so it touches a product
          at one point as the soft-finger model has it (a box pad's corners would add lever torque),
          compliant, with torsional and rolling friction (condim 6). Sliding friction comes
          from the product (the pad's is lower, MuJoCo takes the maximum). The torsional friction
@@ -86,7 +87,7 @@
                                  limited="true" damping="5" armature="0.01"/>
                           <inertial pos="0 0.01 0.035" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
                           <geom class="gripper" size="0.0125 0.006 0.035" pos="0 0.01 0.035"/>
-                          <geom name="pad_left" class="pad" size="0.008" pos="0 0.008 0.055"/>
+                          <geom name="pad_left" class="pad" size="0.010" pos="0 0.010 0.055"/>
                           <site name="pad_left" pos="0 0 0.055" xyaxes="0 0 1 -1 0 0" size="0.003"/>
                         </body>
                         <body name="finger_right" pos="0 0 0.06">
@@ -94,7 +95,7 @@
                                  limited="true" damping="5" armature="0.01"/>
                           <inertial pos="0 -0.01 0.035" mass="0.05" diaginertia="1e-5 1e-5 1e-5"/>
                           <geom class="gripper" size="0.0125 0.006 0.035" pos="0 -0.01 0.035"/>
-                          <geom name="pad_right" class="pad" size="0.008" pos="0 -0.008 0.055"/>
+                          <geom name="pad_right" class="pad" size="0.010" pos="0 -0.010 0.055"/>
                           <site name="pad_right" pos="0 0 0.055" xyaxes="0 0 1 1 0 0" size="0.003"/>
                         </body>
                       </body>

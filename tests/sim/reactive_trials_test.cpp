@@ -10,6 +10,7 @@ namespace restock {
 namespace {
 
 constexpr uint64_t kSeed = 5;  // a 12 mm gap to the unmapped stock, entering 9 deg towards it
+constexpr double kMoreClearance_m = 0.003;  // the layer keeps the gripper at least this much farther off
 
 // Figures 22-23: placing beside stock the map does not contain, the planned path brushes it: the
 // finger touches the stock without the proximity layer and keeps clear with it; the sensor on that
@@ -30,7 +31,7 @@ TEST(ReactiveTrialsTest, TheProximityLayerKeepsTheGripperOffStockTheMapMisses) {
   EXPECT_LT(off.min_distance_m, 0);
   ASSERT_EQ(on.execution.stop, ExecutionStop::kCompleted) << on.execution.message;
   EXPECT_FALSE(on.collided) << on.first_contact;
-  EXPECT_GT(on.min_distance_m, 0);
+  EXPECT_GT(on.min_distance_m, off.min_distance_m + kMoreClearance_m);
   int triggered = 0;
   double max_dq = 0;
   for (const ExecutionSample& s : on.execution.log) {
