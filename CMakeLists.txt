@@ -49,12 +49,14 @@ target_compile_definitions(restock_sim PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRE
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(restock ${CLI_SOURCES})
 target_link_libraries(restock PRIVATE restock_sim nlohmann_json::nlohmann_json CLI11::CLI11)
-# The version benchmarks print beside their tables (git describe when configured).
-execute_process(COMMAND git describe --always --dirty WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
-                OUTPUT_VARIABLE RESTOCK_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(RESTOCK_GIT_DESCRIBE)
-  target_compile_definitions(restock PRIVATE RESTOCK_VERSION="${RESTOCK_GIT_DESCRIBE}")
-endif()
+# The version benchmarks print beside their tables: git describe at every build (a header that
+# only changes when the version does, so nothing rebuilds needlessly).
+add_custom_target(restock_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/restock_version.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/version_header.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/restock_version.h)
+add_dependencies(restock restock_version)
+target_include_directories(restock PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
 
 # ---- benchmarks (print measured tables) ----
 add_executable(bench_world bench/bench_world.cpp)

@@ -6,17 +6,14 @@
 #include <thread>
 
 #include "core/common/expected.h"
+#include "restock_version.h"  // generated at build time (CMakeLists.txt)
 
 namespace restock {
 
 std::string MachineLine() {
   char host[256] = {0};
   gethostname(host, sizeof(host) - 1);
-#ifdef RESTOCK_VERSION
   const char* version = RESTOCK_VERSION;
-#else
-  const char* version = "unknown";
-#endif
   return "host " + std::string(host) + ", " + std::to_string(std::thread::hardware_concurrency()) +
          " hardware threads, restock " + version;
 }

@@ -7,7 +7,7 @@
 
 namespace restock {
 
-/// "host NAME, N hardware threads, restock VERSION" (VERSION from git describe when CMake configured, or
+/// "host NAME, N hardware threads, restock VERSION" (VERSION from git describe when the binary was built, or
 /// "unknown").
 std::string MachineLine();
 
