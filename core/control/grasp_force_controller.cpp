@@ -82,6 +82,7 @@ Status GraspForceController::Start(const GripperReading& reading) {
   if (!m.ok()) return m.error();
   observer_.Reset(m.value().load);
   integrator_n_ = 0;
+  static_n_ = m.value().static_n;
   return Status::Ok();
 }
 
@@ -89,6 +90,11 @@ Expected<GraspForceOutput> GraspForceController::Step(const GripperReading& read
   auto measured = Measure(reading);
   if (!measured.ok()) return measured.error();
   GraspForceOutput out = std::move(measured).value();
+  // The static part rises with the load at once but falls only at the release rate: a load that
+  // dips for a moment (the arm decelerating) comes back before the grip has gone.
+  if (config_.release_time_constant_s > 0)
+    out.static_n = std::max(out.static_n, static_n_ * std::exp(-period_s_ / config_.release_time_constant_s));
+  static_n_ = out.static_n;
   auto slip = observer_.Step(out.load);
   if (!slip.ok()) return slip.error();
   out.slip = slip.value();

@@ -47,6 +47,8 @@ struct GraspForceConfig {
   double constant_force_n = 0;     // the force of kConstant
   double max_cor_ratio = 100;      // COR clamped at this many patch radii (ref. [2]'s code: max_cor_tilde)
   double min_contact_force_n = 0.05;  // a pad pressing less reads as no contact (ours)
+  double release_time_constant_s = 0.5;  // f_ns falls no faster than this first-order decay (ours;
+                                         // 0: it follows the load down at once)
   SlipObserverConfig observer;
   DynamicForceGains dynamic;
 };
@@ -82,6 +84,7 @@ class GraspForceController {
   LimitSurface ls_;
   SlipObserver observer_;
   double integrator_n_ = 0;  // state of G(s)
+  double static_n_ = 0;      // the static part applied last period, for its release rate
 };
 
 }  // namespace restock

@@ -78,6 +78,23 @@ TEST(GraspForceControllerTest, ALoadStepRaisesTheDynamicPartWhichThenDecays) {
   EXPECT_LT(trace.back(), 0.1 * peak);
 }
 
+TEST(GraspForceControllerTest, TheStaticPartRisesAtOnceAndFallsAtTheReleaseRate) {
+  GraspForceConfig c;
+  c.law = GraspForceLaw::kStatic;
+  GraspForceController ctl(c, kPeriod);
+  const GripperReading heavy = Reading(20, 3.0, 0, 3.0, 0), light = Reading(20, 0.3, 0, 0.3, 0);
+  ASSERT_TRUE(ctl.Start(light).ok());
+  const double high = ctl.Step(heavy).value().static_n;
+  EXPECT_NEAR(high, 1.1 * 3.0 / c.pad.mu, 1e-6);  // up within one period
+  // Down: no faster than exp(-t / tau) towards the light load's 1.1 x 0.3 / mu.
+  const int n = static_cast<int>(std::round(c.release_time_constant_s / kPeriod));
+  double after = 0;
+  for (int k = 0; k < n; ++k) after = ctl.Step(light).value().static_n;
+  EXPECT_NEAR(after, high * std::exp(-n * kPeriod / c.release_time_constant_s), 1e-6);
+  for (int k = 0; k < 20 * n; ++k) after = ctl.Step(light).value().static_n;
+  EXPECT_NEAR(after, std::max(c.min_force_n, 1.1 * 0.3 / c.pad.mu), 1e-6);
+}
+
 TEST(GraspForceControllerTest, TheCommandNeverExceedsTheGrippersMaximum) {
   GraspForceConfig c;
   c.max_force_n = 12;
