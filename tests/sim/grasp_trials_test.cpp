@@ -15,6 +15,7 @@ constexpr double kSlipDegLimit = 2.0;   // the issue's target for slipping contr
 // it; docs/control.md); slipping control may add at most this much to that floor.
 constexpr double kSlipOverFloorMm = 1.0;
 constexpr uint64_t kSeed = 5;           // product E lies within reach for this placement
+constexpr double kRestingShare = 0.25;  // grip at rest on the tray / the lift's largest static part
 
 GraspTrialPlan PlanE(int pulses) {
   GraspTrialOptions o;
@@ -49,8 +50,8 @@ TEST(GraspTrialsTest, LiftingTheGraspForceRisesWithTheLoadAndThePeakComesFromThe
   EXPECT_FALSE(slipping.dropped);
   EXPECT_LE(slipping.slip_deg, kSlipDegLimit);
   EXPECT_LE(slipping.slip_mm, floor.slip_mm + kSlipOverFloorMm);
-  // Before the lift the grip is the 1 N floor; during it the static part follows the load up and
-  // the dynamic part adds a peak on top.
+  // Before the lift, the product resting on the tray, the grip is a small part of what the lift
+  // needs; during it the static part follows the load up and the dynamic part adds a peak on top.
   double settle_grip = 0, lift_static_max = 0, lift_dynamic_max = 0;
   for (const ExecutionSample& s : slipping.execution.log) {
     if (s.action == "settle") settle_grip = s.grip_command_n;
@@ -59,7 +60,7 @@ TEST(GraspTrialsTest, LiftingTheGraspForceRisesWithTheLoadAndThePeakComesFromThe
       lift_dynamic_max = std::max(lift_dynamic_max, s.dynamic_n);
     }
   }
-  EXPECT_LT(settle_grip, 2.0);
+  EXPECT_LT(settle_grip, kRestingShare * lift_static_max);
   EXPECT_GT(lift_static_max, slipping.static_min_n);
   EXPECT_GT(lift_dynamic_max, 0.5);
 }
