@@ -69,7 +69,11 @@ Image LineChart(const std::vector<Series>& series, const std::string& title, con
   if (!(x1 > x0)) x0 = 0, x1 = std::max(1.0, x1 + 1);
   if (!(y1 > y0)) y0 -= 1, y1 += 1;
   const double pad = 0.05 * (y1 - y0);
-  const Axes a{70, 50, width - 150, height - 50, x0, x1, y0 - pad, y1 + pad};
+  // The legend's column as wide as its longest name (6 px a character), the plot keeping half.
+  size_t longest = 0;
+  for (const auto& s : series) longest = std::max(longest, s.name.size());
+  const int legend = std::min(width / 2, 50 + 6 * static_cast<int>(longest));
+  const Axes a{70, 50, width - std::max(150, legend), height - 50, x0, x1, y0 - pad, y1 + pad};
   DrawText(img, a.left, 12, title, kInk, 2);
   DrawAxes(img, a, x_label, y_label, true);
   for (const auto& m : marks) {
