@@ -83,6 +83,7 @@ Expected<ReactiveTrialPlan> PlanReactiveTrial(const ReactiveTrialOptions& option
   });
   ReactiveTrialPlan trial;
   trial.options = options;
+  trial.stock_y_m = draw.stock_y;
   trial.gap_m = draw.gap;
   trial.slant_deg = draw.slant_deg;
   trial.side = draw.side;
@@ -108,8 +109,7 @@ Expected<ReactiveTrialPlan> PlanReactiveTrial(const ReactiveTrialOptions& option
 }
 
 ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reactive) {
-  const Draw draw = DrawOffsets(trial.options);
-  MujocoBackend backend(SettledWorld(trial.options, draw.stock_y), nullptr);
+  MujocoBackend backend(SettledWorld(trial.options, trial.stock_y_m), nullptr);
   World& w = backend.mutable_world();
   const mjModel* m = w.model();
   const SerialChain chain = ArmChain(w).value();

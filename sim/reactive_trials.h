@@ -28,6 +28,7 @@ struct ReactiveTrialPlan {
   TaskPlan plan;
   TimedTaskPlan timed;
   Vec3 place_point_B = Vec3::Zero();
+  double stock_y_m = 0;       // where the unmapped stock stands on the board
   double gap_m = 0, slant_deg = 0;
   int side = 1;  // +1: the stock is on the target's +y side
 };

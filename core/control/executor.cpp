@@ -219,7 +219,10 @@ bool Execution::Hold(const VecX& q_hold, int phase, const char* action, double s
 bool Execution::CloseOnProduct(const VecX& q_hold, int phase) {
   auto g = backend_.ReadGripper();
   if (!g.ok()) return Stop(ExecutionStop::kLinkLost, g.error().message);
-  grasp_ = std::make_unique<GraspForceController>(config_.grasp, period_);
+  // The controller never asks for more than this gripper can squeeze.
+  GraspForceConfig grasp = config_.grasp;
+  grasp.max_force_n = std::min(grasp.max_force_n, backend_.Info().gripper_max_force_n);
+  grasp_ = std::make_unique<GraspForceController>(grasp, period_);
   gripper_ = Gripper::kClosing;
   closing_target_m_ = g.value().opening_m;
   const int max_cycles = static_cast<int>(std::ceil(closing_target_m_ / (config_.close_speed_m_s * period_))) + 25;
