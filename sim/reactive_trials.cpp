@@ -16,6 +16,7 @@ namespace {
 constexpr double kSettleS = 0.5;               // products at rest before anything moves (ours)
 constexpr double kProductSettleS = 1.0;        // after the run, before the placement is judged (ours)
 constexpr int kPlaceBoard = 1;
+constexpr double kJudgeOpeningStepM = 5e-4;    // the judge's fingers re-posed when the real ones move more
 constexpr uint64_t kOffsetStream = 0x7eac7eacULL;  // the trial's offsets, apart from IK and STOMP
 
 // The scenario with the unmapped stock moved to `stock_y`.
@@ -121,17 +122,22 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
     if (p.role == "shelf") stock_bodies.push_back(p.body);
   }
   const int base = w.ids().base_body;
-  // The judge's distance world: the robot, the stock and the shelf's walls and boards but the one
-  // the product is placed on, all at their true poses.
-  CollisionWorld judge(chain, RobotGeometryFromModel(m, w.data(), chain, ArmJoints(w)).value());
-  for (const CollisionShape& f : StaticFixtures(w).value())
-    if (f.name.rfind("shelf", 0) == 0 && f.name != "shelf_board_" + std::to_string(kPlaceBoard)) judge.AddFixture(f);
-  AddTrueProductBoxes(judge, w, [](const ProductTruth& t) { return t.role == "shelf"; });
+  // The judge's distance world: the robot with its fingers as they are now, the stock and the
+  // shelf's walls and boards but the one the product is placed on, all at their true poses.
+  auto make_judge = [&]() {
+    CollisionWorld j(chain, RobotGeometryFromModel(m, w.data(), chain, ArmJoints(w)).value());
+    for (const CollisionShape& f : StaticFixtures(w).value())
+      if (f.name.rfind("shelf", 0) == 0 && f.name != "shelf_board_" + std::to_string(kPlaceBoard)) j.AddFixture(f);
+    AddTrueProductBoxes(j, w, [](const ProductTruth& t) { return t.role == "shelf"; });
+    return j;
+  };
+  CollisionWorld judge = make_judge();
   const int tcp_frame = chain.FrameIndex("tcp").value();
 
   ReactiveTrialResult r;
   r.min_distance_m = HUGE_VAL;
-  bool attached = false;
+  int judged_phase = -1;
+  double judged_opening = 0;
   auto hook = [&](const ExecutionSample& s) {
     const mjData* d = w.data();
     // Contacts of the robot, or of the held product with the stock, above the threshold.
@@ -164,20 +170,22 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
     }
     // The true distance in the shelf: the release carrying the product as it sits in the hand now.
     if (s.phase < 3) return;
-    if (s.phase == 3 && !attached) {
-      const ProductSpec& spec = SpecOf(target, w.scenario().catalogs);
-      CollisionShape held;
-      held.type = CollisionShape::Type::kBox;
-      held.size = spec.bounds.sizes();
-      held.X_FS = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, product) *
-                  Eigen::Translation3d(spec.bounds.center());
-      held.name = "held product";
-      judge.Attach(held, tcp_frame);
-      attached = true;
-    }
-    if (s.phase == 4 && attached) {
-      judge.Detach();
-      attached = false;
+    // The judge's fingers follow the real ones (closed on the product through the place, opened
+    // before the retreat); the product rides in the hand as it sits now while it is carried.
+    if (s.phase != judged_phase || std::fabs(s.opening_m - judged_opening) > kJudgeOpeningStepM) {
+      judge = make_judge();
+      judged_phase = s.phase;
+      judged_opening = s.opening_m;
+      if (s.phase == 3) {
+        const ProductSpec& spec = SpecOf(target, w.scenario().catalogs);
+        CollisionShape held;
+        held.type = CollisionShape::Type::kBox;
+        held.size = spec.bounds.sizes();
+        held.X_FS = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, product) *
+                    Eigen::Translation3d(spec.bounds.center());
+        held.name = "held product";
+        judge.Attach(held, tcp_frame);
+      }
     }
     const double dist = judge.Clearance(s.q_measured).clearance_m;
     r.min_distance_m = std::min(r.min_distance_m, dist);

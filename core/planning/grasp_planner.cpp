@@ -18,12 +18,13 @@ std::vector<GraspCandidate> BoxCandidates(const ProductSpec& p, const Pose& X_BO
   const double z = GraspHeight(p, c);
   struct Face {
     Vec3 point_O, normal_O;
-    double across;
+    double across, depth;  // extents along the closing axis and along the approach
   };
-  const std::vector<Face> faces = {{Vec3(hi.x(), centre.y(), z), Vec3::UnitX(), hi.y() - lo.y()},
-                                   {Vec3(lo.x(), centre.y(), z), -Vec3::UnitX(), hi.y() - lo.y()},
-                                   {Vec3(centre.x(), hi.y(), z), Vec3::UnitY(), hi.x() - lo.x()},
-                                   {Vec3(centre.x(), lo.y(), z), -Vec3::UnitY(), hi.x() - lo.x()}};
+  const double dx = hi.x() - lo.x(), dy = hi.y() - lo.y();
+  const std::vector<Face> faces = {{Vec3(hi.x(), centre.y(), z), Vec3::UnitX(), dy, dx},
+                                   {Vec3(lo.x(), centre.y(), z), -Vec3::UnitX(), dy, dx},
+                                   {Vec3(centre.x(), hi.y(), z), Vec3::UnitY(), dx, dy},
+                                   {Vec3(centre.x(), lo.y(), z), -Vec3::UnitY(), dx, dy}};
   const Vec3 centroid_B = X_BO * centre;
   std::vector<std::pair<double, GraspCandidate>> ranked;
   for (const auto& f : faces) {
@@ -31,6 +32,9 @@ std::vector<GraspCandidate> BoxCandidates(const ProductSpec& p, const Pose& X_BO
     GraspCandidate g;
     // Approach along the horizontal projection of (centroid - grasp point): into the face.
     g.X_BG = ApproachFrame(p_B, centroid_B - p_B);
+    // The TCP goes in past the face so that the pads press the side faces, not their edge.
+    g.depth_m = std::min(c.grasp_depth_m, 0.5 * f.depth);
+    g.X_BG.translation() += g.depth_m * g.X_BG.linear().col(0);
     g.across_m = f.across;
     g.rule = "box face";
     // The paper's order: closest to the robot base, then highest above the support plane.
@@ -58,8 +62,11 @@ std::vector<GraspCandidate> AxisymmetricCandidates(const ProductSpec& p, const P
   for (double deg : order) {
     const Vec3 approach = Eigen::AngleAxisd(deg * M_PI / 180, Vec3::UnitZ()) * frontal;
     GraspCandidate g;
-    // The near one of the two grasp points on the line of approach through the axis (Figure 15).
-    g.X_BG = ApproachFrame(axis_B - radius * approach, approach);
+    // The near one of the two grasp points on the line of approach through the axis (Figure 15);
+    // the TCP goes in to the axis, so the pads close on a diameter and the squeeze cannot push
+    // the product out.
+    g.X_BG = ApproachFrame(axis_B, approach);
+    g.depth_m = radius;
     g.across_m = 2 * radius;
     g.rule = "axisymmetric, inclination " + std::to_string(static_cast<int>(deg)) + " deg";
     out.push_back(g);
@@ -85,6 +92,9 @@ Expected<std::vector<GraspCandidate>> GraspCandidates(const ProductSpec& p, cons
                                                       const GraspPlannerConfig& c) {
   if (!X_BO.matrix().allFinite())
     return MakeError(ErrorCode::kInvalidArgument, "grasp planner: the pose of '" + p.label + "' is not finite");
+  if (!(c.grasp_depth_m >= 0) || !std::isfinite(c.grasp_depth_m))
+    return MakeError(ErrorCode::kInvalidArgument, "grasp planner: grasp_depth_m = " + std::to_string(c.grasp_depth_m) +
+                                                      " must be finite and not negative");
   std::vector<GraspCandidate> all;
   switch (p.symmetry) {
     case Symmetry::kBox: all = BoxCandidates(p, X_BO, c); break;

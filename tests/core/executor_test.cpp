@@ -252,7 +252,9 @@ TEST(ExecutorTest, TheReactiveLayerBendsThePlanWithinTheLimitsAndReturns) {
       const VecX step = (s.q_command - r.log[k - 1].q_command).cwiseAbs();
       for (int j = 0; j < 3; ++j) EXPECT_LE(step[j], c.speed_fraction * 2.0 * kPeriod + 1e-12);
     }
-    if (static_cast<int>(k) >= 20 && static_cast<int>(k) < 40) EXPECT_TRUE(s.trigger[1]);
+    if (static_cast<int>(k) >= 20 && static_cast<int>(k) < 40) {
+      EXPECT_TRUE(s.trigger[1]);
+    }
   }
   EXPECT_GT(max_dev, 1e-3);                                    // the plan was bent
   EXPECT_LT((r.log.back().q_command - r.log.back().q_planned).norm(), 1e-4);  // and rejoined
