@@ -21,9 +21,10 @@ struct GraspPlannerConfig {
   double clearance_m = 0.003;        // the product must be this much narrower than the opening (ours: 1.5 mm a side)
   double pad_half_height_m = 0.0125; // half the 25 mm pad: the grasp point stays this far inside the product
   double top_margin_m = 0.01;        // grasp points this far below the product's top (ours)
-  double grasp_depth_m = 0.02;       // boxes: G this far inside the face, at most half the product's
-                                     // depth (ours: the pads' 11 mm contact patch at 40 N stays
-                                     // 9 mm clear of the edge); axisymmetric products: on the axis
+  double grasp_depth_m = 0.045;      // boxes: G this far inside the face, at most half the product's
+                                     // depth (ours: as deep as the 55 mm fingers reach with the palm
+                                     // 10 mm off the face, so the weight's lever about the pads is
+                                     // short); axisymmetric products: on the axis
   double near_base_m = 0.45;         // axisymmetric products closer than this (horizontally) get inclined grasps first (ours)
   std::vector<double> inclinations_deg = {0, 15, -15, 30, -30, 45, -45, 60, -60};  // ours
 };

@@ -15,7 +15,8 @@ ProductSpec Spec(int set, const std::string& label) {
 constexpr double kTol = 1e-6;
 
 // E is 90 x 45 x 190 mm: only its two 45 mm ends fit the gripper; the one nearer the base wins,
-// and the TCP goes the grasp depth (20 mm) in past it, so the pads press the side faces.
+// and the TCP goes in past it to the middle (the 45 mm grasp depth is half of E's 90 mm), so the
+// pads press the side faces.
 TEST(GraspPlannerTest, BoxIsTakenAtTheNearestFaceThatFitsApproachingInwards) {
   const ProductSpec e = Spec(2, "E");
   const Pose X_BO = PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0);
@@ -23,15 +24,15 @@ TEST(GraspPlannerTest, BoxIsTakenAtTheNearestFaceThatFitsApproachingInwards) {
   ASSERT_TRUE(c.ok());
   ASSERT_EQ(c.value().size(), 2u);  // the 90 mm sides are dropped
   const Pose& first = c.value()[0].X_BG;
-  EXPECT_NEAR(first.translation().x(), 0.5 - 0.045 + 0.02, kTol);  // the -x end, nearer the base
-  EXPECT_NEAR(c.value()[0].depth_m, 0.02, kTol);
+  EXPECT_NEAR(first.translation().x(), 0.5 - 0.045 + 0.045, kTol);  // the -x end, nearer the base
+  EXPECT_NEAR(c.value()[0].depth_m, 0.045, kTol);
   EXPECT_NEAR(first.translation().y(), 0.0, kTol);
   EXPECT_NEAR(first.translation().z(), -0.15 + 0.19 - 0.01 - 0.0125, kTol);  // high, pad inside
   EXPECT_LT((first.linear().col(0) - Vec3::UnitX()).norm(), kTol);  // approach into the product
   EXPECT_LT((first.linear().col(2) - Vec3::UnitZ()).norm(), kTol);
   EXPECT_NEAR(first.linear().determinant(), 1.0, kTol);
   EXPECT_NEAR(c.value()[0].across_m, 0.045, kTol);
-  EXPECT_NEAR(c.value()[1].X_BG.translation().x(), 0.5 + 0.045 - 0.02, kTol);
+  EXPECT_NEAR(c.value()[1].X_BG.translation().x(), 0.5 + 0.045 - 0.045, kTol);
   EXPECT_LT((c.value()[1].X_BG.linear().col(0) + Vec3::UnitX()).norm(), kTol);
 }
 
@@ -42,18 +43,22 @@ TEST(GraspPlannerTest, TurnedBoxIsApproachedAcrossItsNarrowSide) {
   ASSERT_EQ(c.value().size(), 2u);
   for (const auto& g : c.value()) EXPECT_NEAR(std::fabs(g.X_BG.linear().col(0).y()), 1.0, kTol);
   // The nearer end is the one at y = 0.2 - 0.045.
-  EXPECT_NEAR(c.value()[0].X_BG.translation().y(), 0.2 - 0.045 + 0.02, kTol);
+  EXPECT_NEAR(c.value()[0].X_BG.translation().y(), 0.2 - 0.045 + 0.045, kTol);
 }
 
 TEST(GraspPlannerTest, GraspDepthIsHalfTheProductAtMostAndChecked) {
   const ProductSpec e = Spec(2, "E");
   const Pose X_BO = PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0);
-  GraspPlannerConfig deep;
+  GraspPlannerConfig deep, shallow;
   deep.grasp_depth_m = 0.2;  // deeper than the product: the TCP stops at its middle
   const auto c = GraspCandidates(e, X_BO, deep);
   ASSERT_TRUE(c.ok());
   EXPECT_NEAR(c.value()[0].depth_m, 0.045, kTol);
   EXPECT_NEAR(c.value()[0].X_BG.translation().x(), 0.5, kTol);
+  shallow.grasp_depth_m = 0.02;  // shallower than half: taken as asked
+  const auto s = GraspCandidates(e, X_BO, shallow);
+  ASSERT_TRUE(s.ok());
+  EXPECT_NEAR(s.value()[0].X_BG.translation().x(), 0.5 - 0.045 + 0.02, kTol);
   GraspPlannerConfig bad;
   bad.grasp_depth_m = -0.01;
   const auto refused = GraspCandidates(e, X_BO, bad);
@@ -93,9 +98,9 @@ TEST(GraspPlannerTest, FixedFrameTooWideAndFeasibilityFilter) {
   // The first candidate unreachable: the second is returned.
   const ProductSpec e = Spec(2, "E");
   const Pose X_E = PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0);
-  const auto second = PlanGrasp(e, X_E, [](const Pose& X) { return X.translation().x() > 0.5; });
+  const auto second = PlanGrasp(e, X_E, [](const Pose& X) { return X.linear().col(0).x() < 0; });
   ASSERT_TRUE(second.ok());
-  EXPECT_NEAR(second.value().X_BG.translation().x(), 0.545 - 0.02, kTol);
+  EXPECT_LT((second.value().X_BG.linear().col(0) + Vec3::UnitX()).norm(), kTol);  // from the far end
   Pose nan = X_E;
   nan.translation().x() = std::nan("");
   EXPECT_FALSE(GraspCandidates(e, nan).ok());
