@@ -48,6 +48,7 @@ struct Run {
   bool holdable = true;
   GraspTrialResult result;
   double static_min_n = 0;  // the trial's, from the constant_max run
+  double static_need_n = 0; // the weight's mean need through that run's carry and hold
   double floor_slip_mm = 0; // constant_max's slip on the trial: the simulator's creep floor
 };
 
@@ -57,6 +58,7 @@ nlohmann::json RunJson(const Run& r) {
           {"dropped", g.dropped}, {"stop", ToString(g.execution.stop)}, {"slip_mm", g.slip_mm},
           {"slip_deg", g.slip_deg}, {"carry_slip_mm", g.carry_slip_mm}, {"carry_slip_deg", g.carry_slip_deg},
           {"grip_mean_n", g.grip_mean_n}, {"grip_peak_n", g.grip_peak_n}, {"static_min_n", r.static_min_n},
+          {"static_need_mean_n", r.static_need_n},
           {"slip_over_floor_mm", std::max(0.0, g.slip_mm - r.floor_slip_mm)},
           {"weight_n", g.weight_n}};
 }
@@ -148,6 +150,7 @@ void RunGraspBench(GraspBenchOptions opt) {
         r.holdable = max_run.result.execution.stop == ExecutionStop::kCompleted && !max_run.result.dropped &&
                      max_run.result.slip_deg < kFirmTurnDeg;
         r.static_min_n = max_run.result.static_min_n;
+        r.static_need_n = max_run.result.static_need_mean_n;
         r.floor_slip_mm = max_run.result.slip_mm;
         if (log.is_open()) log << RunJson(r).dump() << std::endl;
       }
@@ -174,10 +177,10 @@ void RunGraspBench(GraspBenchOptions opt) {
   std::cout << "\n" << trials << " trials (" << holdable << " holdable: 40 N carried the product through, turning it "
             << "less than " << kFirmTurnDeg << " deg; the rest are beyond any grasp force and left out of the table)\n\n";
   std::cout << "| controller | drop rate | drops, all trials | slip median [mm] | slip max [mm] | over floor max [mm] | "
-               "slip median [deg] | slip max [deg] | grip mean [N] | grip peak [N] | grip / static minimum |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "slip median [deg] | slip max [deg] | grip mean [N] | grip peak [N] | grip / static minimum (hold) | grip / weight's need (carry, hold) |\n"
+               "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* name : kControllers) {
-    std::vector<double> mm, deg, ratio, over;
+    std::vector<double> mm, deg, ratio, need_ratio, over;
     double grip_sum = 0, grip_peak = 0;
     int n = 0, drops = 0, drops_all = 0;
     for (const Run& r : runs) {
@@ -192,18 +195,21 @@ void RunGraspBench(GraspBenchOptions opt) {
       grip_sum += r.result.grip_mean_n;
       grip_peak = std::max(grip_peak, r.result.grip_peak_n);
       if (r.static_min_n > 0) ratio.push_back(r.result.grip_mean_n / r.static_min_n);
+      if (r.static_need_n > 0) need_ratio.push_back(r.result.grip_mean_n / r.static_need_n);
     }
-    const Summary m = Summarize(mm), d = Summarize(deg), q = Summarize(ratio), f = Summarize(over);
+    const Summary m = Summarize(mm), d = Summarize(deg), q = Summarize(ratio), f = Summarize(over),
+                  nq = Summarize(need_ratio);
     const double rate = n ? double(drops) / n : 0, grip_mean = n ? grip_sum / n : 0;
     std::cout << std::fixed << "| " << name << " | " << std::setprecision(1) << 100 * rate << "% | " << drops_all << "/"
               << trials << " | " << std::setprecision(2) << m.median << " | " << m.max << " | " << f.max << " | " << d.median << " | "
               << d.max << " | " << std::setprecision(1) << grip_mean << " | " << grip_peak << " | "
-              << std::setprecision(2) << q.mean << " |\n";
+              << std::setprecision(2) << q.mean << " | " << nq.mean << " |\n";
     out["controllers"][name] = {{"drop_rate", rate}, {"drops_all_trials", drops_all}, {"trials", n},
                                 {"slip_mm_median", m.median}, {"slip_mm_max", m.max}, {"slip_over_floor_mm_max", f.max},
                                 {"slip_deg_median", d.median},
                                 {"slip_deg_max", d.max}, {"grip_mean_n", grip_mean}, {"grip_peak_n", grip_peak},
-                                {"grip_over_static_min_mean", q.mean}, {"grip_over_static_min_max", q.max}};
+                                {"grip_over_static_min_mean", q.mean}, {"grip_over_static_min_max", q.max},
+                                {"grip_over_static_need_mean", nq.mean}};
   }
   std::cout << "\n" << runs.size() << " runs in " << std::setprecision(0) << total_s << " s\n";
 

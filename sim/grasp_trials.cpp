@@ -158,7 +158,7 @@ GraspTrialResult RunGraspTrial(const GraspTrialPlan& trial, const GraspForceConf
   ec.grasp = config;
   bool lifted = false;
   Pose X_TO_0 = Pose::Identity();
-  double hold_start = -1, grip_sum = 0;
+  double hold_start = -1, grip_sum = 0, need_sum = 0;
   int grip_n = 0;
   const double period = backend.Info().command_period_s;
   auto hook = [&](const ExecutionSample& s) {
@@ -181,6 +181,7 @@ GraspTrialResult RunGraspTrial(const GraspTrialPlan& trial, const GraspForceConf
       }
       const double grip = 0.5 * (s.normal_n[0] + s.normal_n[1]);
       grip_sum += grip;
+      need_sum += StaticMinimum(w, body, mass, trial.product_mu);  // the weight's need in this pose
       ++grip_n;
       r.grip_peak_n = std::max(r.grip_peak_n, grip);
     }
@@ -207,6 +208,7 @@ GraspTrialResult RunGraspTrial(const GraspTrialPlan& trial, const GraspForceConf
   };
   r.execution = ExecuteTaskPlan(backend, chain, trial.plan, trial.timed, ec, hook);
   r.grip_mean_n = grip_n ? grip_sum / grip_n : 0;
+  r.static_need_mean_n = grip_n ? need_sum / grip_n : 0;
   r.dropped = r.execution.stop == ExecutionStop::kGraspLost || r.slip_mm > kDroppedSlip_m * 1000;
   return r;
 }

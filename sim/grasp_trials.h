@@ -53,7 +53,10 @@ struct GraspTrialResult {
   double slip_mm = 0, slip_deg = 0;
   double carry_slip_mm = 0, carry_slip_deg = 0;  // the same up to the end of the carry
   double grip_mean_n = 0, grip_peak_n = 0;   // measured pad normal force while carrying and holding
-  double static_min_n = 0;                   // PadHoldingForce of the held product at rest
+  double static_min_n = 0;                   // PadHoldingForce of the held product at rest in the hold
+  double static_need_mean_n = 0;             // the same for the weight in each cycle's pose, averaged
+                                             // over the cycles grip_mean_n averages (the carry tilts
+                                             // the product: its weight's lever changes)
   double weight_n = 0;
   std::vector<double> slip_trace_mm, slip_trace_deg;  // per logged cycle (0 before the lift)
 };
