@@ -17,6 +17,7 @@
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
 #include "core/viz/charts.h"
+#include "core/viz/execution_plots.h"
 #include "sim/grasp_trials.h"
 #include "sim/world.h"
 
@@ -61,22 +62,6 @@ nlohmann::json RunJson(const Run& r) {
           {"static_need_mean_n", r.static_need_n},
           {"slip_over_floor_mm", std::max(0.0, g.slip_mm - r.floor_slip_mm)},
           {"weight_n", g.weight_n}};
-}
-
-// Grasp force, tangential force and torsional moment of a run over time (Figures 20 and 21).
-Image ForcePlot(const GraspTrialResult& r, const std::string& title, int first_phase, int last_phase) {
-  Series grip{"grasp force command [N]", {}, {}, {30, 90, 220}}, fn{"normal force, mean of pads [N]", {}, {}, {20, 160, 80}};
-  Series ft{"tangential force, larger pad [N]", {}, {}, {220, 50, 40}},
-      tau{"torsional moment, larger pad [N cm]", {}, {}, {230, 170, 20}};
-  for (const ExecutionSample& s : r.execution.log) {
-    if (s.phase < first_phase || s.phase > last_phase) continue;
-    for (Series* x : {&grip, &fn, &ft, &tau}) x->x.push_back(s.t_s);
-    grip.y.push_back(s.grip_command_n);
-    fn.y.push_back(0.5 * (s.normal_n[0] + s.normal_n[1]));
-    ft.y.push_back(std::max(s.tangential_n[0], s.tangential_n[1]));
-    tau.y.push_back(100 * std::max(std::fabs(s.torsion_nm[0]), std::fabs(s.torsion_nm[1])));
-  }
-  return LineChart({grip, fn, ft, tau}, title, "time [s]", "force [N], moment [N cm]");
 }
 
 // Slip of every controller on the same trial, over time.
@@ -219,9 +204,9 @@ void RunGraspBench(GraspBenchOptions opt) {
     for (size_t i = 0; i + kControllerCount <= runs.size(); i += kControllerCount) {
       if (!runs[i].holdable) continue;
       const std::string tag = runs[i].product + ", seed " + std::to_string(runs[i].seed);
-      Check(WritePng(ForcePlot(runs[i].result, "slipping control, lift and carry (Figure 21): " + tag, 2, 2),
+      Check(WritePng(GraspForcePlot(runs[i].result.execution, "slipping control, lift and carry (Figure 21): " + tag, 2, 2),
                      opt.out + "/lift_forces.png"));
-      Check(WritePng(ForcePlot(runs[i].result, "slipping control under force/torque pulses (Figure 20): " + tag, 3, 3),
+      Check(WritePng(GraspForcePlot(runs[i].result.execution, "slipping control under force/torque pulses (Figure 20): " + tag, 3, 3),
                      opt.out + "/disturbance_forces.png"));
       std::vector<const Run*> same;
       for (int k = 0; k < kControllerCount; ++k) same.push_back(&runs[i + k]);

@@ -232,7 +232,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
   }
   std::cout << "# restock bench planning: " << opt.trials << " trials x " << kScenarioCount << " scenarios, seeds from "
             << opt.seed << " of " << opt.scenario << ", OMPL time limit "
-            << opt.ompl_time_s << " s\n";
+            << opt.ompl_time_s << " s\n# " << MachineLine() << "; planners run one at a time on one thread\n";
   GlContext gl;
   std::vector<Run> runs;
   int skipped = 0;
@@ -286,6 +286,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
 
   // The table: per planner over every problem, then success per scenario.
   nlohmann::json out;
+  out["machine"] = MachineLine();
   out["trials"] = t;
   out["seeds_skipped"] = skipped;
   out["last_seed"] = seed - 1;

@@ -13,6 +13,7 @@
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
 #include "core/viz/charts.h"
+#include "core/viz/execution_plots.h"
 #include "sim/reactive_trials.h"
 #include "sim/world.h"
 
@@ -40,50 +41,6 @@ nlohmann::json RunJson(const Run& r) {
           {"stop", ToString(g.execution.stop)}, {"collided", g.collided}, {"first_contact", g.first_contact},
           {"peak_contact_n", g.peak_contact_n}, {"min_distance_mm", g.min_distance_m * 1000},
           {"placement_error_mm", g.placement_error_m * 1000}};
-}
-
-// Figure 22b: the four distances through the place and the retreat, with both thresholds.
-Image DistancePlot(const ExecutionResult& e, const ReactiveMotionConfig& c) {
-  const std::array<Rgb, 4> colours = {Rgb{30, 90, 220}, Rgb{20, 160, 80}, Rgb{220, 50, 40}, Rgb{150, 90, 200}};
-  std::vector<Series> series;
-  for (int i = 0; i < 4; ++i) {
-    Series s{"d" + std::to_string(i + 1) + " [mm]", {}, {}, colours[i]};
-    Series lo{"d_m" + std::to_string(i + 1), {}, {}, colours[i]}, hi{"d_M" + std::to_string(i + 1), {}, {}, colours[i]};
-    for (const ExecutionSample& x : e.log) {
-      if (x.phase < 3) continue;
-      s.x.push_back(x.t_s);
-      s.y.push_back(1000 * x.proximity_m[i]);
-    }
-    lo.x = hi.x = {s.x.empty() ? 0 : s.x.front(), s.x.empty() ? 1 : s.x.back()};
-    lo.y = {1000 * c.triggers[i].on_m, 1000 * c.triggers[i].on_m};
-    hi.y = {1000 * c.triggers[i].off_m, 1000 * c.triggers[i].off_m};
-    series.push_back(s);
-    series.push_back(lo);
-    series.push_back(hi);
-  }
-  return LineChart(series, "proximity distances through the place and retreat, with d_m and d_M (Figure 22b)",
-                   "time [s]", "distance [mm]");
-}
-
-// Figure 23: planned and actual S, L, E through the place.
-Image JointPlot(const ExecutionResult& e) {
-  const char* names[3] = {"S", "L", "E"};
-  const std::array<Rgb, 3> colours = {Rgb{30, 90, 220}, Rgb{20, 160, 80}, Rgb{220, 50, 40}};
-  std::vector<Series> series;
-  for (int j = 0; j < 3; ++j) {
-    Series planned{std::string(names[j]) + " planned", {}, {}, Rgb{150, 150, 150}};
-    Series actual{std::string(names[j]) + " actual", {}, {}, colours[j]};
-    for (const ExecutionSample& x : e.log) {
-      if (x.phase < 3) continue;
-      planned.x.push_back(x.t_s);
-      planned.y.push_back(x.q_planned[j]);
-      actual.x.push_back(x.t_s);
-      actual.y.push_back(x.q_measured[j]);
-    }
-    series.push_back(planned);
-    series.push_back(actual);
-  }
-  return LineChart(series, "planned and actual joints S, L, E through the place (Figure 23)", "time [s]", "q [rad]");
 }
 
 void RunReactiveBench(ReactiveBenchOptions opt) {
@@ -158,8 +115,8 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
     for (const Run& r : runs) {
       if (!r.reactive) continue;
       const ReactiveMotionConfig config;
-      for (const auto& [image, name] : {std::pair{DistancePlot(r.result.execution, config), "distances.png"},
-                                        std::pair{JointPlot(r.result.execution), "joints.png"}}) {
+      for (const auto& [image, name] : {std::pair{ProximityPlot(r.result.execution, config, 3), "distances.png"},
+                                        std::pair{TrackingPlot(r.result.execution, 3), "joints.png"}}) {
         const Status st = WritePng(image, opt.out + "/" + name);
         if (!st.ok()) throw RestockError(st.error());
       }

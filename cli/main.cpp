@@ -11,6 +11,7 @@ int main(int argc, char** argv) {
   restock::AddAssetsVerb(app);
   restock::AddRecognizeVerb(app);
   restock::AddPlanVerb(app);
+  restock::AddRunVerb(app);
   restock::AddBenchVerb(app);
   try {
     app.parse(argc, argv);

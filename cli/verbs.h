@@ -9,6 +9,7 @@ void AddRenderVerb(CLI::App& app);
 void AddAssetsVerb(CLI::App& app);
 void AddRecognizeVerb(CLI::App& app);
 void AddPlanVerb(CLI::App& app);
+void AddRunVerb(CLI::App& app);
 void AddBenchVerb(CLI::App& app);
 
 // The benchmarks under `restock bench`.

@@ -1,13 +1,14 @@
 #!/usr/bin/env bash
 # One entry point for a fresh Debian 12 machine: install what is missing, build, then run a job.
-#   scripts/setup.sh render [restock render options]   -> the main job on the default scenario
+#   scripts/setup.sh run [restock run options]         -> the main job: the task on the default scenario
+#   scripts/setup.sh render [restock render options]   -> what the sensors see on the default scenario
 #   scripts/setup.sh test                              -> the whole test suite (ctest)
 #   scripts/setup.sh build                             -> set-up and build only
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${RESTOCK_BUILD_DIR:-$repo/build}"
-job="${1:-render}"
+job="${1:-run}"
 shift || true
 
 # Debian packages the project builds and runs against (nothing else is ever downloaded).
@@ -42,6 +43,11 @@ configure_and_build
 
 case "$job" in
   build) ;;
+  run)
+    out="$repo/out/run"
+    "$build/restock" run --out "$out" "$@"
+    echo "setup: result.json and pictures written to $out"
+    ;;
   render)
     out="$repo/out/default"
     "$build/restock" render --out "$out" "$@"
@@ -51,5 +57,5 @@ case "$job" in
     cd "$build"
     ctest --output-on-failure -j "$(nproc)" "$@"
     ;;
-  *) echo "setup: unknown job '$job' (render | test | build)" >&2; exit 2 ;;
+  *) echo "setup: unknown job '$job' (run | render | test | build)" >&2; exit 2 ;;
 esac

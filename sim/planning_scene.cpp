@@ -134,7 +134,7 @@ void ShowArmAt(World& world, const VecX& q) {
   mj_forward(world.model(), world.data());
 }
 
-Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board) {
+Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board, const std::vector<ShelfGap>& also_taken) {
   const FixtureLayout& L = world.layout();
   if (board < 0 || board >= static_cast<int>(L.shelf_board_z.size()))
     return MakeError(ErrorCode::kInvalidArgument, "shelf board " + std::to_string(board) + " does not exist (0.." +
@@ -151,6 +151,7 @@ Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board) {
     }
     taken.push_back({lo, hi});
   }
+  taken.insert(taken.end(), also_taken.begin(), also_taken.end());
   std::sort(taken.begin(), taken.end(), [](const ShelfGap& a, const ShelfGap& b) { return a.y_min < b.y_min; });
   std::vector<ShelfGap> gaps;
   double from = -L.shelf_width / 2;
@@ -163,8 +164,8 @@ Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board) {
 }
 
 Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, std::optional<double> y,
-                               double depth_m) {
-  auto gaps = FreeShelfGaps(world, board);
+                               double depth_m, const std::vector<ShelfGap>& also_taken) {
+  auto gaps = FreeShelfGaps(world, board, also_taken);
   if (!gaps.ok()) return gaps.error();
   const FixtureLayout& L = world.layout();
   if (!(depth_m >= radius_m && depth_m <= L.shelf_depth - radius_m))

@@ -73,13 +73,15 @@ struct ShelfGap {
 };
 
 /// The free stretches of board `board`, from the stocked products' footprints (their bounding
-/// boxes as placed) and the board's ends. Errors: no such board.
-Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board);
+/// boxes as placed), `also_taken` (products placed since) and the board's ends. Errors: no such
+/// board.
+Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board,
+                                              const std::vector<ShelfGap>& also_taken = {});
 
 /// Where a product of footprint radius `radius_m` goes on board `board`, `depth_m` behind the
 /// front: at `y` when given (an error if it overlaps a stocked product or a side, naming it), else
 /// in the middle of the widest gap (an error when none is wide enough).
 Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, std::optional<double> y,
-                               double depth_m = 0.15);
+                               double depth_m = 0.15, const std::vector<ShelfGap>& also_taken = {});
 
 }  // namespace restock

@@ -6,6 +6,7 @@
 #include <random>
 
 #include "sim/chain_from_mjcf.h"
+#include "sim/contact_monitor.h"
 #include "sim/ground_truth.h"
 #include "sim/mujoco_backend.h"
 #include "sim/planning_scene.h"
@@ -55,13 +56,6 @@ const ProductPlacement& UnmappedPlacement(const World& w) {
   for (const auto& p : w.scenario().shelf)
     if (p.unmapped) return p;
   ThrowInvalid("reactive trial: no unmapped stock");
-}
-
-// True if `body` belongs to the robot (a descendant of base_link).
-bool IsRobotBody(const mjModel* m, int body, int base) {
-  for (int b = body; b > 0; b = m->body_parentid[b])
-    if (b == base) return true;
-  return false;
 }
 
 }  // namespace
@@ -116,12 +110,11 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
   const SerialChain chain = ArmChain(w).value();
   const ProductPlacement& target = w.scenario().tray.front();
   int product = -1;
-  std::vector<int> stock_bodies;
-  for (const auto& p : w.ids().products) {
+  for (const auto& p : w.ids().products)
     if (p.instance == target.instance) product = p.body;
-    if (p.role == "shelf") stock_bodies.push_back(p.body);
-  }
-  const int base = w.ids().base_body;
+  PressRules press_rules;
+  press_rules.fixture_prefixes = {"shelf"};
+  press_rules.held_supports = {"shelf_board_" + std::to_string(kPlaceBoard)};
   // The judge's distance world: the robot with its fingers as they are now, the stock and the
   // shelf's walls and boards but the one the product is placed on, all at their true poses.
   auto make_judge = [&]() {
@@ -139,34 +132,13 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
   int judged_phase = -1;
   double judged_opening = 0;
   auto hook = [&](const ExecutionSample& s) {
-    const mjData* d = w.data();
-    // Contacts of the robot, or of the held product with the stock, above the threshold.
-    for (int i = 0; i < d->ncon; ++i) {
-      const mjContact& c = d->contact[i];
-      const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
-      auto is_stock = [&](int b) { return std::find(stock_bodies.begin(), stock_bodies.end(), b) != stock_bodies.end(); };
-      // The shelf's walls and boards; the product may rest on the board it is placed on.
-      auto is_shelf = [&](int geom, bool allow_place_board) {
-        const char* n = m->geom_bodyid[geom] == 0 ? mj_id2name(m, mjOBJ_GEOM, geom) : nullptr;
-        const std::string name = n ? n : "";
-        return name.rfind("shelf", 0) == 0 &&
-               !(allow_place_board && name == "shelf_board_" + std::to_string(kPlaceBoard));
-      };
-      const bool robot_hit = (IsRobotBody(m, b1, base) && (is_stock(b2) || is_shelf(c.geom2, false))) ||
-                             (IsRobotBody(m, b2, base) && (is_stock(b1) || is_shelf(c.geom1, false)));
-      const bool product_hit = (b1 == product && (is_stock(b2) || is_shelf(c.geom2, true))) ||
-                               (b2 == product && (is_stock(b1) || is_shelf(c.geom1, true)));
-      if (!robot_hit && !product_hit) continue;
-      mjtNum f6[6];
-      mj_contactForce(m, d, i, f6);
-      if (f6[0] > r.peak_contact_n) r.peak_contact_n = f6[0];
-      if (f6[0] > kReactiveContactThresholdN && !r.collided) {
-        r.collided = true;
-        const char* n1 = mj_id2name(m, mjOBJ_GEOM, c.geom1);
-        const char* n2 = mj_id2name(m, mjOBJ_GEOM, c.geom2);
-        r.first_contact = std::string(n1 ? n1 : mj_id2name(m, mjOBJ_BODY, b1)) + " / " +
-                          (n2 ? n2 : mj_id2name(m, mjOBJ_BODY, b2));
-      }
+    // Contacts of the robot, or of the held product, with the stock or the shelf above the
+    // threshold; the product may rest on the board it is placed on.
+    const Press press = LargestPress(w, product, press_rules);
+    r.peak_contact_n = std::max(r.peak_contact_n, press.force_n);
+    if (press.force_n > kReactiveContactThresholdN && !r.collided) {
+      r.collided = true;
+      r.first_contact = press.pair;
     }
     // The true distance in the shelf: the release carrying the product as it sits in the hand now.
     if (s.phase < 3) return;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/control/executor.h"
+#include "sim/placement_judge.h"
 
 namespace restock {
 
@@ -50,8 +51,7 @@ struct ReactiveTrialResult {
 /// Runs the trial with the reactive layer on or off in a freshly built world. Deterministic.
 ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reactive);
 
-/// The judge's contact threshold [N]: a touch above it is a collision (ours: a light brush that
-/// would not move a packet).
-constexpr double kReactiveContactThresholdN = 0.5;
+/// The judge's contact threshold [N]: a touch above it is a collision, as in the task's judge.
+constexpr double kReactiveContactThresholdN = kPressThresholdN;
 
 }  // namespace restock

@@ -1,0 +1,146 @@
+// `restock run`: the whole shelf-refill task on a scenario (sim/task_run.h): every target taken
+// from the tray and placed on the shelf in closed loop, judged from ground truth; result.json and
+// pictures in --out.
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cli/bench_context.h"
+#include "cli/json_records.h"
+#include "cli/verbs.h"
+#include "core/viz/execution_plots.h"
+#include "sim/mujoco_backend.h"
+#include "sim/task_run.h"
+
+namespace restock {
+namespace {
+
+struct RunVerbOptions {
+  TaskRunOptions task;
+  std::string targets;  // comma-separated
+  bool no_reactive = false;
+  std::string out;
+};
+
+void Check(const Status& s) {
+  if (!s.ok()) throw RestockError(s.error());
+}
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+nlohmann::json TargetJson(const TargetRecord& r) {
+  nlohmann::json j = {{"label", r.label}, {"instance", r.instance}, {"outcome", r.success() ? "success" : "failure"},
+                      {"cause", ToString(r.cause)}, {"message", r.message}, {"fitness", r.fitness},
+                      {"stop", ToString(r.execution.stop)},
+                      {"place_point_base", {r.place_point_B.x(), r.place_point_B.y(), r.place_point_B.z()}},
+                      {"slip_mm", r.slip_mm}, {"slip_deg", r.slip_deg},
+                      {"peak_press_n", r.peak_press.force_n}, {"peak_press_pair", r.peak_press.pair}};
+  if (r.perceived_error)
+    j["pose_error_at_grasp"] = {{"trans_mm", 1000 * r.perceived_error->trans_m}, {"rot_deg", r.perceived_error->rot_deg},
+                                {"yaw_deg", r.perceived_error->yaw_deg}, {"tilt_deg", r.perceived_error->tilt_deg}};
+  const PlacementVerdict& v = r.verdict;
+  j["pose_error_at_place"] = {{"position_mm", 1000 * v.position_error_m}, {"tilt_deg", v.tilt_deg},
+                              {"height_above_board_mm", 1000 * v.height_above_board_m},
+                              {"failed_check", v.failed}, {"max_other_moved_mm", 1000 * v.max_other_moved_m},
+                              {"most_moved", v.most_moved}};
+  nlohmann::json times = nlohmann::json::object();
+  for (const StageTime& t : r.times) times[t.stage] = {{"wall_s", t.wall_s}, {"sim_s", t.sim_s}};
+  j["times"] = times;
+  return j;
+}
+
+void RunTask(RunVerbOptions opt) {
+  opt.task.targets = SplitList(opt.targets);
+  opt.task.reactive = !opt.no_reactive;
+  const std::filesystem::path out(opt.out);
+  std::filesystem::create_directories(out);
+  GlContext gl;
+  TaskWatch watch;
+  watch.scene = [&](MujocoBackend& backend, const std::string& moment) {
+    Renderer* renderer = backend.renderer();
+    if (!renderer) return;
+    const auto& cams = backend.world().scenario().cameras;
+    for (size_t c = 0; c < cams.size(); ++c)
+      if (cams[c].name == "workspace")
+        Check(WritePng(renderer->RenderColour(static_cast<int>(c)), (out / ("workspace_" + moment + ".png")).string()));
+  };
+  const TaskRunResult result = RunShelfRefill(opt.task, gl, watch);
+
+  nlohmann::json j;
+  std::ostringstream command;
+  command << "restock run --scenario " << opt.task.scenario << " --seed " << result.seed << " --planner "
+          << opt.task.planner << " --grasp-control " << opt.task.grasp_control << (opt.no_reactive ? " --no-reactive" : "")
+          << (opt.targets.empty() ? "" : " --targets " + opt.targets) << " --out " << opt.out;
+  j["command"] = command.str();
+  j["machine"] = MachineLine();
+  j["scenario"] = result.scenario_file;
+  j["seed"] = result.seed;
+  j["options"] = {{"planner", opt.task.planner}, {"reactive", opt.task.reactive},
+                  {"grasp_control", opt.task.grasp_control}, {"method", opt.task.method}, {"board", opt.task.board},
+                  {"settle_s", opt.task.settle_s}, {"turn_budget_s", opt.task.turn_budget_s}};
+  j["calibration_error"] = {{"trans_mm", result.calibration_error_mm}, {"rot_deg", result.calibration_error_deg}};
+  int successes = 0;
+  nlohmann::json targets = nlohmann::json::array();
+  for (const TargetRecord& r : result.targets) {
+    targets.push_back(TargetJson(r));
+    successes += r.success();
+  }
+  j["targets"] = targets;
+  j["stopped_early"] = result.stopped_early;
+  j["totals"] = {{"targets", result.targets.size()}, {"successes", successes}};
+  WriteJsonFile((out / "result.json").string(), j);
+
+  for (const TargetRecord& r : result.targets) {
+    if (r.execution.log.empty()) continue;
+    Check(WritePng(GraspForcePlot(r.execution, "grasp force, " + r.label + " (Figures 20-21)", 2, 4),
+                   (out / ("grasp_forces_" + r.label + ".png")).string()));
+    Check(WritePng(ProximityPlot(r.execution, ReactiveMotionConfig{}, 0), (out / ("proximity_" + r.label + ".png")).string()));
+    Check(WritePng(TrackingPlot(r.execution, 0), (out / ("joints_" + r.label + ".png")).string()));
+  }
+  std::cout << "# " << j["command"].get<std::string>() << "\n# " << MachineLine() << "\n";
+  for (const TargetRecord& r : result.targets) {
+    std::cout << std::left << std::setw(4) << r.label << std::right << (r.success() ? "success" : "failure");
+    if (!r.success()) std::cout << " (" << ToString(r.cause) << ": " << r.message.substr(0, 160) << ")";
+    std::cout << std::fixed << std::setprecision(1) << ", place error " << 1000 * r.verdict.position_error_m << " mm";
+    double wall = 0;
+    for (const StageTime& t : r.times) wall += t.wall_s;
+    std::cout << ", " << wall << " s\n";
+  }
+  if (!result.stopped_early.empty()) std::cout << "stopped early " << result.stopped_early << "\n";
+  std::cout << successes << " of " << result.targets.size() << " placed; wrote " << out.string() << "/result.json\n";
+}
+
+}  // namespace
+
+void AddRunVerb(CLI::App& app) {
+  auto opt = std::make_shared<RunVerbOptions>();
+  opt->task.scenario = RepositoryRoot() + "/scenes/default.yaml";
+  auto* verb = app.add_subcommand("run", "Run the whole shelf-refill task: perceive, map, plan and execute each "
+                                         "target in closed loop, judged from ground truth");
+  verb->add_option("--scenario", opt->task.scenario, "Scenario YAML file (default: scenes/default.yaml)")
+      ->check(CLI::ExistingFile);
+  verb->add_option("--seed", opt->task.seed, "Override the scenario's seed");
+  verb->add_option("--targets", opt->targets, "Tray labels in order, comma-separated (default: every tray product "
+                                              "the gripper spans)");
+  verb->add_option("--planner", opt->task.planner, "STOMP (default) or an OMPL planner");
+  verb->add_flag("--no-reactive", opt->no_reactive, "Switch the proximity layer off");
+  verb->add_option("--grasp-control", opt->task.grasp_control, "slipping (default) | static | constant")
+      ->check(CLI::IsMember({"slipping", "static", "constant"}));
+  verb->add_option("--method", opt->task.method, "OPRANSAC implementation: fast (default) | paper")
+      ->check(CLI::IsMember({"fast", "paper"}));
+  verb->add_option("--board", opt->task.board, "Shelf board to place on (default 1)");
+  verb->add_option("--out", opt->out, "Folder for result.json and the pictures")->required();
+  verb->callback([opt] { RunTask(*opt); });
+}
+
+}  // namespace restock

@@ -1,0 +1,268 @@
+#include "sim/task_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <memory>
+
+#include "core/perception/opransac.h"
+#include "core/perception/recognizer.h"
+#include "core/planning/joint_planners.h"
+#include "sim/camera_calibration.h"
+#include "sim/grasp_trials.h"
+#include "sim/ground_truth.h"
+#include "sim/mujoco_backend.h"
+#include "sim/planning_scene.h"
+
+namespace restock {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+constexpr double kSceneSettleS = 0.5;  // products at rest before the first capture (ours)
+
+// The catalog spec of every true product, in TrueProductPoses' order (tray, then shelf).
+std::vector<const ProductSpec*> TruthSpecs(const World& w) {
+  std::vector<const ProductSpec*> specs;
+  for (const auto& p : w.scenario().tray) specs.push_back(&SpecOf(p, w.scenario().catalogs));
+  for (const auto& p : w.scenario().shelf) specs.push_back(&SpecOf(p, w.scenario().catalogs));
+  return specs;
+}
+
+int BodyOf(const World& w, const std::string& instance) {
+  for (const auto& p : w.ids().products)
+    if (p.instance == instance) return p.body;
+  ThrowInvalid("no product instance '" + instance + "' in the world");
+}
+
+std::vector<std::string> DefaultTargets(const Scenario& s) {
+  std::vector<std::string> out;
+  for (const auto& p : s.tray)
+    if (Graspable(SpecOf(p, s.catalogs))) out.push_back(p.label);
+  return out;
+}
+
+// The tray instance of `label` not yet taken.
+const ProductPlacement& TrayPlacement(const Scenario& s, const std::string& label, const std::vector<std::string>& taken) {
+  for (const auto& p : s.tray)
+    if (p.label == label && std::find(taken.begin(), taken.end(), p.instance) == taken.end()) return p;
+  ThrowInvalid("target '" + label + "' is not (or no longer) on the tray of scenario '" + s.file + "'");
+}
+
+// One target's turn on the shared world; fills `rec`. Returns false when the run cannot go on.
+struct Turn {
+  const TaskRunOptions& options;
+  MujocoBackend& backend;
+  const Pose& X_BC;
+  const ModelLibrary& library;
+  const Opransac& aligner;
+  std::vector<ShelfGap>& placed;  // footprints placed so far on the target board
+  const TaskWatch& watch;
+};
+
+bool RunTurn(const Turn& t, TargetRecord& rec) {
+  World& w = t.backend.mutable_world();
+  const PipelineConfig config;
+  const ProductSpec& spec = *w.scenario().catalogs.front().Find(rec.label);
+  const auto truths = TrueProductPoses(w);
+  const auto specs = TruthSpecs(w);
+  TargetFacts facts;
+  auto finish = [&](bool safe) {
+    rec.cause = AssignCause(facts);
+    return safe;
+  };
+  // Perceive: capture the tray camera, segment, recognise and localise.
+  auto t0 = Clock::now();
+  double sim0 = t.backend.Now();
+  auto frame = t.backend.CaptureDepth(t.backend.Info().cameras.front().name);
+  if (!frame.ok()) {
+    rec.message = frame.error().message;
+    facts.stop = ExecutionStop::kLinkLost;
+    rec.cause = FailureCause::kLinkLost;
+    return false;
+  }
+  auto scene = SegmentScene(frame.value().image, t.X_BC, config);
+  Pose X_BO_perceived = Pose::Identity();
+  if (scene.ok()) {
+    auto r = RecognizeTarget(scene.value(), t.library, rec.label, t.X_BC, t.aligner, config);
+    if (!r.ok()) throw RestockError(r.error());
+    rec.fitness = r.value().fitness;
+    facts.recognized = r.value().recognized;
+    if (facts.recognized) {
+      X_BO_perceived.matrix() = r.value().X_BO.cast<double>();
+      const int inst = ClusterInstance(scene.value().clusters[r.value().cluster], truths, specs);
+      facts.right_cluster = inst >= 0 && truths[inst].instance == rec.instance;
+      if (facts.right_cluster) {
+        rec.perceived_error = ComputePoseError(spec, truths[inst].X_BO, X_BO_perceived);
+        facts.localized = Localized(spec, *rec.perceived_error);
+      }
+    }
+  }
+  if (!scene.ok()) rec.message = "perception: " + scene.error().message;
+  rec.times.push_back({"perceive", Since(t0), t.backend.Now() - sim0});
+  if (!facts.recognized) {
+    if (rec.message.empty()) rec.message = "'" + rec.label + "' not recognized (best fitness " + std::to_string(rec.fitness) + ")";
+    return finish(true);
+  }
+  // Map the workspace, leaving the perceived target out.
+  t0 = Clock::now();
+  CollisionWorld collision = MappedCollisionWorld(t.backend, {AroundProduct(spec, X_BO_perceived, kLeftOutPadding)});
+  rec.times.push_back({"map", Since(t0), 0});
+  // Plan the five phases to the next free place on the board.
+  t0 = Clock::now();
+  const double radius = spec.FootprintRadius() + kPlaceSideClearance;
+  auto place = ShelfPlacePoint(w, t.options.board, radius, std::nullopt, kPlaceDepth, t.placed);
+  if (!place.ok()) {
+    facts.plan_failure = TargetFacts::PlanFailure::kNoPlan;
+    rec.message = place.error().message;
+    rec.times.push_back({"plan", Since(t0), 0});
+    return finish(true);
+  }
+  rec.place_point_B = place.value();
+  JointPlannerOptions po;
+  po.stomp.seed = w.scenario().seed;
+  auto planner = MakeJointPlanner(t.options.planner, collision, po);
+  if (!planner.ok()) throw RestockError(planner.error());
+  TaskRequest request;
+  request.q_start = ArmJoints(w);
+  request.product = spec;
+  request.X_BO_product = X_BO_perceived;
+  request.place_point_B = place.value();
+  request.place_approach_B = -Vec3::UnitX();  // into the shelf, which opens towards the robot
+  request.tcp_frame = collision.chain().FrameIndex("tcp").value();
+  request.ik_seed = w.scenario().seed;
+  auto plan = PlanTask(collision, request, planner.value());
+  Expected<TimedTaskPlan> timed = MakeError(ErrorCode::kNotFound, "no plan");
+  if (plan.ok()) {
+    auto limits = ChainMotionLimits(collision.chain(), kTimeToFullSpeedS);
+    if (!limits.ok()) throw RestockError(limits.error());
+    timed = TimeTaskPlan(plan.value(), limits.value());
+  }
+  rec.times.push_back({"plan", Since(t0), 0});
+  if (!plan.ok() || !timed.ok()) {
+    const Error& e = plan.ok() ? timed.error() : plan.error();
+    rec.message = "plan: " + e.message;
+    facts.plan_failure = e.message.rfind("pre-grasp", 0) == 0 ? TargetFacts::PlanFailure::kNoGrasp
+                                                                : TargetFacts::PlanFailure::kNoPlan;
+    return finish(true);
+  }
+  // Execute, watching presses and the product's slip in the grasp.
+  const int body = BodyOf(w, rec.instance);
+  PressRules press_rules;
+  press_rules.held_supports = {"tray_deck", "shelf_board_" + std::to_string(t.options.board)};
+  std::vector<Pose> others_before;
+  for (const ProductTruth& p : TrueProductPoses(w)) others_before.push_back(p.X_BO);
+  bool lifted = false, released = false;
+  Pose X_TO_lift = Pose::Identity();
+  auto cycle = [&](const ExecutionSample& s) {
+    const Press p = LargestPress(w, body, press_rules);
+    if (p.force_n > rec.peak_press.force_n) rec.peak_press = p;
+    const Pose X_TO = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, body);
+    if (!lifted && s.action == "move" && s.phase == 2) {
+      lifted = true;
+      X_TO_lift = X_TO;
+    }
+    if (lifted && !released) {
+      if (s.action == "release") {
+        released = true;
+      } else {
+        rec.slip_mm = std::max(rec.slip_mm, 1000 * (X_TO.inverse().translation() - X_TO_lift.inverse().translation()).norm());
+        rec.slip_deg = std::max(rec.slip_deg, Eigen::AngleAxisd(X_TO.linear() * X_TO_lift.linear().transpose()).angle() * 180 / M_PI);
+      }
+    }
+    if (t.watch.cycle) t.watch.cycle(w, rec, s);
+  };
+  ExecutorConfig ec;
+  ec.reactive = t.options.reactive;
+  const std::string controller = t.options.grasp_control == "constant" ? "constant_max" : t.options.grasp_control;
+  auto grasp = NamedGraspController(controller, spec.mass_kg, spec.friction, t.backend.Info().gripper_max_force_n);
+  if (!grasp.ok()) throw RestockError(grasp.error());
+  ec.grasp = grasp.value();
+  t0 = Clock::now();
+  sim0 = t.backend.Now();
+  rec.execution = ExecuteTaskPlan(t.backend, collision.chain(), plan.value(), timed.value(), ec, cycle);
+  rec.times.push_back({"execute", Since(t0), t.backend.Now() - sim0});
+  facts.executed = true;
+  facts.stop = rec.execution.stop;
+  facts.timed_out = rec.execution.duration_s > t.options.turn_budget_s;
+  if (rec.execution.stop != ExecutionStop::kCompleted) rec.message = rec.execution.message;
+  // Settle, then judge where the product stands and what else moved.
+  t0 = Clock::now();
+  sim0 = t.backend.Now();
+  const bool link_ok = rec.execution.stop != ExecutionStop::kLinkLost;
+  for (int k = 0; link_ok && k < static_cast<int>(t.options.settle_s / t.backend.Info().command_period_s); ++k)
+    if (!t.backend.WaitForNextCycle().ok()) break;
+  rec.times.push_back({"settle", Since(t0), t.backend.Now() - sim0});
+  PlacementFacts pf;
+  pf.X_BO = BodyPose(w, body);
+  pf.target_B = place.value();
+  pf.board_top_z = w.layout().shelf_board_z[t.options.board];
+  const auto after = TrueProductPoses(w);
+  for (size_t i = 0; i < after.size(); ++i)
+    if (after[i].instance != rec.instance)
+      pf.others.push_back({after[i].instance, (after[i].X_BO.translation() - others_before[i].translation()).norm()});
+  pf.peak_press_n = rec.peak_press.force_n;
+  rec.verdict = JudgePlacement(pf);
+  facts.verdict = rec.verdict;
+  facts.peak_press_n = rec.peak_press.force_n;
+  facts.slip_m = rec.slip_mm / 1000;
+  facts.slip_deg = rec.slip_deg;
+  if (rec.execution.stop == ExecutionStop::kCompleted) t.placed.push_back({place.value().y() - radius, place.value().y() + radius});
+  // Going on is safe after a clean stop with nothing gripped.
+  const bool safe = rec.execution.stop == ExecutionStop::kCompleted || rec.execution.stop == ExecutionStop::kNoContact;
+  return finish(safe);
+}
+
+}  // namespace
+
+TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch) {
+  if (Status s = CheckPlannerName(options.planner); !s.ok()) ThrowInvalid("planner: " + s.error().message);
+  const std::vector<std::string> controllers = {"slipping", "static", "constant"};
+  if (std::find(controllers.begin(), controllers.end(), options.grasp_control) == controllers.end())
+    ThrowInvalid("grasp control '" + options.grasp_control + "' is not one of: slipping, static, constant");
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario scenario = LoadScenario(options.scenario, paths.assets_dir);
+  if (options.seed) OverrideSeed(scenario, *options.seed);
+  const std::vector<std::string> labels = options.targets.empty() ? DefaultTargets(scenario) : options.targets;
+  std::vector<std::string> taken;
+  std::vector<std::pair<std::string, std::string>> order;  // label, instance
+  for (const auto& l : labels) {
+    const ProductPlacement& p = TrayPlacement(scenario, l, taken);
+    taken.push_back(p.instance);
+    order.push_back({l, p.instance});
+  }
+  TaskRunResult result;
+  result.scenario_file = scenario.file;
+  result.seed = scenario.seed;
+  // Calibrate the tray camera once, as the robot would before its shift.
+  const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);
+  result.calibration_error_mm = calibration.trans_error_m * 1000;
+  result.calibration_error_deg = calibration.rot_error_deg;
+  const PipelineConfig config;
+  auto library = LibraryFromCatalog(scenario.catalogs.front(), config);
+  if (!library.ok()) throw RestockError(library.error());
+  auto aligner = MakeOpransac(options.method);
+  if (!aligner.ok()) throw RestockError(aligner.error());
+  auto world = World::Build(std::move(scenario), paths);
+  world->Settle(kSceneSettleS);
+  MujocoBackend backend(std::move(world), &gl);
+  std::vector<ShelfGap> placed;
+  const Turn turn{options, backend, calibration.X_BC, library.value(), *aligner.value(), placed, watch};
+  if (watch.scene) watch.scene(backend, "before");
+  for (const auto& [label, instance] : order) {
+    TargetRecord rec;
+    rec.label = label;
+    rec.instance = instance;
+    const bool go_on = RunTurn(turn, rec);
+    result.targets.push_back(std::move(rec));
+    if (!go_on) {
+      result.stopped_early = "after '" + label + "' (" + ToString(result.targets.back().cause) + "): " +
+                             result.targets.back().message;
+      break;
+    }
+  }
+  if (watch.scene) watch.scene(backend, "after");
+  return result;
+}
+
+}  // namespace restock

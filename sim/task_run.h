@@ -1,0 +1,82 @@
+// The whole shelf-refill task in the simulated world (paper, section 5; issue 10): for each target
+// in turn, through the backend, perceive it on the tray, map the workspace, plan the five phases,
+// execute them under the reactive controllers, and judge the placement from ground truth. The
+// robot side (perception, planning, control) is core/'s; this file adds the world, the judge and
+// the bookkeeping, so it lives in sim/.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/control/executor.h"
+#include "sim/contact_monitor.h"
+#include "sim/gl_context.h"
+#include "sim/placement_judge.h"
+#include "sim/scoring.h"
+#include "sim/world.h"
+
+namespace restock {
+
+struct TaskRunOptions {
+  std::string scenario;
+  std::optional<uint64_t> seed;          // overrides the scenario's
+  std::vector<std::string> targets;      // tray labels in order; empty: every tray product the
+                                         // gripper spans, in the scenario's order
+  std::string planner = "STOMP";         // or an OMPL planner's name
+  bool reactive = true;                  // the proximity layer
+  std::string grasp_control = "slipping";  // slipping | static | constant (the gripper's maximum)
+  std::string method = "fast";           // OPRANSAC implementation
+  int board = 1;                         // the shelf board the targets go on
+  double settle_s = 1.0;                 // after the retreat, before the judge looks (ours)
+  double turn_budget_s = 60;             // simulated time one target's motion may take (ours)
+};
+
+/// Wall and simulated time of one stage of a target's turn.
+struct StageTime {
+  std::string stage;  // perceive, map, plan, execute, settle
+  double wall_s = 0, sim_s = 0;
+};
+
+/// One target's turn, as result.json records it.
+struct TargetRecord {
+  std::string label, instance;
+  FailureCause cause = FailureCause::kNone;  // kNone: success
+  std::string message;                       // what stopped it, from the stage that failed
+  double fitness = 0;                        // the recognizer's eq. 2
+  std::optional<PoseError> perceived_error;  // the perceived pose against the truth (right cluster)
+  PlacementVerdict verdict;                  // when the executor completed
+  Vec3 place_point_B = Vec3::Zero();
+  double slip_mm = 0, slip_deg = 0;          // in the grasp, from the lift to the release
+  Press peak_press;                          // the hardest press of the turn
+  std::vector<StageTime> times;
+  ExecutionResult execution;                 // every cycle, for the plots
+  bool success() const { return cause == FailureCause::kNone; }
+};
+
+struct TaskRunResult {
+  std::string scenario_file;
+  uint64_t seed = 0;
+  double calibration_error_mm = 0, calibration_error_deg = 0;
+  std::vector<TargetRecord> targets;
+  std::string stopped_early;  // why the remaining targets were not tried (empty: all were)
+};
+
+class MujocoBackend;
+
+/// What a caller can watch: every executed cycle (pictures, fault injection, tests), and the scene
+/// before the first target and after the last ("before", "after").
+struct TaskWatch {
+  std::function<void(const World&, const TargetRecord&, const ExecutionSample&)> cycle;
+  std::function<void(MujocoBackend&, const std::string& moment)> scene;
+};
+
+/// Runs the task. Throws RestockError for bad options (an unknown target, planner or controller,
+/// a bad scenario); a target that fails is recorded with its cause and the run goes on with the
+/// next one where that is safe: after a clean stop with nothing in the hand. Otherwise (the link
+/// lost, the arm blocked or a product still gripped) the rest are not tried and `stopped_early`
+/// says why.
+TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch = {});
+
+}  // namespace restock

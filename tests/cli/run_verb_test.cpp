@@ -1,0 +1,53 @@
+// Runs `restock run` as a user would.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "tests/cli/run_restock.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using restock::testing::FreshTempDir;
+using restock::testing::RunRestock;
+using restock::testing::Slurp;
+
+// F through the whole task on the default scene: result.json holds the target's record with a
+// cause from the list, its pose errors, slip, press and per-stage times, the totals and
+// what reruns it; the pictures are written.
+TEST(RunVerbTest, WritesTheRecordAndPictures) {
+  const fs::path dir = FreshTempDir("restock_run_verb_test");
+  ASSERT_EQ(RunRestock("run --targets F --out " + dir.string(), dir.string() + ".log"), 0)
+      << Slurp(dir.string() + ".log");
+  const auto j = nlohmann::json::parse(Slurp(dir / "result.json"));
+  for (const char* key : {"command", "machine", "scenario", "seed", "options", "calibration_error", "totals"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  ASSERT_EQ(j["targets"].size(), 1u);
+  const auto& t = j["targets"][0];
+  EXPECT_EQ(t["label"], "F");
+  const std::set<std::string> causes = {"none", "not_recognized", "not_localized", "no_grasp", "no_plan", "collision",
+                                        "slipped", "dropped", "misplaced", "timeout", "link_lost"};
+  EXPECT_TRUE(causes.count(t["cause"].get<std::string>())) << t["cause"];
+  EXPECT_EQ(t["outcome"] == "success", t["cause"] == "none");
+  for (const char* key : {"pose_error_at_grasp", "pose_error_at_place", "slip_mm", "peak_press_n", "place_point_base"})
+    EXPECT_TRUE(t.contains(key)) << key;
+  for (const char* stage : {"perceive", "map", "plan", "execute", "settle"}) {
+    ASSERT_TRUE(t["times"].contains(stage)) << stage;
+    EXPECT_GE(t["times"][stage]["wall_s"].get<double>(), 0.0);
+  }
+  EXPECT_GT(t["times"]["execute"]["sim_s"].get<double>(), 1.0);  // the five phases take seconds
+  EXPECT_EQ(j["totals"]["targets"], 1);
+  for (const char* f : {"workspace_before.png", "workspace_after.png", "grasp_forces_F.png", "proximity_F.png",
+                        "joints_F.png"})
+    EXPECT_TRUE(fs::exists(dir / f)) << f;
+}
+
+TEST(RunVerbTest, AnUnknownTargetIsNamed) {
+  const fs::path dir = FreshTempDir("restock_run_verb_bad");
+  EXPECT_NE(RunRestock("run --targets Q --out " + dir.string(), dir.string() + ".log"), 0);
+  EXPECT_NE(Slurp(dir.string() + ".log").find("'Q'"), std::string::npos) << Slurp(dir.string() + ".log");
+}
+
+}  // namespace

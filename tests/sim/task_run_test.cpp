@@ -1,0 +1,69 @@
+#include "sim/task_run.h"
+
+#include <gtest/gtest.h>
+
+#include "sim/world.h"
+
+namespace restock {
+namespace {
+
+TaskRunOptions OneTarget(const std::string& label) {
+  TaskRunOptions o;
+  o.scenario = RepositoryRoot() + "/scenes/default.yaml";
+  o.targets = {label};
+  return o;
+}
+
+// F from the default scene's tray through the whole task, twice: the same seed gives the same
+// record (every cause, measure and executed cycle), and the record's cause is the judge's for its
+// own facts.
+TEST(TaskRunTest, TheSameSeedGivesTheSameRecord) {
+  GlContext gl;
+  int cycles = 0;
+  TaskWatch watch;
+  watch.cycle = [&](const World&, const TargetRecord&, const ExecutionSample&) { ++cycles; };
+  const TaskRunResult a = RunShelfRefill(OneTarget("F"), gl, watch);
+  const TaskRunResult b = RunShelfRefill(OneTarget("F"), gl);
+  ASSERT_EQ(a.targets.size(), 1u);
+  ASSERT_EQ(b.targets.size(), 1u);
+  const TargetRecord &x = a.targets[0], &y = b.targets[0];
+  std::cout << "[measured] F: " << ToString(x.cause) << " (" << x.message << "), slip " << x.slip_mm << " mm "
+            << x.slip_deg << " deg, place error " << 1000 * x.verdict.position_error_m << " mm, press "
+            << x.peak_press.force_n << " N\n";
+  EXPECT_EQ(x.cause, y.cause);
+  EXPECT_EQ(x.message, y.message);
+  EXPECT_EQ(x.slip_mm, y.slip_mm);
+  EXPECT_EQ(x.verdict.position_error_m, y.verdict.position_error_m);
+  EXPECT_EQ(x.verdict.failed, y.verdict.failed);
+  EXPECT_EQ(x.peak_press.force_n, y.peak_press.force_n);
+  ASSERT_EQ(x.execution.log.size(), y.execution.log.size());
+  for (size_t k = 0; k < x.execution.log.size(); ++k)
+    ASSERT_EQ(x.execution.log[k].q_measured, y.execution.log[k].q_measured) << "cycle " << k;
+  // F is perceived and planned in the default scene, so it is executed and every cycle watched.
+  EXPECT_TRUE(x.perceived_error.has_value());
+  EXPECT_EQ(cycles, static_cast<int>(x.execution.log.size()));
+  EXPECT_GT(cycles, 0);
+  EXPECT_EQ(x.success(), x.execution.stop == ExecutionStop::kCompleted && x.verdict.success);
+}
+
+TEST(TaskRunTest, BadOptionsAreNamed) {
+  GlContext gl;
+  auto message = [&](TaskRunOptions o) {
+    try {
+      RunShelfRefill(o, gl);
+    } catch (const RestockError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(OneTarget("Q")).find("'Q'"), std::string::npos);
+  TaskRunOptions bad = OneTarget("F");
+  bad.grasp_control = "firm";
+  EXPECT_NE(message(bad).find("'firm'"), std::string::npos);
+  bad = OneTarget("F");
+  bad.planner = "RRTfast";
+  EXPECT_NE(message(bad).find("RRTfast"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace restock
