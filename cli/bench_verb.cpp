@@ -10,6 +10,7 @@ void AddBenchVerb(CLI::App& app) {
   AddBenchPlanningVerb(bench);
   AddBenchGraspVerb(bench);
   AddBenchReactiveVerb(bench);
+  AddBenchTaskVerb(bench);
 }
 
 }  // namespace restock

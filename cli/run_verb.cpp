@@ -10,7 +10,7 @@
 #include <sstream>
 
 #include "cli/bench_context.h"
-#include "cli/json_records.h"
+#include "cli/task_records.h"
 #include "cli/verbs.h"
 #include "core/viz/execution_plots.h"
 #include "sim/mujoco_backend.h"
@@ -30,37 +30,8 @@ void Check(const Status& s) {
   if (!s.ok()) throw RestockError(s.error());
 }
 
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-nlohmann::json TargetJson(const TargetRecord& r) {
-  nlohmann::json j = {{"label", r.label}, {"instance", r.instance}, {"outcome", r.success() ? "success" : "failure"},
-                      {"cause", ToString(r.cause)}, {"message", r.message}, {"fitness", r.fitness},
-                      {"stop", ToString(r.execution.stop)},
-                      {"place_point_base", {r.place_point_B.x(), r.place_point_B.y(), r.place_point_B.z()}},
-                      {"slip_mm", r.slip_mm}, {"slip_deg", r.slip_deg},
-                      {"peak_press_n", r.peak_press.force_n}, {"peak_press_pair", r.peak_press.pair}};
-  if (r.perceived_error)
-    j["pose_error_at_grasp"] = {{"trans_mm", 1000 * r.perceived_error->trans_m}, {"rot_deg", r.perceived_error->rot_deg},
-                                {"yaw_deg", r.perceived_error->yaw_deg}, {"tilt_deg", r.perceived_error->tilt_deg}};
-  const PlacementVerdict& v = r.verdict;
-  j["pose_error_at_place"] = {{"position_mm", 1000 * v.position_error_m}, {"tilt_deg", v.tilt_deg},
-                              {"height_above_board_mm", 1000 * v.height_above_board_m},
-                              {"failed_check", v.failed}, {"max_other_moved_mm", 1000 * v.max_other_moved_m},
-                              {"most_moved", v.most_moved}};
-  nlohmann::json times = nlohmann::json::object();
-  for (const StageTime& t : r.times) times[t.stage] = {{"wall_s", t.wall_s}, {"sim_s", t.sim_s}};
-  j["times"] = times;
-  return j;
-}
-
 void RunTask(RunVerbOptions opt) {
-  opt.task.targets = SplitList(opt.targets);
+  opt.task.targets = TargetList(opt.targets);
   opt.task.reactive = !opt.no_reactive;
   const std::filesystem::path out(opt.out);
   std::filesystem::create_directories(out);
@@ -92,7 +63,7 @@ void RunTask(RunVerbOptions opt) {
   int successes = 0;
   nlohmann::json targets = nlohmann::json::array();
   for (const TargetRecord& r : result.targets) {
-    targets.push_back(TargetJson(r));
+    targets.push_back(TargetRecordJson(r));
     successes += r.success();
   }
   j["targets"] = targets;
@@ -112,9 +83,7 @@ void RunTask(RunVerbOptions opt) {
     std::cout << std::left << std::setw(4) << r.label << std::right << (r.success() ? "success" : "failure");
     if (!r.success()) std::cout << " (" << ToString(r.cause) << ": " << r.message.substr(0, 160) << ")";
     std::cout << std::fixed << std::setprecision(1) << ", place error " << 1000 * r.verdict.position_error_m << " mm";
-    double wall = 0;
-    for (const StageTime& t : r.times) wall += t.wall_s;
-    std::cout << ", " << wall << " s\n";
+    std::cout << ", " << TurnWallSeconds(r) << " s\n";
   }
   if (!result.stopped_early.empty()) std::cout << "stopped early " << result.stopped_early << "\n";
   std::cout << successes << " of " << result.targets.size() << " placed; wrote " << out.string() << "/result.json\n";

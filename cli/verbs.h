@@ -17,5 +17,6 @@ void AddBenchRecognitionVerb(CLI::App* bench);
 void AddBenchPlanningVerb(CLI::App* bench);
 void AddBenchGraspVerb(CLI::App* bench);
 void AddBenchReactiveVerb(CLI::App* bench);
+void AddBenchTaskVerb(CLI::App* bench);
 
 }  // namespace restock

@@ -224,7 +224,9 @@ bool Execution::CloseOnProduct(const VecX& q_hold, int phase) {
   grasp.max_force_n = std::min(grasp.max_force_n, backend_.Info().gripper_max_force_n);
   grasp_ = std::make_unique<GraspForceController>(grasp, period_);
   gripper_ = Gripper::kClosing;
-  closing_target_m_ = g.value().opening_m;
+  // From where the fingers are, but never beyond the gripper's range (a finger pushed open by the
+  // product reads past it, and the backend refuses such a command).
+  closing_target_m_ = std::clamp(g.value().opening_m, 0.0, backend_.Info().gripper_max_opening_m);
   const int max_cycles = static_cast<int>(std::ceil(closing_target_m_ / (config_.close_speed_m_s * period_))) + 25;
   for (int k = 0; k < max_cycles && gripper_ == Gripper::kClosing; ++k)
     if (!Cycle(q_hold, phase, "close")) return false;

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 
@@ -48,6 +49,38 @@ TEST(RunVerbTest, AnUnknownTargetIsNamed) {
   const fs::path dir = FreshTempDir("restock_run_verb_bad");
   EXPECT_NE(RunRestock("run --targets Q --out " + dir.string(), dir.string() + ".log"), 0);
   EXPECT_NE(Slurp(dir.string() + ".log").find("'Q'"), std::string::npos) << Slurp(dir.string() + ".log");
+}
+
+}  // namespace
+
+namespace {
+
+// `restock bench task` on one scene with one target: the JSON the issue asks for, and the record
+// in runs.jsonl as soon as the target's turn ended.
+TEST(BenchTaskVerbTest, PrintsTable10AndWritesTheRecords) {
+  const fs::path dir = FreshTempDir("restock_bench_task_test");
+  const std::string json = (dir / "task.json").string();
+  ASSERT_EQ(RunRestock("bench task --scenes 1 --targets K --seed 1 --json " + json + " --out " + dir.string(),
+                       dir.string() + ".log"),
+            0)
+      << Slurp(dir.string() + ".log");
+  const std::string printed = Slurp(dir.string() + ".log");
+  EXPECT_NE(printed.find("| K | 1 | 0 |"), std::string::npos) << printed;
+  const auto j = nlohmann::json::parse(Slurp(json));
+  for (const char* key : {"success_rate", "not_recognized_rate", "not_localized_rate"}) {
+    const double v = j["targets"]["K"][key].get<double>();
+    EXPECT_TRUE(v == 0.0 || v == 1.0) << key << " " << v;  // one try: all or nothing
+  }
+  EXPECT_EQ(j["success_rate"], j["targets"]["K"]["success_rate"]);
+  EXPECT_GT(j["time_s"]["placement"]["median"].get<double>(), 0.0);
+  EXPECT_GE(j["time_s"]["placement"]["p95"].get<double>(), j["time_s"]["placement"]["median"].get<double>());
+  std::ifstream runs(dir / "runs.jsonl");
+  std::string line;
+  ASSERT_TRUE(std::getline(runs, line));
+  const auto record = nlohmann::json::parse(line);
+  EXPECT_EQ(record["label"], "K");
+  EXPECT_EQ(record["scene_seed"], 1);
+  EXPECT_FALSE(std::getline(runs, line)) << "one target, one record";
 }
 
 }  // namespace

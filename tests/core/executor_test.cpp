@@ -63,6 +63,7 @@ class FakeBackend final : public RobotBackend {
       fn = width > 0 ? gripper.force_n : 0;
     } else {
       g.opening_m = std::max(width, gripper.opening_m);
+      if (gripper.opening_m >= info_.gripper_max_opening_m) g.opening_m += pushed_open_m;
       fn = width > gripper.opening_m ? 2000 * (width - gripper.opening_m) : 0;
     }
     for (auto& p : g.pads) {
@@ -74,6 +75,8 @@ class FakeBackend final : public RobotBackend {
   }
   Status SendGripperCommand(const GripperCommand& c) override {
     if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
+    if (c.mode == GripperCommand::Mode::kOpening && c.opening_m > info_.gripper_max_opening_m)
+      return MakeError(ErrorCode::kInvalidArgument, "fake gripper: opening beyond its range");
     gripper = c;
     gripper_log.push_back(c);
     return Status::Ok();
@@ -94,6 +97,7 @@ class FakeBackend final : public RobotBackend {
   int lose_at = -1, reject_at = -1, stuck_joint = -1, stuck_from = 0, drop_at = -1;
   int obstacle_from = -1, obstacle_to = -1;
   double width = 0.04, load_n = 0.8;
+  double pushed_open_m = 0;  // fully open, a finger pushed open reads this much past the range
   bool nan_torsion = false, rejected = false;
   GripperCommand gripper;
   std::vector<std::vector<double>> commands;
@@ -258,6 +262,18 @@ TEST(ExecutorTest, TheReactiveLayerBendsThePlanWithinTheLimitsAndReturns) {
   }
   EXPECT_GT(max_dev, 1e-3);                                    // the plan was bent
   EXPECT_LT((r.log.back().q_command - r.log.back().q_planned).norm(), 1e-4);  // and rejoined
+}
+
+// A finger pushed open by the product reads past the gripper's range: the close starts from the
+// range's end, so no command is refused and the grasp goes on.
+TEST(ExecutorTest, AFingerPushedOpenPastTheRangeDoesNotStopTheGrasp) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  b.pushed_open_m = 0.008;
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(r.stop, ExecutionStop::kCompleted) << r.message;
+  for (const GripperCommand& c : b.gripper_log)
+    if (c.mode == GripperCommand::Mode::kOpening) EXPECT_LE(c.opening_m, b.Info().gripper_max_opening_m);
 }
 
 }  // namespace
