@@ -173,6 +173,14 @@ void CollisionWorld::AddFixture(const CollisionShape& shape_B) {
   impl_->fixtures.emplace_back(shape_B, std::move(object));
 }
 
+int CollisionWorld::RemoveFixture(const std::string& name) {
+  auto& f = impl_->fixtures;
+  const auto end = std::remove_if(f.begin(), f.end(), [&](const auto& x) { return x.first.name == name; });
+  const int removed = static_cast<int>(f.end() - end);
+  f.erase(end, f.end());
+  return removed;
+}
+
 Expected<size_t> CollisionWorld::SetOctomap(const std::vector<Vec3>& points_B, const Vec3& sensor_B, double resolution_m,
                                             const VecX& q_robot, double robot_padding_m, double fixture_padding_m) {
   if (!(resolution_m > 0)) return MakeError(ErrorCode::kInvalidArgument, "octomap: resolution must be positive");

@@ -53,6 +53,8 @@ class CollisionWorld {
 
   /// A static obstacle posed in the base frame.
   void AddFixture(const CollisionShape& shape_B);
+  /// Removes every fixture named `name`; returns how many there were.
+  int RemoveFixture(const std::string& name);
 
   /// Replaces the OctoMap by one built from `points_B` (rays from `sensor_B`, resolution in m),
   /// leaving out points within `robot_padding_m` of the robot at q_robot (its own image) and

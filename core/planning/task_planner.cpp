@@ -38,6 +38,15 @@ Error PhaseError(const std::string& phase, const Error& e) { return MakeError(e.
 
 }  // namespace
 
+CollisionShape TargetObstacle(const TaskRequest& r) {
+  CollisionShape box;
+  box.type = CollisionShape::Type::kBox;
+  box.size = r.product.bounds.sizes();
+  box.X_FS = r.X_BO_product * Eigen::Translation3d(r.product.bounds.center());
+  box.name = "target " + r.product.label;
+  return box;
+}
+
 Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskRequest& request,
                                           const GraspPlannerConfig& grasp_config) {
   const SerialChain& chain = world.chain();
@@ -120,13 +129,16 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
   std::vector<VecX> approach;
   std::string why_not;  // each candidate's failure, for the error
   int candidate = 0;
+  const CollisionShape target = TargetObstacle(r);
   auto grasp = PlanGrasp(r.product, r.X_BO_product, [&](const Pose& X_BG) {
     ++candidate;
     auto fail = [&](const std::string& why) {
       why_not += (why_not.empty() ? "" : "; ") + std::string("candidate ") + std::to_string(candidate) + ": " + why;
       return false;
     };
+    if (r.avoid_target) world.AddFixture(target);
     auto pre = solve(Shifted(X_BG, -r.approach_m * X_BG.linear().col(0)), r.q_start);
+    world.RemoveFixture(target.name);  // the approach goes in around it
     if (!pre.ok()) return fail("pre-grasp pose: " + pre.error().message);
     auto in = cartesian("grasp", pre.value(), X_BG);
     if (!in.ok()) return fail(in.error().message);
@@ -200,7 +212,9 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const J
                                                  Describe(hit) + ")");
     return path;
   };
+  if (r.avoid_target) world.AddFixture(TargetObstacle(r));
   auto to_pre = plan_free("pre-grasp", r.q_start, k.approach.front());
+  world.RemoveFixture(TargetObstacle(r).name);
   if (!to_pre.ok()) return to_pre.error();
   world.Attach(k.carried, k.carried_frame);
   auto carry = plan_free("manipulation", k.lift.back(), k.release.front());

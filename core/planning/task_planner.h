@@ -34,7 +34,13 @@ struct TaskRequest {
   double max_joint_step_rad = 0.25;      // a larger joint change per step is a singularity (ours)
   double held_margin_m = 0.003;          // the carried box is this much smaller on every side (ours)
   uint64_t ik_seed = 1;                  // the scattered IK seeds' random stream
+  bool avoid_target = true;              // the product's box (at X_BO_product) is an obstacle for the
+                                         // pre-grasp pose and the free motion to it: the map has it
+                                         // cut out, so without this the arm may sweep it away
 };
+
+/// The product's box where perception put it, as TaskRequest::avoid_target places it.
+CollisionShape TargetObstacle(const TaskRequest& request);
 
 struct TaskPhase {
   std::string name;             // "pre-grasp", "grasp", "manipulation", "release", "retreat"

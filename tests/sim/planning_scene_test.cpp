@@ -174,6 +174,7 @@ TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
   ASSERT_TRUE(place.ok()) << place.error().message;
   std::optional<TaskPlan> plan;
   std::optional<CollisionWorld> world;
+  std::optional<TaskRequest> request;
   std::string failures;
   for (size_t i = 0; i < w.scenario().tray.size() && !plan; ++i) {
     const ProductSpec& spec = SpecOf(w.scenario().tray[i], w.scenario().catalogs);
@@ -189,8 +190,12 @@ TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
     // RRTConnect: in this scene STOMP does not find the carry of the one feasible product (F);
     // how often it does is the planning benchmark's business.
     auto r = PlanTask(*world, req, MakeJointPlanner("RRTConnect", *world).value());
-    if (r.ok()) plan = r.value();
-    else failures += spec.label + ": " + r.error().message + "\n";
+    if (r.ok()) {
+      plan = r.value();
+      request = req;
+    } else {
+      failures += spec.label + ": " + r.error().message + "\n";
+    }
   }
   ASSERT_TRUE(plan) << failures;
   const SerialChain& chain = world->chain();
@@ -207,6 +212,14 @@ TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
     for (const auto& q : plan->phases[k].waypoints) EXPECT_TRUE(chain.WithinLimits(q, 1e-9));
     EXPECT_GT(clearances[k], 0.0) << names[k] << " (" << failures << ")";
   }
+  // The way to the pre-grasp keeps off the target (cut out of the map, but an obstacle until the
+  // approach goes in around it).
+  world->AddFixture(TargetObstacle(*request));
+  EXPECT_GT(MinClearanceAlong(plan->phases[0].waypoints, [&](const VecX& q) { return world->Clearance(q).clearance_m; },
+                              0.005),
+            0.0);
+  EXPECT_EQ(world->RemoveFixture(TargetObstacle(*request).name), 1);
+  EXPECT_EQ(world->RemoveFixture(TargetObstacle(*request).name), 0);
   // The grasp approach: every waypoint's TCP on the line from the pre-grasp to the grasp (IK
   // tolerance 1e-5 m), the grasp frame reached.
   const auto& in = plan->phases[1].waypoints;
