@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iomanip>
+#include <sstream>
 #include <memory>
 
 #include "core/perception/opransac.h"
@@ -203,6 +205,14 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
       pf.others.push_back({after[i].instance, (after[i].X_BO.translation() - others_before[i].translation()).norm()});
   pf.peak_press_n = rec.peak_press.force_n;
   rec.verdict = JudgePlacement(pf);
+  if (rec.message.empty() && !rec.verdict.success) {
+    std::ostringstream m;
+    m << std::fixed << std::setprecision(1) << "placement fails '" << rec.verdict.failed << "': "
+      << 1000 * rec.verdict.position_error_m << " mm from the target, tilted " << rec.verdict.tilt_deg << " deg, "
+      << 1000 * rec.verdict.height_above_board_m << " mm above the board; moved " << rec.slip_mm << " mm / "
+      << rec.slip_deg << " deg in the grasp";
+    rec.message = m.str();
+  }
   facts.verdict = rec.verdict;
   facts.peak_press_n = rec.peak_press.force_n;
   facts.slip_m = rec.slip_mm / 1000;
