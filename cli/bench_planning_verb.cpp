@@ -86,6 +86,7 @@ struct TrialSetup {
   std::vector<Problem> problems;
   std::string target;
   TaskKeyframes task;
+  CollisionShape target_box;            // its box where it stands, an obstacle for the reach
   std::optional<CollisionWorld> world;  // mapped with the target cut out
 };
 std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, std::string* why) {
@@ -136,6 +137,7 @@ std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, st
     TrialSetup s;
     s.target = p.label;
     s.task = t;
+    s.target_box = TargetObstacle(req);
     s.world.emplace(std::move(world));
     s.problems = {{0, req.q_start, q_pre, false},
                   {1, q_grasp, up.value().q, true},
@@ -259,6 +261,9 @@ void RunPlanningBench(PlanningBenchOptions opt) {
     if (!limits.ok()) throw RestockError(limits.error());
     // The retreat leaves from beside the product just placed: it stands where the place put it.
     for (const auto& problem : drawn->problems) {
+      // The reach keeps off the target as the task planner's does; then it is in the hand.
+      if (problem.scenario == 0) world.AddFixture(drawn->target_box);
+      if (problem.scenario == 1) world.RemoveFixture(drawn->target_box.name);
       if (problem.scenario == 4) {
         CollisionShape placed = drawn->task.carried;
         placed.X_FS = ForwardKinematics(world.chain(), drawn->problems[3].goal, drawn->task.carried_frame) * placed.X_FS;
