@@ -270,11 +270,7 @@ void RunBench(const BenchOptions& opt) {
     const double seg_s = Since(t_seg);
     const World& w = capture.backend->world();
     const auto truths = TrueProductPoses(w);
-    std::vector<const ProductSpec*> specs;
-    for (size_t i = 0; i < truths.size(); ++i)
-      specs.push_back(&SpecOf(i < w.scenario().tray.size() ? w.scenario().tray[i]
-                                                           : w.scenario().shelf[i - w.scenario().tray.size()],
-                              w.scenario().catalogs));
+    const auto specs = TrueProductSpecs(w);
     std::vector<int> cluster_instance;
     if (scene.ok())
       for (const auto& c : scene.value().clusters) cluster_instance.push_back(ClusterInstance(c, truths, specs));

@@ -35,6 +35,14 @@ std::vector<ProductTruth> TrueProductPoses(const World& world) {
   return out;
 }
 
+std::vector<const ProductSpec*> TrueProductSpecs(const World& world) {
+  const Scenario& s = world.scenario();
+  std::vector<const ProductSpec*> specs;
+  for (const auto* list : {&s.tray, &s.shelf})
+    for (const auto& p : *list) specs.push_back(&SpecOf(p, s.catalogs));
+  return specs;
+}
+
 std::vector<int> InstanceLabels(const World& world, const SegmentationImage& seg) {
   std::vector<int> body_to_instance(world.model()->nbody, -1);
   const auto& products = world.ids().products;
@@ -78,10 +86,11 @@ nlohmann::json SceneRecord(const World& world, const std::vector<CameraIntrinsic
     // Distances from the camera to every tray product's centroid (section 2.3.4: 0.3 to 0.9 m).
     double nearest = INFINITY, farthest = 0;
     const auto truths = TrueProductPoses(world);
+    const auto specs = TrueProductSpecs(world);
     for (size_t i = 0; i < truths.size(); ++i) {
       const ProductTruth& t = truths[i];
       if (t.role == "shelf") continue;
-      const ProductSpec& spec = SpecOf(i < s.tray.size() ? s.tray[i] : s.shelf[i - s.tray.size()], s.catalogs);
+      const ProductSpec& spec = *specs[i];
       const double dist = (t.X_BO * spec.bounds.center() - X_BC.translation()).norm();
       nearest = std::min(nearest, dist);
       farthest = std::max(farthest, dist);

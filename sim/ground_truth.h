@@ -18,6 +18,8 @@ struct ProductTruth {
   Pose X_BO;
 };
 std::vector<ProductTruth> TrueProductPoses(const World& world);
+/// The catalog spec of each of them, in the same order (the scenario's tray, then its shelf).
+std::vector<const ProductSpec*> TrueProductSpecs(const World& world);
 
 /// The pose of a body's frame, or of a site, in the world (the robot base) frame, as simulated now.
 Pose BodyPose(const World& world, int body);

@@ -23,14 +23,6 @@ double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 constexpr double kSceneSettleS = 0.5;  // products at rest before the first capture (ours)
 
-// The catalog spec of every true product, in TrueProductPoses' order (tray, then shelf).
-std::vector<const ProductSpec*> TruthSpecs(const World& w) {
-  std::vector<const ProductSpec*> specs;
-  for (const auto& p : w.scenario().tray) specs.push_back(&SpecOf(p, w.scenario().catalogs));
-  for (const auto& p : w.scenario().shelf) specs.push_back(&SpecOf(p, w.scenario().catalogs));
-  return specs;
-}
-
 int BodyOf(const World& w, const std::string& instance) {
   for (const auto& p : w.ids().products)
     if (p.instance == instance) return p.body;
@@ -67,7 +59,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   const PipelineConfig config;
   const ProductSpec& spec = *w.scenario().catalogs.front().Find(rec.label);
   const auto truths = TrueProductPoses(w);
-  const auto specs = TruthSpecs(w);
+  const auto specs = TrueProductSpecs(w);
   TargetFacts facts;
   auto finish = [&](bool safe) {
     rec.cause = AssignCause(facts);
@@ -79,7 +71,6 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   auto frame = t.backend.CaptureDepth(t.backend.Info().cameras.front().name);
   if (!frame.ok()) {
     rec.message = frame.error().message;
-    facts.stop = ExecutionStop::kLinkLost;
     rec.cause = FailureCause::kLinkLost;
     return false;
   }

@@ -138,7 +138,7 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
     };
     if (r.avoid_target) world.AddFixture(target);
     auto pre = solve(Shifted(X_BG, -r.approach_m * X_BG.linear().col(0)), r.q_start);
-    world.RemoveFixture(target.name);  // the approach goes in around it
+    if (r.avoid_target) world.RemoveFixture(target.name);  // the approach goes in around it
     if (!pre.ok()) return fail("pre-grasp pose: " + pre.error().message);
     auto in = cartesian("grasp", pre.value(), X_BG);
     if (!in.ok()) return fail(in.error().message);
@@ -212,9 +212,10 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const J
                                                  Describe(hit) + ")");
     return path;
   };
-  if (r.avoid_target) world.AddFixture(TargetObstacle(r));
+  const CollisionShape target = TargetObstacle(r);
+  if (r.avoid_target) world.AddFixture(target);
   auto to_pre = plan_free("pre-grasp", r.q_start, k.approach.front());
-  world.RemoveFixture(TargetObstacle(r).name);
+  if (r.avoid_target) world.RemoveFixture(target.name);
   if (!to_pre.ok()) return to_pre.error();
   world.Attach(k.carried, k.carried_frame);
   auto carry = plan_free("manipulation", k.lift.back(), k.release.front());

@@ -38,6 +38,15 @@ void Print(const std::string& what, const GraspTrialResult& r) {
             << " N, static minimum " << r.static_min_n << " N\n";
 }
 
+// Slipping control completed the trial holding the product: turned within the bound, slid no
+// farther than the maximum force's run of the same trial (the simulator's floor) plus a margin.
+void ExpectHeldAsTheMaximumHolds(const GraspTrialResult& slipping, const GraspTrialResult& floor) {
+  ASSERT_EQ(slipping.execution.stop, ExecutionStop::kCompleted) << slipping.execution.message;
+  EXPECT_FALSE(slipping.dropped);
+  EXPECT_LE(slipping.slip_deg, kSlipDegLimit);
+  EXPECT_LE(slipping.slip_mm, floor.slip_mm + kSlipOverFloorMm);
+}
+
 // Figure 21: lifted from rest with the plan's accelerations, the grasp force rises with the load
 // and peaks through the dynamic part; the product stays put.
 TEST(GraspTrialsTest, LiftingTheGraspForceRisesWithTheLoadAndThePeakComesFromTheDynamicPart) {
@@ -46,10 +55,7 @@ TEST(GraspTrialsTest, LiftingTheGraspForceRisesWithTheLoadAndThePeakComesFromThe
   const GraspTrialResult floor = RunController(plan, "constant_max");
   Print("lift, slipping", slipping);
   Print("lift, constant_max", floor);
-  ASSERT_EQ(slipping.execution.stop, ExecutionStop::kCompleted) << slipping.execution.message;
-  EXPECT_FALSE(slipping.dropped);
-  EXPECT_LE(slipping.slip_deg, kSlipDegLimit);
-  EXPECT_LE(slipping.slip_mm, floor.slip_mm + kSlipOverFloorMm);
+  ASSERT_NO_FATAL_FAILURE(ExpectHeldAsTheMaximumHolds(slipping, floor));
   // Before the lift, the product resting on the tray, the grip is a small part of what the lift
   // needs; during it the static part follows the load up and the dynamic part adds a peak on top.
   double settle_grip = 0, lift_static_max = 0, lift_dynamic_max = 0;
@@ -75,10 +81,7 @@ TEST(GraspTrialsTest, UnderPulsesSlippingControlHoldsWhereTheMinimumForceDrops) 
   Print("pulses, slipping", slipping);
   Print("pulses, constant_min", minimum);
   Print("pulses, constant_max", floor);
-  ASSERT_EQ(slipping.execution.stop, ExecutionStop::kCompleted) << slipping.execution.message;
-  EXPECT_FALSE(slipping.dropped);
-  EXPECT_LE(slipping.slip_deg, kSlipDegLimit);
-  EXPECT_LE(slipping.slip_mm, floor.slip_mm + kSlipOverFloorMm);
+  ASSERT_NO_FATAL_FAILURE(ExpectHeldAsTheMaximumHolds(slipping, floor));
   EXPECT_TRUE(minimum.dropped || minimum.slip_mm > 2 || minimum.slip_deg > 2);
   // The pulses are the same for all: the hold ran as long for slipping and constant_max.
   EXPECT_EQ(slipping.execution.log.size(), floor.execution.log.size());
