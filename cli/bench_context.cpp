@@ -10,6 +10,8 @@
 
 namespace restock {
 
+std::string RestockVersion() { return RESTOCK_VERSION; }
+
 std::string MachineLine() {
   char host[256] = {0};
   gethostname(host, sizeof(host) - 1);

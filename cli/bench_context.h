@@ -11,6 +11,9 @@ namespace restock {
 /// "unknown").
 std::string MachineLine();
 
+/// The code's version (git describe when the binary was built, or "unknown").
+std::string RestockVersion();
+
 /// Writes `j` to the --json file `path`; throws RestockError naming it when it cannot.
 void WriteJsonFile(const std::string& path, const nlohmann::json& j);
 

@@ -7,6 +7,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <omp.h>
 #include <sstream>
 
 #include "cli/bench_context.h"
@@ -23,6 +24,7 @@ struct TaskBenchOptions {
   std::string targets = "E,F,I,K";
   int scenes = 20;
   uint64_t seed = 1;
+  int threads = 0;  // 0: every hardware thread
   std::string json;
   std::string out;
 };
@@ -38,6 +40,7 @@ void RunTaskBench(TaskBenchOptions opt) {
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/bench_task.yaml";
   const std::vector<std::string> targets = TargetList(opt.targets);
   if (targets.empty()) ThrowInvalid("--targets names no product");
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
   std::ofstream log;
   if (!opt.out.empty()) {
     std::filesystem::create_directories(opt.out);
@@ -45,8 +48,9 @@ void RunTaskBench(TaskBenchOptions opt) {
   }
   std::ostringstream command;
   command << "restock bench task --scenario " << opt.scenario << " --targets " << opt.targets << " --scenes "
-          << opt.scenes << " --seed " << opt.seed;
-  std::cout << "# " << command.str() << "\n# " << MachineLine() << "; one scene at a time on one thread\n";
+          << opt.scenes << " --seed " << opt.seed << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "");
+  std::cout << "# " << command.str() << "\n# " << MachineLine() << "; one scene at a time, perception on "
+            << omp_get_max_threads() << " threads\n";
   GlContext gl;
   std::map<std::string, std::map<FailureCause, int>> counts;
   std::map<std::string, int> tried, not_tried;
@@ -64,6 +68,8 @@ void RunTaskBench(TaskBenchOptions opt) {
       if (log.is_open()) {
         nlohmann::json j = TargetRecordJson(r);
         j["scene_seed"] = result.seed;
+        if (result.randomization.applied) j["randomization"] = RandomizationJson(result.randomization);
+        if (!result.faults_fired.empty() || !result.faults_unfired.empty()) j["faults"] = FaultsJson(result);
         log << j.dump() << std::endl;
       }
     }
@@ -76,6 +82,7 @@ void RunTaskBench(TaskBenchOptions opt) {
   nlohmann::json out;
   out["command"] = command.str();
   out["machine"] = MachineLine();
+  out["threads"] = omp_get_max_threads();
   out["seeds"] = {opt.seed, opt.seed + opt.scenes - 1};
   std::cout << "\n" << opt.scenes << " scenes, seeds " << opt.seed << ".." << opt.seed + opt.scenes - 1
             << " (Table 10; rates over the targets tried)\n\n| target | tried | not tried |";
@@ -120,6 +127,8 @@ void AddBenchTaskVerb(CLI::App* bench) {
   verb->add_option("--targets", opt->targets, "Tray labels in order, comma-separated (default E,F,I,K)");
   verb->add_option("--scenes", opt->scenes, "Seeded scenes (default 20)");
   verb->add_option("--seed", opt->seed, "First scene's seed (default 1)");
+  verb->add_option("--threads", opt->threads, "Perception threads (default: every hardware thread)")
+      ->check(CLI::Range(1, 256));
   verb->add_option("--json", opt->json, "Write the summary as JSON");
   verb->add_option("--out", opt->out, "Folder for runs.jsonl (every target's record as it finishes)");
   verb->callback([opt] { RunTaskBench(*opt); });

@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <omp.h>
 #include <sstream>
 
 #include "cli/bench_context.h"
@@ -23,6 +24,7 @@ struct RunVerbOptions {
   TaskRunOptions task;
   std::string targets;  // comma-separated
   bool no_reactive = false;
+  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   std::string out;
 };
 
@@ -33,6 +35,7 @@ void Check(const Status& s) {
 void RunTask(RunVerbOptions opt) {
   opt.task.targets = TargetList(opt.targets);
   opt.task.reactive = !opt.no_reactive;
+  if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const std::filesystem::path out(opt.out);
   std::filesystem::create_directories(out);
   GlContext gl;
@@ -51,14 +54,19 @@ void RunTask(RunVerbOptions opt) {
   std::ostringstream command;
   command << "restock run --scenario " << opt.task.scenario << " --seed " << result.seed << " --planner "
           << opt.task.planner << " --grasp-control " << opt.task.grasp_control << (opt.no_reactive ? " --no-reactive" : "")
-          << (opt.targets.empty() ? "" : " --targets " + opt.targets) << " --out " << opt.out;
+          << (opt.targets.empty() ? "" : " --targets " + opt.targets)
+          << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "") << " --out " << opt.out;
   j["command"] = command.str();
   j["machine"] = MachineLine();
+  j["threads"] = omp_get_max_threads();
   j["scenario"] = result.scenario_file;
   j["seed"] = result.seed;
   j["options"] = {{"planner", opt.task.planner}, {"reactive", opt.task.reactive},
                   {"grasp_control", opt.task.grasp_control}, {"method", opt.task.method}, {"board", opt.task.board},
                   {"settle_s", opt.task.settle_s}, {"turn_budget_s", opt.task.turn_budget_s}};
+  j["version"] = RestockVersion();
+  j["randomization"] = RandomizationJson(result.randomization);
+  j["faults"] = FaultsJson(result);
   j["calibration_error"] = {{"trans_mm", result.calibration_error_mm}, {"rot_deg", result.calibration_error_deg}};
   int successes = 0;
   nlohmann::json targets = nlohmann::json::array();
@@ -108,6 +116,9 @@ void AddRunVerb(CLI::App& app) {
   verb->add_option("--method", opt->task.method, "OPRANSAC implementation: fast (default) | paper")
       ->check(CLI::IsMember({"fast", "paper"}));
   verb->add_option("--board", opt->task.board, "Shelf board to place on (default 1)");
+  verb->add_option("--threads", opt->threads, "Perception threads (default: every hardware thread); the result "
+                                              "does not depend on it")
+      ->check(CLI::Range(1, 256));
   verb->add_option("--out", opt->out, "Folder for result.json and the pictures")->required();
   verb->callback([opt] { RunTask(*opt); });
 }

@@ -25,6 +25,26 @@ nlohmann::json TargetRecordJson(const TargetRecord& r) {
   return j;
 }
 
+nlohmann::json RandomizationJson(const RandomizationDraw& d) {
+  if (!d.applied) return {{"applied", false}};
+  auto vec = [](const Vec3& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); };
+  nlohmann::json products = nlohmann::json::array();
+  for (const auto& p : d.products)
+    products.push_back({{"instance", p.instance}, {"mass_scale", p.mass_scale}, {"friction_scale", p.friction_scale},
+                        {"com_offset_m", {p.com_offset_m.x(), p.com_offset_m.y()}}});
+  return {{"applied", true}, {"products", products}, {"pad_friction", d.pad_friction},
+          {"depth_noise_scale", d.depth_noise_scale}, {"tray_camera_mount_translation_m", vec(d.camera_translation_m)},
+          {"tray_camera_mount_rotation_deg", vec(d.camera_rotation_deg)}, {"lighting", d.lighting},
+          {"initial_joint_offset_deg", d.initial_joint_offset_deg}, {"stock_offset_m", d.stock_offset_m}};
+}
+
+nlohmann::json FaultsJson(const TaskRunResult& r) {
+  nlohmann::json fired = nlohmann::json::array();
+  for (const FiredFault& f : r.faults_fired)
+    fired.push_back({{"kind", f.kind}, {"target", f.target}, {"phase", f.phase}, {"at_s", f.at_s}, {"detail", f.detail}});
+  return {{"fired", fired}, {"never_fired", r.faults_unfired}};
+}
+
 std::vector<std::string> TargetList(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream in(s);

@@ -14,6 +14,12 @@ namespace restock {
 /// the place, and each stage's wall and simulated time.
 nlohmann::json TargetRecordJson(const TargetRecord& record);
 
+/// The run's randomisation draw, every value ({"applied": false} when nothing was randomised).
+nlohmann::json RandomizationJson(const RandomizationDraw& draw);
+
+/// The faults as they fired, and those that never did.
+nlohmann::json FaultsJson(const TaskRunResult& result);
+
 /// "E,F,I,K" as a list of tray labels (empty items dropped).
 std::vector<std::string> TargetList(const std::string& comma_separated);
 

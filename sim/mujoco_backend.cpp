@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/depth_noise.h"
 #include "sim/proximity_rays.h"
@@ -54,6 +55,22 @@ BackendInfo DescribeRobot(const World& w, const TaxelGrid& taxels) {
   return info;
 }
 
+// NaN squares (or one rectangle) over a depth image, at places drawn from `rng`.
+void DropRegions(DepthImage& image, const MujocoBackend::DepthDropout& dropout, std::mt19937_64& rng) {
+  const int w = image.intrinsics.width, h = image.intrinsics.height;
+  auto clear = [&](int u0, int v0, int u1, int v1) {
+    for (int v = std::max(0, v0); v < std::min(h, v1); ++v)
+      for (int u = std::max(0, u0); u < std::min(w, u1); ++u)
+        image.depth_m[static_cast<size_t>(v) * w + u] = std::numeric_limits<float>::quiet_NaN();
+  };
+  if (dropout.rect) clear((*dropout.rect)[0], (*dropout.rect)[1], (*dropout.rect)[2], (*dropout.rect)[3]);
+  for (int k = 0; k < dropout.regions; ++k) {
+    const int u = std::uniform_int_distribution<int>(0, std::max(0, w - 1))(rng);
+    const int v = std::uniform_int_distribution<int>(0, std::max(0, h - 1))(rng);
+    clear(u - dropout.size_px / 2, v - dropout.size_px / 2, u + dropout.size_px / 2, v + dropout.size_px / 2);
+  }
+}
+
 }  // namespace
 
 MujocoBackend::MujocoBackend(std::unique_ptr<World> world, GlContext* gl)
@@ -99,8 +116,19 @@ Expected<ProximityReading> MujocoBackend::ReadProximity() {
   if (link_lost_) return LinkLost();
   std::array<uint64_t, 8> words;
   for (auto& w : words) w = noise_rng_();
-  return CastProximityRays(world_->model(), world_->data(), world_->ids().proximity_site,
-                           world_->scenario().proximity, words);
+  ProximityReading r = CastProximityRays(world_->model(), world_->data(), world_->ids().proximity_site,
+                                         world_->scenario().proximity, words);
+  for (int k = 0; k < 4; ++k) {
+    const ProximityFault& f = proximity_faults_[k];
+    if (f.mode == ProximityFault::Mode::kDead) {
+      r.distance_m[k] = std::numeric_limits<double>::quiet_NaN();
+      r.in_range[k] = false;
+    } else if (f.mode == ProximityFault::Mode::kStuck) {
+      r.distance_m[k] = f.stuck_m;
+      r.in_range[k] = f.stuck_m < world_->scenario().proximity.max_range_m;
+    }
+  }
+  return r;
 }
 
 Expected<GripperReading> MujocoBackend::ReadGripper() {
@@ -153,7 +181,62 @@ Expected<DepthFrame> MujocoBackend::CaptureDepth(const std::string& camera) {
   frame.camera = camera;
   frame.image = r->RenderDepth(static_cast<int>(it - cams.begin()));
   ApplyDepthNoise(frame.image, it->noise, noise_rng_());
+  if (auto d = dropouts_.find(camera); d != dropouts_.end()) DropRegions(frame.image, d->second, noise_rng_);
   return frame;
+}
+
+void MujocoBackend::InjectLinkLoss() {
+  link_lost_ = true;
+  setpoint_from_ = setpoint_to_;
+}
+
+void MujocoBackend::RunDisconnected(double seconds) {
+  if (!link_lost_ || !fault_.empty()) return;  // a diverged simulation is not stepped further
+  setpoint_from_ = setpoint_to_;
+  const int steps = static_cast<int>(std::lround(seconds / world_->model()->opt.timestep));
+  for (int s = 0; s < steps && fault_.empty(); ++s) StepPhysics(1.0);
+}
+
+void MujocoBackend::SetProximityFault(int sensor, const ProximityFault& fault) {
+  if (sensor < 0 || sensor >= 4 || !std::isfinite(fault.stuck_m))
+    ThrowInvalid("proximity fault: sensor " + std::to_string(sensor) + " is not 0..3, or the stuck value is not finite");
+  proximity_faults_[sensor] = fault;
+}
+
+void MujocoBackend::SetDepthDropout(const std::string& camera, const DepthDropout& dropout) {
+  if (dropout.regions < 0 || dropout.size_px < 0) ThrowInvalid("depth dropout: negative region count or size");
+  dropouts_[camera] = dropout;
+}
+
+void MujocoBackend::KnockCamera(int index, const Pose& X_delta) {
+  const mjModel* m = world_->model();
+  mjData* d = world_->data();
+  if (index < 0 || index >= static_cast<int>(world_->ids().camera_mount.size()) || !X_delta.matrix().allFinite())
+    ThrowInvalid("camera knock: no camera " + std::to_string(index) + ", or a non-finite move");
+  const int k = world_->ids().camera_mount[index];
+  // The mount's frame is MuJoCo's camera frame: optical x, -y, -z.
+  Pose F = Pose::Identity();
+  F.linear() = Vec3(1, -1, -1).asDiagonal();
+  Pose X_BM = Pose::Identity();
+  const Eigen::Quaterniond q(d->mocap_quat[4 * k], d->mocap_quat[4 * k + 1], d->mocap_quat[4 * k + 2], d->mocap_quat[4 * k + 3]);
+  X_BM.linear() = q.toRotationMatrix();
+  X_BM.translation() = Vec3(d->mocap_pos[3 * k], d->mocap_pos[3 * k + 1], d->mocap_pos[3 * k + 2]);
+  X_BM = X_BM * F.inverse() * X_delta * F;
+  const Eigen::Quaterniond q_new(X_BM.linear());
+  const double wxyz[4] = {q_new.w(), q_new.x(), q_new.y(), q_new.z()};
+  for (int i = 0; i < 4; ++i) d->mocap_quat[4 * k + i] = wxyz[i];
+  for (int i = 0; i < 3; ++i) d->mocap_pos[3 * k + i] = X_BM.translation()[i];
+  // Only the derived frames: the dynamics' state is untouched.
+  mj_kinematics(m, d);
+  mj_camlight(m, d);
+}
+
+void MujocoBackend::Pull(int body, const Vec3& force_B, double seconds) {
+  if (body <= 0 || body >= world_->model()->nbody || !force_B.allFinite() || !(seconds >= 0))
+    ThrowInvalid("pull: body " + std::to_string(body) + ", a non-finite force or a negative duration");
+  pull_body_ = body;
+  pull_force_ = force_B;
+  pull_until_s_ = Now() + seconds;
 }
 
 void MujocoBackend::StepPhysics(double alpha) {
@@ -185,6 +268,11 @@ void MujocoBackend::StepPhysics(double alpha) {
   // The pads' torsional friction for this step from their normal force after the last one.
   for (int k = 0; k < 2; ++k)
     world_->SetTorsionalFriction(ids.pad_geom[k], PadTorsionalFriction(m, d, ids.pad_geom[k], pad_law_));
+  if (pull_body_ >= 0) {
+    const bool on = d->time < pull_until_s_;
+    for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * pull_body_ + i] = on ? pull_force_[i] : 0.0;
+    if (!on) pull_body_ = -1;
+  }
   mj_step(m, d);
   // A diverged step, or contacts dropped for lack of room, would be silent garbage: stop here.
   if (d->warning[mjWARN_BADQACC].number > 0) fault_ = "simulation diverged (MuJoCo reported bad accelerations)";

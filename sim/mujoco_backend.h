@@ -2,7 +2,10 @@
 // the physics rate, the gripper's opening and grasp-force loops, and the simulated sensors.
 #pragma once
 
+#include <array>
+#include <map>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include "core/backend/robot_backend.h"
@@ -34,8 +37,35 @@ class MujocoBackend final : public RobotBackend {
   World& mutable_world() { return *world_; }
   Renderer* renderer();  // null without a GL context
 
-  /// Makes every later call fail with kLinkLost, as a dropped robot link would.
-  void InjectLinkLoss() { link_lost_ = true; }
+  // Simulated hardware faults (sim/fault_injection.h fires them; never used by core/).
+
+  /// Makes every later call fail with kLinkLost, as a dropped robot link would; the controller
+  /// on the robot's side holds the last set point it received, as a real one stops on a timeout.
+  void InjectLinkLoss();
+  /// Advances the physics with the link down (the arm held at its last set point), so that the
+  /// judge sees the world after the arm has come to rest. No-op while the link is up.
+  void RunDisconnected(double seconds);
+
+  /// A proximity sensor (0..3) that reads nothing (NaN) or keeps reading `stuck_m`.
+  struct ProximityFault {
+    enum class Mode { kNone, kDead, kStuck } mode = Mode::kNone;
+    double stuck_m = 0;
+  };
+  void SetProximityFault(int sensor, const ProximityFault& fault);
+
+  /// Every later frame of `camera` loses `regions` random squares of `size_px`, or one given
+  /// rectangle (u0, v0, u1, v1), to NaN: a dirty window or sunlight on the pattern.
+  struct DepthDropout {
+    int regions = 0, size_px = 0;
+    std::optional<std::array<int, 4>> rect;
+  };
+  void SetDepthDropout(const std::string& camera, const DepthDropout& dropout);
+
+  /// Moves camera `index` on its mount by X_delta, given in its optical frame (a knock).
+  void KnockCamera(int index, const Pose& X_delta);
+
+  /// Pulls `body` with `force_B` [N] at its centre of mass for `seconds` from now.
+  void Pull(int body, const Vec3& force_B, double seconds);
 
  private:
   void StepPhysics(double alpha);
@@ -50,6 +80,11 @@ class MujocoBackend final : public RobotBackend {
   GripperCommand gripper_;
   std::mt19937_64 noise_rng_;
   bool link_lost_ = false;
+  std::array<ProximityFault, 4> proximity_faults_{};
+  std::map<std::string, DepthDropout> dropouts_;
+  int pull_body_ = -1;
+  Vec3 pull_force_ = Vec3::Zero();
+  double pull_until_s_ = 0;
   std::string fault_;  // why the simulator stopped, when it did
 };
 

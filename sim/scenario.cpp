@@ -7,6 +7,8 @@
 
 #include "core/common/yaml_fields.h"
 #include "core/geometry/camera.h"
+#include "sim/domain_randomization.h"
+#include "sim/fault_injection.h"
 
 namespace restock {
 namespace {
@@ -100,7 +102,7 @@ const ProductSpec& SpecOf(const ProductPlacement& p, const std::vector<ProductCa
 Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
   const Field root = Field::Load(path);
   root.RequireKeysIn({"name", "seed", "object_set", "tray", "shelf", "cameras", "proximity",
-                      "physics", "robot"});
+                      "physics", "robot", "randomization", "faults"});
   Scenario s;
   s.file = path;
   s.name = root.Get("name", std::string("unnamed"));
@@ -252,6 +254,8 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
     const auto q = r["initial_joints_deg"].AsDoubles(7);
     for (size_t i = 0; i < 7; ++i) s.initial_joints_rad[i] = q[i] * M_PI / 180.0;
   }
+  if (root.Has("randomization")) s.randomization = ReadRandomization(root["randomization"]);
+  if (root.Has("faults")) s.faults = ReadFaults(root["faults"], s.cameras);
   return s;
 }
 

@@ -3,6 +3,7 @@
 // concrete product poses, the same on every run.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -48,6 +49,67 @@ struct ProximityConfig {
   double out_of_range_value_m = 0.30;  // what a reading beyond max_range reports
 };
 
+/// A uniform range drawn once per run; lo == hi fixes the value.
+struct Range {
+  double lo = 0, hi = 0;
+};
+
+/// Domain randomisation (issue 10; `randomization:` in a scenario): each value is drawn per run
+/// from the scenario's seed and recorded in result.json. The defaults draw nothing.
+struct RandomizationConfig {
+  Range mass_scale{1, 1};               // every product's mass times this
+  Range friction_scale{1, 1};           // every product's sliding friction times this
+  double com_offset_m = 0;              // every product's centre of mass moved up to this on x and y
+  Range pad_friction{0, 0};             // the pads' sliding friction (0 0: the model's)
+  Range depth_noise_scale{1, 1};        // every camera's stereo matching error times this
+  double camera_translation_m = 0;      // the tray camera's mount off what the robot is told, up to
+  double camera_rotation_deg = 0;       // this per axis, on top of the file's mounting error
+  Range lighting{1, 1};                 // ambient light: scales the scene lights and, as ambient infrared
+                                        // washes out the projector's pattern, the depth dropout
+  double initial_joint_offset_deg = 0;  // every arm joint's start off the file's, up to this
+  double stock_offset_m = 0;            // every shelf product's y off the file's, up to this
+  bool any() const;
+};
+
+/// What one run drew from RandomizationConfig: the values themselves, for result.json.
+struct RandomizationDraw {
+  bool applied = false;
+  struct Product {
+    std::string instance;
+    double mass_scale = 1, friction_scale = 1;
+    Eigen::Vector2d com_offset_m{0, 0};
+  };
+  std::vector<Product> products;        // tray and shelf, in the world's order
+  double pad_friction = 0;              // 0: the model's
+  double depth_noise_scale = 1;
+  Vec3 camera_translation_m = Vec3::Zero(), camera_rotation_deg = Vec3::Zero();
+  double lighting = 1;
+  std::vector<double> initial_joint_offset_deg;
+  std::vector<double> stock_offset_m;   // per shelf product
+};
+
+/// A fault injected into a run (issue 10; `faults:` in a scenario), in the turn of `target` at
+/// `after_s` into `phase` (or a time drawn from the seed within the phase).
+struct FaultSpec {
+  enum class Kind { kProximityDead, kProximityStuck, kDepthDropout, kCameraKnock, kLinkLost, kPull };
+  Kind kind = Kind::kLinkLost;
+  std::string target;               // tray label; empty: the run's first target
+  std::string phase = "perceive";   // perceive, or an executed phase: pre-grasp, grasp,
+                                    // manipulation, release, retreat
+  std::optional<double> after_s;    // into the phase; empty: uniform over the planned phase
+  int sensor = 1;                   // proximity faults: prox1..prox4
+  double stuck_value_m = 0.05;      // what a stuck sensor keeps reading
+  std::string camera = "tray";      // depth faults
+  int regions = 4;                  // dropped rectangles per frame, at random places
+  int region_size_px = 160;         // their side
+  std::optional<std::array<int, 4>> region_px;  // or one given rectangle: u0, v0, u1, v1
+  Vec3 knock_translation_m = Vec3::Zero();      // the camera's move in its own frame
+  Vec3 knock_rotation_deg = Vec3::Zero();       // rotations about its x, y, z
+  Vec3 pull_force_n = Vec3::Zero();             // on the target product, base frame
+  double pull_duration_s = 0.5;
+};
+const char* ToString(FaultSpec::Kind kind);
+
 /// A product to put somewhere specific, or to be placed at random when `pose` is empty.
 struct ProductPlacement {
   std::string instance;          // unique body name, e.g. "F", "F#2", "distractor_glass"
@@ -58,6 +120,9 @@ struct ProductPlacement {
   std::optional<Eigen::Vector2d> fixed_xy;  // tray position asked for in the file [m, base frame]
   std::optional<double> fixed_yaw_deg;      // and its yaw
   bool unmapped = false;         // shelf stock the workspace camera misses: left out of the map
+  // Physics off the catalog's (domain randomisation; the robot still knows only the catalog's).
+  double mass_scale = 1, friction_scale = 1;
+  Eigen::Vector2d com_offset_m{0, 0};
 };
 
 /// A parsed, validated scenario; placement not yet applied.
@@ -79,6 +144,9 @@ struct Scenario {
   double timestep_s = 0.001;
   std::vector<double> initial_joints_rad;  // arm start configuration
   std::vector<ProductCatalog> catalogs;    // the object set and any set distractors come from
+  RandomizationConfig randomization;       // drawn per run when the world is built
+  RandomizationDraw drawn;                 // what was drawn (ApplyRandomization)
+  std::vector<FaultSpec> faults;           // injected by the task run
 };
 
 /// Loads and validates a scenario against the catalogs under `assets_dir`. A malformed file, an

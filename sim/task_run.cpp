@@ -52,6 +52,7 @@ struct Turn {
   const Opransac& aligner;
   std::vector<ShelfGap>& placed;  // footprints placed so far on the target board
   const TaskWatch& watch;
+  FaultInjector& faults;
 };
 
 bool RunTurn(const Turn& t, TargetRecord& rec) {
@@ -68,6 +69,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   // Perceive: capture the tray camera, segment, recognise and localise.
   auto t0 = Clock::now();
   double sim0 = t.backend.Now();
+  t.faults.BeforePerceive(t.backend, rec.label);
   auto frame = t.backend.CaptureDepth(t.backend.Info().cameras.front().name);
   if (!frame.ok()) {
     rec.message = frame.error().message;
@@ -131,6 +133,15 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
     if (!limits.ok()) throw RestockError(limits.error());
     timed = TimeTaskPlan(plan.value(), limits.value());
   }
+  if (timed.ok()) {
+    std::vector<std::string> names;
+    std::vector<double> durations;
+    for (size_t p = 0; p < plan.value().phases.size(); ++p) {
+      names.push_back(plan.value().phases[p].name);
+      durations.push_back(timed.value().phases[p].duration());
+    }
+    t.faults.PlanTimed(rec.label, names, durations);
+  }
   rec.times.push_back({"plan", Since(t0), 0});
   if (!plan.ok() || !timed.ok()) {
     const Error& e = plan.ok() ? timed.error() : plan.error();
@@ -163,6 +174,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
         rec.slip_deg = std::max(rec.slip_deg, Eigen::AngleAxisd(X_TO.linear() * X_TO_lift.linear().transpose()).angle() * 180 / M_PI);
       }
     }
+    t.faults.AfterCycle(t.backend, rec.label, plan.value().phases[s.phase].name, t.backend.Now(), body);
     if (t.watch.cycle) t.watch.cycle(w, rec, s);
   };
   ExecutorConfig ec;
@@ -185,6 +197,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   const bool link_ok = rec.execution.stop != ExecutionStop::kLinkLost;
   for (int k = 0; link_ok && k < static_cast<int>(t.options.settle_s / t.backend.Info().command_period_s); ++k)
     if (!t.backend.WaitForNextCycle().ok()) break;
+  if (!link_ok) t.backend.RunDisconnected(t.options.settle_s);  // the robot's controller holds the arm
   rec.times.push_back({"settle", Since(t0), t.backend.Now() - sim0});
   PlacementFacts pf;
   pf.X_BO = BodyPose(w, body);
@@ -248,7 +261,9 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
   world->Settle(kSceneSettleS);
   MujocoBackend backend(std::move(world), &gl);
   std::vector<ShelfGap> placed;
-  const Turn turn{options, backend, calibration.X_BC, library.value(), *aligner.value(), placed, watch};
+  FaultInjector faults(backend.world().scenario().faults, backend.world().scenario().seed, labels.empty() ? "" : labels.front());
+  result.randomization = backend.world().scenario().drawn;
+  const Turn turn{options, backend, calibration.X_BC, library.value(), *aligner.value(), placed, watch, faults};
   if (watch.scene) watch.scene(backend, "before");
   for (const auto& [label, instance] : order) {
     TargetRecord rec;
@@ -263,6 +278,8 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
     }
   }
   if (watch.scene) watch.scene(backend, "after");
+  result.faults_fired = faults.fired();
+  result.faults_unfired = faults.Unfired();
   return result;
 }
 

@@ -12,6 +12,7 @@
 
 #include "core/control/executor.h"
 #include "sim/contact_monitor.h"
+#include "sim/fault_injection.h"
 #include "sim/gl_context.h"
 #include "sim/placement_judge.h"
 #include "sim/scoring.h"
@@ -58,6 +59,9 @@ struct TargetRecord {
 struct TaskRunResult {
   std::string scenario_file;
   uint64_t seed = 0;
+  RandomizationDraw randomization;       // what the seed drew (applied: false when nothing is randomised)
+  std::vector<FiredFault> faults_fired;  // the scenario's faults as they fired
+  std::vector<std::string> faults_unfired;  // and those whose turn or phase never came
   double calibration_error_mm = 0, calibration_error_deg = 0;
   std::vector<TargetRecord> targets;
   std::string stopped_early;  // why the remaining targets were not tried (empty: all were)

@@ -1,6 +1,7 @@
 #include "sim/world.h"
 
 #include "sim/box_box_contacts.h"
+#include "sim/domain_randomization.h"
 
 #include <cmath>
 #include <cstdio>
@@ -60,6 +61,7 @@ std::unique_ptr<World> World::Build(Scenario scenario, const WorldPaths& paths,
   std::unique_ptr<World> w(new World());
   w->layout_ = layout;
   PlaceProducts(scenario, layout);
+  ApplyRandomization(scenario, layout);
   w->scenario_ = std::move(scenario);
   const TempDir dir;
   w->model_.reset(CompileXml(BuildWorldXml(w->scenario_, layout, paths, dir.path), dir.path));
@@ -80,13 +82,21 @@ std::unique_ptr<World> World::Build(Scenario scenario, const WorldPaths& paths,
     ids.finger_actuator[k] = RequireId(m, mjOBJ_ACTUATOR, std::string("finger_") + sides[k]);
     ids.pad_geom[k] = RequireId(m, mjOBJ_GEOM, std::string("pad_") + sides[k]);
     ids.pad_site[k] = RequireId(m, mjOBJ_SITE, std::string("pad_") + sides[k]);
+    // A drawn pad friction is the pad-product contact's: the pad's priority makes MuJoCo take it.
+    if (w->scenario_.drawn.pad_friction > 0) {
+      w->model_->geom_priority[ids.pad_geom[k]] = 1;
+      w->model_->geom_friction[3 * ids.pad_geom[k]] = w->scenario_.drawn.pad_friction;
+    }
   }
   for (int k = 0; k < 4; ++k)
     ids.proximity_site[k] = RequireId(m, mjOBJ_SITE, "prox" + std::to_string(k + 1));
   ids.tcp_site = RequireId(m, mjOBJ_SITE, "tcp");
   ids.gripper_body = RequireId(m, mjOBJ_BODY, "gripper");
   ids.base_body = RequireId(m, mjOBJ_BODY, "base_link");
-  for (const auto& cam : w->scenario_.cameras) ids.camera.push_back(RequireId(m, mjOBJ_CAMERA, cam.name));
+  for (const auto& cam : w->scenario_.cameras) {
+    ids.camera.push_back(RequireId(m, mjOBJ_CAMERA, cam.name));
+    ids.camera_mount.push_back(m->body_mocapid[RequireId(m, mjOBJ_BODY, CameraMountName(cam.name))]);
+  }
   // The start configuration must respect the joint limits the model declares.
   for (int i = 0; i < kArmDof; ++i) {
     const int j = mj_name2id(m, mjOBJ_JOINT, kArmJointNames[i]);

@@ -27,7 +27,8 @@ struct WorldIds {
   std::array<int, 2> pad_geom{}, pad_site{};                          // left, right
   std::array<int, 4> proximity_site{};                                // prox1..prox4
   int tcp_site = -1, gripper_body = -1, base_body = -1;
-  std::vector<int> camera;  // per scenario camera, in the scenario's order
+  std::vector<int> camera;        // per scenario camera, in the scenario's order
+  std::vector<int> camera_mount;  // its mount's mocap index (a knock moves it: sim/fault_injection.h)
   struct Product {
     std::string instance, label, role;
     int set_id = 0, body = -1;

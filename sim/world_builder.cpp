@@ -56,8 +56,8 @@ void AppendRimFeet(std::ostringstream& x, const Vec3& base, double rim_radius, c
 
 // Collision geoms of one part: primitives where exact, the convex hull of the part otherwise.
 void AppendCollision(std::ostringstream& x, const ShapePart& part, const ProductSpec& spec,
-                     const std::string& name) {
-  const std::string common = "group=\"3\" condim=\"3\" friction=\"" + Num(spec.friction) +
+                     const std::string& name, double friction_scale) {
+  const std::string common = "group=\"3\" condim=\"3\" friction=\"" + Num(spec.friction * friction_scale) +
                              " 0.0005 0.00001\" rgba=\"1 0 0 0.3\"";
   const bool on_base = std::fabs(part.pos.z() - spec.bounds.min().z()) < 1e-6;
   switch (part.type) {
@@ -92,9 +92,9 @@ std::string HullAsset(const ShapePart& part, const std::string& name) {
 void AppendProductBody(std::ostringstream& x, const ProductPlacement& p, const ProductSpec& spec) {
   const Pose& X = *p.X_BO;
   const Eigen::Vector3d size = spec.bounds.sizes();
-  const Eigen::Vector3d com = spec.bounds.center();
+  const Eigen::Vector3d com = spec.bounds.center() + Vec3(p.com_offset_m.x(), p.com_offset_m.y(), 0);
   // Inertia of a solid box of the bounding extents: a fair approximation for packaged goods.
-  const double m = spec.mass_kg;
+  const double m = spec.mass_kg * p.mass_scale;
   const Vec3 I(m / 12 * (size.y() * size.y() + size.z() * size.z()),
                m / 12 * (size.x() * size.x() + size.z() * size.z()),
                m / 12 * (size.x() * size.x() + size.y() * size.y()));
@@ -106,7 +106,7 @@ void AppendProductBody(std::ostringstream& x, const ProductPlacement& p, const P
   x << "      <geom type=\"mesh\" mesh=\"" << MeshAssetName(p.set_id, p.label)
     << "\" group=\"0\" contype=\"0\" conaffinity=\"0\" rgba=\"" << ColourOf(p.set_id, p.label) << "\"/>\n";
   for (size_t k = 0; k < spec.parts.size(); ++k)
-    AppendCollision(x, spec.parts[k], spec, HullAssetName(p.set_id, p.label, k));
+    AppendCollision(x, spec.parts[k], spec, HullAssetName(p.set_id, p.label, k), p.friction_scale);
   x << "    </body>\n";
 }
 
@@ -162,17 +162,22 @@ void AppendFixtures(std::ostringstream& x, const FixtureLayout& L) {
     << Num(half_w + 0.03) << " 0.01\" pos=\"" << Vec(Vec3(mid_x, 0, top_z)) << "\" material=\"shelf\"/>\n";
 }
 
-// MuJoCo cameras look along -z with +y up; ours are optical (+z forward, +y down).
+// MuJoCo cameras look along -z with +y up; ours are optical (+z forward, +y down). Each sits on
+// a mocap mount, so that a knock (a fault) moves it in the state, not the model.
 void AppendCamera(std::ostringstream& x, const CameraConfig& cam) {
   const Pose X = LookAt(cam.position, cam.look_at);
   const Vec3 xa = X.linear().col(0), ya = -X.linear().col(1);
-  x << "    <camera name=\"" << cam.name << "\" pos=\"" << Vec(cam.position) << "\" xyaxes=\""
-    << Vec(xa) << " " << Vec(ya) << "\" fovy=\"" << Num(cam.fovy_deg) << "\"/>\n";
+  x << "    <body name=\"" << CameraMountName(cam.name) << "\" mocap=\"true\" pos=\"" << Vec(cam.position)
+    << "\" xyaxes=\"" << Vec(xa) << " " << Vec(ya) << "\">\n";
+  x << "      <camera name=\"" << cam.name << "\" fovy=\"" << Num(cam.fovy_deg) << "\"/>\n";
+  x << "    </body>\n";
 }
 
 }  // namespace
 
 std::string ProductBodyName(const std::string& instance) { return "product:" + instance; }
+
+std::string CameraMountName(const std::string& camera) { return "mount:" + camera; }
 
 std::string BuildWorldXml(const Scenario& s, const FixtureLayout& layout, const WorldPaths& paths,
                           const std::string& model_dir) {
@@ -226,10 +231,11 @@ std::string BuildWorldXml(const Scenario& s, const FixtureLayout& layout, const 
   x << "  </asset>\n";
 
   x << "  <worldbody>\n";
-  x << "    <light name=\"top\" pos=\"0.2 0 2.2\" dir=\"0 0 -1\" diffuse=\"0.7 0.7 0.7\" "
-       "castshadow=\"true\"/>\n";
-  x << "    <light name=\"fill\" pos=\"1.5 -1.5 1.5\" dir=\"-1 1 -1\" diffuse=\"0.35 0.35 0.35\" "
-       "castshadow=\"false\"/>\n";
+  const double top = 0.7 * s.drawn.lighting, fill = 0.35 * s.drawn.lighting;
+  x << "    <light name=\"top\" pos=\"0.2 0 2.2\" dir=\"0 0 -1\" diffuse=\"" << Vec(Vec3::Constant(top))
+    << "\" castshadow=\"true\"/>\n";
+  x << "    <light name=\"fill\" pos=\"1.5 -1.5 1.5\" dir=\"-1 1 -1\" diffuse=\"" << Vec(Vec3::Constant(fill))
+    << "\" castshadow=\"false\"/>\n";
   AppendFixtures(x, layout);
   for (const auto& cam : s.cameras) AppendCamera(x, cam);
   for (const auto& p : all) {

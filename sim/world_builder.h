@@ -17,6 +17,9 @@ struct WorldPaths {
 /// Body name of a placed product instance in the MJCF ("product:" + instance).
 std::string ProductBodyName(const std::string& instance);
 
+/// Name of the mocap body a camera is mounted on.
+std::string CameraMountName(const std::string& camera);
+
 /// The MJCF of the whole scene, with file references relative to `model_dir`, the folder the XML
 /// will be loaded from (MuJoCo 2.2.2 prefixes even absolute include paths with it). Requires
 /// PlaceProducts to have run. Throws RestockError naming the file when a product's mesh is missing.

@@ -117,6 +117,10 @@ void Field::RequireKeysIn(const std::vector<std::string>& allowed) const {
   }
 }
 
+double GetInRange(const Field& f, const std::string& key, double fallback, double lo, double hi) {
+  return f.Has(key) ? CheckRange(f[key], f[key].AsDouble(), lo, hi) : fallback;
+}
+
 double CheckRange(const Field& f, double value, double lo, double hi) {
   if (!(value >= lo && value <= hi)) {
     std::ostringstream out;

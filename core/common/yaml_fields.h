@@ -58,4 +58,7 @@ class Field {
 /// Throws unless lo <= value <= hi, naming the field and the value.
 double CheckRange(const Field& f, double value, double lo, double hi);
 
+/// The optional child `key` of `f` within [lo, hi] (an error names the child), or `fallback`.
+double GetInRange(const Field& f, const std::string& key, double fallback, double lo, double hi);
+
 }  // namespace restock

@@ -27,7 +27,27 @@ ReactiveMotionController::ReactiveMotionController(const SerialChain& chain, con
 
 void ReactiveMotionController::Reset() {
   active_ = {};
+  held_periods_ = {};
   filtered_ = VecX::Zero(chain_.dof());
+}
+
+Status ReactiveMotionController::CheckNotStuck(int i, const VecX& q, const ProximityReading& reading) {
+  const Vec3 p_B = ForwardKinematics(chain_, q, frames_[i]).translation();
+  // Out of range reads the same constant legitimately; only a repeated in-range value counts.
+  if (!reading.in_range[i] || held_periods_[i] == 0 || reading.distance_m[i] != held_m_[i]) {
+    held_m_[i] = reading.distance_m[i];
+    held_periods_[i] = reading.in_range[i] ? 1 : 0;
+    held_from_B_[i] = p_B;
+    return Status::Ok();
+  }
+  ++held_periods_[i];
+  const double moved = (p_B - held_from_B_[i]).norm();
+  if (held_periods_[i] >= config_.stuck_periods && moved >= config_.stuck_motion_m)
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "reactive control: proximity sensor " + std::to_string(i + 1) + " is stuck: it read " +
+                         std::to_string(held_m_[i]) + " m for " + std::to_string(held_periods_[i]) +
+                         " periods while it moved " + std::to_string(static_cast<int>(1000 * moved)) + " mm");
+  return Status::Ok();
 }
 
 Expected<ReactiveMotionOutput> ReactiveMotionController::Step(const VecX& q, const ProximityReading& reading) {
@@ -38,10 +58,11 @@ Expected<ReactiveMotionOutput> ReactiveMotionController::Step(const VecX& q, con
   ReactiveMotionOutput out;
   out.raw_delta_q = VecX::Zero(chain_.dof());
   for (int i = 0; i < 4; ++i) {
-    const double d = reading.in_range[i] ? reading.distance_m[i] : HUGE_VAL;
-    if (std::isnan(d))
+    if (std::isnan(reading.distance_m[i]))
       return MakeError(ErrorCode::kInvalidArgument, "reactive control: proximity sensor " + std::to_string(i + 1) +
-                                                        " reads NaN");
+                                                        " reads nothing (NaN)");
+    if (Status s = CheckNotStuck(i, q, reading); !s.ok()) return s.error();
+    const double d = reading.in_range[i] ? reading.distance_m[i] : HUGE_VAL;
     // Eq. 3: the trigger with hysteresis.
     if (!active_[i] && d < config_.triggers[i].on_m) active_[i] = true;
     else if (active_[i] && d > config_.triggers[i].off_m) active_[i] = false;

@@ -28,6 +28,10 @@ struct ReactiveMotionConfig {
   double beta_rad_per_nm = 0.3;     // paper: 0.3 rad / (N m)
   double cutoff_hz = 2.0;           // first-order low-pass on delta_q (ours)
   double min_distance_m = 0.005;    // d_i is floored here so f_i stays bounded (ours)
+  // A sensor whose in-range reading stays bit-identical this many periods while it moves this far
+  // is stuck: a live sensor's reading always carries some noise (ours: 0.5 s, 3 cm).
+  int stuck_periods = 25;
+  double stuck_motion_m = 0.03;
 };
 
 /// One period's output.
@@ -48,16 +52,22 @@ class ReactiveMotionController {
 
   /// Clears the triggers and the filter (delta_q back to zero).
   void Reset();
-  /// One period. Errors (kInvalidArgument): q of the wrong size or not finite, a NaN distance.
+  /// One period. Errors (kInvalidArgument): q of the wrong size or not finite, a sensor that reads
+  /// nothing (NaN), a sensor stuck (see ReactiveMotionConfig::stuck_periods); each names the sensor.
   Expected<ReactiveMotionOutput> Step(const VecX& q, const ProximityReading& reading);
 
  private:
+  Status CheckNotStuck(int sensor, const VecX& q, const ProximityReading& reading);
   const SerialChain& chain_;
   std::array<int, 4> frames_;
   ReactiveMotionConfig config_;
   double smoothing_;              // first-order filter weight per period
   std::array<bool, 4> active_{};
   VecX filtered_;
+  // Stuck detection: the repeated reading, since when, and where the sensor was then.
+  std::array<double, 4> held_m_{};
+  std::array<int, 4> held_periods_{};
+  std::array<Vec3, 4> held_from_B_{};
 };
 
 }  // namespace restock

@@ -3,6 +3,7 @@
 
 #include <fcl/fcl.h>
 #include <octomap/octomap.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cmath>
@@ -208,8 +209,12 @@ Expected<size_t> CollisionWorld::SetOctomap(const std::vector<Vec3>& points_B, c
     ++kept;
   }
   auto tree = std::make_shared<octomap::OcTree>(resolution_m);
+  // OctoMap's insertPointCloud calls omp_set_num_threads(1) and leaves it so, which made every
+  // later OpenMP loop (perception) single-threaded: the caller's thread count is restored.
+  const int threads = omp_get_max_threads();
   tree->insertPointCloud(cloud, octomap::point3d(static_cast<float>(sensor_B.x()), static_cast<float>(sensor_B.y()),
                                                   static_cast<float>(sensor_B.z())));
+  omp_set_num_threads(threads);
   impl_->voxels.clear();
   impl_->voxel_tree = std::make_unique<fcl::DynamicAABBTreeCollisionManagerd>();
   std::vector<fcl::CollisionObjectd*> objects;

@@ -23,7 +23,8 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
   ASSERT_EQ(RunRestock("run --targets F --out " + dir.string(), dir.string() + ".log"), 0)
       << Slurp(dir.string() + ".log");
   const auto j = nlohmann::json::parse(Slurp(dir / "result.json"));
-  for (const char* key : {"command", "machine", "scenario", "seed", "options", "calibration_error", "totals"})
+  for (const char* key : {"command", "machine", "threads", "version", "scenario", "seed", "options", "randomization",
+                          "faults", "calibration_error", "totals"})
     EXPECT_TRUE(j.contains(key)) << key;
   ASSERT_EQ(j["targets"].size(), 1u);
   const auto& t = j["targets"][0];
@@ -43,6 +44,31 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
   for (const char* f : {"workspace_before.png", "workspace_after.png", "grasp_forces_F.png", "proximity_F.png",
                         "joints_F.png"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+}
+
+// result.json less what may differ (wall times, the command, the thread count).
+nlohmann::json WithoutWallTimes(nlohmann::json j) {
+  for (const char* key : {"command", "threads"}) j.erase(key);
+  for (auto& t : j["targets"])
+    for (auto& [stage, times] : t["times"].items()) times.erase("wall_s");
+  return j;
+}
+
+// The same seed gives the same result.json apart from wall times, on one thread and on two
+// (perception runs its OPRANSAC hypotheses and depth noise in OpenMP loops).
+TEST(RunVerbTest, TheSameSeedGivesTheSameResultOnOneOrTwoThreads) {
+  nlohmann::json results[2];
+  for (int threads : {1, 2}) {
+    const fs::path dir = FreshTempDir("restock_run_threads_" + std::to_string(threads));
+    ASSERT_EQ(RunRestock("run --targets F --seed 7 --threads " + std::to_string(threads) + " --out " + dir.string(),
+                         dir.string() + ".log"),
+              0)
+        << Slurp(dir.string() + ".log");
+    results[threads - 1] = nlohmann::json::parse(Slurp(dir / "result.json"));
+    EXPECT_EQ(results[threads - 1]["threads"], threads);
+  }
+  EXPECT_EQ(WithoutWallTimes(results[0]), WithoutWallTimes(results[1]));
+  EXPECT_GT(results[0]["targets"][0]["times"]["execute"]["sim_s"].get<double>(), 1.0);  // F is executed
 }
 
 TEST(RunVerbTest, AnUnknownTargetIsNamed) {

@@ -1,6 +1,7 @@
 #include "core/planning/collision_world.h"
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <Eigen/Geometry>
 
@@ -121,6 +122,18 @@ TEST(CollisionWorldTest, OctomapFromACloudWithoutTheRobotsOwnPoints) {
   EXPECT_DOUBLE_EQ(w.Clearance(VecX::Zero(2), 0.05).clearance_m, 0.05);
   EXPECT_FALSE(w.Check(VecX::Zero(2)).colliding);
   EXPECT_FALSE(w.SetOctomap(cloud, Vec3(2, 0, 0), 0, VecX::Zero(2), 0.01).ok());
+}
+
+// OctoMap's point-cloud insertion sets OpenMP to one thread; the map leaves the caller's count.
+TEST(CollisionWorldTest, MappingLeavesTheThreadCountAlone) {
+  CollisionWorld w(PlanarChain(), PlanarGeometry(1));
+  std::vector<Vec3> cloud;
+  for (double y = -0.1; y <= 0.1; y += 0.01) cloud.emplace_back(0.70, y, 0.0);
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(2);
+  ASSERT_TRUE(w.SetOctomap(cloud, Vec3(2, 0, 0), 0.02, VecX::Zero(2), 0.01).ok());
+  EXPECT_EQ(omp_get_max_threads(), 2);
+  omp_set_num_threads(before);
 }
 
 // Points on a fixture's surface (a board the camera sees) stay out of the map when within the

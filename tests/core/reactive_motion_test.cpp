@@ -114,5 +114,42 @@ TEST(ReactiveMotionTest, BadInputsAreErrorsAndBadSettingsThrow) {
   EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 9}, {}, kPeriod), RestockError);
 }
 
+// A dead sensor (no value) is an error whatever its range flag says.
+TEST(ReactiveMotionTest, ASensorThatReadsNothingIsAnError) {
+  const SerialChain arm = PlanarArm();
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, kPeriod);
+  ProximityReading dead = Far();
+  dead.distance_m[3] = std::nan("");
+  auto r = ctl.Step(Eigen::Vector3d(0, 0, 0), dead);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("sensor 4 reads nothing"), std::string::npos) << r.error().message;
+}
+
+// The stuck detector: the same in-range value while the sensor moves 0.8 m x 2 mrad = 1.6 mm a
+// period trips after 25 periods (3.8 cm moved, past the 3 cm bound); a still arm, a noisy reading
+// or a sensor out of range read the same or nearly the same legitimately and never trip it.
+TEST(ReactiveMotionTest, ASensorReadingOneValueWhileItMovesIsStuck) {
+  const SerialChain arm = PlanarArm();
+  const ReactiveMotionConfig config;
+  auto run = [&](auto reading, auto q, int periods) -> int {  // the period that failed, or -1
+    ReactiveMotionController ctl(arm, {0, 1, 2, 3}, config, kPeriod);
+    for (int k = 0; k < periods; ++k)
+      if (!ctl.Step(q(k), reading(k)).ok()) return k;
+    return -1;
+  };
+  auto moving = [](int k) { return Eigen::Vector3d(0.002 * k, 0, 0); };
+  auto still = [](int) { return Eigen::Vector3d(0.3, 0.1, 0); };
+  auto stuck = [](int) { return Sensor(0, 0.08); };
+  EXPECT_EQ(run(stuck, moving, 100), config.stuck_periods - 1);
+  EXPECT_EQ(run(stuck, still, 100), -1);
+  EXPECT_EQ(run([](int k) { return Sensor(0, 0.08 + 1e-4 * (k % 2)); }, moving, 100), -1);
+  EXPECT_EQ(run([](int) { return Far(); }, moving, 100), -1);
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, config, kPeriod);
+  std::string message;
+  for (int k = 0; k < 100 && message.empty(); ++k)
+    if (auto r = ctl.Step(moving(k), Sensor(2, 0.2)); !r.ok()) message = r.error().message;
+  EXPECT_NE(message.find("sensor 3 is stuck"), std::string::npos) << message;
+}
+
 }  // namespace
 }  // namespace restock
