@@ -29,6 +29,8 @@ find_package(octomap REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(ompl 1.5 REQUIRED)
 find_package(orocos_kdl REQUIRED)    # only the IK benchmark's baseline
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)  # the run's MP4
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -37,7 +39,7 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(restock_core STATIC ${CORE_SOURCES})
 target_include_directories(restock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS} /usr/include/stb)
-target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
+target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBAV ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
 
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
@@ -70,7 +72,7 @@ enable_testing()
 include(GoogleTest)
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS tests/core/*_test.cpp)
 add_executable(core_tests ${CORE_TESTS})
-target_link_libraries(core_tests PRIVATE restock_core GTest::gtest_main ${PCL_LIBRARIES})
+target_link_libraries(core_tests PRIVATE restock_core GTest::gtest_main ${PCL_LIBRARIES} PkgConfig::LIBAV)
 target_include_directories(core_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})  # grid_search_test compares with PCL
 target_compile_definitions(core_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)

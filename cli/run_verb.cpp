@@ -1,6 +1,7 @@
 // `restock run`: the whole shelf-refill task on a scenario (sim/task_run.h): every target taken
 // from the tray and placed on the shelf in closed loop, judged from ground truth; result.json and
 // pictures in --out.
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -14,6 +15,7 @@
 #include "cli/task_records.h"
 #include "cli/verbs.h"
 #include "core/viz/execution_plots.h"
+#include "core/viz/video_writer.h"
 #include "sim/mujoco_backend.h"
 #include "sim/task_run.h"
 
@@ -25,6 +27,7 @@ struct RunVerbOptions {
   std::string targets;  // comma-separated
   bool no_reactive = false;
   int threads = 0;  // 0: OpenMP's default (every hardware thread)
+  int video_fps = 5;   // frames of the workspace camera per simulated second (0: no video)
   std::string out;
 };
 
@@ -40,15 +43,35 @@ void RunTask(RunVerbOptions opt) {
   std::filesystem::create_directories(out);
   GlContext gl;
   TaskWatch watch;
+  Renderer* renderer = nullptr;  // the run's, once it has begun
+  int workspace = -1;
+  std::unique_ptr<VideoWriter> video;
   watch.scene = [&](MujocoBackend& backend, const std::string& moment) {
-    Renderer* renderer = backend.renderer();
+    renderer = backend.renderer();
     if (!renderer) return;
     const auto& cams = backend.world().scenario().cameras;
     for (size_t c = 0; c < cams.size(); ++c)
-      if (cams[c].name == "workspace")
-        Check(WritePng(renderer->RenderColour(static_cast<int>(c)), (out / ("workspace_" + moment + ".png")).string()));
+      if (cams[c].name == "workspace") workspace = static_cast<int>(c);
+    if (workspace < 0) return;
+    Check(WritePng(renderer->RenderColour(workspace), (out / ("workspace_" + moment + ".png")).string()));
+    if (moment == "before" && opt.video_fps > 0) {
+      const CameraConfig& cam = cams[workspace];
+      auto v = VideoWriter::Open((out / "run.mp4").string(), cam.width, cam.height, opt.video_fps);
+      if (!v.ok()) throw RestockError(v.error());
+      video = std::move(v).value();
+    }
+  };
+  // Every executed cycle whose time crosses a frame's: the video plays at the simulation's pace.
+  double next_frame_s = 0, video_wall_s = 0;
+  watch.cycle = [&](const World& world, const TargetRecord&, const ExecutionSample&) {
+    if (!video || world.data()->time < next_frame_s) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    next_frame_s = world.data()->time + 1.0 / opt.video_fps - 1e-9;
+    Check(video->Add(renderer->RenderColour(workspace)));
+    video_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   const TaskRunResult result = RunShelfRefill(opt.task, gl, watch);
+  if (video) Check(video->Close());
 
   nlohmann::json j;
   std::ostringstream command;
@@ -76,6 +99,9 @@ void RunTask(RunVerbOptions opt) {
   }
   j["targets"] = targets;
   j["stopped_early"] = result.stopped_early;
+  // The execute stages' wall times include rendering the video's frames; this is how much.
+  j["video"] = {{"file", video ? "run.mp4" : ""}, {"fps", opt.video_fps}, {"frames", video ? video->frames() : 0},
+                {"render_wall_s", video_wall_s}};
   j["totals"] = {{"targets", result.targets.size()}, {"successes", successes}};
   WriteJsonFile((out / "result.json").string(), j);
 
@@ -119,6 +145,9 @@ void AddRunVerb(CLI::App& app) {
   verb->add_option("--threads", opt->threads, "Perception threads (default: every hardware thread); the result "
                                               "does not depend on it")
       ->check(CLI::Range(1, 256));
+  verb->add_option("--video-fps", opt->video_fps, "Frames per simulated second of run.mp4, the workspace camera's "
+                                                  "view of every executed motion (default 5; 0: no video)")
+      ->check(CLI::Range(0, 50));
   verb->add_option("--out", opt->out, "Folder for result.json and the pictures")->required();
   verb->callback([opt] { RunTask(*opt); });
 }

@@ -18,6 +18,7 @@ packages=(
   libeigen3-dev libpcl-dev mpi-default-dev libompl-dev libfcl-dev liboctomap-dev
   libnlopt-cxx-dev liborocos-kdl-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libstb-dev libgtest-dev
+  libavcodec-dev libavformat-dev libswscale-dev
 )
 
 install_missing() {

@@ -20,7 +20,7 @@ using restock::testing::Slurp;
 // what reruns it; the pictures are written.
 TEST(RunVerbTest, WritesTheRecordAndPictures) {
   const fs::path dir = FreshTempDir("restock_run_verb_test");
-  ASSERT_EQ(RunRestock("run --targets F --out " + dir.string(), dir.string() + ".log"), 0)
+  ASSERT_EQ(RunRestock("run --targets F --video-fps 2 --out " + dir.string(), dir.string() + ".log"), 0)
       << Slurp(dir.string() + ".log");
   const auto j = nlohmann::json::parse(Slurp(dir / "result.json"));
   for (const char* key : {"command", "machine", "threads", "version", "scenario", "seed", "options", "randomization",
@@ -42,13 +42,17 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
   EXPECT_GT(t["times"]["execute"]["sim_s"].get<double>(), 1.0);  // the five phases take seconds
   EXPECT_EQ(j["totals"]["targets"], 1);
   for (const char* f : {"workspace_before.png", "workspace_after.png", "grasp_forces_F.png", "proximity_F.png",
-                        "joints_F.png"})
+                        "joints_F.png", "run.mp4"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
+  // Two frames a simulated second of the executed motion.
+  const double executed_s = t["times"]["execute"]["sim_s"].get<double>();
+  EXPECT_NEAR(j["video"]["frames"].get<int>(), 2 * executed_s, 2.0);
+  EXPECT_GT(fs::file_size(dir / "run.mp4"), 1000u);
 }
 
 // result.json less what may differ (wall times, the command, the thread count).
 nlohmann::json WithoutWallTimes(nlohmann::json j) {
-  for (const char* key : {"command", "threads"}) j.erase(key);
+  for (const char* key : {"command", "threads", "video"}) j.erase(key);
   for (auto& t : j["targets"])
     for (auto& [stage, times] : t["times"].items()) times.erase("wall_s");
   return j;
@@ -60,7 +64,7 @@ TEST(RunVerbTest, TheSameSeedGivesTheSameResultOnOneOrTwoThreads) {
   nlohmann::json results[2];
   for (int threads : {1, 2}) {
     const fs::path dir = FreshTempDir("restock_run_threads_" + std::to_string(threads));
-    ASSERT_EQ(RunRestock("run --targets F --seed 7 --threads " + std::to_string(threads) + " --out " + dir.string(),
+    ASSERT_EQ(RunRestock("run --targets F --seed 7 --video-fps 0 --threads " + std::to_string(threads) + " --out " + dir.string(),
                          dir.string() + ".log"),
               0)
         << Slurp(dir.string() + ".log");
