@@ -53,7 +53,7 @@ void RunTaskBench(TaskBenchOptions opt) {
             << omp_get_max_threads() << " threads\n";
   GlContext gl;
   std::map<std::string, std::map<FailureCause, int>> counts;
-  std::map<std::string, int> tried, not_tried;
+  std::map<std::string, int> tried, not_tried, beyond_reach;
   std::vector<double> wall;
   for (int k = 0; k < opt.scenes; ++k) {
     TaskRunOptions o;
@@ -64,6 +64,7 @@ void RunTaskBench(TaskBenchOptions opt) {
     for (const TargetRecord& r : result.targets) {
       ++counts[r.label][r.cause];
       ++tried[r.label];
+      beyond_reach[r.label] += !r.within_reach;
       wall.push_back(TurnWallSeconds(r));
       if (log.is_open()) {
         nlohmann::json j = TargetRecordJson(r);
@@ -85,15 +86,17 @@ void RunTaskBench(TaskBenchOptions opt) {
   out["threads"] = omp_get_max_threads();
   out["seeds"] = {opt.seed, opt.seed + opt.scenes - 1};
   std::cout << "\n" << opt.scenes << " scenes, seeds " << opt.seed << ".." << opt.seed + opt.scenes - 1
-            << " (Table 10; rates over the targets tried)\n\n| target | tried | not tried |";
+            << " (Table 10; rates over the targets tried; beyond reach: tried targets\n"
+            << "no grasp of which has an IK solution at all from their true pose, a ground-truth count)\n\n"
+            << "| target | tried | not tried | beyond reach |";
   for (FailureCause c : kCauses) std::cout << " " << (c == FailureCause::kNone ? "success" : ToString(c)) << " |";
-  std::cout << "\n|---|---|---|";
+  std::cout << "\n|---|---|---|---|";
   for (size_t i = 0; i < kCauses.size(); ++i) std::cout << "---|";
   std::cout << "\n" << std::fixed << std::setprecision(0);
   int all_tried = 0, all_success = 0;
   for (const std::string& t : targets) {
     const int n = tried[t];
-    std::cout << "| " << t << " | " << n << " | " << not_tried[t] << " |";
+    std::cout << "| " << t << " | " << n << " | " << not_tried[t] << " | " << beyond_reach[t] << " |";
     nlohmann::json causes;
     for (FailureCause c : kCauses) {
       const int m = counts[t][c];
@@ -104,7 +107,8 @@ void RunTaskBench(TaskBenchOptions opt) {
     std::cout << "\n";
     all_tried += n;
     all_success += counts[t][FailureCause::kNone];
-    out["targets"][t] = {{"tried", n}, {"not_tried", not_tried[t]}, {"success_rate", causes["none"]},
+    out["targets"][t] = {{"tried", n}, {"not_tried", not_tried[t]}, {"beyond_reach", beyond_reach[t]},
+                         {"success_rate", causes["none"]},
                          {"not_recognized_rate", causes["not_recognized"]},
                          {"not_localized_rate", causes["not_localized"]}, {"cause_rates", causes}};
   }

@@ -7,6 +7,7 @@ namespace restock {
 nlohmann::json TargetRecordJson(const TargetRecord& r) {
   nlohmann::json j = {{"label", r.label}, {"instance", r.instance}, {"outcome", r.success() ? "success" : "failure"},
                       {"cause", ToString(r.cause)}, {"message", r.message}, {"fitness", r.fitness},
+                      {"within_reach", r.within_reach},
                       {"stop", ToString(r.execution.stop)},
                       {"place_point_base", {r.place_point_B.x(), r.place_point_B.y(), r.place_point_B.z()}},
                       {"slip_mm", r.slip_mm}, {"slip_deg", r.slip_deg},

@@ -1,8 +1,10 @@
 # Task benchmark scenes (restock bench task; paper, section 5 and Table 10): the four targets E, F,
 # I and K among two other set-2 products (B, G) at random poses 15 cm apart, so that from the tray
 # camera in front (as in the paper's Figure 5) products may partly hide each other; the shelf
-# stocked as in the default scene, with one more product on the target board that the workspace
-# camera's map leaves out (unmapped). The seed draws the tray; every target goes to board 1.
+# stocked as in the default scene, with one more product on the target board; the targets fill the
+# row beside J, which the workspace camera's map leaves out (unmapped), as does G: the first
+# placement goes 2 cm beside stock the planner cannot see, so it needs the proximity layer. The
+# seed draws the tray; every target goes to board 1.
 name: bench_task
 seed: 1
 object_set: 2
@@ -16,7 +18,7 @@ shelf:
   - {board: 2, label: A, y: -0.30}
   - {board: 2, label: D, y: 0.05}
   - {board: 2, label: B, y: 0.32}
-  - {board: 1, label: J, y: -0.2}
+  - {board: 1, label: J, y: -0.2, unmapped: true}
   - {board: 1, label: H, y: 0.2}
   - {board: 1, label: G, y: -0.40, unmapped: true}
 cameras:

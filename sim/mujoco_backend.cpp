@@ -246,12 +246,15 @@ void MujocoBackend::StepPhysics(double alpha) {
   const double period = info_.command_period_s;
   for (int i = 0; i < kArmDof; ++i) {
     const int a = ids.arm_actuator[i];
-    d->ctrl[a] = setpoint_from_[i] + alpha * (setpoint_to_[i] - setpoint_from_[i]);
-    // Feed-forward as an industrial controller does: gravity and Coriolis, and the set-point
-    // velocity through the servo's damping (biasprm[2] = -kv), so a ramp is tracked without lag.
-    const double kv = -m->actuator_biasprm[mjNBIAS * a + 2];
+    // Feed-forward as an industrial controller does: the set-point velocity through the servo's
+    // damping (biasprm[2] = -kv), so a ramp is tracked without lag, inside the servo law and so
+    // within its torque limit: tau = clamp(kp (q_d - q) + kv (v_d - qdot)). (Applied outside the
+    // clamp it could exceed the limit and the joint ran away: T at 1.2 rad/s with 20 N m.)
+    const double kp = m->actuator_gainprm[mjNGAIN * a], kv = -m->actuator_biasprm[mjNBIAS * a + 2];
     const double v_des = (setpoint_to_[i] - setpoint_from_[i]) / period;
-    d->qfrc_applied[ids.arm_dof[i]] = d->qfrc_bias[ids.arm_dof[i]] + kv * v_des;
+    d->ctrl[a] = setpoint_from_[i] + alpha * (setpoint_to_[i] - setpoint_from_[i]) + kv / kp * v_des;
+    // And gravity and Coriolis compensation.
+    d->qfrc_applied[ids.arm_dof[i]] = d->qfrc_bias[ids.arm_dof[i]];
   }
   for (int k = 0; k < 2; ++k) {
     const double q = d->qpos[ids.finger_qpos[k]], qd = d->qvel[ids.finger_dof[k]];

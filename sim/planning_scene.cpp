@@ -7,6 +7,9 @@
 #include <cmath>
 #include <iostream>
 
+#include "core/catalog/product_symmetry.h"
+#include "core/kinematics/inverse_kinematics.h"
+#include "core/planning/grasp_planner.h"
 #include "core/planning/joint_planners.h"
 #include "sim/chain_from_mjcf.h"
 
@@ -186,6 +189,53 @@ Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, s
     return MakeError(ErrorCode::kNotFound, "shelf place: no gap on board " + std::to_string(board) + " fits a " +
                                                std::to_string(2 * radius_m) + " m wide product");
   return at(0.5 * (widest->y_min + widest->y_max));
+}
+
+}  // namespace restock
+
+namespace restock {
+
+Expected<Vec3> ShelfPlaceBesideStock(const World& world, int board, double radius_m, double depth_m,
+                                     const std::vector<ShelfGap>& also_taken) {
+  auto gaps = FreeShelfGaps(world, board, also_taken);
+  if (!gaps.ok()) return gaps.error();
+  const double end = world.layout().shelf_width / 2 - 1e-9;
+  // The row goes on from the product placed last, while there is room beside it.
+  if (!also_taken.empty())
+    for (const auto& g : gaps.value())
+      if (std::fabs(g.y_min - also_taken.back().y_max) < 1e-6 && g.width() >= 2 * radius_m)
+        return ShelfPlacePoint(world, board, radius_m, g.y_min + radius_m, depth_m, also_taken);
+  const ShelfGap* best = nullptr;
+  for (const auto& g : gaps.value())
+    if ((g.y_min > -end || g.y_max < end) && g.width() >= 2 * radius_m && (!best || g.width() > best->width())) best = &g;
+  if (!best) return ShelfPlacePoint(world, board, radius_m, std::nullopt, depth_m, also_taken);
+  const double y = best->y_min > -end ? best->y_min + radius_m : best->y_max - radius_m;
+  return ShelfPlacePoint(world, board, radius_m, y, depth_m, also_taken);
+}
+
+}  // namespace restock
+
+namespace restock {
+
+bool WithinArmReach(const World& world, const std::string& instance, double approach_m) {
+  auto chain = ArmChain(world);
+  if (!chain.ok()) throw RestockError(chain.error());
+  const int tcp = chain.value().FrameIndex("tcp").value();
+  const auto truths = TrueProductPoses(world);
+  const auto specs = TrueProductSpecs(world);
+  for (size_t i = 0; i < truths.size(); ++i) {
+    if (truths[i].instance != instance) continue;
+    auto grasps = GraspCandidates(*specs[i], UprightEquivalent(*specs[i], truths[i].X_BO));
+    if (!grasps.ok()) return false;
+    for (const auto& g : grasps.value()) {
+      Pose X_pre = g.X_BG;
+      X_pre.translation() -= approach_m * g.X_BG.linear().col(0);
+      if (SolveIk(chain.value(), tcp, g.X_BG, ArmJoints(world)).ok() && SolveIk(chain.value(), tcp, X_pre, ArmJoints(world)).ok())
+        return true;
+    }
+    return false;
+  }
+  ThrowInvalid("no product instance '" + instance + "' in the world");
 }
 
 }  // namespace restock

@@ -84,4 +84,17 @@ Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board,
 Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, std::optional<double> y,
                                double depth_m = 0.15, const std::vector<ShelfGap>& also_taken = {});
 
+/// Ground truth for the task benchmark's report (never used by the robot): whether any grasp the
+/// planner would consider for the product at its true pose, and its pre-grasp `approach_m` back,
+/// has an IK solution at all (collisions ignored), from the arm's configuration now. A product for
+/// which this is false lies beyond the arm's reach, whatever the planning does.
+bool WithinArmReach(const World& world, const std::string& instance, double approach_m = 0.10);
+
+/// Where the next product goes when refilling a row: beside the one placed last (`also_taken`'s
+/// last) while there is room, else beside a stocked product in the widest gap that has one at an
+/// end (its lower end first), `radius_m` from its footprint; the middle of the widest gap when the
+/// board holds nothing. Errors as ShelfPlacePoint.
+Expected<Vec3> ShelfPlaceBesideStock(const World& world, int board, double radius_m, double depth_m,
+                                     const std::vector<ShelfGap>& also_taken = {});
+
 }  // namespace restock

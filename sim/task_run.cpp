@@ -62,6 +62,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   const auto truths = TrueProductPoses(w);
   const auto specs = TrueProductSpecs(w);
   TargetFacts facts;
+  rec.within_reach = WithinArmReach(w, rec.instance);
   auto finish = [&](bool safe) {
     rec.cause = AssignCause(facts);
     return safe;
@@ -103,10 +104,10 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   t0 = Clock::now();
   CollisionWorld collision = MappedCollisionWorld(t.backend, {AroundProduct(spec, X_BO_perceived, kLeftOutPadding)});
   rec.times.push_back({"map", Since(t0), 0});
-  // Plan the five phases to the next free place on the board.
+  // Plan the five phases to the next place of the row: beside the stock or the last one placed.
   t0 = Clock::now();
   const double radius = spec.FootprintRadius() + kPlaceSideClearance;
-  auto place = ShelfPlacePoint(w, t.options.board, radius, std::nullopt, kPlaceDepth, t.placed);
+  auto place = ShelfPlaceBesideStock(w, t.options.board, radius, kPlaceDepth, t.placed);
   if (!place.ok()) {
     facts.plan_failure = TargetFacts::PlanFailure::kNoPlan;
     rec.message = place.error().message;
@@ -146,8 +147,9 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   if (!plan.ok() || !timed.ok()) {
     const Error& e = plan.ok() ? timed.error() : plan.error();
     rec.message = "plan: " + e.message;
-    facts.plan_failure = e.message.rfind("pre-grasp", 0) == 0 ? TargetFacts::PlanFailure::kNoGrasp
-                                                                : TargetFacts::PlanFailure::kNoPlan;
+    // No grasp: the grasp planner found none that the task can use; any other failure is the plan's.
+    facts.plan_failure = e.message.find("grasp planner:") != std::string::npos ? TargetFacts::PlanFailure::kNoGrasp
+                                                                               : TargetFacts::PlanFailure::kNoPlan;
     return finish(true);
   }
   // Execute, watching presses and the product's slip in the grasp.
@@ -159,8 +161,6 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   bool lifted = false, released = false;
   Pose X_TO_lift = Pose::Identity();
   auto cycle = [&](const ExecutionSample& s) {
-    const Press p = LargestPress(w, body, press_rules);
-    if (p.force_n > rec.peak_press.force_n) rec.peak_press = p;
     const Pose X_TO = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, body);
     if (!lifted && s.action == "move" && s.phase == 2) {
       lifted = true;
@@ -174,6 +174,14 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
         rec.slip_deg = std::max(rec.slip_deg, Eigen::AngleAxisd(X_TO.linear() * X_TO_lift.linear().transpose()).angle() * 180 / M_PI);
       }
     }
+    // The product's own presses count while the hand holds it as it took it: once it has slipped
+    // beyond the slip bounds or left the pads, what it hits is the slip's or the drop's doing (the
+    // cause met first), not a collision of the arm's motion.
+    const SlipCriteria slip_bound;
+    const bool held = std::max(s.normal_n[0], s.normal_n[1]) > ExecutorConfig{}.contact_force_n &&
+                      rec.slip_mm <= 1000 * slip_bound.slip_m && rec.slip_deg <= slip_bound.slip_deg;
+    const Press p = LargestPress(w, held ? body : -1, press_rules);
+    if (p.force_n > rec.peak_press.force_n) rec.peak_press = p;
     t.faults.AfterCycle(t.backend, rec.label, plan.value().phases[s.phase].name, t.backend.Now(), body);
     if (t.watch.cycle) t.watch.cycle(w, rec, s);
   };

@@ -46,6 +46,7 @@ struct TargetRecord {
   FailureCause cause = FailureCause::kNone;  // kNone: success
   std::string message;                       // what stopped it, from the stage that failed
   double fitness = 0;                        // the recognizer's eq. 2
+  bool within_reach = true;                  // ground truth: some grasp of it has IK at all (report only)
   std::optional<PoseError> perceived_error;  // the perceived pose against the truth (right cluster)
   PlacementVerdict verdict;                  // when the executor completed
   Vec3 place_point_B = Vec3::Zero();

@@ -74,6 +74,19 @@ std::vector<GraspCandidate> AxisymmetricCandidates(const ProductSpec& p, const P
   return out;
 }
 
+// The candidate pitched down by `deg` about its closing axis y, turning about the grasp point on
+// the surface (depth_m behind G along x), so the pads still land on the same faces.
+GraspCandidate Pitched(const GraspCandidate& g, double deg) {
+  GraspCandidate out = g;
+  if (deg == 0) return out;
+  const Vec3 surface_B = g.X_BG.translation() - g.depth_m * g.X_BG.linear().col(0);
+  out.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(deg * M_PI / 180, Vec3::UnitY()).toRotationMatrix();
+  out.X_BG.translation() = surface_B + g.depth_m * out.X_BG.linear().col(0);
+  out.pitch_deg = deg;
+  out.rule += ", pitch " + std::to_string(static_cast<int>(deg)) + " deg";
+  return out;
+}
+
 }  // namespace
 
 Pose ApproachFrame(const Vec3& p_B, const Vec3& approach_B) {
@@ -111,8 +124,14 @@ Expected<std::vector<GraspCandidate>> GraspCandidates(const ProductSpec& p, cons
     }
   }
   std::vector<GraspCandidate> out;
-  for (const auto& g : all)
-    if (g.across_m <= c.gripper_opening_m - c.clearance_m) out.push_back(g);
+  for (const auto& g : all) {
+    if (g.across_m > c.gripper_opening_m - c.clearance_m) continue;
+    if (p.symmetry == Symmetry::kNone) {
+      out.push_back(g);
+      continue;
+    }
+    for (double deg : c.pitches_deg) out.push_back(Pitched(g, deg));
+  }
   return out;
 }
 

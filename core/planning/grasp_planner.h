@@ -2,9 +2,10 @@
 // product's localized pose and its symmetry class, ordered by the paper's rules, then kept only
 // if the 55 mm gripper spans the product there, the IK reaches them and nothing collides.
 //
-// Grasp frame G, in the robot base frame B: x is the approach axis (horizontal, from the gripper
-// into the product), z is up (the base's z), y completes a right-handed frame and is the axis the
-// fingers close along. The TCP is placed on G.
+// Grasp frame G, in the robot base frame B: x is the approach axis (from the gripper into the
+// product: horizontal, or pitched down about y), y is the axis the fingers close along (always
+// horizontal), z completes a right-handed frame (up when the approach is horizontal). The TCP is
+// placed on G.
 #pragma once
 
 #include <functional>
@@ -27,6 +28,10 @@ struct GraspPlannerConfig {
                                      // short); axisymmetric products: on the axis
   double near_base_m = 0.45;         // axisymmetric products closer than this (horizontally) get inclined grasps first (ours)
   std::vector<double> inclinations_deg = {0, 15, -15, 30, -30, 45, -45, 60, -60};  // ours
+  // Each grasp also pitched down about its closing axis by these (ours): the pads still press the
+  // same two faces, but the wrist stands higher and nearer the base, which keeps the arm off the
+  // pedestal for products near the base and reaches further ones. The paper's grasps are level (0).
+  std::vector<double> pitches_deg = {0, 30, 50};
 };
 
 /// The frame at p_B whose x axis is the horizontal part of `approach_B` and whose z is up: the
@@ -38,14 +43,17 @@ struct GraspCandidate {
   Pose X_BG = Pose::Identity();  // where the TCP goes
   double depth_m = 0;      // how far G lies behind the grasp point on the surface, along x
   double across_m = 0;     // the product's extent along the fingers' closing axis
-  std::string rule;        // "box face", "axisymmetric, inclination 15 deg", "fixed grasp frame"
+  std::string rule;        // "box face", "axisymmetric, inclination 15 deg", "fixed grasp frame",
+                           // with ", pitch 30 deg" when pitched
+  double pitch_deg = 0;    // the approach's tilt below the horizontal
 };
 
 /// The candidates for a product at X_BO, best first by the paper's rules: for boxes the grasp
 /// point closest to the robot base and highest above the support plane, approach along the
 /// horizontal projection of (centroid - grasp point); for axisymmetric products the near side,
 /// approached frontally, inclined when the product is close to the base; for products without
-/// symmetry the model's fixed grasp frame. Candidates the gripper cannot span are dropped.
+/// symmetry the model's fixed grasp frame. Each box or axisymmetric grasp is followed by its
+/// pitched variants (`pitches_deg`). Candidates the gripper cannot span are dropped.
 /// Errors: a non-finite pose, or a product without symmetry that lacks a grasp frame.
 Expected<std::vector<GraspCandidate>> GraspCandidates(const ProductSpec& product, const Pose& X_BO,
                                                       const GraspPlannerConfig& config = {});

@@ -48,7 +48,7 @@ CollisionShape TargetObstacle(const TaskRequest& r) {
 }
 
 Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskRequest& request,
-                                          const GraspPlannerConfig& grasp_config) {
+                                          const GraspPlannerConfig& grasp_config, int first_candidate) {
   const SerialChain& chain = world.chain();
   // Perception may return any pose equivalent under the product's symmetry: plan with the
   // upright one, so the grasp is taken from the side and the product lands standing.
@@ -123,10 +123,65 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
     return path;
   };
 
+  // The approach place direction, horizontal.
+  Vec3 approach_place = r.place_approach_B;
+  approach_place.z() = 0;
+  if (approach_place.norm() < 1e-9)
+    return MakeError(ErrorCode::kInvalidArgument, "release: the place approach direction is not horizontal");
+  approach_place.normalize();
+  // Everything after the approach, for the grasp that ends at q_grasp: attach, lift, carry to the
+  // pre-place pose, release, retreat.
+  auto after_grasp = [&](TaskKeyframes& keys) -> Status {
+    const VecX q_grasp = keys.approach.back();
+    // The product as held: its bounding box less a small margin, so resting on its support at the
+    // lift is no collision.
+    const Pose X_BT_grasp = ForwardKinematics(chain, q_grasp, r.tcp_frame);
+    const Pose X_TO = X_BT_grasp.inverse() * r.X_BO_product;  // product in the TCP frame, as held
+    CollisionShape held;
+    held.type = CollisionShape::Type::kBox;
+    held.size = (r.product.bounds.sizes() - Vec3::Constant(2 * r.held_margin_m)).cwiseMax(0.001);
+    held.X_FS = X_TO;
+    held.X_FS.translation() += X_TO.linear() * r.product.bounds.center();
+    held.name = "carried " + r.product.label;
+    keys.carried = held;
+    keys.carried_frame = r.tcp_frame;
+    // The TCP at the place keeps the grasp's pitch, turned about the vertical so that its approach
+    // points along the place approach: the product, upright on the tray, stands upright on the
+    // shelf with its base centre over the place point.
+    Vec3 approach_grasp = X_BT_grasp.linear().col(0);
+    approach_grasp.z() = 0;
+    Pose X_BT_place = Pose::Identity();
+    X_BT_place.linear() = ApproachFrame(Vec3::Zero(), approach_place).linear() *
+                          ApproachFrame(Vec3::Zero(), approach_grasp).linear().transpose() * X_BT_grasp.linear();
+    X_BT_place.translation() = r.place_point_B + Vec3(0, 0, r.place_height_m) - X_BT_place.linear() * X_TO.translation();
+    // Pre-place: back along the approach and a little higher, so the carry ends clear of the board.
+    const Pose X_BT_preplace = Shifted(X_BT_place, -r.place_approach_m * approach_place + Vec3(0, 0, r.preplace_rise_m));
+    // The carried moves are checked with the product attached; detached on every way out.
+    world.Attach(held, r.tcp_frame);
+    const Status carried = [&]() -> Status {
+      auto lift = cartesian("manipulation (lift)", q_grasp, Shifted(X_BT_grasp, Vec3(0, 0, r.lift_m)));
+      if (!lift.ok()) return lift.error();
+      auto q_preplace = solve(X_BT_preplace, lift.value().back());
+      if (!q_preplace.ok()) return PhaseError("release (pre-place pose)", q_preplace.error());
+      auto down = cartesian("release", q_preplace.value(), X_BT_place);
+      if (!down.ok()) return down.error();
+      keys.lift = lift.value();
+      keys.release = down.value();
+      return Status::Ok();
+    }();
+    world.Detach();
+    if (!carried.ok()) return carried;
+    // Retreat: back out along the approach, the product left on the shelf.
+    auto out = cartesian("retreat", keys.release.back(), Shifted(X_BT_place, -r.approach_m * approach_place));
+    if (!out.ok()) return out.error();
+    keys.retreat = out.value();
+    return Status::Ok();
+  };
+
+  // Grasp: the first grasp frame (from `first_candidate` on) whose pre-grasp the IK reaches
+  // without collision, from which a straight approach reaches the grasp, and after which every
+  // later keyframe plans: a grasp that cannot be lifted or placed is no grasp for this task.
   TaskKeyframes keys;
-  // Grasp: the first grasp frame whose pre-grasp the IK reaches without collision and from which
-  // a straight approach reaches the grasp.
-  std::vector<VecX> approach;
   std::string why_not;  // each candidate's failure, for the error
   int candidate = 0;
   const CollisionShape target = TargetObstacle(r);
@@ -136,72 +191,27 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
       why_not += (why_not.empty() ? "" : "; ") + std::string("candidate ") + std::to_string(candidate) + ": " + why;
       return false;
     };
+    if (candidate <= first_candidate) return false;
     if (r.avoid_target) world.AddFixture(target);
     auto pre = solve(Shifted(X_BG, -r.approach_m * X_BG.linear().col(0)), r.q_start);
     if (r.avoid_target) world.RemoveFixture(target.name);  // the approach goes in around it
     if (!pre.ok()) return fail("pre-grasp pose: " + pre.error().message);
     auto in = cartesian("grasp", pre.value(), X_BG);
     if (!in.ok()) return fail(in.error().message);
-    approach = in.value();
+    keys.approach = in.value();
+    if (Status rest = after_grasp(keys); !rest.ok()) return fail(rest.error().message);
     return true;
   }, grasp_config);
   if (!grasp.ok())
     return PhaseError("pre-grasp", why_not.empty() ? grasp.error()
                                                    : MakeError(grasp.error().code, grasp.error().message + " (" + why_not + ")"));
   keys.grasp = grasp.value();
-  keys.approach = approach;
-  const VecX q_grasp = approach.back();
-
-  // Manipulation: attach, lift, carry to the pre-place pose, with the product as held: its
-  // bounding box less a small margin, so resting on its support at the lift is no collision.
-  const Pose X_BT_grasp = ForwardKinematics(chain, q_grasp, r.tcp_frame);
-  const Pose X_TO = X_BT_grasp.inverse() * r.X_BO_product;  // product in the TCP frame, as held
-  CollisionShape held;
-  held.type = CollisionShape::Type::kBox;
-  held.size = (r.product.bounds.sizes() - Vec3::Constant(2 * r.held_margin_m)).cwiseMax(0.001);
-  held.X_FS = X_TO;
-  held.X_FS.translation() += X_TO.linear() * r.product.bounds.center();
-  held.name = "carried " + r.product.label;
-  keys.carried = held;
-  keys.carried_frame = r.tcp_frame;
-  // The TCP at the place: approach frame (x along the final move, z up), so the product, upright
-  // in the grasp, stands upright with its base centre over the place point.
-  Vec3 approach_place = r.place_approach_B;
-  approach_place.z() = 0;
-  if (approach_place.norm() < 1e-9)
-    return MakeError(ErrorCode::kInvalidArgument, "release: the place approach direction is not horizontal");
-  approach_place.normalize();
-  Pose X_BT_place = ApproachFrame(Vec3::Zero(), approach_place);
-  X_BT_place.translation() = r.place_point_B + Vec3(0, 0, r.place_height_m) - X_BT_place.linear() * X_TO.translation();
-  // Pre-place: back along the approach and a little higher, so the carry ends clear of the board.
-  const Pose X_BT_preplace = Shifted(X_BT_place, -r.place_approach_m * approach_place + Vec3(0, 0, r.preplace_rise_m));
-  world.Attach(held, r.tcp_frame);
-  // The carried moves are checked with the product attached; detached on every way out.
-  auto carried = [&]() -> Status {
-    auto lift = cartesian("manipulation (lift)", q_grasp, Shifted(X_BT_grasp, Vec3(0, 0, r.lift_m)));
-    if (!lift.ok()) return lift.error();
-    auto q_preplace = solve(X_BT_preplace, lift.value().back());
-    if (!q_preplace.ok()) return PhaseError("release (pre-place pose)", q_preplace.error());
-    auto down = cartesian("release", q_preplace.value(), X_BT_place);
-    if (!down.ok()) return down.error();
-    keys.lift = lift.value();
-    keys.release = down.value();
-    return Status::Ok();
-  }();
-  world.Detach();
-  if (!carried.ok()) return carried.error();
-  // Retreat: back out along the approach, the product left on the shelf.
-  auto out = cartesian("retreat", keys.release.back(), Shifted(X_BT_place, -r.approach_m * approach_place));
-  if (!out.ok()) return out.error();
-  keys.retreat = out.value();
+  keys.candidate = candidate;
   return keys;
 }
 
 Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const JointPlanner& planner,
                             const GraspPlannerConfig& grasp_config) {
-  auto keys = PlanTaskKeyframes(world, r, grasp_config);
-  if (!keys.ok()) return keys.error();
-  const TaskKeyframes& k = keys.value();
   // The planner's answer, re-checked densely: sparse motion checks can miss a graze.
   auto plan_free = [&](const std::string& phase, const VecX& a, const VecX& b) -> Expected<std::vector<VecX>> {
     auto path = planner(a, b);
@@ -212,26 +222,42 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const J
                                                  Describe(hit) + ")");
     return path;
   };
-  const CollisionShape target = TargetObstacle(r);
-  if (r.avoid_target) world.AddFixture(target);
-  auto to_pre = plan_free("pre-grasp", r.q_start, k.approach.front());
-  if (r.avoid_target) world.RemoveFixture(target.name);
-  if (!to_pre.ok()) return to_pre.error();
-  world.Attach(k.carried, k.carried_frame);
-  auto carry = plan_free("manipulation", k.lift.back(), k.release.front());
-  world.Detach();
-  if (!carry.ok()) return carry.error();
-  TaskPlan plan;
-  plan.grasp = k.grasp;
-  plan.carried = k.carried;
-  plan.carried_frame = k.carried_frame;
-  std::vector<VecX> manipulation = k.lift;
-  manipulation.insert(manipulation.end(), carry.value().begin() + 1, carry.value().end());
-  plan.phases = {{"pre-grasp", to_pre.value(), false},
-                 {"grasp", k.approach, false},
-                 {"manipulation", manipulation, true},
-                 {"release", k.release, true},
-                 {"retreat", k.retreat, false}};
+  // The two free motions for one set of keyframes.
+  auto free_motions = [&](const TaskKeyframes& k) -> Expected<TaskPlan> {
+    const CollisionShape target = TargetObstacle(r);
+    if (r.avoid_target) world.AddFixture(target);
+    auto to_pre = plan_free("pre-grasp", r.q_start, k.approach.front());
+    if (r.avoid_target) world.RemoveFixture(target.name);
+    if (!to_pre.ok()) return to_pre.error();
+    world.Attach(k.carried, k.carried_frame);
+    auto carry = plan_free("manipulation", k.lift.back(), k.release.front());
+    world.Detach();
+    if (!carry.ok()) return carry.error();
+    TaskPlan plan;
+    plan.grasp = k.grasp;
+    plan.carried = k.carried;
+    plan.carried_frame = k.carried_frame;
+    std::vector<VecX> manipulation = k.lift;
+    manipulation.insert(manipulation.end(), carry.value().begin() + 1, carry.value().end());
+    plan.phases = {{"pre-grasp", to_pre.value(), false},
+                   {"grasp", k.approach, false},
+                   {"manipulation", manipulation, true},
+                   {"release", k.release, true},
+                   {"retreat", k.retreat, false}};
+    return plan;
+  };
+  // When the free motions fail for one grasp, the next feasible grasp may give the planner an
+  // easier problem (another pitch or face): a few are tried before giving up.
+  auto keys = PlanTaskKeyframes(world, r, grasp_config);
+  if (!keys.ok()) return keys.error();
+  Expected<TaskPlan> plan = free_motions(keys.value());
+  for (int retry = 0; retry < r.free_motion_grasp_retries && !plan.ok(); ++retry) {
+    auto next = PlanTaskKeyframes(world, r, grasp_config, keys.value().candidate);
+    if (!next.ok()) break;  // no further grasp: the first failure is the one to report
+    keys = std::move(next);
+    auto again = free_motions(keys.value());
+    if (again.ok()) plan = std::move(again);
+  }
   return plan;
 }
 

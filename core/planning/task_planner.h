@@ -34,6 +34,7 @@ struct TaskRequest {
   double max_joint_step_rad = 0.25;      // a larger joint change per step is a singularity (ours)
   double held_margin_m = 0.003;          // the carried box is this much smaller on every side (ours)
   uint64_t ik_seed = 1;                  // the scattered IK seeds' random stream
+  int free_motion_grasp_retries = 2;     // further grasps tried when a free motion fails (ours)
   bool avoid_target = true;              // the product's box (at X_BO_product) is an obstacle for the
                                          // pre-grasp pose and the free motion to it: the map has it
                                          // cut out, so without this the arm may sweep it away
@@ -65,17 +66,20 @@ struct TaskKeyframes {
   std::vector<VecX> retreat;   // place to backed out, the product left
   CollisionShape carried;      // the product as held, in the TCP frame
   int carried_frame = 0;
+  int candidate = 0;           // which grasp candidate (1-based, in GraspCandidates' order)
 };
 
-/// The key configurations of the task: the first grasp candidate whose pre-grasp the IK reaches
-/// without collision and from which a straight approach reaches the grasp, then the lift, the
-/// pre-place, the release and the retreat. Errors name the phase and why.
+/// The key configurations of the task: the first grasp candidate after `first_candidate` whose
+/// pre-grasp the IK reaches without collision, from which a straight approach reaches the grasp,
+/// and after which the lift, the pre-place, the release and the retreat all plan. Errors name the
+/// phase and why (a grasp planner failure lists every candidate's reason).
 Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskRequest& request,
-                                          const GraspPlannerConfig& grasp_config = {});
+                                          const GraspPlannerConfig& grasp_config = {}, int first_candidate = 0);
 
 /// Plans the five phases: the keyframes, then the planner from the start to the pre-grasp and,
-/// the product attached, from the lift to the pre-place; each answer re-checked densely. Errors
-/// name the phase that failed and why (no reachable grasp, an IK failure, a collision on a
+/// the product attached, from the lift to the pre-place; each answer re-checked densely. When a
+/// free motion fails, up to `free_motion_grasp_retries` later grasps are tried. Errors name the
+/// phase that failed (for the first grasp tried) and why (no reachable grasp, an IK failure, a collision on a
 /// straight move, the planner's own error, a planned path that grazes).
 Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& request, const JointPlanner& planner,
                             const GraspPlannerConfig& grasp_config = {});

@@ -22,8 +22,9 @@ TEST(GraspPlannerTest, BoxIsTakenAtTheNearestFaceThatFitsApproachingInwards) {
   const Pose X_BO = PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0);
   const auto c = GraspCandidates(e, X_BO);
   ASSERT_TRUE(c.ok());
-  ASSERT_EQ(c.value().size(), 2u);  // the 90 mm sides are dropped
+  ASSERT_EQ(c.value().size(), 6u);  // the 90 mm sides are dropped; each end level, then pitched twice
   const Pose& first = c.value()[0].X_BG;
+  EXPECT_EQ(c.value()[0].pitch_deg, 0);
   EXPECT_NEAR(first.translation().x(), 0.5 - 0.045 + 0.045, kTol);  // the -x end, nearer the base
   EXPECT_NEAR(c.value()[0].depth_m, 0.045, kTol);
   EXPECT_NEAR(first.translation().y(), 0.0, kTol);
@@ -32,16 +33,38 @@ TEST(GraspPlannerTest, BoxIsTakenAtTheNearestFaceThatFitsApproachingInwards) {
   EXPECT_LT((first.linear().col(2) - Vec3::UnitZ()).norm(), kTol);
   EXPECT_NEAR(first.linear().determinant(), 1.0, kTol);
   EXPECT_NEAR(c.value()[0].across_m, 0.045, kTol);
-  EXPECT_NEAR(c.value()[1].X_BG.translation().x(), 0.5 + 0.045 - 0.045, kTol);
-  EXPECT_LT((c.value()[1].X_BG.linear().col(0) + Vec3::UnitX()).norm(), kTol);
+  EXPECT_NEAR(c.value()[3].X_BG.translation().x(), 0.5 + 0.045 - 0.045, kTol);
+  EXPECT_LT((c.value()[3].X_BG.linear().col(0) + Vec3::UnitX()).norm(), kTol);
+  EXPECT_EQ(c.value()[3].pitch_deg, 0);
+}
+
+// A pitched grasp turns about the closing axis through the grasp point on the face: the fingers
+// close along the same horizontal y, the approach dips by the pitch, and the TCP lies the grasp
+// depth along it from the same surface point.
+TEST(GraspPlannerTest, PitchedGraspsTurnAboutTheClosingAxisThroughTheFacePoint) {
+  const ProductSpec e = Spec(2, "E");
+  const auto c = GraspCandidates(e, PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0));
+  ASSERT_TRUE(c.ok());
+  const GraspCandidate &level = c.value()[0], &pitched = c.value()[1];
+  EXPECT_EQ(pitched.pitch_deg, 30);
+  EXPECT_NE(pitched.rule.find("pitch 30"), std::string::npos);
+  EXPECT_LT((pitched.X_BG.linear().col(1) - level.X_BG.linear().col(1)).norm(), kTol);
+  EXPECT_NEAR(pitched.X_BG.linear().col(0).z(), -std::sin(30 * M_PI / 180), kTol);
+  EXPECT_NEAR(pitched.X_BG.linear().determinant(), 1.0, kTol);
+  const Vec3 face_point = level.X_BG.translation() - level.depth_m * level.X_BG.linear().col(0);
+  EXPECT_LT((pitched.X_BG.translation() - pitched.depth_m * pitched.X_BG.linear().col(0) - face_point).norm(), kTol);
+  GraspPlannerConfig level_only;
+  level_only.pitches_deg = {0};
+  EXPECT_EQ(GraspCandidates(e, PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0), level_only).value().size(), 2u);
 }
 
 TEST(GraspPlannerTest, TurnedBoxIsApproachedAcrossItsNarrowSide) {
   const ProductSpec e = Spec(2, "E");
   const auto c = GraspCandidates(e, PoseFromXyzYaw(Vec3(0.5, 0.2, -0.15), M_PI / 2));
   ASSERT_TRUE(c.ok());
-  ASSERT_EQ(c.value().size(), 2u);
-  for (const auto& g : c.value()) EXPECT_NEAR(std::fabs(g.X_BG.linear().col(0).y()), 1.0, kTol);
+  ASSERT_EQ(c.value().size(), 6u);
+  for (const auto& g : c.value())
+    EXPECT_NEAR(std::fabs(g.X_BG.linear().col(0).y()), std::cos(g.pitch_deg * M_PI / 180), kTol);
   // The nearer end is the one at y = 0.2 - 0.045.
   EXPECT_NEAR(c.value()[0].X_BG.translation().y(), 0.2 - 0.045 + 0.045, kTol);
 }

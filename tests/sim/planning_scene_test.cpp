@@ -283,6 +283,13 @@ TEST(PlanningSceneTest, FreeShelfGapsBetweenStockedProducts) {
   EXPECT_NEAR(middle.value().x(), -0.45 - 0.15, 1e-9);
   EXPECT_NEAR(middle.value().y(), 0.001, 1e-3);
   EXPECT_NEAR(middle.value().z(), -0.05, 1e-9);
+  // Refilling a row: beside J's right side in the widest gap, then beside what was placed there.
+  const auto beside = ShelfPlaceBesideStock(*w, 1, 0.05, 0.15);
+  ASSERT_TRUE(beside.ok());
+  EXPECT_NEAR(beside.value().y(), -0.165 + 0.05, 1e-3);
+  const auto next = ShelfPlaceBesideStock(*w, 1, 0.05, 0.15, {{-0.165, beside.value().y() + 0.05}});
+  ASSERT_TRUE(next.ok());
+  EXPECT_NEAR(next.value().y(), beside.value().y() + 0.10, 1e-3);
   const auto on_j = ShelfPlacePoint(*w, 1, 0.05, -0.2);
   ASSERT_FALSE(on_j.ok());
   EXPECT_NE(on_j.error().message.find("overlaps"), std::string::npos);
