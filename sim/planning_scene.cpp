@@ -166,6 +166,9 @@ Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board, con
   return gaps;
 }
 
+// A place computed from a gap's end fits it exactly; rounding must not refuse it (ours: 1 um).
+constexpr double kFitTolerance = 1e-6;
+
 Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, std::optional<double> y,
                                double depth_m, const std::vector<ShelfGap>& also_taken) {
   auto gaps = FreeShelfGaps(world, board, also_taken);
@@ -178,7 +181,7 @@ Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, s
   const auto at = [&](double yy) { return Vec3(L.shelf_front_x - depth_m, yy, L.shelf_board_z[board]); };
   if (y) {
     for (const auto& g : gaps.value())
-      if (*y - radius_m >= g.y_min && *y + radius_m <= g.y_max) return at(*y);
+      if (*y - radius_m >= g.y_min - kFitTolerance && *y + radius_m <= g.y_max + kFitTolerance) return at(*y);
     return MakeError(ErrorCode::kInvalidArgument, "shelf place: y " + std::to_string(*y) + " on board " +
                                                       std::to_string(board) + " overlaps a stocked product or a side");
   }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -105,27 +106,34 @@ TEST(FaultInjectionTest, LinkLostMidMotionStopsWithinOneCycleWithTheArmStill) {
   EXPECT_FALSE(w.result.stopped_early.empty());
 }
 
-// A proximity sensor that goes dead mid-carry: the reactive layer refuses to run blind, the
-// executor holds, and the cause is the sensor's lost link, naming it.
-TEST(FaultInjectionTest, ADeadProximitySensorStopsTheArm) {
-  const Watched w = RunF(SceneWithFaults("dead", "  - {type: proximity_dead, sensor: 3, target: F, phase: manipulation, after_s: 0.5}\n"));
+// A faulty proximity sensor ends the turn as the sensor's lost link (the executor holds), with a
+// message naming it, `cycles_lo`..`cycles_hi` executed cycles after the fault fired.
+void ExpectSensorFault(const Watched& w, const std::string& kind, const std::string& message, int cycles_lo,
+                       int cycles_hi) {
   const TargetRecord& r = OnlyTarget(w);
-  ExpectFiredOnce(w, "proximity_dead");
+  ExpectFiredOnce(w, kind);
   EXPECT_EQ(r.cause, FailureCause::kLinkLost);
   EXPECT_EQ(r.execution.stop, ExecutionStop::kBadReading);
-  EXPECT_NE(r.message.find("sensor 3 reads nothing"), std::string::npos) << r.message;
-  ExpectStoppedWithinOneCycle(w);
+  EXPECT_NE(r.message.find(message), std::string::npos) << r.message;
+  const double fired_s = w.result.faults_fired.at(0).at_s;
+  const auto after = std::count_if(w.cycle_times_s.begin(), w.cycle_times_s.end(), [&](double t) { return t > fired_s + 1e-9; });
+  EXPECT_GE(after, cycles_lo);
+  EXPECT_LE(after, cycles_hi);
+}
+
+// A proximity sensor that goes dead mid-carry: the reactive layer refuses to run blind, and the
+// executor stops in the cycle that reads it.
+TEST(FaultInjectionTest, ADeadProximitySensorStopsTheArm) {
+  ExpectSensorFault(RunF(SceneWithFaults("dead", "  - {type: proximity_dead, sensor: 3, target: F, phase: manipulation, after_s: 0.5}\n")),
+                    "proximity_dead", "sensor 3 reads nothing", 0, 0);
 }
 
 // A sensor stuck at 40 mm (inside its trigger: a phantom obstacle pushing the arm away) is caught
-// once it has read the same while moving 3 cm, and the arm stops before the push has gone far.
+// once it has read the same for 25 periods while moving 3 cm: at the carry's speed, well within
+// 2 s (100 cycles).
 TEST(FaultInjectionTest, AStuckProximitySensorIsCaught) {
-  const Watched w = RunF(SceneWithFaults("stuck", "  - {type: proximity_stuck, sensor: 1, value_m: 0.04, target: F, phase: manipulation, after_s: 0.5}\n"));
-  const TargetRecord& r = OnlyTarget(w);
-  ExpectFiredOnce(w, "proximity_stuck");
-  EXPECT_EQ(r.cause, FailureCause::kLinkLost);
-  EXPECT_EQ(r.execution.stop, ExecutionStop::kBadReading);
-  EXPECT_NE(r.message.find("sensor 1 is stuck"), std::string::npos) << r.message;
+  ExpectSensorFault(RunF(SceneWithFaults("stuck", "  - {type: proximity_stuck, sensor: 1, value_m: 0.04, target: F, phase: manipulation, after_s: 0.5}\n")),
+                    "proximity_stuck", "sensor 1 is stuck", ReactiveMotionConfig{}.stuck_periods - 1, 100);
 }
 
 // An external pull of 80 N down on the held product, twice what the 40 N pads can hold at F's

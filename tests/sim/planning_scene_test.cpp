@@ -290,6 +290,19 @@ TEST(PlanningSceneTest, FreeShelfGapsBetweenStockedProducts) {
   const auto next = ShelfPlaceBesideStock(*w, 1, 0.05, 0.15, {{-0.165, beside.value().y() + 0.05}});
   ASSERT_TRUE(next.ok());
   EXPECT_NEAR(next.value().y(), beside.value().y() + 0.10, 1e-3);
+  // A row filled to the end: each place exactly beside the last (rounding never refuses one), the
+  // 0.332 m gap between J and H taking three products 2 x 0.0537 m wide, the fourth beside H.
+  std::vector<ShelfGap> row;
+  for (int k = 0; k < 4; ++k) {
+    const auto p = ShelfPlaceBesideStock(*w, 1, 0.0537, 0.15, row);
+    ASSERT_TRUE(p.ok()) << k << ": " << p.error().message;
+    if (k < 3) EXPECT_NEAR(p.value().y(), -0.165 + 0.0537 * (2 * k + 1), 1e-3) << k;
+    row.push_back({p.value().y() - 0.0537, p.value().y() + 0.0537});
+  }
+  EXPECT_NEAR(row.back().y_min, 0.233, 1e-3);  // no room left between J and H: beside H
+  // Beside a product ending at -0.123398 m, r = 0.0584 m: (y_min + r) - r rounds below y_min.
+  ASSERT_LT((-0.123398 + 0.0584) - 0.0584, -0.123398);
+  EXPECT_TRUE(ShelfPlaceBesideStock(*w, 1, 0.0584, 0.15, {{-0.165, -0.123398}}).ok());
   const auto on_j = ShelfPlacePoint(*w, 1, 0.05, -0.2);
   ASSERT_FALSE(on_j.ok());
   EXPECT_NE(on_j.error().message.find("overlaps"), std::string::npos);
