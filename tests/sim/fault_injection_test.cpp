@@ -67,6 +67,15 @@ void ExpectFiredOnce(const Watched& w, const std::string& kind) {
   EXPECT_TRUE(w.result.faults_unfired.empty());
 }
 
+// The one fault of `kind` fired, and the turn ended with `cause` after the executor's `stop`.
+const TargetRecord& ExpectOutcome(const Watched& w, const std::string& kind, FailureCause cause, ExecutionStop stop) {
+  ExpectFiredOnce(w, kind);
+  const TargetRecord& r = OnlyTarget(w);
+  EXPECT_EQ(r.cause, cause) << ToString(r.cause) << ": " << r.message;
+  EXPECT_EQ(r.execution.stop, stop) << ToString(r.execution.stop);
+  return r;
+}
+
 // No cycle completes after the fault: the executor stops in the cycle that meets it.
 void ExpectStoppedWithinOneCycle(const Watched& w) {
   ASSERT_FALSE(w.cycle_times_s.empty());
@@ -95,10 +104,7 @@ TEST(FaultInjectionTest, BadFaultsAreNamed) {
 // beyond the physics' own, 1 mrad) and still.
 TEST(FaultInjectionTest, LinkLostMidMotionStopsWithinOneCycleWithTheArmStill) {
   const Watched w = RunF(SceneWithFaults("link", "  - {type: link_lost, target: F, phase: manipulation, after_s: 1.0}\n"));
-  const TargetRecord& r = OnlyTarget(w);
-  ExpectFiredOnce(w, "link_lost");
-  EXPECT_EQ(r.cause, FailureCause::kLinkLost);
-  EXPECT_EQ(r.execution.stop, ExecutionStop::kLinkLost);
+  ExpectOutcome(w, "link_lost", FailureCause::kLinkLost, ExecutionStop::kLinkLost);
   ExpectStoppedWithinOneCycle(w);
   ASSERT_EQ(w.q_after.size(), kArmDof);
   EXPECT_LT((w.q_after - w.q_command_last).cwiseAbs().maxCoeff(), 1e-3);
@@ -110,10 +116,7 @@ TEST(FaultInjectionTest, LinkLostMidMotionStopsWithinOneCycleWithTheArmStill) {
 // message naming it, `cycles_lo`..`cycles_hi` executed cycles after the fault fired.
 void ExpectSensorFault(const Watched& w, const std::string& kind, const std::string& message, int cycles_lo,
                        int cycles_hi) {
-  const TargetRecord& r = OnlyTarget(w);
-  ExpectFiredOnce(w, kind);
-  EXPECT_EQ(r.cause, FailureCause::kLinkLost);
-  EXPECT_EQ(r.execution.stop, ExecutionStop::kBadReading);
+  const TargetRecord& r = ExpectOutcome(w, kind, FailureCause::kLinkLost, ExecutionStop::kBadReading);
   EXPECT_NE(r.message.find(message), std::string::npos) << r.message;
   const double fired_s = w.result.faults_fired.at(0).at_s;
   const auto after = std::count_if(w.cycle_times_s.begin(), w.cycle_times_s.end(), [&](double t) { return t > fired_s + 1e-9; });
@@ -139,11 +142,8 @@ TEST(FaultInjectionTest, AStuckProximitySensorIsCaught) {
 // An external pull of 80 N down on the held product, twice what the 40 N pads can hold at F's
 // friction, takes it out of the grasp: dropped.
 TEST(FaultInjectionTest, AProductPulledOutOfTheGraspIsDropped) {
-  const Watched w = RunF(SceneWithFaults("pull", "  - {type: pull, target: F, phase: manipulation, after_s: 1.0, force_n: [0, 0, -80], duration_s: 0.5}\n"));
-  const TargetRecord& r = OnlyTarget(w);
-  ExpectFiredOnce(w, "pull");
-  EXPECT_EQ(r.cause, FailureCause::kDropped);
-  EXPECT_EQ(r.execution.stop, ExecutionStop::kGraspLost);
+  ExpectOutcome(RunF(SceneWithFaults("pull", "  - {type: pull, target: F, phase: manipulation, after_s: 1.0, force_n: [0, 0, -80], duration_s: 0.5}\n")),
+                "pull", FailureCause::kDropped, ExecutionStop::kGraspLost);
 }
 
 // The tray camera's pixels over F (its true bounding box projected, 10 px margin) dropped from
