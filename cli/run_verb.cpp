@@ -116,7 +116,8 @@ void RunTask(RunVerbOptions opt) {
   for (const TargetRecord& r : result.targets) {
     std::cout << std::left << std::setw(4) << r.label << std::right << (r.success() ? "success" : "failure");
     if (!r.success()) std::cout << " (" << ToString(r.cause) << ": " << r.message.substr(0, 160) << ")";
-    std::cout << std::fixed << std::setprecision(1) << ", place error " << 1000 * r.verdict.position_error_m << " mm";
+    std::cout << std::fixed << std::setprecision(1);
+    if (!r.execution.log.empty()) std::cout << ", place error " << 1000 * r.verdict.position_error_m << " mm";
     std::cout << ", " << TurnWallSeconds(r) << " s\n";
   }
   if (!result.stopped_early.empty()) std::cout << "stopped early " << result.stopped_early << "\n";
