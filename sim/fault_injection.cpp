@@ -23,20 +23,6 @@ constexpr KindName kKinds[] = {{FaultSpec::Kind::kProximityDead, "proximity_dead
 
 bool AtCapture(FaultSpec::Kind k) { return k == FaultSpec::Kind::kDepthDropout || k == FaultSpec::Kind::kCameraKnock; }
 
-Vec3 ReadVec3(const Field& f) {
-  const auto v = f.AsDoubles(3);
-  return Vec3(v[0], v[1], v[2]);
-}
-
-Pose SmallMotion(const Vec3& translation_m, const Vec3& rotation_deg) {
-  const Vec3 r = rotation_deg * M_PI / 180;
-  Pose X = Pose::Identity();
-  X.linear() = (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
-                Eigen::AngleAxisd(r.x(), Vec3::UnitX())).toRotationMatrix();
-  X.translation() = translation_m;
-  return X;
-}
-
 int CameraIndex(const World& w, const std::string& name) {
   const auto& cams = w.scenario().cameras;
   for (size_t i = 0; i < cams.size(); ++i)
@@ -91,11 +77,11 @@ std::vector<FaultSpec> ReadFaults(const Field& list, const std::vector<CameraCon
       if (!(r[0] < r[2] && r[1] < r[3])) f["region_px"].Fail("needs u0 < u1 and v0 < v1");
       s.region_px = std::array<int, 4>{int(r[0]), int(r[1]), int(r[2]), int(r[3])};
     }
-    if (f.Has("translation_m")) s.knock_translation_m = ReadVec3(f["translation_m"]);
-    if (f.Has("rotation_deg")) s.knock_rotation_deg = ReadVec3(f["rotation_deg"]);
+    if (f.Has("translation_m")) s.knock_translation_m = f["translation_m"].AsVec3();
+    if (f.Has("rotation_deg")) s.knock_rotation_deg = f["rotation_deg"].AsVec3();
     if (s.knock_translation_m.norm() > 0.2 || s.knock_rotation_deg.cwiseAbs().maxCoeff() > 45)
       f.Fail("a knock beyond 0.2 m or 45 deg is not a knock");
-    if (f.Has("force_n")) s.pull_force_n = ReadVec3(f["force_n"]);
+    if (f.Has("force_n")) s.pull_force_n = f["force_n"].AsVec3();
     if (s.pull_force_n.norm() > 200) f["force_n"].Fail("a pull beyond 200 N is not a pull");
     s.pull_duration_s = GetInRange(f, "duration_s", s.pull_duration_s, 0, 60);
     out.push_back(s);
@@ -164,7 +150,7 @@ void FaultInjector::Fire(MujocoBackend& backend, size_t i, const std::string& ph
                << ", " << (*f.region_px)[3] << ")";
       break;
     case FaultSpec::Kind::kCameraKnock:
-      backend.KnockCamera(CameraIndex(backend.world(), f.camera), SmallMotion(f.knock_translation_m, f.knock_rotation_deg));
+      backend.KnockCamera(CameraIndex(backend.world(), f.camera), CameraFrameOffset(f.knock_translation_m, f.knock_rotation_deg));
       detail << f.camera << " camera knocked by " << 1000 * f.knock_translation_m.norm() << " mm, rotation ("
              << f.knock_rotation_deg.transpose() << ") deg";
       break;

@@ -13,11 +13,6 @@
 namespace restock {
 namespace {
 
-Vec3 ReadVec3(const Field& f) {
-  const auto v = f.AsDoubles(3);
-  return Vec3(v[0], v[1], v[2]);
-}
-
 // Defaults of the two cameras (docs/world.md explains the placement).
 CameraConfig DefaultTrayCamera() {
   CameraConfig c;
@@ -66,13 +61,13 @@ void ReadCamera(const Field& f, CameraConfig& c) {
   if (f.Has("mounting_error")) {
     const Field e = f["mounting_error"];
     e.RequireKeysIn({"translation_m", "rotation_deg"});
-    if (e.Has("translation_m")) c.mounting_error_m = ReadVec3(e["translation_m"]);
-    if (e.Has("rotation_deg")) c.mounting_error_deg = ReadVec3(e["rotation_deg"]);
+    if (e.Has("translation_m")) c.mounting_error_m = e["translation_m"].AsVec3();
+    if (e.Has("rotation_deg")) c.mounting_error_deg = e["rotation_deg"].AsVec3();
     if (c.mounting_error_m.norm() > 0.2 || c.mounting_error_deg.cwiseAbs().maxCoeff() > 20)
       e.Fail("a mounting error beyond 0.2 m or 20 deg is not a mounting error");
   }
-  if (f.Has("position")) c.position = ReadVec3(f["position"]);
-  if (f.Has("look_at")) c.look_at = ReadVec3(f["look_at"]);
+  if (f.Has("position")) c.position = f["position"].AsVec3();
+  if (f.Has("look_at")) c.look_at = f["look_at"].AsVec3();
   if ((c.position - c.look_at).norm() < 1e-3) f["look_at"].Fail("coincides with 'position'");
   c.width = static_cast<int>(CheckRange(f, f.Get("width", c.width), 16, 1920));
   c.height = static_cast<int>(CheckRange(f, f.Get("height", c.height), 16, 1080));
@@ -261,13 +256,17 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
 
 void OverrideSeed(Scenario& scenario, uint64_t seed) { scenario.seed = seed; }
 
+Pose CameraFrameOffset(const Vec3& translation_m, const Vec3& rotation_deg) {
+  const Vec3 r = rotation_deg * M_PI / 180.0;
+  Pose X = Pose::Identity();
+  X.linear() = (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
+                Eigen::AngleAxisd(r.x(), Vec3::UnitX())).toRotationMatrix();
+  X.translation() = translation_m;
+  return X;
+}
+
 Pose NominalCameraPose(const CameraConfig& c) {
-  Pose error = Pose::Identity();
-  const Vec3 r = c.mounting_error_deg * M_PI / 180.0;
-  error.linear() = (Eigen::AngleAxisd(r.z(), Vec3::UnitZ()) * Eigen::AngleAxisd(r.y(), Vec3::UnitY()) *
-                    Eigen::AngleAxisd(r.x(), Vec3::UnitX())).toRotationMatrix();
-  error.translation() = c.mounting_error_m;
-  return LookAt(c.position, c.look_at) * error;
+  return LookAt(c.position, c.look_at) * CameraFrameOffset(c.mounting_error_m, c.mounting_error_deg);
 }
 
 namespace {

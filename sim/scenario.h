@@ -39,6 +39,10 @@ struct CameraConfig {
   Vec3 mounting_error_deg = Vec3::Zero();  // rotations about the camera's x, y, z
 };
 
+/// A camera's small move in its own frame: rotations about its z, y, x (in that order) [deg],
+/// then the translation [m]. A mounting error and a knock are both given so.
+Pose CameraFrameOffset(const Vec3& translation_m, const Vec3& rotation_deg);
+
 /// The pose the robot is told for a camera: the true one with the mounting error applied.
 Pose NominalCameraPose(const CameraConfig& camera);
 

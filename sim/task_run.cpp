@@ -158,6 +158,13 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   press_rules.held_supports = {"tray_deck", "shelf_board_" + std::to_string(t.options.board)};
   std::vector<Pose> others_before;
   for (const ProductTruth& p : TrueProductPoses(w)) others_before.push_back(p.X_BO);
+  ExecutorConfig ec;
+  ec.reactive = t.options.reactive;
+  const std::string controller = t.options.grasp_control == "constant" ? "constant_max" : t.options.grasp_control;
+  auto grasp = NamedGraspController(controller, spec.mass_kg, spec.friction, t.backend.Info().gripper_max_force_n);
+  if (!grasp.ok()) throw RestockError(grasp.error());
+  ec.grasp = grasp.value();
+  const SlipCriteria slip_bound;  // the judge's, so a press after a judged slip is the slip's
   bool lifted = false, released = false;
   Pose X_TO_lift = Pose::Identity();
   auto cycle = [&](const ExecutionSample& s) {
@@ -177,20 +184,13 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
     // The product's own presses count while the hand holds it as it took it: once it has slipped
     // beyond the slip bounds or left the pads, what it hits is the slip's or the drop's doing (the
     // cause met first), not a collision of the arm's motion.
-    const SlipCriteria slip_bound;
-    const bool held = std::max(s.normal_n[0], s.normal_n[1]) > ExecutorConfig{}.contact_force_n &&
+    const bool held = std::max(s.normal_n[0], s.normal_n[1]) > ec.contact_force_n &&
                       rec.slip_mm <= 1000 * slip_bound.slip_m && rec.slip_deg <= slip_bound.slip_deg;
     const Press p = LargestPress(w, held ? body : -1, press_rules);
     if (p.force_n > rec.peak_press.force_n) rec.peak_press = p;
     t.faults.AfterCycle(t.backend, rec.label, plan.value().phases[s.phase].name, t.backend.Now(), body);
     if (t.watch.cycle) t.watch.cycle(w, rec, s);
   };
-  ExecutorConfig ec;
-  ec.reactive = t.options.reactive;
-  const std::string controller = t.options.grasp_control == "constant" ? "constant_max" : t.options.grasp_control;
-  auto grasp = NamedGraspController(controller, spec.mass_kg, spec.friction, t.backend.Info().gripper_max_force_n);
-  if (!grasp.ok()) throw RestockError(grasp.error());
-  ec.grasp = grasp.value();
   t0 = Clock::now();
   sim0 = t.backend.Now();
   rec.execution = ExecuteTaskPlan(t.backend, collision.chain(), plan.value(), timed.value(), ec, cycle);

@@ -40,11 +40,6 @@ std::string CatalogPath(const std::string& assets_dir, int set_id) {
 
 namespace {
 
-Vec3 ReadVec3(const Field& f) {
-  const auto v = f.AsDoubles(3);
-  return Vec3(v[0], v[1], v[2]);
-}
-
 double Positive(const Field& f) {
   const double v = f.AsDouble();
   if (!(v > 0)) f.Fail("must be > 0, got " + f.ValueText());
@@ -54,11 +49,11 @@ double Positive(const Field& f) {
 ShapePart ReadPart(const Field& f) {
   ShapePart part;
   const std::string type = f["type"].AsString();
-  if (f.Has("pos")) part.pos = ReadVec3(f["pos"]);
+  if (f.Has("pos")) part.pos = f["pos"].AsVec3();
   if (type == "box") {
     f.RequireKeysIn({"type", "pos", "size"});
     part.type = ShapePart::Type::kBox;
-    part.size = ReadVec3(f["size"]);
+    part.size = f["size"].AsVec3();
     if (!(part.size.minCoeff() > 0)) f["size"].Fail("every extent must be > 0");
   } else if (type == "cylinder") {
     f.RequireKeysIn({"type", "pos", "radius", "height"});
@@ -106,7 +101,7 @@ ProductSpec ReadProduct(const Field& f, const std::filesystem::path& dir, int se
   if (f.Has("grasp_frame")) {
     const Field g = f["grasp_frame"];
     g.RequireKeysIn({"pos", "yaw_deg"});
-    p.X_OG = PoseFromXyzYaw(ReadVec3(g["pos"]), g.Get("yaw_deg", 0.0) * M_PI / 180.0);
+    p.X_OG = PoseFromXyzYaw(g["pos"].AsVec3(), g.Get("yaw_deg", 0.0) * M_PI / 180.0);
   } else if (p.symmetry == Symmetry::kNone) {
     f.Fail("product '" + p.label + "' has symmetry 'none' and so needs a 'grasp_frame'");
   }

@@ -117,6 +117,11 @@ void Field::RequireKeysIn(const std::vector<std::string>& allowed) const {
   }
 }
 
+Eigen::Vector3d Field::AsVec3() const {
+  const auto v = AsDoubles(3);
+  return {v[0], v[1], v[2]};
+}
+
 double GetInRange(const Field& f, const std::string& key, double fallback, double lo, double hi) {
   return f.Has(key) ? CheckRange(f[key], f[key].AsDouble(), lo, hi) : fallback;
 }

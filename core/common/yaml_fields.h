@@ -4,6 +4,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <Eigen/Core>
+
 #include <string>
 #include <vector>
 
@@ -32,6 +34,7 @@ class Field {
   bool AsBool() const;
   std::string AsString() const;
   std::vector<double> AsDoubles(size_t expected_size = 0) const;  // 0: any length
+  Eigen::Vector3d AsVec3() const;  // exactly three finite numbers
 
   // Optional children with defaults.
   double Get(const std::string& key, double fallback) const;

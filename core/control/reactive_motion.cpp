@@ -32,11 +32,15 @@ void ReactiveMotionController::Reset() {
 }
 
 Status ReactiveMotionController::CheckNotStuck(int i, const VecX& q, const ProximityReading& reading) {
-  const Vec3 p_B = ForwardKinematics(chain_, q, frames_[i]).translation();
   // Out of range reads the same constant legitimately; only a repeated in-range value counts.
-  if (!reading.in_range[i] || held_periods_[i] == 0 || reading.distance_m[i] != held_m_[i]) {
+  if (!reading.in_range[i]) {
+    held_periods_[i] = 0;
+    return Status::Ok();
+  }
+  const Vec3 p_B = ForwardKinematics(chain_, q, frames_[i]).translation();
+  if (held_periods_[i] == 0 || reading.distance_m[i] != held_m_[i]) {
     held_m_[i] = reading.distance_m[i];
-    held_periods_[i] = reading.in_range[i] ? 1 : 0;
+    held_periods_[i] = 1;
     held_from_B_[i] = p_B;
     return Status::Ok();
   }

@@ -19,8 +19,7 @@ int AtLeast(const Field& f, const std::string& key, int fallback, int lo) {
 
 Eigen::Vector3d Vec3Or(const Field& f, const std::string& key, const Eigen::Vector3d& fallback) {
   if (!f.Has(key)) return fallback;
-  const auto v = f[key].AsDoubles(3);
-  return {v[0], v[1], v[2]};
+  return f[key].AsVec3();
 }
 
 }  // namespace

@@ -2,13 +2,16 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 
 #include "sim/mujoco_backend.h"
 #include "sim/world.h"
+#include "tests/sim/test_worlds.h"
 
 namespace restock {
 namespace {
+
+using testing::DefaultSceneWith;
+using testing::ScenarioError;
 
 constexpr const char* kRanges = R"(randomization:
   mass_scale: [0.8, 1.25]
@@ -22,14 +25,6 @@ constexpr const char* kRanges = R"(randomization:
   initial_joint_offset_deg: 5
   stock_offset_m: 0.02
 )";
-
-std::string SceneWith(const std::string& name, const std::string& extra) {
-  std::ifstream in(RepositoryRoot() + "/scenes/default.yaml");
-  const std::string path = testing::TempDir() + "/randomization_" + name + ".yaml";
-  std::ofstream out(path);
-  out << in.rdbuf() << "\n" << extra;
-  return path;
-}
 
 std::unique_ptr<World> Build(const std::string& file, std::optional<uint64_t> seed = std::nullopt) {
   const WorldPaths paths = DefaultWorldPaths();
@@ -47,7 +42,7 @@ int Body(const World& w, const std::string& instance) {
 // Every drawn value lies in its range and is what the world simulates, while the robot's view (the
 // catalog) is left as it was.
 TEST(DomainRandomizationTest, TheDrawIsInItsRangesAndIsWhatTheWorldSimulates) {
-  const std::string file = SceneWith("ranges", kRanges);
+  const std::string file = DefaultSceneWith("ranges", kRanges);
   auto plain = Build(RepositoryRoot() + "/scenes/default.yaml");
   auto w = Build(file);
   const RandomizationDraw& d = w->scenario().drawn;
@@ -96,7 +91,7 @@ TEST(DomainRandomizationTest, TheDrawIsInItsRangesAndIsWhatTheWorldSimulates) {
 }
 
 TEST(DomainRandomizationTest, TheSameSeedDrawsTheSameAndAnotherSeedOtherwise) {
-  const std::string file = SceneWith("seeds", kRanges);
+  const std::string file = DefaultSceneWith("seeds", kRanges);
   auto a = Build(file, 3), b = Build(file, 3), c = Build(file, 4);
   const RandomizationDraw &x = a->scenario().drawn, &y = b->scenario().drawn, &z = c->scenario().drawn;
   EXPECT_EQ(x.pad_friction, y.pad_friction);
@@ -114,14 +109,7 @@ TEST(DomainRandomizationTest, WithoutTheBlockNothingIsDrawn) {
 }
 
 TEST(DomainRandomizationTest, BadRangesAreNamed) {
-  auto message = [&](const std::string& name, const std::string& yaml) {
-    try {
-      LoadScenario(SceneWith(name, yaml), DefaultWorldPaths().assets_dir);
-    } catch (const RestockError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
-  };
+  auto message = [](const std::string& name, const std::string& yaml) { return ScenarioError(DefaultSceneWith(name, yaml)); };
   EXPECT_NE(message("inverted", "randomization: {mass_scale: [1.2, 0.8]}\n").find("randomization.mass_scale"), std::string::npos);
   EXPECT_NE(message("unknown", "randomization: {gravity: [1, 2]}\n").find("gravity"), std::string::npos);
   EXPECT_NE(message("pads", "randomization: {pad_friction: [0, 1]}\n").find("pad_friction"), std::string::npos);

@@ -4,23 +4,19 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 #include "core/geometry/camera.h"
 #include "sim/ground_truth.h"
 #include "sim/task_run.h"
 #include "sim/world.h"
+#include "tests/sim/test_worlds.h"
 
 namespace restock {
 namespace {
 
 // The default scene with a `faults:` block appended, as a file.
 std::string SceneWithFaults(const std::string& name, const std::string& faults_yaml) {
-  std::ifstream in(RepositoryRoot() + "/scenes/default.yaml");
-  const std::string path = testing::TempDir() + "/faults_" + name + ".yaml";
-  std::ofstream out(path);
-  out << in.rdbuf() << "\nfaults:\n" << faults_yaml;
-  return path;
+  return testing::DefaultSceneWith("faults_" + name, "faults:\n" + faults_yaml);
 }
 
 // One turn of F (the default scene's target that reaches execution), watched: the backend time
@@ -83,14 +79,8 @@ void ExpectStoppedWithinOneCycle(const Watched& w) {
 }
 
 TEST(FaultInjectionTest, BadFaultsAreNamed) {
-  const std::string assets = DefaultWorldPaths().assets_dir;
-  auto message = [&](const std::string& name, const std::string& yaml) {
-    try {
-      LoadScenario(SceneWithFaults(name, yaml), assets);
-    } catch (const RestockError& e) {
-      return std::string(e.what());
-    }
-    return std::string("no error");
+  auto message = [](const std::string& name, const std::string& yaml) {
+    return testing::ScenarioError(SceneWithFaults(name, yaml));
   };
   EXPECT_NE(message("kind", "  - {type: gremlin}\n").find("unknown fault 'gremlin'"), std::string::npos);
   EXPECT_NE(message("phase", "  - {type: link_lost, phase: lunch}\n").find("unknown phase 'lunch'"), std::string::npos);

@@ -1,6 +1,7 @@
 // Helpers shared by the sim tests: build a world from a scenario file under tests/data/ or scenes/.
 #pragma once
 
+#include <fstream>
 #include <memory>
 #include <string>
 
@@ -16,6 +17,25 @@ namespace restock::testing {
 
 inline std::string DataFile(const std::string& name) {
   return std::string(RESTOCK_SOURCE_DIR) + "/tests/data/" + name;
+}
+
+/// scenes/default.yaml with `extra_yaml` appended (new top-level blocks), as a temporary file.
+inline std::string DefaultSceneWith(const std::string& name, const std::string& extra_yaml) {
+  std::ifstream in(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  const std::string path = ::testing::TempDir() + "/default_with_" + name + ".yaml";
+  std::ofstream out(path);
+  out << in.rdbuf() << "\n" << extra_yaml;
+  return path;
+}
+
+/// The error LoadScenario gives for `path` ("no error" when it loads).
+inline std::string ScenarioError(const std::string& path) {
+  try {
+    LoadScenario(path, DefaultWorldPaths().assets_dir);
+  } catch (const RestockError& e) {
+    return e.what();
+  }
+  return "no error";
 }
 
 inline std::unique_ptr<World> BuildWorld(const std::string& scenario_path, double settle_s = 0.0) {
