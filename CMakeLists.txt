@@ -29,6 +29,7 @@ find_package(octomap REQUIRED)
 find_package(fcl 0.7 REQUIRED)
 find_package(ompl 1.5 REQUIRED)
 find_package(orocos_kdl REQUIRED)    # only the IK benchmark's baseline
+find_package(SQLite3 REQUIRED)      # the batch store
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)  # the run's MP4
 
@@ -47,10 +48,15 @@ add_library(restock_sim STATIC ${SIM_SOURCES})
 target_link_libraries(restock_sim PUBLIC restock_core mujoco::mujoco nlohmann_json::nlohmann_json ${OSMESA_LIBRARY} OpenMP::OpenMP_CXX)
 target_compile_definitions(restock_sim PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
+# ---- batch: the harness around the verbs (jobs, store, statistics, reports); no MuJoCo ----
+file(GLOB BATCH_SOURCES CONFIGURE_DEPENDS batch/*.cpp)
+add_library(restock_batch STATIC ${BATCH_SOURCES})
+target_link_libraries(restock_batch PUBLIC restock_core nlohmann_json::nlohmann_json SQLite::SQLite3)
+
 # ---- the restock CLI ----
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(restock ${CLI_SOURCES})
-target_link_libraries(restock PRIVATE restock_sim nlohmann_json::nlohmann_json CLI11::CLI11)
+target_link_libraries(restock PRIVATE restock_sim restock_batch nlohmann_json::nlohmann_json CLI11::CLI11)
 # The version benchmarks print beside their tables: git describe at every build (a header that
 # only changes when the version does, so nothing rebuilds needlessly).
 add_custom_target(restock_version
@@ -83,6 +89,12 @@ target_link_libraries(sim_tests PRIVATE restock_sim GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(sim_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
+
+file(GLOB BATCH_TESTS CONFIGURE_DEPENDS tests/batch/*_test.cpp)
+add_executable(batch_tests ${BATCH_TESTS})
+target_link_libraries(batch_tests PRIVATE restock_batch GTest::gtest_main)
+target_compile_definitions(batch_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+gtest_discover_tests(batch_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
 add_executable(cli_tests ${CLI_TESTS})

@@ -12,11 +12,15 @@ namespace restock {
 
 std::string RestockVersion() { return RESTOCK_VERSION; }
 
-std::string MachineLine() {
+std::string HostName() {
   char host[256] = {0};
   gethostname(host, sizeof(host) - 1);
+  return host;
+}
+
+std::string MachineLine() {
   const char* version = RESTOCK_VERSION;
-  return "host " + std::string(host) + ", " + std::to_string(std::thread::hardware_concurrency()) +
+  return "host " + HostName() + ", " + std::to_string(std::thread::hardware_concurrency()) +
          " hardware threads, restock " + version;
 }
 

@@ -11,6 +11,9 @@ namespace restock {
 /// "unknown").
 std::string MachineLine();
 
+/// This machine's host name.
+std::string HostName();
+
 /// The code's version (git describe when the binary was built, or "unknown").
 std::string RestockVersion();
 

@@ -13,9 +13,13 @@ int main(int argc, char** argv) {
   restock::AddPlanVerb(app);
   restock::AddRunVerb(app);
   restock::AddBenchVerb(app);
+  restock::AddBatchVerb(app);
+  restock::AddProbeVerb(app);
+  restock::AddRegressVerb(app);
+  restock::AddReportVerb(app);
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::Error& e) {  // parse errors, and a verb's chosen exit code
     return app.exit(e);
   } catch (const restock::RestockError& e) {
     std::cerr << "restock: error (" << restock::ToString(e.error().code) << "): " << e.what() << "\n";

@@ -101,6 +101,19 @@ Image PathPicture(MujocoBackend& backend, const TaskPlan& plan, const TimedTaskP
 
 nlohmann::json VecJson(const VecX& q) { return std::vector<double>(q.data(), q.data() + q.size()); }
 
+// An answer without a plan (the target not recognized, no grasp or path found): plan.json says
+// so, so a batch records it as a failed trial with its cause, and the verb exits with the error.
+[[noreturn]] void FailPlan(const PlanOptions& opt, uint64_t seed, const std::string& cause, const Error& error,
+                           std::chrono::steady_clock::time_point t0) {
+  nlohmann::json j = {{"scenario", opt.scenario}, {"seed", seed}, {"target", opt.target}, {"planner", opt.planner},
+                      {"perception", {{"method", opt.method}}}, {"planned", false}, {"cause", cause},
+                      {"message", error.message},
+                      {"total_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+  std::filesystem::create_directories(opt.out);
+  std::ofstream(std::filesystem::path(opt.out) / "plan.json") << j.dump(2) << "\n";
+  throw RestockError(error);
+}
+
 void RunPlan(const PlanOptions& opt) {
   const auto t0 = std::chrono::steady_clock::now();
   if (Status s = CheckPlannerName(opt.planner); !s.ok()) ThrowInvalid("--planner: " + s.error().message);
@@ -109,6 +122,10 @@ void RunPlan(const PlanOptions& opt) {
   so.seed = opt.seed;
   so.method = opt.method;
   PlanningSetup setup = PreparePlanning(so, opt.target);
+  if (!setup.recognition.recognized)
+    FailPlan(opt, setup.seed, "not_recognized",
+             MakeError(ErrorCode::kNotFound, "target '" + opt.target + "' was not recognized on the tray (best "
+                                             "fitness " + std::to_string(setup.recognition.fitness) + ")"), t0);
   const SerialChain& chain = setup.collision().chain();
   const int tcp = chain.FrameIndex("tcp").value();
   const ProductSpec& spec = *setup.target_spec;
@@ -131,9 +148,12 @@ void RunPlan(const PlanOptions& opt) {
   const auto t_plan = std::chrono::steady_clock::now();
   auto plan = PlanTask(setup.collision(), request, planner.value());
   const double plan_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_plan).count();
-  if (!plan.ok())
-    throw RestockError(MakeError(plan.error().code, "plan for '" + opt.target + "' with " + opt.planner + ": " +
-                                                        plan.error().message));
+  if (!plan.ok()) {
+    const bool no_grasp = plan.error().message.find("grasp planner:") != std::string::npos;
+    FailPlan(opt, setup.seed, no_grasp ? "no_grasp" : "no_plan",
+             MakeError(plan.error().code, "plan for '" + opt.target + "' with " + opt.planner + ": " +
+                                              plan.error().message), t0);
+  }
   auto limits = ChainMotionLimits(chain, kTimeToFullSpeedS);
   if (!limits.ok()) throw RestockError(limits.error());
   auto timed = TimeTaskPlan(plan.value(), limits.value());
@@ -152,6 +172,7 @@ void RunPlan(const PlanOptions& opt) {
   j["seed"] = setup.seed;
   j["target"] = opt.target;
   j["planner"] = opt.planner;
+  j["planned"] = true;
   j["perception"] = {{"method", opt.method}, {"fitness", setup.recognition.fitness},
                      {"T_base_object", RowMajorJson(setup.X_BO_perceived.matrix())},
                      {"octomap_points", setup.octomap_points}};

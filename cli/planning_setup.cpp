@@ -31,9 +31,7 @@ PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::st
   auto rec = RecognizeTarget(scene.value(), library.value(), target, calibration.X_BC, *method.value(), config);
   if (!rec.ok()) throw RestockError(rec.error());
   s.recognition = rec.value();
-  if (!s.recognition.recognized)
-    throw RestockError(MakeError(ErrorCode::kNotFound, "target '" + target + "' was not recognized on the tray (best "
-                                                           "fitness " + std::to_string(s.recognition.fitness) + ")"));
+  if (!s.recognition.recognized) return s;  // nothing to plan for; the caller says so
   s.X_BO_perceived.matrix() = s.recognition.X_BO.cast<double>();
   s.q_start = ArmJoints(s.backend().world());
   s.collision_world.emplace(

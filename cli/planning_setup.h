@@ -37,8 +37,9 @@ struct PlanningSetup {
 };
 
 /// Builds the scene, calibrates the tray camera, recognizes and localizes `target` on the tray
-/// (section 2), and maps the workspace leaving the target out. Throws RestockError naming what
-/// failed: an unknown target, a target that is not recognized.
+/// (section 2), and maps the workspace leaving the target out. A target that is not recognized
+/// comes back with `recognition.recognized` false and no collision world. Throws RestockError
+/// naming what failed otherwise (an unknown target, a bad scenario).
 PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::string& target);
 
 }  // namespace restock

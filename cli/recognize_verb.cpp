@@ -15,6 +15,7 @@
 #include "core/viz/cloud_view.h"
 #include "sim/camera_calibration.h"
 #include "sim/scene_capture.h"
+#include "sim/scoring.h"
 
 namespace restock {
 namespace {
@@ -92,10 +93,36 @@ StageTimes WithTargetTimes(StageTimes times, const Recognition& r, std::chrono::
   return times;
 }
 
+// The recognition judged against the simulator's ground truth, as `restock bench recognition` judges
+// it: was the target on the tray, is the chosen cluster that product, is its pose good enough to grasp.
+nlohmann::json JudgeRecognition(const World& world, const SceneSegmentation& seg, const Recognition& r,
+                                const ProductSpec* spec) {
+  const auto truths = TrueProductPoses(world);
+  const auto specs = TrueProductSpecs(world);
+  bool present = false;
+  for (const auto& t : truths) present = present || (t.label == r.target && t.role != "shelf");
+  const int instance = r.cluster >= 0 && r.cluster < static_cast<int>(seg.clusters.size())
+                           ? ClusterInstance(seg.clusters[r.cluster], truths, specs) : -1;
+  nlohmann::json j = {{"present", present}, {"cluster_is", instance >= 0 ? truths[instance].label : ""}};
+  j["right_cluster"] = r.recognized && instance >= 0 && truths[instance].label == r.target;
+  j["localized"] = false;
+  if (j["right_cluster"].get<bool>() && spec) {
+    Pose X = Pose::Identity();
+    X.matrix() = r.X_BO.cast<double>();
+    const PoseError e = ComputePoseError(*spec, truths[instance].X_BO, X);
+    j["trans_mm"] = 1000 * e.trans_m;
+    j["rot_deg"] = e.rot_deg;
+    j["localized"] = Localized(*spec, e);
+  }
+  return j;
+}
+
 // Writes result.json (and prints it) for a finished recognition.
 void WriteResult(const RecognizeOptions& opt, const Recognition& r, const SceneSegmentation& seg, const StageTimes& times,
-                 const std::optional<SceneCalibration>& calibration = std::nullopt) {
+                 const std::optional<SceneCalibration>& calibration = std::nullopt,
+                 const nlohmann::json& judged = nullptr) {
   nlohmann::json j;
+  if (!judged.is_null()) j["judged"] = judged;
   if (calibration)
     j["calibration"] = {{"trans_error_mm", calibration->trans_error_m * 1000},
                         {"rot_error_deg", calibration->rot_error_deg},
@@ -210,7 +237,8 @@ void RunRecognize(const RecognizeOptions& opt) {
   auto rec = RecognizeTarget(scene.value(), models, opt.target, X_BC, *method.value(), config);
   if (!rec.ok()) throw RestockError(rec.error());
   const Recognition& r = rec.value();
-  WriteResult(opt, r, scene.value(), WithTargetTimes(times, r, t0), calibration);
+  WriteResult(opt, r, scene.value(), WithTargetTimes(times, r, t0), calibration,
+              JudgeRecognition(backend.world(), scene.value(), r, catalog.Find(opt.target)));
   WritePictures(opt.out, Transform(Deproject(depth), X_BC), scene.value(), target_raw,
                 *models.Find(opt.target), r, X_BC.translation());
 }

@@ -11,6 +11,10 @@ void AddRecognizeVerb(CLI::App& app);
 void AddPlanVerb(CLI::App& app);
 void AddRunVerb(CLI::App& app);
 void AddBenchVerb(CLI::App& app);
+void AddBatchVerb(CLI::App& app);
+void AddProbeVerb(CLI::App& app);
+void AddRegressVerb(CLI::App& app);
+void AddReportVerb(CLI::App& app);
 
 // The benchmarks under `restock bench`.
 void AddBenchRecognitionVerb(CLI::App* bench);

@@ -102,6 +102,13 @@ std::string Field::Get(const std::string& key, const std::string& fallback) cons
   return Has(key) ? (*this)[key].AsString() : fallback;
 }
 
+std::vector<std::string> Field::Keys() const {
+  if (!node_.IsMap()) Fail("expected a map, got " + ValueText());
+  std::vector<std::string> keys;
+  for (const auto& kv : node_) keys.push_back(kv.first.Scalar());
+  return keys;
+}
+
 void Field::RequireKeysIn(const std::vector<std::string>& allowed) const {
   if (!node_.IsMap()) Fail("expected a map, got " + ValueText());
   for (const auto& kv : node_) {

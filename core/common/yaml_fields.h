@@ -42,6 +42,9 @@ class Field {
   bool Get(const std::string& key, bool fallback) const;
   std::string Get(const std::string& key, const std::string& fallback) const;
 
+  /// The keys of a map, in file order; throws if not a map.
+  std::vector<std::string> Keys() const;
+
   /// Rejects keys outside `allowed`, so a typo never silently falls back to a default.
   void RequireKeysIn(const std::vector<std::string>& allowed) const;
 

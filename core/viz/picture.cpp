@@ -7,6 +7,9 @@
 
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb/stb_image_write.h>
+#define STB_IMAGE_IMPLEMENTATION
+#define STBI_ONLY_PNG
+#include <stb/stb_image.h>
 #include <stb/stb_easy_font.h>
 
 namespace restock {
@@ -31,6 +34,50 @@ Status WritePng(const Image& image, const std::string& path) {
   if (!stbi_write_png(path.c_str(), image.width, image.height, 3, image.rgb.data(), image.width * 3))
     return MakeError(ErrorCode::kNotFound, "cannot write PNG file '" + path + "'");
   return Status::Ok();
+}
+
+Expected<Image> ReadPng(const std::string& path) {
+  int w = 0, h = 0, channels = 0;
+  if (!stbi_info(path.c_str(), &w, &h, &channels))
+    return MakeError(ErrorCode::kParseError, "'" + path + "' is not a readable PNG: " + stbi_failure_reason());
+  if (static_cast<double>(w) * h > 1e8)
+    return MakeError(ErrorCode::kInvalidArgument, "'" + path + "' is " + std::to_string(w) + " x " + std::to_string(h) +
+                                                      " pixels, over the 100-megapixel limit");
+  unsigned char* data = stbi_load(path.c_str(), &w, &h, &channels, 3);
+  if (!data) return MakeError(ErrorCode::kParseError, "'" + path + "' is not a readable PNG: " + stbi_failure_reason());
+  Image img;
+  img.width = w;
+  img.height = h;
+  img.rgb.assign(data, data + static_cast<size_t>(w) * h * 3);
+  stbi_image_free(data);
+  return img;
+}
+
+std::string EncodePng(const Image& image) {
+  std::string bytes;
+  auto append = [](void* context, void* data, int size) {
+    static_cast<std::string*>(context)->append(static_cast<const char*>(data), static_cast<size_t>(size));
+  };
+  stbi_write_png_to_func(append, &bytes, image.width, image.height, 3, image.rgb.data(), image.width * 3);
+  return bytes;
+}
+
+Image Downscaled(const Image& image, int max_width) {
+  if (image.width <= max_width || max_width < 1) return image;
+  const int factor = (image.width + max_width - 1) / max_width;
+  Image out(image.width / factor, image.height / factor);
+  for (int v = 0; v < out.height; ++v)
+    for (int u = 0; u < out.width; ++u) {
+      std::array<int, 3> sum{};
+      for (int dv = 0; dv < factor; ++dv)
+        for (int du = 0; du < factor; ++du) {
+          const Rgb c = image.Get(u * factor + du, v * factor + dv);
+          for (int k = 0; k < 3; ++k) sum[k] += c[k];
+        }
+      const int n = factor * factor;
+      out.Set(u, v, {static_cast<uint8_t>(sum[0] / n), static_cast<uint8_t>(sum[1] / n), static_cast<uint8_t>(sum[2] / n)});
+    }
+  return out;
 }
 
 Rgb Turbo(double t) {

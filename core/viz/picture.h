@@ -30,6 +30,15 @@ struct Image {
 /// Writes a PNG; errors name the path.
 Status WritePng(const Image& image, const std::string& path);
 
+/// Reads a PNG as RGB; errors name the path. Images over 100 megapixels are refused.
+Expected<Image> ReadPng(const std::string& path);
+
+/// The PNG file's bytes, in memory (for inlining into a page).
+std::string EncodePng(const Image& image);
+
+/// A box-filtered copy at most `max_width` wide (the image itself when narrower).
+Image Downscaled(const Image& image, int max_width);
+
 /// Google's Turbo colour map at t in [0, 1].
 Rgb Turbo(double t);
 

@@ -1,0 +1,253 @@
+// `restock batch`: headless scenario batches (batch/): run (and resume) jobs in child processes
+// into a SQLite store, show their status, export them, merge Slurm shards.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <set>
+
+#include "batch/comparison_statistics.h"
+#include "batch/job_runner.h"
+#include "batch/progress_display.h"
+#include "batch/result_store.h"
+#include "batch/store_export.h"
+#include "batch/trial_groups.h"
+#include "cli/bench_context.h"
+#include "cli/verbs.h"
+#include "core/common/expected.h"
+
+namespace restock {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct BatchRunOptions {
+  std::string jobs_file;
+  BatchSpec spec;
+  std::string seeds;
+  std::string targets;
+  std::vector<std::string> options;  // KEY=VALUE
+  int workers = 1;
+  double timeout_s = 0;
+  int threads_per_job = 0;
+  size_t memory_limit_mb = 0;
+  std::string shard;  // "I/K"
+  double progress_interval_s = 30;
+  std::string out;
+};
+
+std::string SelfBinary() {
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) ThrowInvalid("batch: cannot find the restock binary (/proc/self/exe): " + ec.message());
+  return self.string();
+}
+
+// "I/K": this process runs the jobs whose ordinal is I modulo K.
+std::pair<int, int> ParseShard(const std::string& text) {
+  const size_t slash = text.find('/');
+  int i = -1, k = 0;
+  try {
+    if (slash != std::string::npos) {
+      i = std::stoi(text.substr(0, slash));
+      k = std::stoi(text.substr(slash + 1));
+    }
+  } catch (const std::exception&) {
+  }
+  if (k < 1 || i < 0 || i >= k) ThrowInvalid("batch: --shard '" + text + "' is not I/K with 0 <= I < K");
+  return {i, k};
+}
+
+std::vector<Job> RequestedJobs(BatchRunOptions& o) {
+  if (!o.jobs_file.empty()) {
+    if (!o.spec.verb.empty()) ThrowInvalid("batch: give --jobs-file or --verb, not both");
+    return LoadJobsFile(o.jobs_file);
+  }
+  if (o.spec.verb.empty()) return {};
+  if (o.seeds.empty()) ThrowInvalid("batch: --verb needs --seeds A:B");
+  std::tie(o.spec.first_seed, o.spec.last_seed) = ParseSeedRange(o.seeds);
+  std::stringstream targets(o.targets);
+  for (std::string t; std::getline(targets, t, ',');)
+    if (!t.empty()) o.spec.targets.push_back(t);
+  for (const std::string& kv : o.options) {
+    const size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) ThrowInvalid("batch: --option '" + kv + "' is not KEY=VALUE");
+    o.spec.options[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  return ExpandBatch(o.spec);
+}
+
+// The command that defines the batch, as a baseline records it.
+std::string BatchCommand(const BatchRunOptions& o) {
+  std::string c = "restock batch run";
+  if (!o.jobs_file.empty()) c += " --jobs-file " + o.jobs_file;
+  if (!o.spec.verb.empty()) {
+    c += " --verb " + o.spec.verb;
+    for (const auto& s : o.spec.scenarios) c += " --scenario " + s;
+    c += " --seeds " + o.seeds;
+    if (!o.targets.empty()) c += " --targets " + o.targets;
+    for (const auto& kv : o.options) c += " --option " + kv;
+  }
+  return c + " --out " + o.out;
+}
+
+// The jobs this batch folder runs: those it was started with; new ones only for a new folder.
+std::vector<Job> BatchJobs(ResultStore& store, const std::vector<Job>& requested, const std::string& dir,
+                           const std::string& command) {
+  const auto stored = store.Jobs();
+  if (stored) {
+    if (!requested.empty() && JobsToJson(requested) != JobsToJson(*stored))
+      ThrowInvalid("batch: '" + dir + "' holds another batch (" + std::to_string(stored->size()) +
+                   " jobs); resume it with `restock batch run --out " + dir + "` alone, or use a new --out");
+    return *stored;
+  }
+  if (requested.empty())
+    ThrowInvalid("batch: '" + dir + "' holds no batch yet: give --jobs-file or --verb, --scenario and --seeds");
+  store.SetJobs(requested);
+  store.SetMeta("command", command);
+  return requested;
+}
+
+void RunBatch(BatchRunOptions o) {
+  const std::vector<Job> requested = RequestedJobs(o);
+  ResultStore store = ResultStore::Open(o.out, true);
+  const std::vector<Job> jobs = BatchJobs(store, requested, o.out, BatchCommand(o));
+  int shard = -1, shards = 1;
+  if (!o.shard.empty()) std::tie(shard, shards) = ParseShard(o.shard);
+  const std::vector<std::string> keys = store.FinishedKeys();
+  const std::set<std::string> finished(keys.begin(), keys.end());
+  std::vector<PendingJob> pending;
+  size_t mine = 0;
+  for (size_t i = 0; i < jobs.size(); ++i) {
+    if (shard >= 0 && static_cast<int>(i % shards) != shard) continue;
+    ++mine;
+    if (!finished.count(JobKey(jobs[i]))) pending.push_back({i, jobs[i]});
+  }
+  RunnerOptions ro;
+  ro.binary = SelfBinary();
+  ro.batch_dir = fs::absolute(o.out).string();
+  ro.workers = o.workers;
+  ro.timeout_s = o.timeout_s;
+  ro.threads_per_job = o.threads_per_job;
+  ro.memory_limit_mb = o.memory_limit_mb;
+  ro.shard = shard;
+  ro.host = HostName();
+  ro.version = RestockVersion();
+  std::cout << "batch: " << mine << " jobs in " << o.out << (shard >= 0 ? " (shard " + o.shard + ")" : "") << ", "
+            << mine - pending.size() << " finished before, " << pending.size() << " to run on " << o.workers
+            << " workers; " << MachineLine() << "\n" << std::flush;
+  ProgressDisplay display(std::cout, isatty(STDOUT_FILENO), o.progress_interval_s, mine - pending.size(), mine);
+  RunnerProgress last;
+  RunJobs(pending, ro, store, [&](const RunnerProgress& p) {
+    display.Update(p);
+    last = p;
+  });
+  display.Finish(last);
+  std::cout << "batch: store " << store.path() << "; `restock batch status " << o.out << "` for the results\n";
+}
+
+// The status table: finished jobs by status, success per group with its Wilson interval.
+void PrintStatus(const std::string& dir) {
+  const ResultStore store = ResultStore::Open(dir, false);
+  const std::vector<JobRow> rows = store.AllJobs();
+  const auto jobs = store.Jobs();
+  const size_t total = jobs ? jobs->size() : rows.size();
+  std::map<std::string, int> by_status;
+  for (const JobRow& r : rows) ++by_status[ToString(r.status)];
+  std::cout << "batch " << dir << ": " << rows.size() << " of " << total << " jobs finished";
+  for (const auto& [s, n] : by_status) std::cout << ", " << n << " " << s;
+  std::cout << "\n";
+  if (rows.size() < total)
+    std::cout << total - rows.size() << " not run yet: `restock batch run --out " << dir << "` resumes\n";
+  std::cout << "\n" << std::left << std::setw(44) << "group" << std::right << std::setw(8) << "trials" << std::setw(10)
+            << "success" << std::setw(18) << "95% CI (Wilson)" << "  failure causes\n";
+  for (const GroupCounts& g : GroupTrials(rows)) {
+    const Interval ci = WilsonInterval(g.successes, g.trials);
+    std::ostringstream rate, interval, causes;
+    rate << std::fixed << std::setprecision(1) << 100.0 * g.successes / g.trials << "%";
+    interval << std::fixed << std::setprecision(1) << 100 * ci.lo << "-" << 100 * ci.hi << "%";
+    for (const auto& [c, n] : g.causes) causes << (causes.tellp() > 0 ? ", " : "") << c << " " << n;
+    std::cout << std::left << std::setw(44) << GroupLabel(g.key) << std::right << std::setw(8) << g.trials
+              << std::setw(10) << rate.str() << std::setw(18) << interval.str() << "  " << causes.str() << "\n";
+  }
+  for (const JobRow& r : rows)
+    if (r.status != JobStatus::kDone) {
+      std::string tail = r.stderr_tail.substr(r.stderr_tail.size() > 200 ? r.stderr_tail.size() - 200 : 0);
+      std::replace(tail.begin(), tail.end(), '\n', ' ');
+      std::cout << r.id << ": " << ToString(r.status) << " (exit " << r.exit_code << ", signal " << r.signal
+                << "): " << tail << "\n";
+    }
+}
+
+void Export(const std::string& dir, bool csv, bool jsonl, const std::string& output) {
+  if (csv == jsonl) ThrowInvalid("batch export: give exactly one of --csv and --jsonl");
+  const std::vector<JobRow> rows = ResultStore::Open(dir, false).AllJobs();
+  std::ofstream file;
+  if (!output.empty()) {
+    file.open(output);
+    if (!file) ThrowInvalid("batch export: cannot write '" + output + "'");
+  }
+  std::ostream& out = output.empty() ? std::cout : file;
+  if (csv) ExportCsv(rows, out);
+  else ExportJsonl(rows, out);
+}
+
+void AddBatchRun(CLI::App* batch) {
+  auto o = std::make_shared<BatchRunOptions>();
+  auto* run = batch->add_subcommand("run", "Run a batch of jobs, each in its own process, into DIR/store.sqlite; on an "
+                                           "existing DIR, resume it (finished jobs are never run again)");
+  run->add_option("--jobs-file", o->jobs_file, "YAML jobs file (docs/batches.md)")->check(CLI::ExistingFile);
+  run->add_option("--verb", o->spec.verb, "The verb of every job: run | recognize | plan | probe")
+      ->check(CLI::IsMember({"run", "recognize", "plan", "probe"}));
+  run->add_option("--scenario", o->spec.scenarios, "Scenario YAML files (each runs every seed)")
+      ->check(CLI::ExistingFile);
+  run->add_option("--seeds", o->seeds, "Seed range A:B (inclusive) or one seed");
+  run->add_option("--targets", o->targets, "Targets, comma-separated: run takes the list; recognize and plan run one "
+                                           "job per target");
+  run->add_option("--option", o->options, "A verb option for every job, KEY=VALUE (e.g. planner=RRTConnect, "
+                                          "no-reactive=true); repeatable");
+  run->add_option("--workers", o->workers, "Jobs at once (default 1)")->check(CLI::Range(1, 1024));
+  run->add_option("--timeout-s", o->timeout_s, "Wall-time limit of a job; a job over it is killed and recorded as "
+                                               "timeout (default: none)")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--threads-per-job", o->threads_per_job, "OpenMP threads of each job (default: hardware threads / "
+                                                           "workers); results do not depend on it")
+      ->check(CLI::Range(1, 256));
+  run->add_option("--memory-limit-mb", o->memory_limit_mb, "Address-space limit of each job (default: none); a job "
+                                                           "over it fails alone")
+      ->check(CLI::Range(size_t{64}, size_t{1} << 30));
+  run->add_option("--shard", o->shard, "I/K: run only the jobs whose place in the batch is I modulo K (a Slurm "
+                                       "array task; docs/batches.md)");
+  run->add_option("--progress-interval-s", o->progress_interval_s, "Seconds between progress lines when stdout is "
+                                                                   "not a terminal (default 30)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--out", o->out, "The batch folder: store.sqlite and jobs/ID/ of each job")->required();
+  run->callback([o] { RunBatch(*o); });
+}
+
+}  // namespace
+
+void AddBatchVerb(CLI::App& app) {
+  auto* batch = app.add_subcommand("batch", "Headless scenario batches: run, resume, status, export, merge");
+  batch->require_subcommand(1);
+  AddBatchRun(batch);
+
+  auto status_dir = std::make_shared<std::string>();
+  auto* status = batch->add_subcommand("status", "Finished jobs, failures and success rates per group of a batch");
+  status->add_option("DIR", *status_dir, "The batch folder")->required();
+  status->callback([status_dir] { PrintStatus(*status_dir); });
+
+  struct ExportOptions { std::string dir, output; bool csv = false, jsonl = false; };
+  auto e = std::make_shared<ExportOptions>();
+  auto* exp = batch->add_subcommand("export", "A batch's trials as one flat table (one row per trial)");
+  exp->add_option("DIR", e->dir, "The batch folder")->required();
+  exp->add_flag("--csv", e->csv, "CSV with a header (metrics as metric_NAME columns)");
+  exp->add_flag("--jsonl", e->jsonl, "JSON lines (metrics nested)");
+  exp->add_option("--output", e->output, "File to write (default: stdout)");
+  exp->callback([e] { Export(e->dir, e->csv, e->jsonl, e->output); });
+}
+
+}  // namespace restock

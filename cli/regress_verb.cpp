@@ -1,0 +1,67 @@
+// `restock regress`: a batch's success rates against a committed baseline (batch/regression.h);
+// exits 1 on any significant regression. `--update` writes the baseline from the batch instead.
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "batch/regression.h"
+#include "batch/result_store.h"
+#include "cli/bench_context.h"
+#include "cli/verbs.h"
+#include "core/common/expected.h"
+
+namespace restock {
+namespace {
+
+struct RegressOptions {
+  std::string baseline, dir;
+  bool update = false, gate_timing = false;
+  double alpha = 0.05;
+};
+
+void Regress(const RegressOptions& o) {
+  const ResultStore store = ResultStore::Open(o.dir, false);
+  const std::vector<JobRow> rows = store.AllJobs();
+  if (rows.empty()) ThrowInvalid("regress: batch '" + o.dir + "' has no finished job");
+  const std::vector<GroupCounts> groups = GroupTrials(rows);
+  if (o.update) {
+    Baseline b;
+    b.command = store.Meta("command").value_or("(not recorded)");
+    b.version = rows.front().version;
+    b.machine = MachineLine();
+    b.groups = groups;
+    std::ofstream f(o.baseline);
+    if (!f) ThrowInvalid("regress: cannot write baseline '" + o.baseline + "'");
+    f << BaselineJson(b).dump(1) << "\n";
+    std::cout << "regress: wrote " << o.baseline << ": " << groups.size() << " groups from " << rows.size()
+              << " jobs of `" << b.command << "`\n";
+    return;
+  }
+  const Baseline baseline = LoadBaseline(o.baseline);
+  const RegressionReport report = CompareWithBaseline(baseline, groups, o.alpha);
+  std::cout << "# restock regress --baseline " << o.baseline << " " << o.dir << "\n# baseline made by `"
+            << baseline.command << "` (" << baseline.machine << ")\n# batch `"
+            << store.Meta("command").value_or("(not recorded)") << "`; " << MachineLine() << "\n";
+  PrintRegression(report, std::cout);
+  const bool fail = report.any_regression || (o.gate_timing && report.any_slowdown);
+  std::cout << (report.any_regression ? "regress: significant regression\n"
+                                      : "regress: no significant regression\n");
+  if (fail) throw CLI::RuntimeError(1);
+}
+
+}  // namespace
+
+void AddRegressVerb(CLI::App& app) {
+  auto o = std::make_shared<RegressOptions>();
+  auto* verb = app.add_subcommand("regress", "Compare a batch's success rates per group with a baseline (one-sided "
+                                             "Fisher exact tests, Holm-adjusted); exit 1 on a significant regression");
+  verb->add_option("--baseline", o->baseline, "Baseline JSON (bench/baselines/NAME.json)")->required();
+  verb->add_option("DIR", o->dir, "The batch folder")->required();
+  verb->add_flag("--update", o->update, "Write the baseline from this batch (counts and times) instead of comparing");
+  verb->add_option("--alpha", o->alpha, "Family-wise significance level (default 0.05)")->check(CLI::Range(1e-6, 0.5));
+  verb->add_flag("--gate-timing", o->gate_timing, "Also exit 1 when a group's trials are significantly slower (only "
+                                                  "meaningful when baseline and batch ran on the same machine)");
+  verb->callback([o] { Regress(*o); });
+}
+
+}  // namespace restock
