@@ -48,6 +48,13 @@ std::string Fixed(double v, int digits) {
 
 std::string Pct(double v) { return Fixed(100 * v, 1) + "%"; }
 
+// A time with three significant figures in a unit that suits it.
+std::string TimeText(double s) {
+  const double v = s < 1e-3 ? s * 1e6 : s < 1 ? s * 1e3 : s;
+  const char* unit = s < 1e-3 ? " us" : s < 1 ? " ms" : " s";
+  return Fixed(v, v < 10 ? 2 : v < 100 ? 1 : 0) + unit;
+}
+
 // Success rates with their Wilson intervals, one bar per group.
 std::string RateChart(const std::vector<GroupCounts>& groups) {
   const int plot = kChartWidth - kLabelWidth - 80;
@@ -143,7 +150,7 @@ std::string TimeChart(const std::vector<GroupCounts>& groups) {
     const double x = X(t);
     s << "<line x1=\"" << x << "\" y1=\"20\" x2=\"" << x << "\" y2=\"" << height - 22 << "\" stroke=\"#d5d9e0\"/>"
       << "<text x=\"" << x << "\" y=\"" << height - 6 << "\" text-anchor=\"middle\">"
-      << Fixed(t, t < 1 ? 3 : t < 10 ? 2 : 1) << " s</text>";
+      << TimeText(t) << "</text>";
   }
   for (size_t i = 0; i < groups.size(); ++i) {
     const GroupCounts& g = groups[i];
@@ -161,9 +168,9 @@ std::string TimeChart(const std::vector<GroupCounts>& groups) {
       << "<line x1=\"" << X(v.front()) << "\" y1=\"" << mid << "\" x2=\"" << X(v.back()) << "\" y2=\"" << mid
       << "\" stroke=\"#6b7280\"/>"
       << "<rect class=\"box\" x=\"" << q1 << "\" y=\"" << y << "\" width=\"" << std::max(1.0, q3 - q1) << "\" height=\""
-      << kRowHeight - 6 << "\" fill=\"#9ecae9\" stroke=\"#4C78A8\"><title>median " << Fixed(quantile(0.5), 3)
-      << " s, quartiles " << Fixed(quantile(0.25), 3) << "-" << Fixed(quantile(0.75), 3) << " s, max "
-      << Fixed(v.back(), 3) << " s</title></rect>"
+      << kRowHeight - 6 << "\" fill=\"#9ecae9\" stroke=\"#4C78A8\"><title>median " << TimeText(quantile(0.5))
+      << ", quartiles " << TimeText(quantile(0.25)) << " to " << TimeText(quantile(0.75)) << ", max "
+      << TimeText(v.back()) << "</title></rect>"
       << "<line x1=\"" << med << "\" y1=\"" << y << "\" x2=\"" << med << "\" y2=\"" << y + kRowHeight - 6
       << "\" stroke=\"#1d2330\" stroke-width=\"2\"/>";
   }
