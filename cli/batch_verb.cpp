@@ -13,6 +13,7 @@
 #include "batch/job_runner.h"
 #include "batch/progress_display.h"
 #include "batch/result_store.h"
+#include "batch/slurm_array.h"
 #include "batch/store_export.h"
 #include "batch/trial_groups.h"
 #include "cli/bench_context.h"
@@ -35,6 +36,9 @@ struct BatchRunOptions {
   int threads_per_job = 0;
   size_t memory_limit_mb = 0;
   std::string shard;  // "I/K"
+  bool slurm = false, wait = false;
+  std::string partition;
+  int array_size = 4;
   double progress_interval_s = 30;
   std::string out;
 };
@@ -111,12 +115,9 @@ std::vector<Job> BatchJobs(ResultStore& store, const std::vector<Job>& requested
   return requested;
 }
 
-void RunBatch(BatchRunOptions o) {
-  const std::vector<Job> requested = RequestedJobs(o);
-  ResultStore store = ResultStore::Open(o.out, true);
-  const std::vector<Job> jobs = BatchJobs(store, requested, o.out, BatchCommand(o));
-  int shard = -1, shards = 1;
-  if (!o.shard.empty()) std::tie(shard, shards) = ParseShard(o.shard);
+// Runs the jobs of `jobs` that `store` lacks (those at places `shard` modulo `shards`, when sharded).
+void RunMissing(const BatchRunOptions& o, const std::vector<Job>& jobs, ResultStore& store, const std::string& dir,
+                int shard, int shards) {
   const std::vector<std::string> keys = store.FinishedKeys();
   const std::set<std::string> finished(keys.begin(), keys.end());
   std::vector<PendingJob> pending;
@@ -128,7 +129,7 @@ void RunBatch(BatchRunOptions o) {
   }
   RunnerOptions ro;
   ro.binary = SelfBinary();
-  ro.batch_dir = fs::absolute(o.out).string();
+  ro.batch_dir = fs::absolute(dir).string();
   ro.workers = o.workers;
   ro.timeout_s = o.timeout_s;
   ro.threads_per_job = o.threads_per_job;
@@ -136,7 +137,7 @@ void RunBatch(BatchRunOptions o) {
   ro.shard = shard;
   ro.host = HostName();
   ro.version = RestockVersion();
-  std::cout << "batch: " << mine << " jobs in " << o.out << (shard >= 0 ? " (shard " + o.shard + ")" : "") << ", "
+  std::cout << "batch: " << mine << " jobs in " << dir << (shard >= 0 ? " (shard " + o.shard + ")" : "") << ", "
             << mine - pending.size() << " finished before, " << pending.size() << " to run on " << o.workers
             << " workers; " << MachineLine() << "\n" << std::flush;
   ProgressDisplay display(std::cout, isatty(STDOUT_FILENO), o.progress_interval_s, mine - pending.size(), mine);
@@ -146,7 +147,66 @@ void RunBatch(BatchRunOptions o) {
     last = p;
   });
   display.Finish(last);
-  std::cout << "batch: store " << store.path() << "; `restock batch status " << o.out << "` for the results\n";
+  std::cout << "batch: store " << store.path() << "; `restock batch status " << dir << "` for the results\n";
+}
+
+void PrintMerge(const std::string& dir, const MergeSummary& m) {
+  const ResultStore store = ResultStore::Open(dir, false);
+  std::cout << "batch merge: " << m.added << " new jobs from " << m.shards << " shards (" << m.already
+            << " merged before); " << store.JobCount() << " of " << store.Jobs()->size() << " jobs finished in "
+            << store.path() << "\n";
+}
+
+// The same jobs as a Slurm array job; each task fills its own shard store (batch/slurm_array.h).
+void SubmitToSlurm(const BatchRunOptions& o, const std::vector<Job>& jobs, ResultStore& store) {
+  const std::string k = std::to_string(o.array_size);
+  if (const auto before = store.Meta("slurm_array_size"); before && *before != k)
+    ThrowInvalid("batch: '" + o.out + "' was submitted as " + *before + " array tasks; resume it with --array-size " +
+                 *before + " (the shards are fixed by it)");
+  store.SetMeta("slurm_array_size", k);
+  {
+    std::ofstream f(JobsJsonPath(o.out));
+    f << JobsToJson(jobs);
+    if (!f) ThrowInvalid("batch: cannot write '" + JobsJsonPath(o.out) + "'");
+  }
+  SlurmArrayOptions so;
+  so.binary = SelfBinary();
+  so.batch_dir = fs::absolute(o.out).lexically_normal().string();
+  so.array_size = o.array_size;
+  so.partition = o.partition;
+  so.workers = o.workers;
+  so.threads_per_job = o.threads_per_job > 0 ? o.threads_per_job : 1;
+  so.timeout_s = o.timeout_s;
+  so.memory_limit_mb = o.memory_limit_mb;
+  fs::create_directories(fs::path(o.out) / "slurm");
+  const std::string script = (fs::path(o.out) / "slurm" / "batch.sbatch").string();
+  std::ofstream(script) << SbatchScript(so);
+  const std::string id = SubmitArray(script, o.wait);
+  store.SetMeta("slurm_job_ids", store.Meta("slurm_job_ids").value_or("") + id + " ");
+  std::cout << "batch: submitted Slurm array job " << id << " (" << o.array_size << " tasks, " << jobs.size()
+            << " jobs; script " << script << ")\n";
+  if (o.wait) PrintMerge(o.out, MergeShards(o.out));
+  else std::cout << "batch: when it has ended, `restock batch merge " << o.out << "` gathers the shards\n";
+}
+
+void RunBatch(BatchRunOptions o) {
+  if (!o.shard.empty()) {
+    // An array task: the job list from DIR/jobs.json, results into its own store DIR/shards/I.
+    if (!o.jobs_file.empty() || !o.spec.verb.empty()) ThrowInvalid("batch: --shard reads the jobs of --out's batch");
+    const auto [shard, shards] = ParseShard(o.shard);
+    std::ifstream in(JobsJsonPath(o.out));
+    if (!in) ThrowInvalid("batch: --shard needs '" + JobsJsonPath(o.out) + "', written when the batch was submitted");
+    const std::vector<Job> jobs = JobsFromJson(std::string(std::istreambuf_iterator<char>(in), {}), JobsJsonPath(o.out));
+    const std::string dir = ShardDir(o.out, shard);
+    ResultStore store = ResultStore::Open(dir, true);
+    if (!store.Jobs()) store.SetJobs(jobs);
+    return RunMissing(o, jobs, store, dir, shard, shards);
+  }
+  const std::vector<Job> requested = RequestedJobs(o);
+  ResultStore store = ResultStore::Open(o.out, true);
+  const std::vector<Job> jobs = BatchJobs(store, requested, o.out, BatchCommand(o));
+  if (o.slurm) return SubmitToSlurm(o, jobs, store);
+  RunMissing(o, jobs, store, o.out, -1, 1);
 }
 
 // The status table: finished jobs by status, success per group with its Wilson interval.
@@ -219,8 +279,14 @@ void AddBatchRun(CLI::App* batch) {
   run->add_option("--memory-limit-mb", o->memory_limit_mb, "Address-space limit of each job (default: none); a job "
                                                            "over it fails alone")
       ->check(CLI::Range(size_t{64}, size_t{1} << 30));
-  run->add_option("--shard", o->shard, "I/K: run only the jobs whose place in the batch is I modulo K (a Slurm "
-                                       "array task; docs/batches.md)");
+  run->add_flag("--slurm", o->slurm, "Submit the jobs as a Slurm array job (sbatch) instead of running them here; "
+                                     "each task fills its own store under DIR/shards/");
+  run->add_option("--partition", o->partition, "With --slurm: the partition (default: the cluster's)");
+  run->add_option("--array-size", o->array_size, "With --slurm: array tasks, each running every K-th job (default 4)")
+      ->check(CLI::Range(1, 100000));
+  run->add_flag("--wait", o->wait, "With --slurm: wait for the array job to end, then merge its shards");
+  run->add_option("--shard", o->shard, "I/K: run as array task I of K, the jobs at places I modulo K of DIR/jobs.json "
+                                       "into DIR/shards/I (what the sbatch script runs)");
   run->add_option("--progress-interval-s", o->progress_interval_s, "Seconds between progress lines when stdout is "
                                                                    "not a terminal (default 30)")
       ->check(CLI::PositiveNumber);
@@ -248,6 +314,12 @@ void AddBatchVerb(CLI::App& app) {
   exp->add_flag("--jsonl", e->jsonl, "JSON lines (metrics nested)");
   exp->add_option("--output", e->output, "File to write (default: stdout)");
   exp->callback([e] { Export(e->dir, e->csv, e->jsonl, e->output); });
+
+  auto merge_dir = std::make_shared<std::string>();
+  auto* merge = batch->add_subcommand("merge", "Fold the shard stores of a Slurm batch (DIR/shards/*) into DIR's store; "
+                                               "safe to repeat");
+  merge->add_option("DIR", *merge_dir, "The batch folder")->required();
+  merge->callback([merge_dir] { PrintMerge(*merge_dir, MergeShards(*merge_dir)); });
 }
 
 }  // namespace restock
