@@ -72,6 +72,10 @@ target_link_libraries(bench_world PRIVATE restock_sim)
 add_executable(bench_ik bench/bench_ik.cpp)
 target_link_libraries(bench_ik PRIVATE restock_sim ${orocos_kdl_LIBRARIES})
 target_include_directories(bench_ik SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+add_executable(bench_batch bench/bench_batch.cpp)
+target_link_libraries(bench_batch PRIVATE restock_batch)
+target_compile_definitions(bench_batch PRIVATE RESTOCK_BINARY="$<TARGET_FILE:restock>")
+add_dependencies(bench_batch restock)
 
 # ---- tests: one executable per folder, each file mirrors a module ----
 enable_testing()
@@ -104,6 +108,11 @@ target_compile_definitions(cli_tests PRIVATE RESTOCK_BINARY="$<TARGET_FILE:resto
                                              RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(cli_tests restock)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+
+# CI's short regression batch against the committed baseline (docs/batches.md).
+add_test(NAME RegressionBatch.AgainstCommittedBaseline
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/ci_regression.sh $<TARGET_FILE:restock> ${CMAKE_CURRENT_BINARY_DIR}/ci_regression)
+set_tests_properties(RegressionBatch.AgainstCommittedBaseline PROPERTIES TIMEOUT 1200)
 
 add_test(NAME CoreBoundary.NoSimulatorIncludes
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_core_boundary.cmake)

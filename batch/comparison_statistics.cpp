@@ -1,5 +1,7 @@
 #include "batch/comparison_statistics.h"
 
+#include <boost/math/distributions/hypergeometric.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -14,8 +16,6 @@ void CheckCounts(int successes, int trials, const char* what) {
     ThrowInvalid(std::string("statistics: ") + what + " has " + std::to_string(successes) + " successes of " +
                  std::to_string(trials) + " trials");
 }
-
-double LogChoose(int n, int k) { return std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0); }
 
 // The standard normal's upper tail.
 double UpperTail(double z) { return 0.5 * std::erfc(z / std::sqrt(2.0)); }
@@ -62,13 +62,15 @@ Interval NewcombeDifference(int s1, int n1, int s2, int n2, double z) {
 double FisherOneSided(int s_new, int n_new, int s_base, int n_base, bool lower) {
   CheckCounts(s_new, n_new, "the new sample");
   CheckCounts(s_base, n_base, "the baseline");
-  const int n = n_new + n_base, successes = s_new + s_base;
-  // S, the new sample's successes, is hypergeometric: n_new drawn from n holding `successes`.
-  const int lo = std::max(0, successes - n_base), hi = std::min(successes, n_new);
-  const double log_total = LogChoose(n, n_new);
-  double p = 0;
-  for (int k = lower ? lo : s_new; k <= (lower ? s_new : hi); ++k)
-    p += std::exp(LogChoose(successes, k) + LogChoose(n - successes, n_new - k) - log_total);
+  // S, the new sample's successes, is hypergeometric: n_new drawn from all trials, which hold
+  // every success of both samples (Boost.Math's distribution).
+  const unsigned successes = s_new + s_base, n = n_new + n_base;
+  if (n_new == 0 || n_base == 0) return 1;
+  const boost::math::hypergeometric_distribution<double> S(successes, n_new, n);
+  const unsigned lo = successes > static_cast<unsigned>(n_base) ? successes - n_base : 0;
+  double p = 1;
+  if (lower) p = boost::math::cdf(S, static_cast<unsigned>(s_new));
+  else if (static_cast<unsigned>(s_new) > lo) p = boost::math::cdf(boost::math::complement(S, static_cast<unsigned>(s_new - 1)));
   return std::min(1.0, p);
 }
 

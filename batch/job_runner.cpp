@@ -165,10 +165,6 @@ void RunJobs(const std::vector<PendingJob>& pending, const RunnerOptions& o, Res
   auto last_report = Clock::now();
   while (next < pending.size() || !running.empty()) {
     bool changed = false;
-    while (static_cast<int>(running.size()) < o.workers && next < pending.size()) {
-      running.push_back(Start(pending[next++], o, threads));
-      changed = true;
-    }
     int status = 0;
     for (pid_t pid; (pid = waitpid(-1, &status, WNOHANG)) > 0;) {
       for (size_t i = 0; i < running.size(); ++i) {
@@ -188,6 +184,10 @@ void RunJobs(const std::vector<PendingJob>& pending, const RunnerOptions& o, Res
         kill(-r.pid, SIGKILL);
         r.timed_out = true;
       }
+    while (static_cast<int>(running.size()) < o.workers && next < pending.size()) {
+      running.push_back(Start(pending[next++], o, threads));
+      changed = true;
+    }
     progress.running = running.size();
     if (changed || now - last_report > std::chrono::seconds(1)) {
       on_change(progress);

@@ -38,7 +38,9 @@ void Put(json& metrics, const std::string& name, double v) {
   if (std::isfinite(v)) metrics[name] = v;
 }
 
-std::vector<TrialRow> RunTrials(const json& r) {
+}  // namespace
+
+std::vector<TrialRow> RunResultTrials(const json& r) {
   std::vector<TrialRow> trials;
   const json& o = r.at("options");
   for (const json& t : r.at("targets")) {
@@ -64,6 +66,8 @@ std::vector<TrialRow> RunTrials(const json& r) {
   }
   return trials;
 }
+
+namespace {
 
 std::vector<TrialRow> RecognizeTrials(const json& r) {
   TrialRow row;
@@ -126,7 +130,7 @@ std::optional<std::vector<TrialRow>> ReadVerbTrials(const Job& job, const std::s
   const auto r = ReadJson(file);
   if (!r) return std::nullopt;
   try {
-    if (job.verb == "run") return RunTrials(*r);
+    if (job.verb == "run") return RunResultTrials(*r);
     if (job.verb == "recognize") return RecognizeTrials(*r);
     if (job.verb == "plan") return PlanTrials(*r);
     if (job.verb == "probe") return ProbeTrials(*r);

@@ -3,6 +3,7 @@
 // truth), plan's plan.json, probe's result.json.
 #pragma once
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -11,6 +12,9 @@
 #include "batch/result_store.h"
 
 namespace restock {
+
+/// One trial per target of a `run` result.json (also what `restock bench task` records per scene).
+std::vector<TrialRow> RunResultTrials(const nlohmann::json& result);
 
 /// The trials of a job whose process exited, read from its output folder, or nullopt when the verb
 /// left no result there. A malformed result file throws RestockError naming it.

@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "cli/bench_context.h"
+#include "cli/bench_store.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
 #include "core/viz/charts.h"
@@ -51,6 +52,7 @@ struct Run {
   double static_min_n = 0;  // the trial's, from the constant_max run
   double static_need_n = 0; // the weight's mean need through that run's carry and hold
   double floor_slip_mm = 0; // constant_max's slip on the trial: the simulator's creep floor
+  double wall_s = 0;        // the run's wall time
 };
 
 nlohmann::json RunJson(const Run& r) {
@@ -62,6 +64,21 @@ nlohmann::json RunJson(const Run& r) {
           {"static_need_mean_n", r.static_need_n},
           {"slip_over_floor_mm", std::max(0.0, g.slip_mm - r.floor_slip_mm)},
           {"weight_n", g.weight_n}};
+}
+
+// A run as the batch store keeps it: grouped by product and controller; success is carrying the
+// product through the trial without a drop.
+TrialRow StoreTrial(const Run& r) {
+  const GraspTrialResult& g = r.result;
+  TrialRow row;
+  row.target = r.product;
+  row.controller = r.controller;
+  row.success = !g.dropped && g.execution.stop == ExecutionStop::kCompleted;
+  row.cause = row.success ? "" : g.dropped ? "dropped" : ToString(g.execution.stop);
+  row.wall_s = r.wall_s;
+  row.metrics = MetricsText({{"slip_mm", g.slip_mm}, {"slip_deg", g.slip_deg}, {"grip_mean_n", g.grip_mean_n},
+                             {"holdable", r.holdable}});
+  return row;
 }
 
 // Slip of every controller on the same trial, over time.
@@ -97,6 +114,7 @@ void RunGraspBench(GraspBenchOptions opt) {
   for (size_t i = 0; i < opt.products.size(); ++i) command << (i ? "," : "") << opt.products[i];
   command << " --trials " << opt.trials << " --seed " << opt.seed << " --pulses " << opt.pulses;
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; scene " << opt.scenario << "\n";
+  BenchStore store(opt.out, "bench-grasp", command.str());
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<Run> runs;
   nlohmann::json skipped = nlohmann::json::object();
@@ -119,6 +137,7 @@ void RunGraspBench(GraspBenchOptions opt) {
         continue;
       }
       last_seed = std::max(last_seed, seed);
+      store.Start();
       std::vector<Run> trial_runs;
       for (const char* name : kControllers) {
         const GraspForceConfig cfg =
@@ -127,7 +146,9 @@ void RunGraspBench(GraspBenchOptions opt) {
         r.product = product;
         r.controller = name;
         r.seed = seed;
+        const auto t_run = std::chrono::steady_clock::now();
         r.result = RunGraspTrial(trial.value(), cfg);
+        r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
         trial_runs.push_back(std::move(r));
       }
       const Run& max_run = trial_runs.back();
@@ -139,6 +160,9 @@ void RunGraspBench(GraspBenchOptions opt) {
         r.floor_slip_mm = max_run.result.slip_mm;
         if (log.is_open()) log << RunJson(r).dump() << std::endl;
       }
+      std::vector<TrialRow> rows;
+      for (const Run& r : trial_runs) rows.push_back(StoreTrial(r));
+      store.Record(opt.scenario, seed, {{"product", product}, {"pulses", std::to_string(opt.pulses)}}, rows);
       std::cerr << product << " trial " << done + 1 << "/" << opt.trials << " (seed " << seed << ")"
                 << (trial_runs.front().holdable ? "" : ": beyond the gripper (40 N did not hold it firmly: " +
                                                           std::string(ToString(max_run.result.execution.stop)) + ")")

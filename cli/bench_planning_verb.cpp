@@ -10,11 +10,13 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <random>
 #include <unistd.h>
 
 #include "cli/planning_setup.h"
 #include "cli/bench_context.h"
+#include "cli/bench_store.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
 #include "core/kinematics/inverse_kinematics.h"
@@ -63,6 +65,20 @@ nlohmann::json RunJson(const Run& r) {
   return {{"planner", r.planner}, {"trial", r.trial}, {"scenario", kScenarios[r.scenario]}, {"solved", r.solved},
           {"valid", r.valid}, {"time_s", r.time_s}, {"path_length_rad", r.length_rad}, {"jerk_mean", r.jerk_mean},
           {"jerk_max", r.jerk_max}, {"min_clearance_m", r.clearance_m}, {"error", r.error}};
+}
+
+// A run as the batch store keeps it: grouped by problem and planner; success is a path that
+// re-checks valid, as the table counts it.
+TrialRow StoreTrial(const Run& r) {
+  TrialRow row;
+  row.target = kScenarios[r.scenario];
+  row.planner = r.planner;
+  row.success = r.valid;
+  row.cause = r.valid ? "" : r.solved ? "invalid_path" : "no_path";
+  row.wall_s = r.time_s;
+  row.metrics = MetricsText({{"path_length_rad", r.length_rad}, {"jerk_mean", r.jerk_mean},
+                             {"min_clearance_m", r.clearance_m}});
+  return row;
 }
 
 // Stocked products' gaps on board 1; the place goes next to a neighbour, 2 cm from it.
@@ -235,6 +251,12 @@ void RunPlanningBench(PlanningBenchOptions opt) {
   std::cout << "# restock bench planning: " << opt.trials << " trials x " << kScenarioCount << " scenarios, seeds from "
             << opt.seed << " of " << opt.scenario << ", OMPL time limit "
             << opt.ompl_time_s << " s\n# " << MachineLine() << "; planners run one at a time on one thread\n";
+  std::ostringstream command;
+  command << "restock bench planning --trials " << opt.trials << " --seed " << opt.seed << " --ompl-time "
+          << opt.ompl_time_s << " --planners ";
+  for (size_t i = 0; i < opt.planners.size(); ++i) command << (i ? "," : "") << opt.planners[i];
+  if (!opt.scenario.empty()) command << " --scenario " << opt.scenario;
+  BenchStore store(opt.out, "bench-planning", command.str());
   GlContext gl;
   std::vector<Run> runs;
   int skipped = 0;
@@ -244,6 +266,8 @@ void RunPlanningBench(PlanningBenchOptions opt) {
   int t = 0;
   uint64_t seed = opt.seed;
   for (; t < opt.trials && seed < opt.seed + 3 * static_cast<uint64_t>(opt.trials); ++seed) {
+    store.Start();
+    std::vector<TrialRow> trial_rows;
     Scenario s = LoadScenario(opt.scenario, paths.assets_dir);
     OverrideSeed(s, seed);
     SceneCapture capture = CaptureScene(std::move(s), paths, gl);
@@ -277,9 +301,11 @@ void RunPlanningBench(PlanningBenchOptions opt) {
         Run r = Solve(name, problem, world, drawn->task, po, limits.value());
         r.trial = t;
         if (log.is_open()) log << RunJson(r).dump() << std::endl;
+        trial_rows.push_back(StoreTrial(r));
         runs.push_back(r);
       }
     }
+    store.Record(opt.scenario, seed, {{"ompl_time_s", std::to_string(opt.ompl_time_s)}}, trial_rows);
     std::cerr << "trial " << t + 1 << "/" << opt.trials << " (seed " << seed << ", target " << drawn->target
               << ") done\n";
     ++t;

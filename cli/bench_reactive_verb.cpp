@@ -1,6 +1,7 @@
 // `restock bench reactive`: the proximity layer (paper, section 3.4) on and off on the same
 // placements beside stock the map does not contain (sim/reactive_trials.h): how often the gripper
 // or the product touches the stock or the shelf, how close it comes, and where the product ends up.
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iomanip>
@@ -10,6 +11,7 @@
 #include <sstream>
 
 #include "cli/bench_context.h"
+#include "cli/bench_store.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
 #include "core/viz/charts.h"
@@ -33,6 +35,7 @@ struct Run {
   bool reactive = false;
   double gap_m = 0, slant_deg = 0;
   ReactiveTrialResult result;
+  double wall_s = 0;
 };
 
 nlohmann::json RunJson(const Run& r) {
@@ -41,6 +44,20 @@ nlohmann::json RunJson(const Run& r) {
           {"stop", ToString(g.execution.stop)}, {"collided", g.collided}, {"first_contact", g.first_contact},
           {"peak_contact_n", g.peak_contact_n}, {"min_distance_mm", g.min_distance_m * 1000},
           {"placement_error_mm", g.placement_error_m * 1000}};
+}
+
+// A run as the batch store keeps it: grouped by the reactive layer on or off; success is a place
+// completed without touching the stock.
+TrialRow StoreTrial(const Run& r) {
+  const ReactiveTrialResult& g = r.result;
+  TrialRow row;
+  row.controller = r.reactive ? "reactive" : "no-reactive";
+  row.success = !g.collided && g.execution.stop == ExecutionStop::kCompleted;
+  row.cause = row.success ? "" : g.collided ? "collision" : ToString(g.execution.stop);
+  row.wall_s = r.wall_s;
+  row.metrics = MetricsText({{"min_distance_mm", 1000 * g.min_distance_m}, {"peak_contact_n", g.peak_contact_n},
+                             {"placement_error_mm", 1000 * g.placement_error_m}});
+  return row;
 }
 
 void RunReactiveBench(ReactiveBenchOptions opt) {
@@ -54,11 +71,13 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
   std::ostringstream command;
   command << "restock bench reactive --trials " << opt.trials << " --seed " << opt.seed;
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; scene " << opt.scenario << "\n";
+  BenchStore store(opt.out, "bench-reactive", command.str());
   std::vector<Run> runs;
   std::vector<uint64_t> skipped;
   int done = 0;
   uint64_t seed = opt.seed;
   for (; done < opt.trials && seed < opt.seed + 3 * static_cast<uint64_t>(opt.trials); ++seed) {
+    store.Start();
     ReactiveTrialOptions to;
     to.scenario = opt.scenario;
     to.seed = seed;
@@ -74,10 +93,13 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
       r.reactive = reactive;
       r.gap_m = trial.value().gap_m;
       r.slant_deg = trial.value().slant_deg;
+      const auto t_run = std::chrono::steady_clock::now();
       r.result = RunReactiveTrial(trial.value(), reactive);
+      r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
       if (log.is_open()) log << RunJson(r).dump() << std::endl;
       runs.push_back(std::move(r));
     }
+    store.Record(opt.scenario, seed, {}, {StoreTrial(runs[runs.size() - 2]), StoreTrial(runs.back())});
     std::cerr << "trial " << ++done << "/" << opt.trials << " (seed " << seed << ") done\n";
   }
   nlohmann::json out;

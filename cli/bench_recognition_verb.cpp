@@ -22,6 +22,7 @@
 #include "sim/camera_calibration.h"
 #include "sim/scene_capture.h"
 #include "sim/scoring.h"
+#include "cli/bench_store.h"
 
 namespace restock {
 namespace {
@@ -62,6 +63,21 @@ nlohmann::json TrialJson(const Trial& t) {
   if (t.error) j["pose_error"] = {{"trans_mm", t.error->trans_m * 1000}, {"rot_deg", t.error->rot_deg}};
   j["clusters"] = t.clusters;
   return j;
+}
+
+// A trial as the batch store keeps it: success is the right cluster recognized (Table 3's measure).
+TrialRow StoreTrial(const Trial& t, const std::string& method) {
+  TrialRow row;
+  row.target = t.target;
+  row.method = method;
+  row.success = t.correct;
+  row.cause = t.correct ? "" : !t.recognized ? "not_recognized" : "wrong_cluster";
+  row.wall_s = t.t_scene;
+  std::map<std::string, double> metrics = {{"fitness", t.fitness}, {"localized", t.localized},
+                                           {"graspable", t.graspable}};
+  if (t.error) metrics["pose_error_mm"] = 1000 * t.error->trans_m, metrics["pose_error_deg"] = t.error->rot_deg;
+  row.metrics = MetricsText(metrics);
+  return row;
 }
 
 nlohmann::json ToJson(const Summary& s) {
@@ -251,6 +267,11 @@ void RunBench(const BenchOptions& opt) {
     std::filesystem::create_directories(opt.out);
     for (const auto& m : methods) logs.emplace_back(opt.out + "/trials_set" + std::to_string(opt.set) + "_" + m + ".jsonl");
   }
+  std::ostringstream command;
+  command << "restock bench recognition --set " << opt.set << " --scenes " << scenes << " --seed " << opt.seed
+          << " --method " << opt.method << (opt.scenario.empty() ? "" : " --scenario " + opt.scenario)
+          << (opt.config.empty() ? "" : " --config " + opt.config);
+  BenchStore store(opt.out, "bench-recognition", command.str());
   GlContext gl;
   // Calibrate the tray camera once, as an installer would, and use the estimate throughout.
   const SceneCalibration calibration =
@@ -262,6 +283,8 @@ void RunBench(const BenchOptions& opt) {
   std::vector<MethodReport> reports(methods.size());
   for (size_t m = 0; m < methods.size(); ++m) reports[m].method = methods[m];
   for (int k = 0; k < scenes; ++k) {
+    store.Start();
+    std::vector<TrialRow> scene_trials;
     Scenario s = LoadScenario(scenario_file, paths.assets_dir);
     OverrideSeed(s, opt.seed + k);
     const SceneCapture capture = CaptureScene(std::move(s), paths, gl);
@@ -330,8 +353,10 @@ void RunBench(const BenchOptions& opt) {
         trial.graspable = trial.graspable && trial.recognized;
         if (!logs.empty()) logs[m] << TrialJson(trial).dump() << std::endl;
         reports[m].trials.push_back(trial);
+        scene_trials.push_back(StoreTrial(trial, methods[m]));
       }
     }
+    store.Record(scenario_file, opt.seed + k, {{"set", std::to_string(opt.set)}, {"method", opt.method}}, scene_trials);
     std::cerr << "scene " << k + 1 << "/" << scenes << ": " << (scene.ok() ? scene.value().clusters.size() : 0)
               << " clusters, " << targets.size() << " targets\n";
   }
@@ -368,7 +393,7 @@ void AddBenchRecognitionVerb(CLI::App* bench) {
       ->check(CLI::ExistingFile);
   rec->add_option("--config", opt->config, "Pipeline parameters YAML")->check(CLI::ExistingFile);
   rec->add_option("--json", opt->json, "Write the results as one JSON object to this file");
-  rec->add_option("--out", opt->out, "Folder for the confusion-matrix heatmaps (PNG)");
+  rec->add_option("--out", opt->out, "Folder for the confusion-matrix heatmaps (PNG), the trials (JSONL) and store.sqlite (the batch store's format, for restock regress and report)");
   rec->callback([opt] { RunBench(*opt); });
 }
 

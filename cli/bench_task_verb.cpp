@@ -10,7 +10,9 @@
 #include <omp.h>
 #include <sstream>
 
+#include "batch/verb_results.h"
 #include "cli/bench_context.h"
+#include "cli/bench_store.h"
 #include "cli/task_records.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
@@ -51,6 +53,7 @@ void RunTaskBench(TaskBenchOptions opt) {
           << opt.scenes << " --seed " << opt.seed << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "");
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; one scene at a time, perception on "
             << omp_get_max_threads() << " threads\n";
+  BenchStore store(opt.out, "bench-task", command.str());  // the batch store's format: regress and report read it
   GlContext gl;
   std::map<std::string, std::map<FailureCause, int>> counts;
   std::map<std::string, int> tried, not_tried, beyond_reach;
@@ -60,7 +63,13 @@ void RunTaskBench(TaskBenchOptions opt) {
     o.scenario = opt.scenario;
     o.seed = opt.seed + k;
     o.targets = targets;
+    store.Start();
     const TaskRunResult result = RunShelfRefill(o, gl);
+    nlohmann::json scene = {{"options", {{"planner", o.planner}, {"grasp_control", o.grasp_control},
+                                         {"method", o.method}, {"reactive", o.reactive}}},
+                            {"targets", nlohmann::json::array()}};
+    for (const TargetRecord& r : result.targets) scene["targets"].push_back(TargetRecordJson(r));
+    store.Record(opt.scenario, result.seed, {{"targets", opt.targets}}, RunResultTrials(scene));
     for (const TargetRecord& r : result.targets) {
       ++counts[r.label][r.cause];
       ++tried[r.label];
@@ -134,7 +143,8 @@ void AddBenchTaskVerb(CLI::App* bench) {
   verb->add_option("--threads", opt->threads, "Perception threads (default: every hardware thread)")
       ->check(CLI::Range(1, 256));
   verb->add_option("--json", opt->json, "Write the summary as JSON");
-  verb->add_option("--out", opt->out, "Folder for runs.jsonl (every target's record as it finishes)");
+  verb->add_option("--out", opt->out, "Folder for runs.jsonl (every target's record as it finishes) and store.sqlite (the batch store's "
+                                    "format, for restock regress and report)");
   verb->callback([opt] { RunTaskBench(*opt); });
 }
 
