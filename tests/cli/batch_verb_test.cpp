@@ -263,3 +263,41 @@ TEST(RegressVerbTest, AWorseBatchFailsAndTheSameOnePasses) {
 
 }  // namespace
 }  // namespace restock::testing
+
+namespace restock::testing {
+namespace {
+
+// A benchmark's --out holds a store in the batch format: status groups it, regress compares it.
+TEST(BenchStoreTest, ABenchmarkWritesTheBatchStoreThatRegressReads) {
+  const fs::path root = TestRoot("restock_bench_store");
+  const fs::path out = root / "bench", baseline = root / "baseline.json";
+  ASSERT_EQ(RunRestock("bench recognition --set 2 --scenes 1 --seed 3 --method fast --json " +
+                           (root / "bench.json").string() + " --out " + out.string(), root / "run_bench.log"), 0)
+      << Slurp(root / "run_bench.log");
+  const std::vector<json> trials = Exported(out);
+  ASSERT_FALSE(trials.empty());
+  // The store holds the table's trials: the same success rate as the benchmark's own summary.
+  int successes = 0;
+  for (const json& t : trials) successes += t["success"].get<bool>();
+  EXPECT_DOUBLE_EQ(json::parse(Slurp(root / "bench.json"))["success_rate"].get<double>(),
+                   static_cast<double>(successes) / trials.size());
+  for (const json& t : trials) {
+    EXPECT_EQ(t["verb"], "bench-recognition");
+    EXPECT_EQ(t["method"], "fast");
+    EXPECT_EQ(t["seed"], 3);
+    EXPECT_EQ(t["success"].get<bool>(), t["cause"] == "") << t.dump();
+  }
+  // The benchmark still prints its own table.
+  EXPECT_NE(Slurp(root / "run_bench.log").find("success"), std::string::npos);
+  ASSERT_EQ(RunRestock("regress --update --baseline " + baseline.string() + " " + out.string(), root / "u.log"), 0);
+  EXPECT_NE(json::parse(Slurp(baseline))["command"].get<std::string>().find("bench recognition --set 2"),
+            std::string::npos);
+  EXPECT_EQ(RunRestock("regress --baseline " + baseline.string() + " " + out.string(), root / "r.log"), 0);
+  // One benchmark per store.
+  EXPECT_NE(RunRestock("bench recognition --set 2 --scenes 1 --seed 3 --method fast --out " + out.string(),
+                       root / "again.log"), 0);
+  EXPECT_NE(Slurp(root / "again.log").find("holds a store already"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace restock::testing
