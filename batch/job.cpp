@@ -1,7 +1,9 @@
 #include "batch/job.h"
 
+#include <cctype>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 
 #include "core/common/expected.h"
@@ -58,6 +60,13 @@ void AppendJobs(const std::string& verb, const std::string& scenario, uint64_t f
     }
     if (seed == last) break;
   }
+}
+
+// Two equal jobs would be one job run twice: refused, naming it.
+void RejectDuplicates(const std::vector<Job>& jobs, const std::string& where) {
+  std::set<std::string> keys;
+  for (const Job& j : jobs)
+    if (!keys.insert(JobKey(j)).second) ThrowInvalid(where + ": the job '" + JobKey(j) + "' is listed twice");
 }
 
 }  // namespace
@@ -145,6 +154,7 @@ std::vector<Job> ExpandBatch(const BatchSpec& spec) {
     AppendJobs(spec.verb, path, spec.first_seed, spec.last_seed, spec.targets, spec.options, jobs);
   }
   for (const Job& j : jobs) ValidateJob(j);
+  RejectDuplicates(jobs, "batch");
   return jobs;
 }
 
@@ -182,6 +192,7 @@ std::vector<Job> LoadJobsFile(const std::string& path) {
     }
   }
   if (jobs.empty()) root["jobs"].Fail("lists no job");
+  RejectDuplicates(jobs, path);
   return jobs;
 }
 

@@ -1,5 +1,6 @@
 #include "batch/regression.h"
 
+#include <algorithm>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -145,9 +146,11 @@ RegressionReport CompareWithBaseline(const Baseline& baseline, const std::vector
 }
 
 void PrintRegression(const RegressionReport& r, std::ostream& out) {
+  int width = 8;
+  for (const RegressionRow& row : r.rows) width = std::max(width, static_cast<int>(GroupLabel(row.key).size()) + 2);
   out << "# one-sided Fisher exact tests at alpha " << r.alpha << ", Holm-adjusted over " << r.rows.size()
       << " groups; difference = new - baseline with Newcombe's 95% interval\n";
-  out << std::left << std::setw(40) << "group" << std::right << std::setw(14) << "baseline" << std::setw(14) << "new"
+  out << std::left << std::setw(width) << "group" << std::right << std::setw(14) << "baseline" << std::setw(14) << "new"
       << std::setw(24) << "difference [95% CI]" << std::setw(10) << "p lower" << std::setw(10) << "p higher"
       << "  verdict\n";
   for (const RegressionRow& row : r.rows) {
@@ -158,7 +161,7 @@ void PrintRegression(const RegressionReport& r, std::ostream& out) {
     if (compared)
       diff << Percent(1.0 * row.new_successes / row.new_trials - 1.0 * row.base_successes / row.base_trials) << " ["
            << Percent(row.difference.lo) << ", " << Percent(row.difference.hi) << "]";
-    out << std::left << std::setw(40) << GroupLabel(row.key) << std::right << std::setw(14) << base.str()
+    out << std::left << std::setw(width) << GroupLabel(row.key) << std::right << std::setw(14) << base.str()
         << std::setw(14) << now.str() << std::setw(24) << diff.str() << std::fixed << std::setprecision(4);
     if (compared) out << std::setw(10) << row.p_lower << std::setw(10) << row.p_higher;
     else out << std::setw(10) << "" << std::setw(10) << "";
@@ -166,11 +169,11 @@ void PrintRegression(const RegressionReport& r, std::ostream& out) {
   }
   out << "\n# wall time per trial: one-sided Mann-Whitney rank test (new slower), Holm-adjusted; machines differ, so "
          "this gates only with --gate-timing\n";
-  out << std::left << std::setw(40) << "group" << std::right << std::setw(14) << "baseline med" << std::setw(14)
+  out << std::left << std::setw(width) << "group" << std::right << std::setw(14) << "baseline med" << std::setw(14)
       << "new med" << std::setw(10) << "ratio" << std::setw(10) << "p slower" << "\n";
   for (const RegressionRow& row : r.rows) {
     if (!row.base_trials || !row.new_trials) continue;
-    out << std::left << std::setw(40) << GroupLabel(row.key) << std::right << std::fixed << std::setprecision(3)
+    out << std::left << std::setw(width) << GroupLabel(row.key) << std::right << std::fixed << std::setprecision(3)
         << std::setw(13) << row.base_median_s << "s" << std::setw(13) << row.new_median_s << "s" << std::setw(10)
         << (row.base_median_s > 0 ? row.new_median_s / row.base_median_s : 0) << std::setw(10) << row.p_slower
         << (row.slower ? "  significantly slower" : "") << "\n";

@@ -222,15 +222,18 @@ void PrintStatus(const std::string& dir) {
   std::cout << "\n";
   if (rows.size() < total)
     std::cout << total - rows.size() << " not run yet: `restock batch run --out " << dir << "` resumes\n";
-  std::cout << "\n" << std::left << std::setw(44) << "group" << std::right << std::setw(8) << "trials" << std::setw(10)
+  const std::vector<GroupCounts> groups = GroupTrials(rows);
+  int width = 8;
+  for (const GroupCounts& g : groups) width = std::max(width, static_cast<int>(GroupLabel(g.key).size()) + 2);
+  std::cout << "\n" << std::left << std::setw(width) << "group" << std::right << std::setw(8) << "trials" << std::setw(10)
             << "success" << std::setw(18) << "95% CI (Wilson)" << "  failure causes\n";
-  for (const GroupCounts& g : GroupTrials(rows)) {
+  for (const GroupCounts& g : groups) {
     const Interval ci = WilsonInterval(g.successes, g.trials);
     std::ostringstream rate, interval, causes;
     rate << std::fixed << std::setprecision(1) << 100.0 * g.successes / g.trials << "%";
     interval << std::fixed << std::setprecision(1) << 100 * ci.lo << "-" << 100 * ci.hi << "%";
     for (const auto& [c, n] : g.causes) causes << (causes.tellp() > 0 ? ", " : "") << c << " " << n;
-    std::cout << std::left << std::setw(44) << GroupLabel(g.key) << std::right << std::setw(8) << g.trials
+    std::cout << std::left << std::setw(width) << GroupLabel(g.key) << std::right << std::setw(8) << g.trials
               << std::setw(10) << rate.str() << std::setw(18) << interval.str() << "  " << causes.str() << "\n";
   }
   for (const JobRow& r : rows)

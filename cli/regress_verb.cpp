@@ -28,7 +28,7 @@ void Regress(const RegressOptions& o) {
     Baseline b;
     b.command = store.Meta("command").value_or("(not recorded)");
     b.version = rows.front().version;
-    b.machine = MachineLine();
+    b.machine = "host " + rows.front().host;  // where the batch ran, not where this command runs
     b.groups = groups;
     std::ofstream f(o.baseline);
     if (!f) ThrowInvalid("regress: cannot write baseline '" + o.baseline + "'");
@@ -40,7 +40,7 @@ void Regress(const RegressOptions& o) {
   const Baseline baseline = LoadBaseline(o.baseline);
   const RegressionReport report = CompareWithBaseline(baseline, groups, o.alpha);
   std::cout << "# restock regress --baseline " << o.baseline << " " << o.dir << "\n# baseline made by `"
-            << baseline.command << "` (" << baseline.machine << ")\n# batch `"
+            << baseline.command << "` (restock " << baseline.version << ", " << baseline.machine << ")\n# batch `"
             << store.Meta("command").value_or("(not recorded)") << "`; " << MachineLine() << "\n";
   PrintRegression(report, std::cout);
   const bool fail = report.any_regression || (o.gate_timing && report.any_slowdown);

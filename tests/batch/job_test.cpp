@@ -69,6 +69,9 @@ TEST(JobTest, BadBatchesAreRefusedByName) {
   EXPECT_NE(ErrorOf([] { ParseSeedRange("1:x"); }).find("'x' is not a seed"), std::string::npos);
   EXPECT_NE(ErrorOf([] { ParseSeedRange("-3"); }).find("is not a seed"), std::string::npos);
   EXPECT_EQ(ParseSeedRange("4"), (std::pair<uint64_t, uint64_t>{4, 4}));
+  // The same job twice would run twice: refused.
+  EXPECT_NE(ErrorOf([] { ExpandBatch({"recognize", {kScenario}, 1, 1, {"E", "E"}, {}}); }).find("listed twice"),
+            std::string::npos);
 }
 
 // Scenarios are relative to the jobs file; an error names the file and the entry's field.

@@ -188,23 +188,28 @@ TEST(BatchVerbTest, RecognizeJobsAreJudgedAgainstGroundTruthWhateverTheWorkers) 
   for (int workers : {1, 2}) {
     const fs::path out = root / ("w" + std::to_string(workers));
     ASSERT_EQ(RunRestock("batch run --verb recognize --scenario " + std::string(RESTOCK_SOURCE_DIR) +
-                             "/scenes/default.yaml --seeds 7:8 --targets E --option method=fast --workers " +
+                             "/scenes/default.yaml --seeds 7:8 --targets E,G --option method=fast --workers " +
                              std::to_string(workers) + " --out " + out.string(), root / "log"), 0)
         << Slurp(root / "log");
     by_workers[workers] = Exported(out);
   }
-  ASSERT_EQ(by_workers[1].size(), 2u);
-  for (size_t i = 0; i < 2; ++i) {
+  ASSERT_EQ(by_workers[1].size(), 4u);
+  for (size_t i = 0; i < 4; ++i) {
     const json& a = by_workers[1][i];
     const json& b = by_workers[2][i];
     EXPECT_EQ(a["status"], "done") << a.dump();
-    EXPECT_EQ(a["target"], "E");
+    EXPECT_EQ(a["target"], i % 2 ? "G" : "E");
     EXPECT_EQ(a["method"], "fast");
     EXPECT_EQ(a["success"], b["success"]);
     EXPECT_EQ(a["metrics"]["fitness"], b["metrics"]["fitness"]);  // bit for bit
-    // E sits on the default tray: judged, its pose error is reported.
-    if (a["success"].get<bool>()) {
+    if (a["target"] == "E" && a["success"].get<bool>()) {
+      // E sits on the default tray: judged, its pose error is reported.
       EXPECT_TRUE(a["metrics"].contains("pose_error_mm"));
+    }
+    if (a["target"] == "G") {
+      // G is in the catalog but not on the tray: success is finding nothing, a find is a false positive.
+      EXPECT_EQ(a["cause"], a["success"].get<bool>() ? "" : "false_positive") << a.dump();
+      EXPECT_FALSE(a["metrics"].contains("pose_error_mm"));
     }
   }
 }
