@@ -48,6 +48,7 @@ constexpr const char* kNoProduct = "none";
 struct Trial {
   uint64_t scene_seed = 0;
   std::string target, chosen;  // chosen: the chosen cluster's true label, "none", or "UR"
+  bool absent = false;         // the target is not on the tray: correct is finding nothing
   bool recognized = false, correct = false, graspable = false, localized = false;
   double fitness = 0, score = 0, t_scene = 0, t_opransac = 0, t_icp = 0;
   std::optional<PoseError> error;
@@ -56,7 +57,7 @@ struct Trial {
 };
 
 nlohmann::json TrialJson(const Trial& t) {
-  nlohmann::json j = {{"scene_seed", t.scene_seed}, {"target", t.target}, {"chosen", t.chosen},
+  nlohmann::json j = {{"scene_seed", t.scene_seed}, {"target", t.target}, {"absent", t.absent}, {"chosen", t.chosen},
                       {"recognized", t.recognized}, {"correct", t.correct}, {"fitness", t.fitness},
                       {"score", t.score}, {"localized", t.localized},
                       {"time_s", {{"scene", t.t_scene}, {"opransac", t.t_opransac}, {"icp", t.t_icp}}}};
@@ -68,10 +69,10 @@ nlohmann::json TrialJson(const Trial& t) {
 // A trial as the batch store keeps it: success is the right cluster recognized (Table 3's measure).
 TrialRow StoreTrial(const Trial& t, const std::string& method) {
   TrialRow row;
-  row.target = t.target;
+  row.target = t.absent ? t.target + " (absent)" : t.target;  // its own group: success is finding nothing
   row.method = method;
   row.success = t.correct;
-  row.cause = t.correct ? "" : !t.recognized ? "not_recognized" : "wrong_cluster";
+  row.cause = t.correct ? "" : t.absent ? "false_positive" : !t.recognized ? "not_recognized" : "wrong_cluster";
   row.wall_s = t.t_scene;
   std::map<std::string, double> metrics = {{"fitness", t.fitness}, {"localized", t.localized},
                                            {"graspable", t.graspable}};
@@ -114,9 +115,18 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
   std::map<std::string, std::map<std::string, int>> counts, counts_any;
   std::map<std::string, std::map<std::string, std::vector<double>>> fit;
   std::map<std::string, int> per_target;
-  int correct = 0, fp = 0, ur = 0, graspable = 0, localized = 0;
+  int correct = 0, fp = 0, ur = 0, graspable = 0, localized = 0, absent = 0, absent_found = 0;
+  std::map<std::string, int> absent_found_on;  // the true label of the cluster an absent target was found on
   std::vector<double> ts, to, ti, trans, rot;
+  size_t present = 0;
   for (const auto& t : T) {
+    if (t.absent) {
+      ++absent;
+      absent_found += t.recognized;
+      if (t.recognized) ++absent_found_on[t.chosen];
+      continue;
+    }
+    ++present;
     per_target[t.target]++;
     counts[t.target][t.recognized ? t.chosen : kUnrecognized]++;
     counts_any[t.target][t.chosen == kUnrecognized ? kNoProduct : t.chosen]++;
@@ -134,12 +144,17 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
       rot.push_back(t.error->rot_deg);
     }
   }
-  const double n = std::max<size_t>(1, T.size());
-  std::cout << "\n## method `" << r.method << "`, set " << set << ", " << scenes << " scenes, " << T.size()
-            << " recognitions\n\n";
+  const double n = std::max<size_t>(1, present);
+  const double absent_fp_rate = absent ? double(absent_found) / absent : 0.0;
+  std::cout << "\n## method `" << r.method << "`, set " << set << ", " << scenes << " scenes, " << present
+            << " recognitions of targets on the tray, " << absent << " of targets not on it\n\n";
   std::cout << "success " << Pct(correct / n) << "%, false positives " << Pct(fp / n) << "%, unrecognized "
             << Pct(ur / n) << "%, localized " << Pct(graspable ? double(localized) / graspable : 0)
-            << "% of " << graspable << " graspable-target recognitions\n\n";
+            << "% of " << graspable << " graspable-target recognitions\n";
+  std::cout << "absent targets: " << absent_found << " of " << absent << " \"found\" (absent_false_positive_rate "
+            << Pct(absent_fp_rate) << "%)";
+  for (const auto& [label, count] : absent_found_on) std::cout << (label == absent_found_on.begin()->first ? "; on " : ", ") << label << " " << count;
+  std::cout << "\n\n";
   // Table 1 (and Tables 4-6 for the robustness scenes): "none" holds clusters of no set product,
   // such as a distractor.
   std::vector<std::string> fit_columns = labels;
@@ -216,7 +231,9 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
   j["method"] = r.method;
   j["set"] = set;
   j["scenes"] = scenes;
-  j["recognitions"] = T.size();
+  j["recognitions"] = present;
+  j["absent_recognitions"] = absent;
+  j["absent_false_positive_rate"] = absent_fp_rate;
   j["success_rate"] = correct / n;
   j["false_positive_rate"] = fp / n;
   j["unrecognized_rate"] = ur / n;
@@ -305,11 +322,16 @@ void RunBench(const BenchOptions& opt) {
     for (const auto& t : truths)
       if (t.role != "shelf" && t.set_id == opt.set && std::find(targets.begin(), targets.end(), t.label) == targets.end())
         targets.push_back(t.label);
+    // Every set product not on the tray is asked for too: finding it is a false positive.
+    std::vector<std::string> asked = targets;
+    for (const auto& l : labels)
+      if (std::find(targets.begin(), targets.end(), l) == targets.end()) asked.push_back(l);
     for (size_t m = 0; m < methods.size(); ++m) {
-      for (const auto& target : targets) {
+      for (const auto& target : asked) {
         Trial trial;
         trial.scene_seed = opt.seed + k;
         trial.target = target;
+        trial.absent = std::find(targets.begin(), targets.end(), target) == targets.end();
         trial.chosen = kUnrecognized;
         const ProductSpec* spec = catalog.value().Find(target);
         trial.graspable = Graspable(*spec);
@@ -340,7 +362,7 @@ void RunBench(const BenchOptions& opt) {
             trial.clusters.push_back(jc);
           }
           trial.correct = r.recognized && trial.chosen == target;
-          if (trial.correct) {
+          if (trial.correct && !trial.absent) {
             const int inst = cluster_instance[r.cluster];
             Pose X = Pose::Identity();
             X.matrix() = r.X_BO.cast<double>();
@@ -350,7 +372,8 @@ void RunBench(const BenchOptions& opt) {
         } else {
           trial.t_scene = seg_s;
         }
-        trial.graspable = trial.graspable && trial.recognized;
+        if (trial.absent) trial.correct = !trial.recognized;  // right is finding nothing
+        trial.graspable = trial.graspable && trial.recognized && !trial.absent;
         if (!logs.empty()) logs[m] << TrialJson(trial).dump() << std::endl;
         reports[m].trials.push_back(trial);
         scene_trials.push_back(StoreTrial(trial, methods[m]));

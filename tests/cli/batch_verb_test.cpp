@@ -281,11 +281,25 @@ TEST(BenchStoreTest, ABenchmarkWritesTheBatchStoreThatRegressReads) {
       << Slurp(root / "run_bench.log");
   const std::vector<json> trials = Exported(out);
   ASSERT_FALSE(trials.empty());
-  // The store holds the table's trials: the same success rate as the benchmark's own summary.
-  int successes = 0;
-  for (const json& t : trials) successes += t["success"].get<bool>();
-  EXPECT_DOUBLE_EQ(json::parse(Slurp(root / "bench.json"))["success_rate"].get<double>(),
-                   static_cast<double>(successes) / trials.size());
+  // The store holds the table's trials: the same success rate as the benchmark's own summary, and
+  // the same rate of absent targets "found" (set 2 has 11 products, 5 on the tray: 6 absent asked).
+  int successes = 0, present = 0, absent = 0, absent_found = 0;
+  for (const json& t : trials) {
+    const bool is_absent = t["target"].get<std::string>().find(" (absent)") != std::string::npos;
+    absent += is_absent;
+    present += !is_absent;
+    if (is_absent) absent_found += !t["success"].get<bool>();
+    else successes += t["success"].get<bool>();
+    if (is_absent && !t["success"].get<bool>()) {
+      EXPECT_EQ(t["cause"], "false_positive");
+    }
+  }
+  const json summary = json::parse(Slurp(root / "bench.json"));
+  EXPECT_EQ(present, 5);
+  EXPECT_EQ(absent, 6);
+  EXPECT_EQ(summary["absent_recognitions"], absent);
+  EXPECT_DOUBLE_EQ(summary["success_rate"].get<double>(), static_cast<double>(successes) / present);
+  EXPECT_DOUBLE_EQ(summary["absent_false_positive_rate"].get<double>(), static_cast<double>(absent_found) / absent);
   for (const json& t : trials) {
     EXPECT_EQ(t["verb"], "bench-recognition");
     EXPECT_EQ(t["method"], "fast");
