@@ -130,6 +130,7 @@ void WriteResult(const RecognizeOptions& opt, const Recognition& r, const SceneS
   j["target"] = r.target;
   j["method"] = opt.method;
   j["recognized"] = r.recognized;
+  if (!r.rival.empty()) j["rejected_for"] = {{"model", r.rival}, {"score", r.rival_score}};  // the identity check
   j["fitness"] = r.fitness;
   j["score"] = r.score;
   j["cluster"] = {{"index", r.cluster}, {"points", r.cluster_points}, {"count", seg.clusters.size()}};

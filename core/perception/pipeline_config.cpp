@@ -98,10 +98,12 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
   }
   if (root.Has("verify")) {
     const Field f = root["verify"];
-    f.RequireKeysIn({"candidates", "radius_m", "icp_iterations"});
+    f.RequireKeysIn({"candidates", "radius_m", "icp_iterations", "identity_check", "identity_tolerance"});
     c.verify.candidates = AtLeast(f, "candidates", c.verify.candidates, 0);
     c.verify.radius_m = Positive(f, "radius_m", c.verify.radius_m);
     c.verify.icp_iterations = AtLeast(f, "icp_iterations", c.verify.icp_iterations, 1);
+    c.verify.identity_check = f.Get("identity_check", c.verify.identity_check);
+    c.verify.identity_tolerance = GetInRange(f, "identity_tolerance", c.verify.identity_tolerance, 0.0, 1.0);
   }
   return c;
 }

@@ -15,6 +15,51 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// The side of `model` that faces the camera at pose X_CM: ICP's source (the hidden side has no
+// true partner in the cluster and would only pull the fit).
+OrientedCloud VisibleSide(const DescribedCloud& model, const Eigen::Matrix4f& X_CM, const Eigen::Vector3f& camera_B) {
+  const Eigen::Isometry3f X(X_CM);
+  OrientedCloud visible;
+  for (size_t i = 0; i < model.cloud.size(); ++i) {
+    const Eigen::Vector3f p = X * model.cloud.points[i];
+    if (SeenFrom(camera_B, p, X.linear() * model.cloud.normals[i])) {
+      visible.points.push_back(model.cloud.points[i]);
+      visible.normals.push_back(model.cloud.normals[i]);
+    }
+  }
+  return visible.size() >= 3 ? visible : model.cloud;
+}
+
+// Ours: a short ICP from X0, then the visible fitness x coverage at the tight verify radius.
+std::optional<ClusterAlignment> RefineAndScore(const DescribedCloud& model, const DescribedCloud& cluster,
+                                               ClusterAlignment c, const Eigen::Matrix4f& X0,
+                                               const Eigen::Vector3f& camera_B, const PipelineConfig& config) {
+  IcpConfig quick = config.icp;
+  quick.max_iterations = config.verify.icp_iterations;
+  auto icp = RefineIcp(VisibleSide(model, X0, camera_B), cluster.cloud, X0, quick);
+  if (!icp.ok()) return std::nullopt;
+  const AlignmentScore v = ScoreAlignment(model.cloud, cluster.cloud, icp.value().X_CM, camera_B, config.verify.radius_m);
+  c.X_CM = icp.value().X_CM;
+  c.visible_fitness = v.visible_fitness;
+  c.coverage = v.coverage;
+  c.score = v.score();
+  return c;
+}
+
+// The best verified score of `model` on one cluster: OPRANSAC on it alone, each kept pose refined.
+double VerifiedScoreOn(const DescribedCloud& model, const DescribedCloud& cluster, const Opransac& opransac,
+                       const Eigen::Vector3f& camera_B, const PipelineConfig& config) {
+  auto a = opransac.Run(model, {cluster}, config.opransac, camera_B);
+  if (!a.ok() || a.value().per_cluster.empty() || a.value().per_cluster[0].score <= 0) return 0;
+  const ClusterAlignment& coarse = a.value().per_cluster[0];
+  auto poses = coarse.alternatives;
+  if (poses.empty()) poses.push_back(coarse.X_CM);
+  double best = 0;
+  for (const auto& X : poses)
+    if (auto c = RefineAndScore(model, cluster, coarse, X, camera_B, config)) best = std::max(best, c->score);
+  return best;
+}
+
 }  // namespace
 
 Status ModelLibrary::Add(const std::string& label, const OrientedCloud& pc_model, const PipelineConfig& config) {
@@ -107,20 +152,6 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   OpransacResult a = aligned.value();
   const std::vector<ClusterAlignment> coarse = a.per_cluster;  // before any verification refines them
   const Eigen::Vector3f camera_B = X_BC.translation().cast<float>();
-  // The side of the model that faces the camera at pose X: ICP's source (the hidden side has no
-  // true partner in the cluster and would only pull the fit).
-  auto visible_side = [&](const Eigen::Matrix4f& X_CM) {
-    const Eigen::Isometry3f X(X_CM);
-    OrientedCloud visible;
-    for (size_t i = 0; i < model->cloud.size(); ++i) {
-      const Eigen::Vector3f p = X * model->cloud.points[i];
-      if (SeenFrom(camera_B, p, X.linear() * model->cloud.normals[i])) {
-        visible.points.push_back(model->cloud.points[i]);
-        visible.normals.push_back(model->cloud.normals[i]);
-      }
-    }
-    return visible.size() >= 3 ? visible : model->cloud;
-  };
   t0 = Clock::now();
   if (opransac.VerifiesCandidates() && config.verify.candidates > 0) {
     // Ours: refine the best few candidate clusters with a short ICP and choose by the refined
@@ -131,8 +162,6 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
     std::stable_sort(order.begin(), order.end(),
                      [&](int x, int y) { return a.per_cluster[x].score > a.per_cluster[y].score; });
     if (static_cast<int>(order.size()) > config.verify.candidates) order.resize(config.verify.candidates);
-    IcpConfig quick = config.icp;
-    quick.max_iterations = config.verify.icp_iterations;
     // Every kept pose of every candidate is refined and scored independently (in parallel, so
     // the result does not depend on the thread count), then the best per cluster is kept.
     std::vector<std::pair<int, Eigen::Matrix4f>> jobs;
@@ -145,16 +174,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
 #pragma omp parallel for schedule(dynamic)
     for (int k = 0; k < static_cast<int>(jobs.size()); ++k) {
       const auto& [j, X0] = jobs[k];
-      auto icp = RefineIcp(visible_side(X0), scene.described[j].cloud, X0, quick);
-      if (!icp.ok()) continue;
-      const AlignmentScore v = ScoreAlignment(model->cloud, scene.described[j].cloud, icp.value().X_CM, camera_B,
-                                              config.verify.radius_m);
-      ClusterAlignment c = a.per_cluster[j];
-      c.X_CM = icp.value().X_CM;
-      c.visible_fitness = v.visible_fitness;
-      c.coverage = v.coverage;
-      c.score = v.score();
-      refined[k] = c;
+      refined[k] = RefineAndScore(*model, scene.described[j], a.per_cluster[j], X0, camera_B, config);
     }
     std::vector<ClusterAlignment> best(a.per_cluster.size());
     for (size_t k = 0; k < jobs.size(); ++k)
@@ -163,6 +183,21 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
     for (size_t j = 0; j < a.per_cluster.size(); ++j)
       if (std::find(order.begin(), order.end(), static_cast<int>(j)) == order.end()) a.per_cluster[j].score = 0;
     a = ChooseCluster(std::move(a.per_cluster), config.opransac.fitness_threshold);
+    if (a.recognized && config.verify.identity_check) {
+      // The cluster must look most like the target: every other model is verified on it too.
+      const std::vector<std::string> labels = models.Labels();
+      std::vector<double> rival(labels.size(), 0);
+#pragma omp parallel for schedule(dynamic)
+      for (int m = 0; m < static_cast<int>(labels.size()); ++m)
+        if (labels[m] != target)
+          rival[m] = VerifiedScoreOn(*models.Find(labels[m]), scene.described[a.cluster], opransac, camera_B, config);
+      const auto best = std::max_element(rival.begin(), rival.end());
+      if (*best > a.score / (1 - config.verify.identity_tolerance)) {
+        a.recognized = false;
+        r.rival = labels[best - rival.begin()];
+        r.rival_score = *best;
+      }
+    }
   }
   r.times.verify = Since(t0);
   r.per_cluster = a.per_cluster;
@@ -174,7 +209,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   r.cluster_points = scene.clusters[a.cluster].size();
   r.X_BO_coarse = coarse[a.cluster].X_CM;  // OPRANSAC's own pose; clusters are in the base frame
   t0 = Clock::now();
-  auto refined = RefineIcp(visible_side(a.X_CM), scene.described[a.cluster].cloud, a.X_CM, config.icp);
+  auto refined = RefineIcp(VisibleSide(*model, a.X_CM, camera_B), scene.described[a.cluster].cloud, a.X_CM, config.icp);
   if (!refined.ok()) return refined.error();
   r.times.icp = Since(t0);
   r.X_BO = refined.value().X_CM;

@@ -59,6 +59,9 @@ struct Recognition {
   Eigen::Matrix4f X_BO = Eigen::Matrix4f::Identity();         // after ICP, base frame
   Eigen::Matrix4f X_CO = Eigen::Matrix4f::Identity();         // after ICP, camera frame
   std::vector<ClusterAlignment> per_cluster;                  // this target's fitness-matrix row
+  // When the identity check rejected the chosen cluster: the model that explains it better.
+  std::string rival;
+  double rival_score = 0;
   int icp_iterations = 0;
   StageTimes times;
 };

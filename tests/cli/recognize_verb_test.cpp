@@ -53,6 +53,30 @@ TEST(RecognizeVerbTest, SimulatedAndRecordedRunsFindTheSameProduct) {
   for (int r = 0; r < 3; ++r) EXPECT_NEAR(a[r], b[r], 0.004) << r;
 }
 
+// G is in the default scene's catalog but not on its tray. Without the identity check the best
+// wrong cluster clears delta_fit and G is "found"; with it (the default) another model explains
+// that cluster better, and G is not recognized.
+TEST(RecognizeVerbTest, AnAbsentTargetIsRejectedByTheIdentityCheck) {
+  const fs::path dir = FreshTempDir("restock_recognize_absent");
+  fs::create_directories(dir);
+  ASSERT_EQ(RunRestock("recognize --target G --method fast --out " + (dir / "on").string(), dir / "on.log"), 0)
+      << Slurp(dir / "on.log");
+  const auto on = nlohmann::json::parse(Slurp(dir / "on" / "result.json"));
+  EXPECT_FALSE(on["judged"]["present"].get<bool>());
+  EXPECT_FALSE(on["recognized"].get<bool>());
+  ASSERT_TRUE(on.contains("rejected_for"));
+  EXPECT_NE(on["rejected_for"]["model"], "G");
+  EXPECT_GT(on["rejected_for"]["score"].get<double>(), on["score"].get<double>());
+  std::ofstream(dir / "no_check.yaml") << "verify: {identity_check: false}\n";
+  ASSERT_EQ(RunRestock("recognize --target G --method fast --config " + (dir / "no_check.yaml").string() + " --out " +
+                           (dir / "off").string(), dir / "off.log"), 0)
+      << Slurp(dir / "off.log");
+  const auto off = nlohmann::json::parse(Slurp(dir / "off" / "result.json"));
+  EXPECT_TRUE(off["recognized"].get<bool>());  // the false positive the check removes
+  EXPECT_FALSE(off.contains("rejected_for"));
+  EXPECT_DOUBLE_EQ(off["score"].get<double>(), on["score"].get<double>());  // the same choice, judged apart
+}
+
 TEST(RecognizeVerbTest, BadRecordedInputIsNamed) {
   const fs::path dir = fs::temp_directory_path() / "restock_recognize_bad";
   fs::create_directories(dir);
