@@ -156,7 +156,7 @@ std::vector<TrialRow> FailedTrials(const Job& job, JobStatus status, double wall
     if (job.verb == "run" || job.verb == "plan") row.planner = Option(job, "planner", "STOMP");
     if (job.verb == "run") row.controller = Option(job, "grasp-control", "slipping") +
                                             (job.options.count("no-reactive") ? "/no-reactive" : "");
-    if (job.verb != "probe") row.method = Option(job, "method", job.verb == "recognize" ? "paper" : "fast");
+    if (job.verb != "probe") row.method = Option(job, "method", "fast");  // every verb's default
     row.cause = ToString(status);
     row.wall_s = wall_s;
     trials.push_back(row);

@@ -24,7 +24,7 @@ struct RecognizeOptions {
   std::string scenario;
   std::optional<uint64_t> seed;
   std::string target;
-  std::string method = "paper";
+  std::string method = "fast";  // "paper" takes minutes on a real capture
   std::string config;
   std::string out;
   std::string cloud;                // a recorded cloud instead of a simulated scene
@@ -253,7 +253,7 @@ void AddRecognizeVerb(CLI::App& app) {
   verb->add_option("--scenario", opt->scenario, "Scenario YAML file (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--seed", opt->seed, "Override the scenario's seed");
   verb->add_option("--target", opt->target, "Label of the product to find")->required();
-  verb->add_option("--method", opt->method, "OPRANSAC implementation: paper | fast (default: paper)");
+  verb->add_option("--method", opt->method, "OPRANSAC implementation: fast (default) | paper");
   verb->add_option("--config", opt->config, "Pipeline parameters YAML (default: built-in, docs/perception.md)")
       ->check(CLI::ExistingFile);
   verb->add_option("--out", opt->out, "Folder to write result.json and pictures into")->required();

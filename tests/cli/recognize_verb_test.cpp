@@ -59,9 +59,10 @@ TEST(RecognizeVerbTest, SimulatedAndRecordedRunsFindTheSameProduct) {
 TEST(RecognizeVerbTest, AnAbsentTargetIsRejectedByTheIdentityCheck) {
   const fs::path dir = FreshTempDir("restock_recognize_absent");
   fs::create_directories(dir);
-  ASSERT_EQ(RunRestock("recognize --target G --method fast --out " + (dir / "on").string(), dir / "on.log"), 0)
+  ASSERT_EQ(RunRestock("recognize --target G --out " + (dir / "on").string(), dir / "on.log"), 0)
       << Slurp(dir / "on.log");
   const auto on = nlohmann::json::parse(Slurp(dir / "on" / "result.json"));
+  EXPECT_EQ(on["method"], "fast");  // the default: "paper" takes minutes on a real capture
   EXPECT_FALSE(on["judged"]["present"].get<bool>());
   EXPECT_FALSE(on["recognized"].get<bool>());
   ASSERT_TRUE(on.contains("rejected_for"));
