@@ -33,6 +33,11 @@ std::string Option(const Job& job, const std::string& key, const std::string& fa
   return it == job.options.end() ? fallback : it->second;
 }
 
+// The controller a run's trial is grouped by: its grasp control, marked when the reactive layer is off.
+std::string ControllerLabel(const std::string& grasp_control, bool reactive) {
+  return grasp_control + (reactive ? "" : "/no-reactive");
+}
+
 // Only finite numbers go into a trial's metrics.
 void Put(json& metrics, const std::string& name, double v) {
   if (std::isfinite(v)) metrics[name] = v;
@@ -47,7 +52,7 @@ std::vector<TrialRow> RunResultTrials(const json& r) {
     TrialRow row;
     row.target = t.at("label").get<std::string>();
     row.planner = o.at("planner").get<std::string>();
-    row.controller = o.at("grasp_control").get<std::string>() + (o.at("reactive").get<bool>() ? "" : "/no-reactive");
+    row.controller = ControllerLabel(o.at("grasp_control").get<std::string>(), o.at("reactive").get<bool>());
     row.method = o.at("method").get<std::string>();
     row.success = t.at("outcome").get<std::string>() == "success";
     row.cause = row.success ? "" : t.at("cause").get<std::string>();
@@ -154,8 +159,8 @@ std::vector<TrialRow> FailedTrials(const Job& job, JobStatus status, double wall
     TrialRow row;
     row.target = t;
     if (job.verb == "run" || job.verb == "plan") row.planner = Option(job, "planner", "STOMP");
-    if (job.verb == "run") row.controller = Option(job, "grasp-control", "slipping") +
-                                            (job.options.count("no-reactive") ? "/no-reactive" : "");
+    if (job.verb == "run")
+      row.controller = ControllerLabel(Option(job, "grasp-control", "slipping"), !job.options.count("no-reactive"));
     if (job.verb != "probe") row.method = Option(job, "method", "fast");  // every verb's default
     row.cause = ToString(status);
     row.wall_s = wall_s;

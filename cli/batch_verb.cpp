@@ -17,6 +17,7 @@
 #include "batch/store_export.h"
 #include "batch/trial_groups.h"
 #include "cli/bench_context.h"
+#include "cli/task_records.h"
 #include "cli/verbs.h"
 #include "core/common/expected.h"
 
@@ -73,9 +74,7 @@ std::vector<Job> RequestedJobs(BatchRunOptions& o) {
   if (o.spec.verb.empty()) return {};
   if (o.seeds.empty()) ThrowInvalid("batch: --verb needs --seeds A:B");
   std::tie(o.spec.first_seed, o.spec.last_seed) = ParseSeedRange(o.seeds);
-  std::stringstream targets(o.targets);
-  for (std::string t; std::getline(targets, t, ',');)
-    if (!t.empty()) o.spec.targets.push_back(t);
+  o.spec.targets = TargetList(o.targets);
   for (const std::string& kv : o.options) {
     const size_t eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) ThrowInvalid("batch: --option '" + kv + "' is not KEY=VALUE");

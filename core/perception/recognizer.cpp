@@ -47,9 +47,10 @@ std::optional<ClusterAlignment> RefineAndScore(const DescribedCloud& model, cons
 }
 
 // The best verified score of `model` on one cluster: OPRANSAC on it alone, each kept pose refined.
-double VerifiedScoreOn(const DescribedCloud& model, const DescribedCloud& cluster, const Opransac& opransac,
-                       const Eigen::Vector3f& camera_B, const PipelineConfig& config) {
-  auto a = opransac.Run(model, {cluster}, config.opransac, camera_B);
+double VerifiedScoreOn(const DescribedCloud& model, const std::vector<DescribedCloud>& one_cluster,
+                       const Opransac& opransac, const Eigen::Vector3f& camera_B, const PipelineConfig& config) {
+  const DescribedCloud& cluster = one_cluster.front();
+  auto a = opransac.Run(model, one_cluster, config.opransac, camera_B);
   if (!a.ok() || a.value().per_cluster.empty() || a.value().per_cluster[0].score <= 0) return 0;
   const ClusterAlignment& coarse = a.value().per_cluster[0];
   auto poses = coarse.alternatives;
@@ -187,10 +188,10 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
       // The cluster must look most like the target: every other model is verified on it too.
       const std::vector<std::string> labels = models.Labels();
       std::vector<double> rival(labels.size(), 0);
+      const std::vector<DescribedCloud> chosen = {scene.described[a.cluster]};  // copied once, not per model
 #pragma omp parallel for schedule(dynamic)
       for (int m = 0; m < static_cast<int>(labels.size()); ++m)
-        if (labels[m] != target)
-          rival[m] = VerifiedScoreOn(*models.Find(labels[m]), scene.described[a.cluster], opransac, camera_B, config);
+        if (labels[m] != target) rival[m] = VerifiedScoreOn(*models.Find(labels[m]), chosen, opransac, camera_B, config);
       const auto best = std::max_element(rival.begin(), rival.end());
       if (*best > a.score / (1 - config.verify.identity_tolerance)) {
         a.recognized = false;
