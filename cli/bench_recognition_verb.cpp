@@ -41,6 +41,7 @@ struct BenchOptions {
   std::string config;
   std::string json;
   std::string out;
+  bool present_only = false;  // the paper's protocol: only products on the tray are asked for
 };
 
 constexpr const char* kUnrecognized = "UR";
@@ -118,6 +119,7 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
   std::map<std::string, std::map<std::string, std::vector<double>>> fit;
   std::map<std::string, int> per_target;
   int correct = 0, fp = 0, ur = 0, graspable = 0, localized = 0, absent = 0, absent_found = 0;
+  int chosen_right = 0;  // Table 2's aggregate: the target's own cluster chosen, whatever its fitness
   std::map<std::string, int> absent_found_on;  // the true label of the cluster an absent target was found on
   std::vector<double> ts, to, ti, trans, rot;
   size_t present = 0;
@@ -134,6 +136,7 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
     counts_any[t.target][t.chosen == kUnrecognized ? kNoProduct : t.chosen]++;
     for (const auto& kv : t.fitness_by_label) fit[t.target][kv.first].push_back(kv.second);
     correct += t.correct;
+    chosen_right += t.chosen == t.target;
     fp += t.recognized && !t.correct;
     ur += !t.recognized;
     graspable += t.graspable;
@@ -153,6 +156,8 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
   std::cout << "success " << Pct(correct / n) << "%, false positives " << Pct(fp / n) << "%, unrecognized "
             << Pct(ur / n) << "%, localized " << Pct(graspable ? double(localized) / graspable : 0)
             << "% of " << graspable << " graspable-target recognitions\n";
+  std::cout << "chosen cluster right regardless of fitness (Table 2's aggregate, the paper's 87.71% on set 1): "
+            << Pct(chosen_right / n) << "%\n";
   std::cout << "absent targets: " << absent_found << " of " << absent << " \"found\" (absent_false_positive_rate "
             << Pct(absent_fp_rate) << "%)";
   for (const auto& [label, count] : absent_found_on) std::cout << (label == absent_found_on.begin()->first ? "; on " : ", ") << label << " " << count;
@@ -237,6 +242,7 @@ nlohmann::json Report(const MethodReport& r, const std::vector<std::string>& lab
   j["absent_recognitions"] = absent;
   j["absent_false_positive_rate"] = absent_fp_rate;
   j["success_rate"] = correct / n;
+  j["chosen_right_rate"] = chosen_right / n;
   j["false_positive_rate"] = fp / n;
   j["unrecognized_rate"] = ur / n;
   j["localized_rate"] = graspable ? double(localized) / graspable : 0.0;
@@ -322,7 +328,7 @@ void RunBench(const BenchOptions& opt) {
   }
   std::ostringstream command;
   command << "restock bench recognition --set " << opt.set << " --scenes " << scenes << " --seed " << opt.seed
-          << " --method " << opt.method << (opt.scenario.empty() ? "" : " --scenario " + opt.scenario)
+          << " --method " << opt.method << (opt.present_only ? " --present-only" : "") << (opt.scenario.empty() ? "" : " --scenario " + opt.scenario)
           << (opt.config.empty() ? "" : " --config " + opt.config);
   BenchStore store(opt.out, "bench-recognition", command.str());
   GlContext gl;
@@ -362,7 +368,8 @@ void RunBench(const BenchOptions& opt) {
     // Every known product not on the tray is asked for too: finding it is a false positive.
     std::vector<std::string> asked = targets;
     for (const auto& p : known.products)
-      if (std::find(targets.begin(), targets.end(), p.label) == targets.end()) asked.push_back(p.label);
+      if (!opt.present_only && std::find(targets.begin(), targets.end(), p.label) == targets.end())
+        asked.push_back(p.label);
     for (size_t m = 0; m < methods.size(); ++m) {
       for (const auto& target : asked) {
         Trial trial;
@@ -425,10 +432,12 @@ void RunBench(const BenchOptions& opt) {
   for (const auto& r : reports) js.push_back(Report(r, labels, opt.set, scenes, opt.out));
   out = js.size() > 1 ? js[1] : js.back();  // fast, when compared with others
   if (js.size() > 2) {
-    std::cout << "\n## all methods on the same scenes\n\n| method | success | false positives | unrecognized | "
-                 "localized (graspable) | absent found | whole scene median [s] |\n|---|---|---|---|---|---|---|\n";
+    std::cout << "\n## all methods on the same scenes\n\n| method | success | chosen right (Table 2) | false positives | "
+                 "unrecognized | localized (graspable) | absent found | whole scene median [s] |\n"
+                 "|---|---|---|---|---|---|---|---|\n";
     for (const auto& j : js)
       std::cout << "| " << j["method"].get<std::string>() << " | " << Pct(j["success_rate"]) << "% | "
+                << Pct(j["chosen_right_rate"]) << "% | "
                 << Pct(j["false_positive_rate"]) << "% | " << Pct(j["unrecognized_rate"]) << "% | "
                 << Pct(j["localized_rate"]) << "% | " << Pct(j["absent_false_positive_rate"]) << "% | "
                 << std::setprecision(3) << j["time_s"]["scene"]["median"].get<double>() << " |\n";
@@ -464,6 +473,8 @@ void AddBenchRecognitionVerb(CLI::App* bench) {
                                                 "cases of Tables 4-6: scenes/robust_{occlusion,distractor,all}.yaml)")
       ->check(CLI::ExistingFile);
   rec->add_option("--config", opt->config, "Pipeline parameters YAML")->check(CLI::ExistingFile);
+  rec->add_flag("--present-only", opt->present_only, "Ask only for the products on the tray (the paper's protocol; "
+                                                     "no absent-target trials)");
   rec->add_option("--json", opt->json, "Write the results as one JSON object to this file");
   rec->add_option("--out", opt->out, "Folder for the confusion-matrix heatmaps (PNG), the trials (JSONL) and store.sqlite (the batch store's format, for restock regress and report)");
   rec->callback([opt] { RunBench(*opt); });

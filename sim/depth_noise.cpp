@@ -153,7 +153,7 @@ std::pair<float, float> CrossRange(const std::vector<float>& z, int w, int h, in
   return {lo, hi};
 }
 
-void ApplyStereoNoise(DepthImage& image, const DepthNoiseConfig& n, uint64_t seed) {
+void ApplyStereoNoise(DepthImage& image, const DepthNoiseConfig& n, uint64_t seed, const SurfaceMap& surfaces) {
   const int w = image.intrinsics.width, h = image.intrinsics.height;
   const double fb = image.intrinsics.fx * n.baseline_m;
   const std::vector<float> clean = image.depth_m;
@@ -161,6 +161,8 @@ void ApplyStereoNoise(DepthImage& image, const DepthNoiseConfig& n, uint64_t see
   const std::vector<uint8_t> shadow = n.stereo_shadow ? StereoShadow(image, n.baseline_m, n.edge_jump_m) : std::vector<uint8_t>();
   const std::vector<float> correlated = CorrelatedField(w, h, n.correlation_px, seed);
   const double share_c = std::sqrt(n.correlated_fraction), share_w = std::sqrt(1 - n.correlated_fraction);
+  const size_t pixels = static_cast<size_t>(w) * h;
+  const bool materials = n.material_holes && surfaces.albedo.size() == pixels && surfaces.specular.size() == pixels;
 #pragma omp parallel for schedule(static)
   for (int v = 0; v < h; ++v) {
     SplitMix64 draws = RowStream(seed, v, 1), normals = RowStream(seed, v, 3);
@@ -184,7 +186,13 @@ void ApplyStereoNoise(DepthImage& image, const DepthNoiseConfig& n, uint64_t see
         }
       }
       const double th = std::isfinite(theta[i]) ? theta[i] : 0.0;
-      if (hole < GrazingHoleProbability(th, n)) { out = kNaN; continue; }
+      double p_hole = GrazingHoleProbability(th, n);
+      // Independent causes share the one draw; a matte pixel keeps exactly the grazing term.
+      if (materials) {
+        const double p_material = MaterialHoleProbability(z, th, surfaces.albedo[i], surfaces.specular[i], n);
+        if (p_material > 0) p_hole = 1 - (1 - p_hole) * (1 - p_material);
+      }
+      if (hole < p_hole) { out = kNaN; continue; }
       double d = fb / z + DisparitySigma(th, n) * (share_c * correlated[i] + share_w * white[u]);
       if (n.disparity_step_px > 0) d = n.disparity_step_px * std::round(d / n.disparity_step_px);
       if (!(d > 0)) { out = kNaN; continue; }
@@ -268,10 +276,22 @@ std::vector<uint8_t> StereoShadow(const DepthImage& image, double baseline_m, do
   return shadow;
 }
 
-void ApplyDepthNoise(DepthImage& image, const DepthNoiseConfig& n, uint64_t seed) {
+double MaterialHoleProbability(double z_m, double theta_rad, double albedo, double specular,
+                               const DepthNoiseConfig& n) {
+  const double signal = albedo * (1 - specular) * std::pow(n.signal_reference_m / std::max(z_m, 1e-6), 2);
+  const double span = n.dark_signal_none - n.dark_signal_full;
+  const double p_dark = signal <= n.dark_signal_full ? 1.0
+                        : signal >= n.dark_signal_none ? 0.0
+                                                       : (n.dark_signal_none - signal) / span;
+  const double lobe = n.specular_lobe_deg * M_PI / 180;
+  const double p_glare = specular * std::exp(-theta_rad * theta_rad / (2 * lobe * lobe));
+  return 1 - (1 - p_dark) * (1 - p_glare);
+}
+
+void ApplyDepthNoise(DepthImage& image, const DepthNoiseConfig& n, uint64_t seed, const SurfaceMap& surfaces) {
   if (!n.enabled) return;
   if (n.model == DepthNoiseModel::kSimple) return ApplySimpleNoise(image, n, seed);
-  ApplyStereoNoise(image, n, seed);
+  ApplyStereoNoise(image, n, seed, surfaces);
 }
 
 }  // namespace restock

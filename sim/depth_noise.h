@@ -33,8 +33,21 @@ std::vector<float> IncidenceAngles(const DepthImage& image, double edge_jump_m);
 /// (the band along the left edge).
 std::vector<uint8_t> StereoShadow(const DepthImage& image, double baseline_m, double edge_jump_m);
 
+/// Each pixel's surface optics (row-major, the image's size); empty vectors: every surface matte
+/// (core/catalog/product_catalog.h's defaults), and no material holes.
+struct SurfaceMap {
+  std::vector<float> albedo, specular;
+};
+
+/// Probability that a pixel is a hole because its surface, z metres away and seen theta from its
+/// normal, is too dark to return the pattern (signal = albedo (1 - specular) (reference / z)^2,
+/// linear between the two signal levels) or glares like a mirror (specular exp(-theta^2 / 2 lobe^2)).
+double MaterialHoleProbability(double z_m, double theta_rad, double albedo, double specular,
+                               const DepthNoiseConfig& noise);
+
 /// Applies the camera model in place; the same seed gives the same image on any thread count.
-void ApplyDepthNoise(DepthImage& image, const DepthNoiseConfig& noise, uint64_t seed);
+/// `surfaces` feeds the stereo model's material holes.
+void ApplyDepthNoise(DepthImage& image, const DepthNoiseConfig& noise, uint64_t seed, const SurfaceMap& surfaces = {});
 
 /// A standard normal draw from a 64-bit generator word pair (Box-Muller), identical on every
 /// standard library.

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "sim/depth_noise.h"
+#include "sim/ground_truth.h"
 #include "sim/proximity_rays.h"
 
 namespace restock {
@@ -165,6 +166,32 @@ Renderer* MujocoBackend::renderer() {
   return renderer_.get();
 }
 
+namespace {
+
+// Each pixel's surface optics from the product it sees (fixtures keep the matte default); empty
+// when every product in the scene is matte, so that such frames need no segmentation pass.
+SurfaceMap SurfacesSeen(const World& world, Renderer& renderer, int camera, const DepthNoiseConfig& noise) {
+  if (!noise.enabled || noise.model != DepthNoiseModel::kStereo || !noise.material_holes) return {};
+  const std::vector<const ProductSpec*> specs = TrueProductSpecs(world);
+  const SurfaceOptics matte;
+  if (std::none_of(specs.begin(), specs.end(), [&](const ProductSpec* p) {
+        return p->surface.albedo != matte.albedo || p->surface.specular != matte.specular;
+      }))
+    return {};
+  const std::vector<int> instance = InstanceLabels(world, renderer.RenderSegmentation(camera));
+  SurfaceMap map;
+  map.albedo.assign(instance.size(), static_cast<float>(matte.albedo));
+  map.specular.assign(instance.size(), static_cast<float>(matte.specular));
+  for (size_t i = 0; i < instance.size(); ++i)
+    if (instance[i] >= 0) {
+      map.albedo[i] = static_cast<float>(specs[instance[i]]->surface.albedo);
+      map.specular[i] = static_cast<float>(specs[instance[i]]->surface.specular);
+    }
+  return map;
+}
+
+}  // namespace
+
 Expected<DepthFrame> MujocoBackend::CaptureDepth(const std::string& camera) {
   if (link_lost_) return LinkLost();
   const auto& cams = world_->scenario().cameras;
@@ -179,8 +206,9 @@ Expected<DepthFrame> MujocoBackend::CaptureDepth(const std::string& camera) {
   DepthFrame frame;
   frame.stamp_s = Now();
   frame.camera = camera;
-  frame.image = r->RenderDepth(static_cast<int>(it - cams.begin()));
-  ApplyDepthNoise(frame.image, it->noise, noise_rng_());
+  const int index = static_cast<int>(it - cams.begin());
+  frame.image = r->RenderDepth(index);
+  ApplyDepthNoise(frame.image, it->noise, noise_rng_(), SurfacesSeen(*world_, *r, index, it->noise));
   if (auto d = dropouts_.find(camera); d != dropouts_.end()) DropRegions(frame.image, d->second, noise_rng_);
   return frame;
 }

@@ -49,7 +49,9 @@ void ReadNoise(const Field& f, DepthNoiseConfig& n) {
   f.RequireKeysIn({"enabled", "model", "subpixel_px", "baseline_m", "edge_jump_m", "dropout_fraction",
                    "min_range_m", "max_range_m", "angle_gain", "correlation_px", "correlated_fraction",
                    "disparity_step_px", "depth_unit_m", "veil_px", "flying_pixel_fraction",
-                   "edge_invalid_fraction", "grazing_start_deg", "grazing_end_deg", "stereo_shadow"});
+                   "edge_invalid_fraction", "grazing_start_deg", "grazing_end_deg", "stereo_shadow",
+                   "material_holes", "signal_reference_m", "dark_signal_full", "dark_signal_none",
+                   "specular_lobe_deg"});
   n.enabled = f.Get("enabled", n.enabled);
   if (f.Has("model")) {
     const std::string model = f["model"].AsString();
@@ -76,6 +78,11 @@ void ReadNoise(const Field& f, DepthNoiseConfig& n) {
   n.grazing_start_deg = GetInRange(f, "grazing_start_deg", n.grazing_start_deg, 0.0, 90.0);
   n.grazing_end_deg = GetInRange(f, "grazing_end_deg", n.grazing_end_deg, n.grazing_start_deg, 90.0);
   n.stereo_shadow = f.Get("stereo_shadow", n.stereo_shadow);
+  n.material_holes = f.Get("material_holes", n.material_holes);
+  n.signal_reference_m = GetInRange(f, "signal_reference_m", n.signal_reference_m, 0.01, 100.0);
+  n.dark_signal_full = GetInRange(f, "dark_signal_full", n.dark_signal_full, 0.0, 10.0);
+  n.dark_signal_none = GetInRange(f, "dark_signal_none", n.dark_signal_none, n.dark_signal_full, 10.0);
+  n.specular_lobe_deg = GetInRange(f, "specular_lobe_deg", n.specular_lobe_deg, 0.1, 90.0);
 }
 
 void ReadCamera(const Field& f, CameraConfig& c) {

@@ -43,6 +43,13 @@ struct DepthNoiseConfig {
   double grazing_start_deg = 70;      // holes: probability rises linearly from 0 here ...
   double grazing_end_deg = 85;        // ... to 1 here, by the angle between ray and surface normal
   bool stereo_shadow = true;          // invalid where the second imager (or projector) cannot see
+  // Holes on dark and specular surfaces (stereo model), from each product's surface optics: the
+  // diffuse return signal = albedo (1 - specular) (signal_reference / z)^2 ...
+  bool material_holes = true;
+  double signal_reference_m = 1.5;  // ... so that a matte default surface (albedo 0.6) keeps full signal to 3 m
+  double dark_signal_full = 0.05;   // hole probability 1 at or below this signal, falling linearly ...
+  double dark_signal_none = 0.15;   // ... to 0 here
+  double specular_lobe_deg = 10;    // mirror glare: holes with probability specular exp(-theta^2 / (2 lobe^2))
 };
 
 /// A depth camera mounted in the scene.

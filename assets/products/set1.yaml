@@ -2,6 +2,8 @@
 # Dimensions and masses are ours, chosen to match common supermarket items of each kind; the
 # product frame O has its origin at the centre of the base on the support plane, z up.
 # friction: sliding coefficient of the product's surface (cardboard ~0.6, PET ~0.45, glass ~0.35).
+# surface (optional): near-infrared albedo and specular share for the depth camera's material holes
+# (docs/world.md); omitted: matte printed cardboard, {albedo: 0.6, specular: 0}.
 set: 1
 description: "Figure 2a: basin, small box, coke bottle, bottle with a handle, spray bottle, large box, glass"
 products:
@@ -25,6 +27,7 @@ products:
     symmetry: axisymmetric
     mass_kg: 0.55
     friction: 0.45
+    surface: {albedo: 0.4, specular: 0.3}  # glossy PET and film label
     parts:
       - type: lathe
         profile: [[0.030, 0.0], [0.0325, 0.01], [0.0325, 0.12], [0.026, 0.15], [0.014, 0.18], [0.015, 0.183], [0.015, 0.205], [0.0, 0.205]]
@@ -61,6 +64,7 @@ products:
     symmetry: axisymmetric
     mass_kg: 0.20
     friction: 0.35
+    surface: {albedo: 0.15, specular: 0.5}  # tinted glass: little diffuse return, glare
     parts:
       - type: lathe   # 3 mm wall, 6 mm base
         profile: [[0.030, 0.0], [0.037, 0.10], [0.034, 0.10], [0.027, 0.006], [0.0, 0.006]]

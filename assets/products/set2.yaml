@@ -2,6 +2,8 @@
 # Figure 2b and section 5). C, D and F are boxes with large faces; G, H, I and J are small items;
 # K is a cylinder of about 50 mm diameter; E, F, I and K are narrower than the gripper's 55 mm.
 # Dimensions and masses are ours, chosen to match such items; box size is [length, width, height].
+# surface (optional): near-infrared albedo and specular share for the depth camera's material holes
+# (docs/world.md); omitted: matte printed cardboard, {albedo: 0.6, specular: 0}.
 set: 2
 description: "Figure 2b: eleven similar supermarket items"
 products:
@@ -46,12 +48,14 @@ products:
     symmetry: box
     mass_kg: 0.10
     friction: 0.60
+    surface: {albedo: 0.08, specular: 0.0}  # black tea packaging, dark in the near infrared
     parts: [{type: box, size: [0.08, 0.06, 0.10]}]
   - label: H
     name: "food can"
     symmetry: axisymmetric
     mass_kg: 0.40
     friction: 0.40
+    surface: {albedo: 0.5, specular: 0.7}  # tinplate can
     parts: [{type: cylinder, radius: 0.033, height: 0.11}]
   - label: I
     name: "spice box"

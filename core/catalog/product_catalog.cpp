@@ -83,7 +83,7 @@ ShapePart ReadPart(const Field& f) {
 }
 
 ProductSpec ReadProduct(const Field& f, const std::filesystem::path& dir, int set_id) {
-  f.RequireKeysIn({"label", "name", "symmetry", "mass_kg", "friction", "parts", "grasp_frame"});
+  f.RequireKeysIn({"label", "name", "symmetry", "mass_kg", "friction", "surface", "parts", "grasp_frame"});
   ProductSpec p;
   p.label = f["label"].AsString();
   p.name = f.Get("name", p.label);
@@ -95,6 +95,12 @@ ProductSpec ReadProduct(const Field& f, const std::filesystem::path& dir, int se
                           " (box, axisymmetric, none)");
   p.mass_kg = Positive(f["mass_kg"]);
   p.friction = CheckRange(f["friction"], f["friction"].AsDouble(), 0.05, 2.0);
+  if (f.Has("surface")) {
+    const Field s = f["surface"];
+    s.RequireKeysIn({"albedo", "specular"});
+    if (s.Has("albedo")) p.surface.albedo = CheckRange(s["albedo"], s["albedo"].AsDouble(), 0.0, 1.0);
+    if (s.Has("specular")) p.surface.specular = CheckRange(s["specular"], s["specular"].AsDouble(), 0.0, 1.0);
+  }
   const Field parts = f["parts"];
   if (parts.Size() == 0) parts.Fail("a product needs at least one part");
   for (size_t i = 0; i < parts.Size(); ++i) p.parts.push_back(ReadPart(parts.At(i)));

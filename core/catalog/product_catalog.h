@@ -29,6 +29,14 @@ struct ShapePart {
   double major_radius = 0, minor_radius = 0;  // handle: half torus protruding along +x [m]
 };
 
+/// How a product's surface returns a depth camera's near-infrared light (sim/depth_noise.h): the
+/// diffuse reflectance, and the share of light reflected as by a mirror (metal, glass, glossy
+/// film). Defaults: matte printed cardboard (ours).
+struct SurfaceOptics {
+  double albedo = 0.6;    // near-IR diffuse reflectance, 0..1
+  double specular = 0.0;  // 0 (matte) .. 1 (mirror)
+};
+
 /// A product of a set, as the catalog file describes it.
 struct ProductSpec {
   std::string label;     // "A".."K" or a set-1 name; unique within its set
@@ -36,6 +44,7 @@ struct ProductSpec {
   Symmetry symmetry = Symmetry::kBox;
   double mass_kg = 0;
   double friction = 0;   // sliding coefficient against pads and boards
+  SurfaceOptics surface;
   std::vector<ShapePart> parts;
   std::optional<Pose> X_OG;  // fixed grasp frame, required when symmetry is kNone
   std::string mesh_path;     // absolute path of the CAD model (STL)

@@ -53,6 +53,15 @@ TEST(ProductCatalogTest, SetTwoMatchesTheGripperConstraintsOfSection5) {
   }
 }
 
+// The depth camera's material holes read each product's surface; unnamed ones are matte.
+TEST(ProductCatalogTest, SurfacesAreReadAndDefaultToMatte) {
+  const ProductCatalog c = Load(2);
+  EXPECT_DOUBLE_EQ(c.Find("H")->surface.specular, 0.7);
+  EXPECT_DOUBLE_EQ(c.Find("G")->surface.albedo, 0.08);
+  EXPECT_DOUBLE_EQ(c.Find("A")->surface.albedo, SurfaceOptics{}.albedo);
+  EXPECT_DOUBLE_EQ(c.Find("A")->surface.specular, 0);
+}
+
 TEST(ProductCatalogTest, CommittedAssetsAreWhatTheGeneratorWrites) {
   // Regenerate set 2 into a scratch copy and compare with the committed files.
   const auto tmp = std::filesystem::temp_directory_path() / "restock_assets_test";
@@ -93,6 +102,10 @@ TEST(ProductCatalogTest, MalformedCatalogsNameFileProductAndField) {
                "products[0].parts[0].size");
   expect_error("set: 9\nproducts:\n  - label: Y\n    symmetry: none\n    mass_kg: 1\n    friction: 0.5\n"
                "    parts: [{type: box, size: [1,1,1]}]\n", "grasp_frame");
+  expect_error(head + "    mass_kg: 1\n    friction: 0.5\n    surface: {albedo: 1.5}\n    parts: [{type: box, size: [1,1,1]}]\n",
+               "products[0].surface.albedo");
+  expect_error(head + "    mass_kg: 1\n    friction: 0.5\n    surface: {glossy: 1}\n    parts: [{type: box, size: [1,1,1]}]\n",
+               "glossy");
   expect_error("set: 9\nproducts: [\n", "YAML syntax error");
 }
 

@@ -1,10 +1,13 @@
 #include "sim/depth_noise.h"
 
+#include "core/catalog/product_catalog.h"
+
 #include <gtest/gtest.h>
 
 #include <omp.h>
 
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -238,6 +241,47 @@ TEST(DepthNoiseTest, GrazingSurfacesHaveHolesAsTheRampSays) {
     }
     EXPECT_NEAR(holes, expected, 4 * std::sqrt(0.25 * count) + 1) << tilt_deg << " deg";
   }
+}
+
+// Material holes follow their equations: a matte default surface keeps full signal over the whole
+// range, a dark one loses pixels by the signal ramp, a glossy one glares within its lobe.
+TEST(DepthNoiseTest, MaterialHoleProbabilityFollowsSignalAndGlare) {
+  const DepthNoiseConfig n;
+  const SurfaceOptics matte;
+  for (double z = 0.2; z <= n.max_range_m; z += 0.1)
+    for (double th_deg : {0.0, 30.0, 60.0, 89.0})
+      EXPECT_EQ(MaterialHoleProbability(z, th_deg * M_PI / 180, matte.albedo, matte.specular, n), 0) << z;
+  // Dark: signal = albedo (reference / z)^2; halfway between the two levels is p = 1/2.
+  const double albedo = 0.08, mid = 0.5 * (n.dark_signal_full + n.dark_signal_none);
+  const double z_mid = n.signal_reference_m * std::sqrt(albedo / mid);
+  EXPECT_NEAR(MaterialHoleProbability(z_mid, 0.5, albedo, 0, n), 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(MaterialHoleProbability(z_mid * 2, 0.5, albedo, 0, n), 1);
+  EXPECT_DOUBLE_EQ(MaterialHoleProbability(z_mid / 2, 0.5, albedo, 0, n), 0);
+  // Glare: specular head-on, specular e^-1/2 one lobe width off, while the diffuse part is bright.
+  const double lobe = n.specular_lobe_deg * M_PI / 180;
+  EXPECT_NEAR(MaterialHoleProbability(0.4, 0, 0.6, 0.7, n), 0.7, 1e-12);
+  EXPECT_NEAR(MaterialHoleProbability(0.4, lobe, 0.6, 0.7, n), 0.7 * std::exp(-0.5), 1e-12);
+}
+
+// On an image, a dark patch loses the share of pixels its probability says; matte surfaces and no
+// surface map give the same image bit for bit.
+TEST(DepthNoiseTest, DarkSurfacesHaveHolesAndMatteOnesAreUnchanged) {
+  DepthNoiseConfig n = NoiseOnly();
+  const double albedo = 0.08, mid = 0.5 * (n.dark_signal_full + n.dark_signal_none);
+  const DepthImage clean = Flat(n.signal_reference_m * std::sqrt(albedo / mid));
+  const size_t pixels = clean.depth_m.size();
+  DepthImage plain = clean, matte = clean, dark = clean;
+  ApplyDepthNoise(plain, n, 21);
+  ApplyDepthNoise(matte, n, 21, SurfaceMap{std::vector<float>(pixels, 0.6f), std::vector<float>(pixels, 0.0f)});
+  EXPECT_EQ(0, std::memcmp(plain.depth_m.data(), matte.depth_m.data(), pixels * sizeof(float)));
+  SurfaceMap patch{std::vector<float>(pixels, 0.6f), std::vector<float>(pixels, 0.0f)};
+  for (size_t i = 0; i < pixels / 2; ++i) patch.albedo[i] = static_cast<float>(albedo);  // the top half
+  ApplyDepthNoise(dark, n, 21, patch);
+  size_t holes_top = 0, holes_bottom = 0;
+  for (size_t i = 0; i < pixels; ++i) (i < pixels / 2 ? holes_top : holes_bottom) += std::isnan(dark.depth_m[i]);
+  const double half = pixels / 2.0;
+  EXPECT_NEAR(holes_top, 0.5 * half, 4 * std::sqrt(0.25 * half));  // p = 1/2, independent draws
+  EXPECT_EQ(holes_bottom, 0u);
 }
 
 // The angles come from the image itself: a tilted plane's pixels see it at the true angle.
