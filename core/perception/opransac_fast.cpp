@@ -25,11 +25,7 @@
 namespace restock {
 namespace {
 
-// A run stops after this many hypotheses without a better one (ours).
-constexpr int kPatience = 500;
 constexpr size_t kFpfhBins = std::tuple_size<Fpfh>::value;
-// Hypotheses are first scored on this many points; the full count runs only for promising ones.
-constexpr int kBailOutSample = 200;
 // Each run keeps its best few distinct poses (ours): on boxes the top count is often a pose slid
 // along a face or turned onto a similar one, and the verification can only pick what was kept.
 constexpr int kKeptPerRun = 3;
@@ -192,14 +188,14 @@ struct TopPoses {
 class HypothesisScorer {
  public:
   HypothesisScorer(const OrientedCloud& model, float radius, const Viewpoint& viewpoint,
-                   double inlier_fraction, uint64_t seed)
+                   double inlier_fraction, int bail_out_sample, uint64_t seed)
       : model_(model), model_grid_(model.points, radius), viewpoint_(viewpoint), inlier_fraction_(inlier_fraction) {
     order_.resize(model.size());
     for (size_t i = 0; i < order_.size(); ++i) order_[i] = static_cast<int>(i);
     std::mt19937_64 shuffle(seed ^ 0x5bd1e995ull);
     for (size_t i = order_.size() - 1; i > 0; --i)
       std::swap(order_[i], order_[static_cast<size_t>(UnitFromBits(shuffle()) * (i + 1))]);
-    sample_ = std::min(kBailOutSample, static_cast<int>(order_.size()));
+    sample_ = std::min(bail_out_sample, static_cast<int>(order_.size()));
   }
 
   // 0 when the pose is dropped.
@@ -290,7 +286,7 @@ class FastOpransac final : public Opransac {
     GridSearch<pcl::PointXYZ> model_grid(radius);
     model_grid.setInputCloud(model_points);
 
-    const HypothesisScorer scorer(model.cloud, radius, viewpoint, c.inlier_fraction, c.seed);
+    const HypothesisScorer scorer(model.cloud, radius, viewpoint, c.inlier_fraction, c.bail_out_sample, c.seed);
 
     // Every (cluster, gamma) run is a task with its own stream.
     const int tasks = static_cast<int>(clusters.size()) * c.gamma_steps;
@@ -313,7 +309,7 @@ class FastOpransac final : public Opransac {
       auto candidate = [&](int t, int g) { return pair.nearest[static_cast<size_t>(t) * pair.k + g]; };
       std::vector<int> valid;
       valid.reserve(gamma);
-      for (int it = 0; it < c.max_iterations && since_best < kPatience; ++it) {
+      for (int it = 0; it < c.max_iterations && since_best < c.patience; ++it) {
         // Samples are drawn from the cluster (every cluster point is a view of the product; a
         // model point may be hidden), each paired with one of its gamma nearest model features.
         // The prerejection (PCL's: the triangles' edges agree within the similarity) is applied

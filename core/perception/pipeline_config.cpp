@@ -81,7 +81,8 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
   if (root.Has("opransac")) {
     const Field f = root["opransac"];
     f.RequireKeysIn({"max_iterations", "inlier_fraction", "num_samples", "similarity_threshold",
-                     "inlier_distance_m", "gamma0", "gamma_steps", "delta_gamma", "fitness_threshold", "seed"});
+                     "inlier_distance_m", "gamma0", "gamma_steps", "delta_gamma", "fitness_threshold", "seed",
+                     "patience", "bail_out_sample"});
     auto& o = c.opransac;
     o.max_iterations = AtLeast(f, "max_iterations", o.max_iterations, 1);
     o.inlier_fraction = CheckRange(f, f.Get("inlier_fraction", o.inlier_fraction), 0, 1);
@@ -93,6 +94,8 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
     o.delta_gamma = AtLeast(f, "delta_gamma", o.delta_gamma, 0);
     o.fitness_threshold = CheckRange(f, f.Get("fitness_threshold", o.fitness_threshold), 0, 1);
     o.seed = static_cast<uint64_t>(AtLeast(f, "seed", static_cast<int>(o.seed), 0));
+    o.patience = AtLeast(f, "patience", o.patience, 1);
+    o.bail_out_sample = AtLeast(f, "bail_out_sample", o.bail_out_sample, 1);
   }
   if (root.Has("icp")) {
     const Field f = root["icp"];
@@ -104,12 +107,13 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
   }
   if (root.Has("verify")) {
     const Field f = root["verify"];
-    f.RequireKeysIn({"candidates", "radius_m", "icp_iterations", "identity_check", "identity_tolerance"});
+    f.RequireKeysIn({"candidates", "radius_m", "icp_iterations", "identity_check", "identity_tolerance", "rival_poses"});
     c.verify.candidates = AtLeast(f, "candidates", c.verify.candidates, 0);
     c.verify.radius_m = Positive(f, "radius_m", c.verify.radius_m);
     c.verify.icp_iterations = AtLeast(f, "icp_iterations", c.verify.icp_iterations, 1);
     c.verify.identity_check = f.Get("identity_check", c.verify.identity_check);
     c.verify.identity_tolerance = GetInRange(f, "identity_tolerance", c.verify.identity_tolerance, 0.0, 1.0);
+    c.verify.rival_poses = AtLeast(f, "rival_poses", c.verify.rival_poses, 1);
   }
   return c;
 }

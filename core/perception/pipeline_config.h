@@ -73,6 +73,12 @@ struct OpransacConfig {
   int delta_gamma = 5;                 // 2.3.3: delta_gamma = 5
   double fitness_threshold = 0.3;      // delta_fit, ours (the paper does not give it)
   uint64_t seed = 1;
+  // `fast` only (ours): a (cluster, gamma) run stops after this many hypotheses without a better
+  // one, and a hypothesis is first scored on this many model points (the full count only when
+  // that sample can still beat the run's best). 500 / 200 before issue 12; halved on the
+  // paper-like set-2 tuning seeds 1-4 (docs/perception.md).
+  int patience = 250;
+  int bail_out_sample = 100;
 };
 
 /// 8. ICP refinement.
@@ -96,6 +102,7 @@ struct VerifyConfig {
   // present product it resembles most.
   bool identity_check = true;
   double identity_tolerance = 0.0;
+  int rival_poses = 2;  // ours: a rival's best coarse poses refined on the chosen cluster (of at most 6 kept)
 };
 
 /// Every stage's parameters.

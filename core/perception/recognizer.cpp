@@ -55,8 +55,9 @@ double VerifiedScoreOn(const DescribedCloud& model, const std::vector<DescribedC
   auto a = opransac.Run(model, one_cluster, config.opransac, view);
   if (!a.ok() || a.value().per_cluster.empty() || a.value().per_cluster[0].score <= 0) return 0;
   const ClusterAlignment& coarse = a.value().per_cluster[0];
-  auto poses = coarse.alternatives;
+  auto poses = coarse.alternatives;  // best coarse score first
   if (poses.empty()) poses.push_back(coarse.X_CM);
+  if (static_cast<int>(poses.size()) > config.verify.rival_poses) poses.resize(config.verify.rival_poses);
   double best = 0;
   for (const auto& X : poses)
     if (auto c = RefineAndScore(model, cluster, coarse, X, view, config)) best = std::max(best, c->score);
