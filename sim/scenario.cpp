@@ -98,9 +98,9 @@ void ReadCamera(const Field& f, CameraConfig& c) {
   if (f.Has("position")) c.position = f["position"].AsVec3();
   if (f.Has("look_at")) c.look_at = f["look_at"].AsVec3();
   if ((c.position - c.look_at).norm() < 1e-3) f["look_at"].Fail("coincides with 'position'");
-  c.width = static_cast<int>(CheckRange(f, f.Get("width", c.width), 16, 1920));
-  c.height = static_cast<int>(CheckRange(f, f.Get("height", c.height), 16, 1080));
-  c.fovy_deg = CheckRange(f, f.Get("fovy_deg", c.fovy_deg), 5.0, 150.0);
+  if (f.Has("width")) c.width = static_cast<int>(CheckRange(f["width"], f["width"].AsInt(), 16, 1920));
+  if (f.Has("height")) c.height = static_cast<int>(CheckRange(f["height"], f["height"].AsInt(), 16, 1080));
+  c.fovy_deg = GetInRange(f, "fovy_deg", c.fovy_deg, 5.0, 150.0);
   if (f.Has("noise")) ReadNoise(f["noise"], c.noise);
 }
 

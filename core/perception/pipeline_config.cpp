@@ -32,7 +32,7 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
     const Field f = root["pass_through"];
     f.RequireKeysIn({"min", "max", "prefilter_leaf_m", "speckle_max_px", "speckle_jump_m", "veil_radius_px",
                      "veil_jump_m"});
-    c.pass_through.prefilter_leaf_m = CheckRange(f, f.Get("prefilter_leaf_m", c.pass_through.prefilter_leaf_m), 0, 0.05);
+    c.pass_through.prefilter_leaf_m = GetInRange(f, "prefilter_leaf_m", c.pass_through.prefilter_leaf_m, 0, 0.05);
     c.pass_through.speckle_max_px =
         static_cast<int>(GetInRange(f, "speckle_max_px", c.pass_through.speckle_max_px, 0, 10000));
     c.pass_through.speckle_jump_m = GetInRange(f, "speckle_jump_m", c.pass_through.speckle_jump_m, 1e-4, 1.0);
@@ -49,10 +49,10 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
                      "above_plane_m", "fit_leaf_m"});
     c.plane.normal_k = AtLeast(f, "normal_k", c.plane.normal_k, 3);
     c.plane.distance_threshold_m = Positive(f, "distance_threshold_m", c.plane.distance_threshold_m);
-    c.plane.normal_distance_weight = CheckRange(f, f.Get("normal_distance_weight", c.plane.normal_distance_weight), 0, 1);
+    c.plane.normal_distance_weight = GetInRange(f, "normal_distance_weight", c.plane.normal_distance_weight, 0, 1);
     c.plane.max_iterations = AtLeast(f, "max_iterations", c.plane.max_iterations, 1);
     c.plane.above_plane_m = Positive(f, "above_plane_m", c.plane.above_plane_m);
-    c.plane.fit_leaf_m = CheckRange(f, f.Get("fit_leaf_m", c.plane.fit_leaf_m), 0, 0.1);
+    c.plane.fit_leaf_m = GetInRange(f, "fit_leaf_m", c.plane.fit_leaf_m, 0, 0.1);
   }
   if (root.Has("cluster")) {
     const Field f = root["cluster"];
@@ -85,14 +85,14 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
                      "patience", "bail_out_sample"});
     auto& o = c.opransac;
     o.max_iterations = AtLeast(f, "max_iterations", o.max_iterations, 1);
-    o.inlier_fraction = CheckRange(f, f.Get("inlier_fraction", o.inlier_fraction), 0, 1);
+    o.inlier_fraction = GetInRange(f, "inlier_fraction", o.inlier_fraction, 0, 1);
     o.num_samples = AtLeast(f, "num_samples", o.num_samples, 3);
-    o.similarity_threshold = CheckRange(f, f.Get("similarity_threshold", o.similarity_threshold), 0, 1);
+    o.similarity_threshold = GetInRange(f, "similarity_threshold", o.similarity_threshold, 0, 1);
     o.inlier_distance_m = Positive(f, "inlier_distance_m", o.inlier_distance_m);
     o.gamma0 = AtLeast(f, "gamma0", o.gamma0, 1);
     o.gamma_steps = AtLeast(f, "gamma_steps", o.gamma_steps, 1);
     o.delta_gamma = AtLeast(f, "delta_gamma", o.delta_gamma, 0);
-    o.fitness_threshold = CheckRange(f, f.Get("fitness_threshold", o.fitness_threshold), 0, 1);
+    o.fitness_threshold = GetInRange(f, "fitness_threshold", o.fitness_threshold, 0, 1);
     o.seed = static_cast<uint64_t>(AtLeast(f, "seed", static_cast<int>(o.seed), 0));
     o.patience = AtLeast(f, "patience", o.patience, 1);
     o.bail_out_sample = AtLeast(f, "bail_out_sample", o.bail_out_sample, 1);
