@@ -120,8 +120,8 @@ TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
 }
 
 // Stock marked `unmapped` is missing from the workspace camera's map, stock beside it is not: a
-// probe box filling a product's volume (above the board, a fixture) meets the map at J, not at H,
-// and at H again once the flag is cleared.
+// probe box filling a product's volume (above the board, a fixture) meets the map at J, not at I,
+// and at I again once the flag is cleared.
 TEST(PlanningSceneTest, UnmappedStockIsLeftOutOfTheMap) {
   // The probe of `label`'s volume against the map built with or without the scenario's flag.
   auto probe = [](bool keep_flag, const std::string& label) {
@@ -151,11 +151,11 @@ TEST(PlanningSceneTest, UnmappedStockIsLeftOutOfTheMap) {
     ADD_FAILURE() << "no shelf product " << label;
     return CollisionReport{};
   };
-  const CollisionReport mapped = probe(true, "J"), unmapped = probe(true, "H"), unflagged = probe(false, "H");
+  const CollisionReport mapped = probe(true, "J"), unmapped = probe(true, "I"), unflagged = probe(false, "I");
   EXPECT_TRUE(mapped.colliding);
   EXPECT_EQ(mapped.other, "octomap");
   EXPECT_FALSE(unmapped.colliding) << unmapped.robot_part << " / " << unmapped.other;
-  EXPECT_TRUE(unflagged.colliding) << "the camera sees H when it is not marked unmapped";
+  EXPECT_TRUE(unflagged.colliding) << "the camera sees I when it is not marked unmapped";
   EXPECT_EQ(unflagged.other, "octomap");
 }
 
