@@ -1,7 +1,9 @@
-// Prints the IK solve rate and time on random reachable poses of the SIA5F's TCP: ours (Trac-IK
-// style, core/kinematics/inverse_kinematics.h) against plain KDL (ChainIkSolverPos_NR_JL) on the
-// same poses, both from the middle of the joint ranges, as Trac-IK's own benchmark does.
-//   bench_ik [--poses N] [--seed S]
+// Prints the IK solve rate and time on random reachable poses of an arm's tip frame (the SIA5F's
+// TCP by default), all from the middle of the joint ranges, as Trac-IK's own benchmark does: ours
+// (Trac-IK style, core/kinematics/inverse_kinematics.h) with its attempt budget and under a 5 ms
+// wall-time budget, and KDL's ChainIkSolverPos_NR_JL once (100 iterations) and with random
+// restarts until the same 5 ms (Trac-IK's KDL baseline).
+//   bench_ik [--poses N] [--seed S] [--arm FILE.xml --base BODY --tip FRAME] [--budget-ms T]
 #include <kdl/chain.hpp>
 #include <kdl/chainfksolverpos_recursive.hpp>
 #include <kdl/chainiksolverpos_nr_jl.hpp>
@@ -12,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <string>
 #include <thread>
@@ -66,12 +69,29 @@ void Print(const Row& r, int n) {
 int main(int argc, char** argv) {
   int n = 10000;
   uint64_t seed = 1;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  double budget_ms = 5;  // Trac-IK's default timeout
+  std::string arm = RepositoryRoot() + "/scenes/robot/sia5f.xml", base = "base_link", tip = "tcp";
+  for (int i = 1; i < argc; i += 2) {
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "bench_ik: option %s needs a value\n", argv[i]);
+      return 2;
+    }
     if (!std::strcmp(argv[i], "--poses")) n = std::atoi(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--seed")) seed = std::strtoull(argv[i + 1], nullptr, 10);
+    else if (!std::strcmp(argv[i], "--arm")) arm = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--base")) base = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--tip")) tip = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--budget-ms")) budget_ms = std::atof(argv[i + 1]);
+    else {
+      std::fprintf(stderr, "bench_ik: unknown option %s (--poses, --seed, --arm, --base, --tip, --budget-ms)\n", argv[i]);
+      return 2;
+    }
   }
-  const std::string arm = RepositoryRoot() + "/scenes/robot/sia5f.xml";
-  const auto chain = LoadChainFromMjcf(arm, "base_link", {"tcp"});
+  if (n < 1 || !(budget_ms > 0)) {
+    std::fprintf(stderr, "bench_ik: --poses must be >= 1 and --budget-ms > 0\n");
+    return 2;
+  }
+  const auto chain = LoadChainFromMjcf(arm, base, {tip});
   if (!chain.ok()) {
     std::fprintf(stderr, "bench_ik: %s\n", chain.error().message.c_str());
     return 1;
@@ -103,26 +123,47 @@ int main(int argc, char** argv) {
     KDL::Frame f;
     fk.JntToCart(kdl_seed, f);
     const Pose ours = ForwardKinematics(c, mid, 0);
-    std::printf("# bench_ik: SIA5F TCP, %d random reachable poses, seed %llu, from mid-range, %u hardware threads "
-                "(one used); KDL vs ours FK at mid: %.2e m\n\n",
-                n, static_cast<unsigned long long>(seed), std::thread::hardware_concurrency(),
-                (Vec3(f.p.x(), f.p.y(), f.p.z()) - ours.translation()).norm());
+    std::printf("# bench_ik --arm %s --base %s --tip %s --poses %d --seed %llu --budget-ms %g\n"
+                "# %d-DOF chain, %d random reachable poses, from mid-range, %u hardware threads (one used); "
+                "KDL vs ours FK at mid: %.2e m\n\n",
+                arm.c_str(), base.c_str(), tip.c_str(), n, static_cast<unsigned long long>(seed), budget_ms, dof, n,
+                std::thread::hardware_concurrency(), (Vec3(f.p.x(), f.p.y(), f.p.z()) - ours.translation()).norm());
   }
-  std::vector<Row> rows = {{"restock IK, speed"}, {"restock IK, distance"}, {"KDL NR_JL (100 iterations)"}};
-  for (int k = 0; k < n; ++k) {
-    for (int s = 0; s < 2; ++s) {
-      IkOptions o;
-      o.type = s == 0 ? IkSolveType::kSpeed : IkSolveType::kDistance;
-      o.seed = seed + k;
-      const auto t0 = Clock::now();
-      const auto r = SolveIk(c, 0, targets[k], mid, o);
-      rows[s].ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-      rows[s].solved += r.ok();
-    }
+  const double budget_s = budget_ms / 1000;
+  char timed[64], kdl_timed[64];
+  std::snprintf(timed, sizeof(timed), "restock IK, speed, %g ms budget", budget_ms);
+  std::snprintf(kdl_timed, sizeof(kdl_timed), "KDL NR_JL, random restarts until %g ms", budget_ms);
+  std::vector<Row> rows = {{"restock IK, speed (200 attempts)"}, {"restock IK, distance (200 attempts)"}, {timed},
+                           {"KDL NR_JL, one call (100 iterations)"}, {kdl_timed}};
+  auto timed_call = [](Row& row, auto&& solve) {
     const auto t0 = Clock::now();
-    const int status = kdl.CartToJnt(kdl_seed, ToKdl(targets[k]), kdl_out);
-    rows[2].ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
-    rows[2].solved += status >= 0;
+    row.solved += solve();
+    row.ms.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
+  };
+  std::mt19937_64 restarts(seed ^ 0x2545f4914f6cdd1dull);
+  for (int k = 0; k < n; ++k) {
+    for (int s = 0; s < 3; ++s) {
+      IkOptions o;
+      o.type = s == 1 ? IkSolveType::kDistance : IkSolveType::kSpeed;
+      o.seed = seed + k;
+      if (s == 2) {
+        o.max_attempts = std::numeric_limits<int>::max();  // the clock alone bounds it
+        o.max_time_s = budget_s;
+      }
+      timed_call(rows[s], [&] { return SolveIk(c, 0, targets[k], mid, o).ok(); });
+    }
+    const KDL::Frame goal = ToKdl(targets[k]);
+    timed_call(rows[3], [&] { return kdl.CartToJnt(kdl_seed, goal, kdl_out) >= 0; });
+    // Trac-IK's KDL baseline: from mid-range, then from random configurations, until the budget.
+    timed_call(rows[4], [&] {
+      const auto t0 = Clock::now();
+      KDL::JntArray start = kdl_seed;
+      while (std::chrono::duration<double>(Clock::now() - t0).count() < budget_s) {
+        if (kdl.CartToJnt(start, goal, kdl_out) >= 0) return true;
+        for (int i = 0; i < dof; ++i) start(i) = lo(i) + UnitFromBits(restarts()) * (hi(i) - lo(i));
+      }
+      return false;
+    });
   }
   std::printf("| solver | solved | mean [ms] | p95 [ms] |\n|---|---|---|---|\n");
   for (const auto& r : rows) Print(r, n);

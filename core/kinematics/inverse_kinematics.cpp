@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -137,6 +138,15 @@ Expected<IkSolution> SolveIk(const SerialChain& chain, int frame, const Pose& X_
   if (o.max_attempts < 1 || o.iterations_per_attempt < 1 || !(o.position_tolerance_m > 0) ||
       !(o.rotation_tolerance_rad > 0))
     return MakeError(ErrorCode::kInvalidArgument, "IK: attempts, iterations and tolerances must be positive");
+  if (!(o.max_time_s >= 0) || !std::isfinite(o.max_time_s))
+    return MakeError(ErrorCode::kInvalidArgument, "IK: the time budget must be a finite number >= 0 s, got " +
+                                                      std::to_string(o.max_time_s));
+  const auto t0 = std::chrono::steady_clock::now();
+  auto out_of_time = [&] {
+    return o.max_time_s > 0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() >= o.max_time_s;
+  };
+  bool timed_out = false;
   const Solver solver(chain, frame, X_BF_target, o);
   std::mt19937_64 rng(o.seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull);
   const VecX seed = chain.Clamp(q_seed);
@@ -156,10 +166,19 @@ Expected<IkSolution> SolveIk(const SerialChain& chain, int frame, const Pose& X_
       if (o.type == IkSolveType::kSpeed) break;
     }
     if (first_hit >= 0 && attempts - first_hit >= o.extra_attempts) break;
+    if (out_of_time()) {
+      timed_out = true;
+      break;
+    }
   }
+  const int used = std::min(attempts + 1, o.max_attempts);
   if (found.empty())
     return MakeError(ErrorCode::kNotFound,
-                     "IK: no solution within " + std::to_string(o.max_attempts) + " attempts (closest: " +
+                     "IK: no solution within " +
+                         (timed_out ? "the " + std::to_string(o.max_time_s) + " s budget (" + std::to_string(used) +
+                                          " attempts)"
+                                    : std::to_string(o.max_attempts) + " attempts") +
+                         " (closest: " +
                          std::to_string(best.position_error * 1000) + " mm, " +
                          std::to_string(best.rotation_error * 180 / M_PI) + " deg from the target)");
   size_t pick = 0;
@@ -174,7 +193,7 @@ Expected<IkSolution> SolveIk(const SerialChain& chain, int frame, const Pose& X_
   s.q = found[pick].first.q;
   s.position_error_m = found[pick].first.position_error;
   s.rotation_error_rad = found[pick].first.rotation_error;
-  s.attempts = std::min(attempts + 1, o.max_attempts);
+  s.attempts = used;
   s.solver = found[pick].second;
   return s;
 }

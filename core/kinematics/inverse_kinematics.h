@@ -1,8 +1,9 @@
 // Constrained inverse kinematics in the manner of Trac-IK (Beeson and Ames 2015), which the paper
 // uses (section 3): a Newton solver with random restarts and an SQP solver (NLopt's SLSQP) take
 // turns on the same goal, and the paper's virtual joint limits (section 5) keep targets from
-// causing reconfigurations. Attempts are budgeted by count, not time, and restarts draw from a
-// seeded stream, so a seed gives one answer on any machine.
+// causing reconfigurations. Attempts are budgeted by count (so a seed gives one answer on any
+// machine) and, optionally, by wall time as Trac-IK does (5 ms is its default); restarts draw from
+// a seeded stream.
 #pragma once
 
 #include <cstdint>
@@ -28,6 +29,9 @@ struct IkOptions {
   int max_attempts = 200;                // Newton and SQP attempts together (ours)
   int iterations_per_attempt = 100;      // Newton steps or SQP evaluations per attempt (ours)
   int extra_attempts = 12;               // kDistance / kManipulation: attempts after the first hit
+  // Wall-time budget [s], checked after every attempt (0: none). With it the answer depends on the
+  // machine's speed, as Trac-IK's does; without it only on the seed.
+  double max_time_s = 0;
   uint64_t seed = 1;
 };
 

@@ -145,6 +145,29 @@ TEST(IkTest, UnreachableAndBadRequestsAreNamed) {
   nan[3] = std::nan("");
   EXPECT_EQ(SolveIk(c, 0, far, nan).error().code, ErrorCode::kInvalidArgument);
   EXPECT_EQ(SolveIk(c, 4, far, VecX::Zero(6)).error().code, ErrorCode::kInvalidArgument);
+  o.max_time_s = -1;
+  EXPECT_EQ(SolveIk(c, 0, far, VecX::Zero(6), o).error().code, ErrorCode::kInvalidArgument);
+}
+
+// The time budget is checked after every attempt: one already spent stops the search after its
+// first attempt, and the error says which budget ran out; without a budget the count bounds it.
+TEST(IkTest, TimeBudgetStopsTheSearchAfterTheAttemptThatSpentIt) {
+  const SerialChain c = SixDof();
+  Pose far = Pose::Identity();
+  far.translation() = Vec3(3, 0, 0);
+  IkOptions o;
+  o.max_attempts = 1000000;
+  o.max_time_s = 1e-12;  // spent before the first attempt ends
+  const auto r = SolveIk(c, 0, far, VecX::Zero(6), o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kNotFound);
+  EXPECT_NE(r.error().message.find("s budget (1 attempts)"), std::string::npos) << r.error().message;
+  // A reachable pose is still solved when its first attempt succeeds, budget or not.
+  std::mt19937_64 rng(3);
+  const VecX q = RandomQ(c, rng, 0.5);
+  const auto hit = SolveIk(c, 0, ForwardKinematics(c, q, 0), q, o);
+  ASSERT_TRUE(hit.ok()) << hit.error().message;
+  EXPECT_EQ(hit.value().attempts, 1);
 }
 
 }  // namespace
