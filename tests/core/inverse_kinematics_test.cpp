@@ -50,6 +50,13 @@ VecX RandomQ(const SerialChain& c, std::mt19937_64& rng, double scale = 1.0) {
   return q;
 }
 
+// A TCP pose 3 m out: beyond the reach of both test arms.
+Pose OutOfReach() {
+  Pose X = Pose::Identity();
+  X.translation() = Vec3(3, 0, 0);
+  return X;
+}
+
 class IkRoundTripTest : public ::testing::TestWithParam<int> {};
 
 // Poses of random configurations are reached again from a random seed, within tolerance and
@@ -132,8 +139,7 @@ TEST(IkTest, VirtualLimitsKeepTargetsFreeOfReconfiguration) {
 
 TEST(IkTest, UnreachableAndBadRequestsAreNamed) {
   const SerialChain c = SixDof();
-  Pose far = Pose::Identity();
-  far.translation() = Vec3(3, 0, 0);
+  const Pose far = OutOfReach();
   IkOptions o;
   o.max_attempts = 20;
   const auto r = SolveIk(c, 0, far, VecX::Zero(6), o);
@@ -153,12 +159,10 @@ TEST(IkTest, UnreachableAndBadRequestsAreNamed) {
 // first attempt, and the error says which budget ran out; without a budget the count bounds it.
 TEST(IkTest, TimeBudgetStopsTheSearchAfterTheAttemptThatSpentIt) {
   const SerialChain c = SixDof();
-  Pose far = Pose::Identity();
-  far.translation() = Vec3(3, 0, 0);
   IkOptions o;
   o.max_attempts = 1000000;
   o.max_time_s = 1e-12;  // spent before the first attempt ends
-  const auto r = SolveIk(c, 0, far, VecX::Zero(6), o);
+  const auto r = SolveIk(c, 0, OutOfReach(), VecX::Zero(6), o);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::kNotFound);
   EXPECT_NE(r.error().message.find("s budget (1 attempts)"), std::string::npos) << r.error().message;
