@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -34,7 +35,9 @@ struct PlanningBenchOptions {
   uint64_t seed = 1;
   std::string scenario;
   std::vector<std::string> planners;  // default: all
-  double ompl_time_s = 1.0;
+  std::vector<double> budgets_s = {0.1, 0.25, 0.5, 1, 2, 5};  // each run gets the largest
+  double margin_m = PathValidity{}.margin_m;
+  bool starting_paths = true;
   std::string json;
   std::string out;
 };
@@ -42,7 +45,6 @@ struct PlanningBenchOptions {
 const char* const kScenarios[] = {"reach into tray", "lift", "enter shelf", "place near stock", "retreat"};
 constexpr int kScenarioCount = 5;
 constexpr double kLiftHeight = 0.20;  // ours: "lifting" raises the product 20 cm off the tray
-constexpr double kRecheckStep = 0.005;  // ours: rad per joint between re-checked states
 
 // One motion problem of a trial: endpoints and whether the product is held.
 struct Problem {
@@ -56,16 +58,29 @@ struct Run {
   std::string planner;
   int trial = 0, scenario = 0;
   bool solved = false;  // the planner returned a path
-  bool valid = false;   // and it re-checks collision-free within limits
-  double time_s = 0, length_rad = 0, jerk_mean = 0, jerk_max = 0, clearance_m = 0;
+  bool valid = false;   // and the judge finds it valid
+  double time_s = 0;    // the whole call: starting paths, planning, smoothing
+  double solved_s = 0;  // when the planner had its path, before smoothing
+  double length_rad = 0, jerk_mean = 0, jerk_max = 0, clearance_m = 0;
+  std::string starting_path;  // the starting path the answer came from ("": an OMPL planner's own)
+  int iterations = 0;         // STOMP's
+  bool optimised = false;     // STOMP changed its starting path
   std::string error;
 };
 
 nlohmann::json RunJson(const Run& r) {
   return {{"planner", r.planner}, {"trial", r.trial}, {"scenario", kScenarios[r.scenario]}, {"solved", r.solved},
-          {"valid", r.valid}, {"time_s", r.time_s}, {"path_length_rad", r.length_rad}, {"jerk_mean", r.jerk_mean},
-          {"jerk_max", r.jerk_max}, {"min_clearance_m", r.clearance_m}, {"error", r.error}};
+          {"valid", r.valid}, {"time_s", r.time_s}, {"solved_s", r.solved_s}, {"path_length_rad", r.length_rad},
+          {"jerk_mean", r.jerk_mean}, {"jerk_max", r.jerk_max}, {"min_clearance_m", r.clearance_m},
+          {"starting_path", r.starting_path}, {"iterations", r.iterations}, {"optimised", r.optimised},
+          {"error", r.error}};
 }
+
+// Success within a budget: a valid path in hand by then. Every planner runs once with the largest
+// budget and stops at its first solution, so a run with a shorter budget is the same run cut
+// short: it would have returned that path, smoothed only for the time left (the smoothing keeps
+// it valid and stops at the deadline).
+bool SolvedWithin(const Run& r, double budget_s) { return r.valid && r.solved_s <= budget_s; }
 
 // A run as the batch store keeps it: grouped by problem and planner; success is a path that
 // re-checks valid, as the table counts it.
@@ -165,7 +180,8 @@ std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, st
   return std::nullopt;
 }
 
-// Solves one problem with one planner and judges the answer on a dense re-check.
+// Solves one problem with one planner and judges the answer with the validity every planner
+// planned with (the same margin, limits and step), whatever the planner claims.
 Run Solve(const std::string& name, const Problem& problem, CollisionWorld& world, const TaskKeyframes& task,
           const JointPlannerOptions& options, const MotionLimits& limits) {
   Run run;
@@ -173,19 +189,26 @@ Run Solve(const std::string& name, const Problem& problem, CollisionWorld& world
   run.scenario = problem.scenario;
   if (problem.carrying) world.Attach(task.carried, task.carried_frame);
   auto planner = MakeJointPlanner(name, world, options);
+  if (!planner.ok()) throw RestockError(planner.error());
   const auto t0 = Clock::now();
-  auto path = planner.value()(problem.start, problem.goal);
+  auto plan = planner.value()(problem.start, problem.goal);
   run.time_s = std::chrono::duration<double>(Clock::now() - t0).count();
-  if (!path.ok()) {
-    run.error = path.error().message;
+  if (!plan.ok()) {
+    run.error = plan.error().message;
   } else {
     run.solved = true;
-    const auto& q = path.value();
-    bool within = true;
-    for (const auto& x : q) within = within && world.chain().WithinLimits(x, 1e-9);
-    run.clearance_m = MinClearanceAlong(q, [&](const VecX& x) { return world.Clearance(x, 0.25).clearance_m; }, kRecheckStep);
-    run.valid = within && run.clearance_m > 0;
-    if (!run.valid) run.error = within ? "the path collides on the dense re-check" : "the path leaves the joint limits";
+    run.solved_s = plan.value().solved_s;
+    run.starting_path = plan.value().starting_path;
+    run.iterations = plan.value().iterations;
+    run.optimised = plan.value().optimised;
+    const auto& q = plan.value().waypoints;
+    auto judge = MakeStateTest(world, options.validity, problem.start, problem.goal);
+    if (!judge.ok()) throw RestockError(judge.error());
+    const bool ends = (q.front() - problem.start).norm() < 1e-9 && (q.back() - problem.goal).norm() < 1e-9;
+    run.valid = ends && PathPasses(q, options.validity.step_rad, judge.value());
+    run.clearance_m = MinClearanceAlong(q, [&](const VecX& x) { return world.Clearance(x, 0.25).clearance_m; },
+                                      options.validity.step_rad);
+    if (!run.valid) run.error = ends ? "the judge finds the path invalid" : "the path does not join the start and goal";
     run.length_rad = JointPathLength(q);
     auto fit = FitQuintic(q, limits);
     if (fit.ok()) {
@@ -213,7 +236,7 @@ void WriteOmplLog(const std::string& path, const std::vector<std::string>& plann
   const size_t per_planner = planners.empty() ? 0 : runs.size() / planners.size();
   f << "<<<|\nrestock bench planning: " << per_planner / kScenarioCount << " trials x " << kScenarioCount
     << " scenarios, scenario file " << opt.scenario << "\n|>>>\n<<<|\n|>>>\n";
-  f << opt.seed << " is the random seed\n" << opt.ompl_time_s << " seconds per run\n4096 MB per run\n";
+  f << opt.seed << " is the random seed\n" << opt.budgets_s.back() << " seconds per run\n4096 MB per run\n";
   f << per_planner << " runs per planner\n" << total_s << " seconds spent to collect the data\n";
   f << "1 enum type\nstatus|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|"
        "Approximate solution|Exact solution|Crash|Abort|Infeasible\n";
@@ -235,8 +258,77 @@ void WriteOmplLog(const std::string& path, const std::vector<std::string>& plann
   }
 }
 
+// "0.1", "0.25", "1", "5": the JSON key of a budget.
+std::string BudgetKey(double budget_s) {
+  std::ostringstream k;
+  k << budget_s;
+  return k.str();
+}
+
+// Success against budget, one row per planner (the curves of OMPL's Planner Arena, as a table).
+void PrintBudgetTable(const std::vector<std::string>& planners, const std::vector<double>& budgets,
+                      const nlohmann::json& out) {
+  std::cout << "\nsuccess within a wall-time budget:\n| planner |";
+  for (double b : budgets) std::cout << " " << BudgetKey(b) << " s |";
+  std::cout << "\n|---|";
+  for (size_t i = 0; i < budgets.size(); ++i) std::cout << "---|";
+  std::cout << "\n";
+  for (const auto& name : planners) {
+    std::cout << "| " << name << " |";
+    for (double b : budgets)
+      std::cout << " " << std::setprecision(1)
+                << 100 * out["planners"][name]["success_at_s"][BudgetKey(b)].get<double>() << "% |";
+    std::cout << "\n";
+  }
+}
+
+// Where the answers came from: each starting path's share of the valid answers, and STOMP's work.
+void PrintStartingPaths(const std::vector<std::string>& planners, const std::vector<Run>& runs) {
+  std::cout << "\nstarting paths of the valid answers (\"own\": the OMPL planner's own path):\n"
+               "| planner | answers | from | optimised | iterations median |\n|---|---|---|---|---|\n";
+  for (const auto& name : planners) {
+    std::map<std::string, int> from;
+    std::vector<double> iterations;
+    int answers = 0, optimised = 0;
+    for (const auto& r : runs) {
+      if (r.planner != name || !r.valid) continue;
+      ++answers;
+      ++from[r.starting_path.empty() ? "own" : r.starting_path];
+      optimised += r.optimised;
+      iterations.push_back(r.iterations);
+    }
+    std::string list;
+    for (const auto& [path, count] : from) list += (list.empty() ? "" : ", ") + path + " " + std::to_string(count);
+    std::cout << "| " << name << " | " << answers << " | " << list << " | " << optimised << " | "
+              << std::setprecision(0) << Summarize(iterations).median << " |\n";
+  }
+}
+
+// The success-against-budget curves, one per planner, budgets on a log scale.
+Image BudgetChart(const std::vector<std::string>& planners, const std::vector<double>& budgets,
+                  const nlohmann::json& out, int trials) {
+  std::vector<Series> curves;
+  for (size_t i = 0; i < planners.size(); ++i) {
+    Series s;
+    s.name = planners[i];
+    s.colour = LabelColour(static_cast<int>(i) + 1);
+    for (double b : budgets) {
+      s.x.push_back(std::log10(b));
+      s.y.push_back(100 * out["planners"][planners[i]]["success_at_s"][BudgetKey(b)].get<double>());
+    }
+    curves.push_back(std::move(s));
+  }
+  return LineChart(curves, "planning success against wall-time budget (" + std::to_string(trials) + " trials x 5 problems)",
+                   "budget [log10 s]", "success [%]");
+}
+
 void RunPlanningBench(PlanningBenchOptions opt) {
   if (opt.trials < 1) ThrowInvalid("--trials must be at least 1");
+  if (opt.budgets_s.empty()) ThrowInvalid("--budgets: give at least one budget");
+  for (double b : opt.budgets_s)
+    if (!(b > 0) || !std::isfinite(b)) ThrowInvalid("--budgets: " + std::to_string(b) + " s is not a positive time");
+  std::sort(opt.budgets_s.begin(), opt.budgets_s.end());
+  if (!(opt.margin_m >= 0) || !std::isfinite(opt.margin_m)) ThrowInvalid("--margin must be >= 0 m");
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/default.yaml";
   if (opt.planners.empty()) opt.planners = JointPlannerNames();
   for (const auto& p : opt.planners)
@@ -248,14 +340,18 @@ void RunPlanningBench(PlanningBenchOptions opt) {
     std::filesystem::create_directories(opt.out);
     log.open(opt.out + "/runs.jsonl");  // every run as it finishes: a kill loses nothing done
   }
-  std::cout << "# restock bench planning: " << opt.trials << " trials x " << kScenarioCount << " scenarios, seeds from "
-            << opt.seed << " of " << opt.scenario << ", OMPL time limit "
-            << opt.ompl_time_s << " s\n# " << MachineLine() << "; planners run one at a time on one thread\n";
   std::ostringstream command;
-  command << "restock bench planning --trials " << opt.trials << " --seed " << opt.seed << " --ompl-time "
-          << opt.ompl_time_s << " --planners ";
+  command << "restock bench planning --trials " << opt.trials << " --seed " << opt.seed << " --budgets ";
+  for (size_t i = 0; i < opt.budgets_s.size(); ++i) command << (i ? "," : "") << opt.budgets_s[i];
+  command << " --margin " << opt.margin_m << (opt.starting_paths ? "" : " --no-starting-paths") << " --planners ";
   for (size_t i = 0; i < opt.planners.size(); ++i) command << (i ? "," : "") << opt.planners[i];
-  if (!opt.scenario.empty()) command << " --scenario " << opt.scenario;
+  command << " --scenario " << opt.scenario;
+  std::cout << "# " << command.str() << "\n# " << opt.trials << " trials x " << kScenarioCount
+            << " scenarios; every planner, STOMP included, runs once per problem with the largest budget ("
+            << opt.budgets_s.back() << " s of wall time for starting paths, planning and smoothing), stops at its "
+               "first solution and is judged valid with the same " << opt.margin_m * 1000
+            << " mm margin and 5 mrad steps it planned with\n# " << MachineLine()
+            << "; planners run one at a time on one thread\n";
   BenchStore store(opt.out, "bench-planning", command.str());
   GlContext gl;
   std::vector<Run> runs;
@@ -297,7 +393,10 @@ void RunPlanningBench(PlanningBenchOptions opt) {
       for (const auto& name : opt.planners) {
         JointPlannerOptions po;
         po.stomp.seed = seed;
-        po.ompl.time_limit_s = opt.ompl_time_s;
+        po.time_limit_s = opt.budgets_s.back();
+        po.stop_at_first_solution = true;
+        po.starting_paths = opt.starting_paths;
+        po.validity.margin_m = opt.margin_m;
         Run r = Solve(name, problem, world, drawn->task, po, limits.value());
         r.trial = t;
         if (log.is_open()) log << RunJson(r).dump() << std::endl;
@@ -305,7 +404,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
         runs.push_back(r);
       }
     }
-    store.Record(opt.scenario, seed, {{"ompl_time_s", std::to_string(opt.ompl_time_s)}}, trial_rows);
+    store.Record(opt.scenario, seed, {{"budget_s", std::to_string(opt.budgets_s.back())}}, trial_rows);
     std::cerr << "trial " << t + 1 << "/" << opt.trials << " (seed " << seed << ", target " << drawn->target
               << ") done\n";
     ++t;
@@ -322,17 +421,22 @@ void RunPlanningBench(PlanningBenchOptions opt) {
   out["seeds_skipped"] = skipped;
   out["last_seed"] = seed - 1;
   out["seed"] = opt.seed;
-  out["ompl_time_limit_s"] = opt.ompl_time_s;
-  std::cout << "\n| planner | success | time median [s] | time p95 [s] | path length median [rad] | jerk mean "
-               "[rad/s^3] | jerk max [rad/s^3] | min clearance median [mm] |\n|---|---|---|---|---|---|---|---|\n";
+  out["budget_s"] = opt.budgets_s.back();
+  out["margin_m"] = opt.margin_m;
+  out["starting_paths"] = opt.starting_paths;
+  out["command"] = command.str();
+  std::cout << "\n| planner | success | time to path median [s] | time to path p95 [s] | whole call median [s] | "
+               "path length median [rad] | jerk mean [rad/s^3] | jerk max [rad/s^3] | min clearance median [mm] |\n"
+               "|---|---|---|---|---|---|---|---|---|\n";
   std::vector<double> rates;
   for (const auto& name : opt.planners) {
-    std::vector<double> times, lengths, jerk_mean, jerk_max, clearance;
+    std::vector<double> times, path_times, lengths, jerk_mean, jerk_max, clearance;
     int valid = 0, n = 0;
     for (const auto& r : runs) {
       if (r.planner != name) continue;
       ++n;
       times.push_back(r.time_s);
+      path_times.push_back(r.valid ? r.solved_s : r.time_s);  // a failure took its whole call
       if (!r.valid) continue;
       ++valid;
       lengths.push_back(r.length_rad);
@@ -342,10 +446,10 @@ void RunPlanningBench(PlanningBenchOptions opt) {
     }
     const double rate = n ? double(valid) / n : 0;
     rates.push_back(100 * rate);
-    const Summary t = Summarize(times), l = Summarize(lengths), jm = Summarize(jerk_mean), jx = Summarize(jerk_max),
-                  c = Summarize(clearance);
+    const Summary t = Summarize(times), tp = Summarize(path_times), l = Summarize(lengths), jm = Summarize(jerk_mean),
+                  jx = Summarize(jerk_max), c = Summarize(clearance);
     std::cout << std::fixed << "| " << name << " | " << std::setprecision(1) << 100 * rate << "% | "
-              << std::setprecision(3) << t.median << " | " << t.p95 << " | " << l.median << " | "
+              << std::setprecision(3) << tp.median << " | " << tp.p95 << " | " << t.median << " | " << l.median << " | "
               << std::setprecision(1) << jm.mean << " | " << jx.max << " | " << c.median * 1000 << " |\n";
     nlohmann::json per_scenario;
     for (int k = 0; k < kScenarioCount; ++k) {
@@ -355,10 +459,18 @@ void RunPlanningBench(PlanningBenchOptions opt) {
       per_scenario[kScenarios[k]] = m ? double(ok) / m : 0.0;
     }
     out["planners"][name] = {{"success_rate", rate}, {"runs", n}, {"time_s_median", t.median},
-                             {"time_s_p95", t.p95}, {"path_length_median", l.median},
+                             {"time_s_p95", t.p95}, {"path_s_median", tp.median}, {"path_s_p95", tp.p95},
+                             {"path_length_median", l.median},
                              {"jerk_mean", jm.mean}, {"jerk_max", jx.max},
                              {"min_clearance_m_median", c.median}, {"success_by_scenario", per_scenario}};
+    for (double budget : opt.budgets_s) {
+      int ok = 0;
+      for (const auto& r : runs) ok += r.planner == name && SolvedWithin(r, budget);
+      out["planners"][name]["success_at_s"][BudgetKey(budget)] = n ? double(ok) / n : 0.0;
+    }
   }
+  PrintBudgetTable(opt.planners, opt.budgets_s, out);
+  PrintStartingPaths(opt.planners, runs);
   std::cout << "\nsuccess by scenario:\n| planner |";
   for (const char* s : kScenarios) std::cout << " " << s << " |";
   std::cout << "\n|---|---|---|---|---|---|\n";
@@ -372,6 +484,9 @@ void RunPlanningBench(PlanningBenchOptions opt) {
   std::cout << "\n" << runs.size() << " runs in " << std::setprecision(0) << total_s << " s; " << t << " trials, seeds "
             << opt.seed << ".." << seed - 1 << " (" << skipped << " skipped: no feasible task)\n";
   if (!opt.out.empty()) {
+    if (Status c = WritePng(BudgetChart(opt.planners, opt.budgets_s, out, t), opt.out + "/success_vs_budget.png");
+        !c.ok())
+      throw RestockError(c.error());
     const Status st = WritePng(BarChart(opt.planners, rates, "planning success over five scenarios (" +
                                                                  std::to_string(t) + " trials)",
                                         "success [%]", 100),
@@ -393,8 +508,13 @@ void AddBenchPlanningVerb(CLI::App* bench) {
   verb->add_option("--scenario", opt->scenario, "Scene template (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--planners", opt->planners, "Planners to run (default: STOMP and the eleven OMPL planners)")
       ->delimiter(',');
-  verb->add_option("--ompl-time", opt->ompl_time_s, "OMPL planners' time limit per problem [s] (default 1)")
-      ->check(CLI::PositiveNumber);
+  verb->add_option("--budgets", opt->budgets_s,
+                   "Wall-time budgets [s] success is reported at (default 0.1,0.25,0.5,1,2,5); every planner runs "
+                   "with the largest")
+      ->delimiter(',');
+  verb->add_option("--margin", opt->margin_m, "Clearance every planner's states keep and the judge asks [m] (default 0.005)");
+  verb->add_flag("--no-starting-paths{false}", opt->starting_paths,
+                 "No planner gets the starting paths (STOMP starts from the joint line only)");
   verb->add_option("--json", opt->json, "Write the results as one JSON object to this file");
   verb->add_option("--out", opt->out, "Folder for runs.jsonl, success_rates.png and ompl_benchmark.log");
   verb->callback([opt] { RunPlanningBench(*opt); });

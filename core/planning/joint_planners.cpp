@@ -1,8 +1,11 @@
 #include "core/planning/joint_planners.h"
 
 #include <algorithm>
-#include <functional>
+#include <chrono>
 #include <cmath>
+#include <functional>
+#include <optional>
+#include <sstream>
 
 #include "core/kinematics/inverse_kinematics.h"
 
@@ -87,60 +90,207 @@ Status CheckPlannerName(const std::string& name) {
   return MakeError(ErrorCode::kNotFound, "planner '" + name + "' is not one of " + list);
 }
 
-Expected<JointPlanner> MakeJointPlanner(const std::string& name, const CollisionWorld& world,
-                                        const JointPlannerOptions& options) {
-  const CollisionWorld* w = &world;
-  if (name == "STOMP") {
-    const StompConfig config = options.stomp;
-    const std::vector<double> rises = options.stomp_via_rises_m;
-    return JointPlanner([w, config, rises](const VecX& start, const VecX& goal) -> Expected<std::vector<VecX>> {
-      StompProblem p;
-      p.start = start;
-      p.goal = goal;
-      ChainLimits(w->chain(), p.lower, p.upper);
-      // Pairs farther apart than twice the margin cost nothing: skip their distance queries.
-      const double cap = 2 * config.clearance_margin_m;
-      p.clearance = [w, cap](const VecX& q) { return w->Clearance(q, cap).clearance_m; };
-      // Initial trajectories in turn, each with an equal share of the iterations: the straight
-      // joint line, the TCP's straight line, then lifted paths (STOMP refines well but does not
-      // escape a start deep inside obstacles).
-      std::vector<std::function<Expected<std::vector<VecX>>()>> starts = {
-          [] { return Expected<std::vector<VecX>>(std::vector<VecX>{}); },
-          [&] { return StraightTcpPath(*w, start, goal, 3); }};
-      for (double rise : rises) starts.push_back([&, rise] { return RaisedPath(*w, start, goal, rise); });
-      StompConfig share = config;
-      share.max_iterations = std::max(1, config.max_iterations / static_cast<int>(starts.size()));
-      Expected<StompResult> r = MakeError(ErrorCode::kNotFound, "STOMP: no initial trajectory");
-      for (size_t k = 0; k < starts.size(); ++k) {
-        auto via = starts[k]();
-        if (!via.ok()) continue;
-        p.via = via.value();
-        share.seed = config.seed + k;
-        r = PlanStomp(p, share);
-        if (r.ok() || r.error().code != ErrorCode::kNotFound) break;
-      }
-      if (!r.ok()) return r.error();
-      return std::move(r).value().waypoints;
-    });
+namespace {
+
+// A starting path by name, made when asked (its IK costs time only if it is tried).
+struct StartingPath {
+  std::string name;
+  std::function<Expected<std::vector<VecX>>()> via;
+};
+
+std::vector<StartingPath> StartingPaths(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start,
+                                        const VecX& goal) {
+  std::vector<StartingPath> paths = {{"joint line", [] { return Expected<std::vector<VecX>>(std::vector<VecX>{}); }}};
+  if (!o.starting_paths) return paths;
+  const CollisionWorld* world = &w;
+  paths.push_back({"TCP line", [world, start, goal] { return StraightTcpPath(*world, start, goal, 3); }});
+  for (double rise : o.via_rises_m) {
+    std::ostringstream name;
+    name << "raised " << rise << " m";
+    paths.push_back({name.str(), [world, start, goal, rise] { return RaisedPath(*world, start, goal, rise); }});
   }
-  if (Status s = CheckPlannerName(name); !s.ok()) return s.error();
-  const OmplOptions ompl = options.ompl;
-  const double margin = options.ompl_margin_m;
-  return JointPlanner([w, name, ompl, margin](const VecX& start, const VecX& goal) -> Expected<std::vector<VecX>> {
+  return paths;
+}
+
+Status CheckOptions(const JointPlannerOptions& o) {
+  if (!(o.time_limit_s > 0) || !std::isfinite(o.time_limit_s))
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "planner: time_limit_s must be positive and finite, not " + std::to_string(o.time_limit_s));
+  for (double rise : o.via_rises_m)
+    if (!std::isfinite(rise)) return MakeError(ErrorCode::kInvalidArgument, "planner: a via_rises_m value is not finite");
+  return Status::Ok();
+}
+
+double SecondsSince(Deadline::Clock::time_point t0) {
+  return std::chrono::duration<double>(Deadline::Clock::now() - t0).count();
+}
+
+// One planning call's shared parts: its deadline, the validity test, the problem's limits.
+struct Call {
+  Deadline::Clock::time_point t0;
+  Deadline deadline;
+  StateTest valid;
+  VecX start, goal, lower, upper;
+};
+
+Expected<Call> StartCall(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start, const VecX& goal) {
+  Call c;
+  c.t0 = Deadline::Clock::now();
+  c.deadline = Deadline::In(o.time_limit_s);
+  auto valid = MakeStateTest(w, o.validity, start, goal);
+  if (!valid.ok()) return valid.error();
+  c.valid = valid.value();
+  c.start = start;
+  c.goal = goal;
+  ChainLimits(w.chain(), c.lower, c.upper);
+  return c;
+}
+
+// A starting path whose via points could be made.
+struct MadeStartingPath {
+  std::string name;
+  std::vector<VecX> via;
+};
+
+// Every planner's first step: each starting path in turn, made (IK) only when the one before is
+// not valid as it is; the first valid one, checked as the judge checks, is the plan. `made`
+// collects the starting paths made, for STOMP to optimise from.
+std::optional<JointPlan> ValidStartingPath(const CollisionWorld& w, const JointPlannerOptions& o, const Call& c,
+                                           std::vector<MadeStartingPath>* made) {
+  for (const StartingPath& s : StartingPaths(w, o, c.start, c.goal)) {
+    if (c.deadline.Passed()) break;
+    auto via = s.via();
+    if (!via.ok()) continue;
+    std::vector<VecX> polyline = {c.start};
+    polyline.insert(polyline.end(), via.value().begin(), via.value().end());
+    polyline.push_back(c.goal);
+    if (PathPasses(polyline, o.validity.step_rad, c.valid, c.deadline)) {
+      JointPlan plan;
+      plan.waypoints = std::move(polyline);
+      plan.starting_path = s.name;
+      plan.solved_s = SecondsSince(c.t0);
+      return plan;
+    }
+    made->push_back({s.name, std::move(via).value()});
+  }
+  return std::nullopt;
+}
+
+// Every planner's last step: OMPL's shortcutting on the validity test, for the time left.
+Status Smooth(const JointPlannerOptions& o, const Call& c, JointPlan& plan) {
+  if (!o.smooth) return Status::Ok();
+  OmplProblem p;
+  p.start = c.start;
+  p.goal = c.goal;
+  p.lower = c.lower;
+  p.upper = c.upper;
+  p.valid = c.valid;
+  p.step_rad = o.validity.step_rad;
+  auto smooth = SimplifyOmpl(p, plan.waypoints, c.deadline.RemainingS());
+  if (!smooth.ok()) return smooth.error();
+  plan.waypoints = std::move(smooth).value();
+  return Status::Ok();
+}
+
+// STOMP: the starting paths as they are; then optimised from each in turn, an equal share of the
+// iterations each, in rounds with fresh seeds until the deadline (ours; at most kStompRounds).
+Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start,
+                                               const VecX& goal) {
+  auto call = StartCall(w, o, start, goal);
+  if (!call.ok()) return call.error();
+  const Call& c = call.value();
+  std::vector<MadeStartingPath> made;
+  std::optional<JointPlan> plan = ValidStartingPath(w, o, c, &made);
+  if (!plan) {
+    StompProblem p;
+    p.start = start;
+    p.goal = goal;
+    p.lower = c.lower;
+    p.upper = c.upper;
+    // Pairs farther apart than twice the margin cost nothing: skip their distance queries.
+    const double cap = 2 * o.stomp.clearance_margin_m;
+    p.clearance = [&w, cap](const VecX& q) { return w.Clearance(q, cap).clearance_m; };
+    p.valid = c.valid;
+    p.deadline = c.deadline;
+    const int starts = static_cast<int>(std::max<size_t>(1, o.starting_paths ? o.via_rises_m.size() + 2 : 1));
+    StompConfig share = o.stomp;
+    share.max_iterations = std::max(1, o.stomp.max_iterations / starts);
+    if (o.stop_at_first_solution) share.iterations_after_valid = 0;  // its anytime part, as for OMPL's
+    constexpr int kStompRounds = 10;  // ours: a bound for generous budgets
+    int iterations = 0;
+    std::string last_error = "STOMP: no starting path could be made";
+    for (int round = 0; round < kStompRounds && !plan && !c.deadline.Passed(); ++round)
+      for (size_t k = 0; k < made.size() && !plan && !c.deadline.Passed(); ++k) {
+        p.via = made[k].via;
+        share.seed = o.stomp.seed + k + round * made.size();
+        auto r = PlanStomp(p, share);
+        if (!r.ok()) {
+          if (r.error().code != ErrorCode::kNotFound) return r.error();
+          iterations += share.max_iterations;
+          last_error = r.error().message;
+          continue;
+        }
+        plan.emplace();
+        plan->starting_path = made[k].name;
+        plan->iterations = iterations + r.value().iterations;
+        plan->optimised = r.value().optimised;
+        plan->solved_s = SecondsSince(c.t0);
+        plan->waypoints = std::move(r).value().waypoints;
+      }
+    if (!plan)
+      return MakeError(ErrorCode::kNotFound, "STOMP: no valid trajectory within the " + std::to_string(o.time_limit_s) +
+                                                 " s budget (last: " + last_error + ")");
+  }
+  if (Status s = Smooth(o, c, *plan); !s.ok()) return s.error();
+  return std::move(*plan);
+}
+
+// An OMPL planner: the same starting paths, validity test, deadline and smoothing.
+Expected<JointPlan> PlanOmplFromStartingPaths(const std::string& name, const CollisionWorld& w,
+                                              const JointPlannerOptions& o, const VecX& start, const VecX& goal) {
+  auto call = StartCall(w, o, start, goal);
+  if (!call.ok()) return call.error();
+  const Call& c = call.value();
+  std::vector<MadeStartingPath> made;
+  std::optional<JointPlan> plan = ValidStartingPath(w, o, c, &made);
+  if (!plan) {
     OmplProblem p;
     p.start = start;
     p.goal = goal;
-    ChainLimits(w->chain(), p.lower, p.upper);
-    // A state is valid with `margin` to spare, so that what passes between OMPL's motion checks
-    // does not graze; within 0.05 rad of the start or goal (which may lie closer) only a
-    // collision makes it invalid.
-    p.valid = [w, margin, start, goal](const VecX& q) {
-      const bool near_end = (q - start).cwiseAbs().maxCoeff() < 0.05 || (q - goal).cwiseAbs().maxCoeff() < 0.05;
-      if (margin <= 0 || near_end) return !w->Check(q).colliding;
-      const CollisionReport r = w->Clearance(q, margin);
-      return !r.colliding && r.clearance_m >= margin;
-    };
-    return PlanOmpl(name, p, ompl);
+    p.lower = c.lower;
+    p.upper = c.upper;
+    p.valid = c.valid;
+    p.step_rad = o.validity.step_rad;
+    OmplOptions po;
+    po.time_limit_s = c.deadline.RemainingS();
+    po.stop_at_first_solution = o.stop_at_first_solution;
+    po.simplify = false;  // smoothed below, as every planner's path is
+    if (!(po.time_limit_s > 0))
+      return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": the " + std::to_string(o.time_limit_s) +
+                                                 " s budget went on the starting paths");
+    auto r = PlanOmpl(name, p, po);
+    if (!r.ok()) return r.error();
+    plan.emplace();
+    plan->waypoints = std::move(r.value().path);
+    plan->solved_s = SecondsSince(c.t0);
+  }
+  if (Status s = Smooth(o, c, *plan); !s.ok()) return s.error();
+  return std::move(*plan);
+}
+
+}  // namespace
+
+Expected<JointPlanner> MakeJointPlanner(const std::string& name, const CollisionWorld& world,
+                                        const JointPlannerOptions& options) {
+  if (Status s = CheckPlannerName(name); !s.ok()) return s.error();
+  if (Status s = CheckOptions(options); !s.ok()) return s.error();
+  const CollisionWorld* w = &world;
+  if (name == "STOMP")
+    return JointPlanner([w, options](const VecX& start, const VecX& goal) {
+      return PlanStompFromStartingPaths(*w, options, start, goal);
+    });
+  return JointPlanner([w, name, options](const VecX& start, const VecX& goal) {
+    return PlanOmplFromStartingPaths(name, *w, options, start, goal);
   });
 }
 

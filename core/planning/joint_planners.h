@@ -9,12 +9,23 @@
 #include "core/common/expected.h"
 #include "core/planning/collision_world.h"
 #include "core/planning/ompl_planners.h"
+#include "core/planning/path_validity.h"
 #include "core/planning/stomp.h"
 
 namespace restock {
 
-/// A joint-space planner from start to goal: waypoints from start to goal, or why not.
-using JointPlanner = std::function<Expected<std::vector<VecX>>(const VecX& start, const VecX& goal)>;
+/// A planner's answer and how it came about (the planning benchmark records it).
+struct JointPlan {
+  std::vector<VecX> waypoints;  // start, ..., goal
+  std::string starting_path;    // the starting path it came from ("joint line", "TCP line",
+                                // "raised 0.15 m", ...), or "" for an OMPL planner's own path
+  int iterations = 0;           // STOMP's iterations, over every starting path it tried
+  bool optimised = false;       // STOMP changed its starting path (false: returned it as it was)
+  double solved_s = 0;          // when a valid path was in hand, before smoothing
+};
+
+/// A joint-space planner from start to goal, or why not.
+using JointPlanner = std::function<Expected<JointPlan>(const VecX& start, const VecX& goal)>;
 
 /// Every planner name: "STOMP", then OmplPlannerNames() ("BKPIECE", ..., "TRRT").
 std::vector<std::string> JointPlannerNames();
@@ -22,15 +33,23 @@ std::vector<std::string> JointPlannerNames();
 /// Whether `name` is a planner; the error (kNotFound) lists the known ones.
 Status CheckPlannerName(const std::string& name);
 
+/// What every planner gets alike: one validity definition, one wall-time budget, the same
+/// starting paths and the same smoothing.
 struct JointPlannerOptions {
+  PathValidity validity;
+  double time_limit_s = 5.0;  // wall time per call for everything the planner does (MoveIt's
+                              // default planning time; the planning benchmark sets its own)
+  // Starting paths, tried in this order: the straight joint line, the TCP's straight line
+  // (StraightTcpPath), then paths lifted by each of these heights first (RaisedPath). STOMP
+  // optimises from each in turn, the iterations shared equally; an OMPL planner takes the first
+  // that is valid as it is, and plans otherwise. Off: STOMP starts from the joint line only and
+  // the OMPL planners from nothing.
+  bool starting_paths = true;
+  std::vector<double> via_rises_m = {0.15, 0.30};
+  bool stop_at_first_solution = false;  // the anytime OMPL planners stop at their first solution,
+                                        // STOMP at its first valid trajectory
+  bool smooth = true;  // OMPL's simplification for every planner's path, STOMP's included
   StompConfig stomp;
-  // STOMP starts from the straight joint line; if that fails, from the TCP's straight line
-  // (StraightTcpPath), then from a path lifted by each of these heights first (RaisedPath); the
-  // iterations shared equally (ours).
-  std::vector<double> stomp_via_rises_m = {0.15, 0.30};
-  OmplOptions ompl;
-  double ompl_margin_m = 0.005;  // OMPL's states keep this clearance but near the ends (ours: its
-                                 // motion checks are sparse; STOMP gets its margin from its cost)
 };
 
 /// Via points along the straight line of frame 0 (the TCP) from start to goal: `points` poses
@@ -47,8 +66,9 @@ Expected<std::vector<VecX>> RaisedPath(const CollisionWorld& world, const VecX& 
 
 /// The planner named `name` on `world`, within the chain's joint limits. The world is borrowed
 /// and must outlive the planner; what is attached or mapped when it is called is what it avoids.
-/// STOMP plans on the clearance (capped at twice its margin), the OMPL planners on states with
-/// `ompl_margin_m` of clearance. Errors: an unknown name (kNotFound, listing the known ones).
+/// Every planner's path passes options.validity; STOMP's cost is the clearance (capped at twice
+/// its margin). Errors: an unknown name (kNotFound, listing the known ones), an invalid validity
+/// definition or budget (kInvalidArgument).
 Expected<JointPlanner> MakeJointPlanner(const std::string& name, const CollisionWorld& world,
                                         const JointPlannerOptions& options = {});
 

@@ -3,6 +3,7 @@
 
 #include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
+#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
@@ -19,6 +20,8 @@
 #include <ompl/util/RandomNumbers.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <mutex>
 
 namespace restock {
@@ -78,6 +81,127 @@ VecX ToVec(const ob::State* s, int n) {
   return q;
 }
 
+void FromVec(const VecX& q, ob::State* s) {
+  auto* r = s->as<ob::RealVectorStateSpace::StateType>();
+  for (Eigen::Index i = 0; i < q.size(); ++i) r->values[i] = q[i];
+}
+
+// Motions checked as the benchmark's judge checks them: states at most `step` apart on every
+// joint (OMPL's default steps by a fraction of the space's extent, about 14x coarser on the
+// SIA5F), and none once the deadline has passed, so a planner stops within one state check.
+class MaxStepMotionValidator : public ob::MotionValidator {
+ public:
+  MaxStepMotionValidator(const ob::SpaceInformationPtr& si, double step, Deadline deadline)
+      : ob::MotionValidator(si), step_(step), deadline_(deadline) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    std::pair<ob::State*, double> last(nullptr, 0.0);
+    return checkMotion(s1, s2, last);
+  }
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
+    const int steps = Steps(s1, s2);
+    ob::State* q = si_->allocState();
+    bool ok = true;
+    int j = 1;
+    for (; j <= steps && ok; ++j) {
+      si_->getStateSpace()->interpolate(s1, s2, double(j) / steps, q);
+      ok = !deadline_.Passed() && si_->isValid(q);
+    }
+    si_->freeState(q);
+    if (ok) {
+      ++valid_;
+      return true;
+    }
+    last.second = double(j - 2) / steps;  // the last state that passed
+    if (last.first) si_->getStateSpace()->interpolate(s1, s2, last.second, last.first);
+    ++invalid_;
+    return false;
+  }
+
+ private:
+  int Steps(const ob::State* s1, const ob::State* s2) const {
+    const auto* a = s1->as<ob::RealVectorStateSpace::StateType>();
+    const auto* b = s2->as<ob::RealVectorStateSpace::StateType>();
+    double widest = 0;
+    for (unsigned i = 0; i < si_->getStateDimension(); ++i) widest = std::max(widest, std::fabs(b->values[i] - a->values[i]));
+    return std::max(1, static_cast<int>(std::ceil(widest / step_)));
+  }
+
+  double step_;
+  Deadline deadline_;
+};
+
+Status CheckProblem(const OmplProblem& p) {
+  const int n = static_cast<int>(p.start.size());
+  if (n == 0 || p.goal.size() != n || p.lower.size() != n || p.upper.size() != n || !p.start.allFinite() ||
+      !p.goal.allFinite())
+    return MakeError(ErrorCode::kInvalidArgument, "OMPL: start, goal and limits must have the same finite size");
+  if (!p.valid) return MakeError(ErrorCode::kInvalidArgument, "OMPL: no validity test");
+  if (!(p.step_rad > 0) || !std::isfinite(p.step_rad))
+    return MakeError(ErrorCode::kInvalidArgument, "OMPL: step_rad must be positive, not " + std::to_string(p.step_rad));
+  if (!p.valid(p.start)) return MakeError(ErrorCode::kInvalidArgument, "OMPL: the start is in collision");
+  if (!p.valid(p.goal)) return MakeError(ErrorCode::kInvalidArgument, "OMPL: the goal is in collision");
+  return Status::Ok();
+}
+
+// The problem's space, validity test and motion validator; the start and goal set.
+std::unique_ptr<og::SimpleSetup> MakeSetup(const OmplProblem& p, const Deadline& deadline) {
+  const int n = static_cast<int>(p.start.size());
+  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
+  ob::RealVectorBounds bounds(n);
+  for (int i = 0; i < n; ++i) {
+    bounds.setLow(i, p.lower[i]);
+    bounds.setHigh(i, p.upper[i]);
+  }
+  space->setBounds(bounds);
+  auto ss = std::make_unique<og::SimpleSetup>(space);
+  const std::function<bool(const VecX&)> valid = p.valid;
+  ss->setStateValidityChecker([valid, n](const ob::State* s) { return valid(ToVec(s, n)); });
+  const ob::SpaceInformationPtr& si = ss->getSpaceInformation();
+  si->setMotionValidator(std::make_shared<MaxStepMotionValidator>(si, p.step_rad, deadline));
+  ob::ScopedState<> start(space), goal(space);
+  for (int i = 0; i < n; ++i) {
+    start[i] = p.start[i];
+    goal[i] = p.goal[i];
+  }
+  ss->setStartAndGoalStates(start, goal);
+  return ss;
+}
+
+og::PathGeometric Polyline(const ob::SpaceInformationPtr& si, const std::vector<VecX>& points) {
+  og::PathGeometric path(si);
+  ob::State* s = si->allocState();
+  for (const VecX& q : points) {
+    FromVec(q, s);
+    path.append(s);
+  }
+  si->freeState(s);
+  return path;
+}
+
+std::vector<VecX> Waypoints(og::PathGeometric& path, int n) {
+  std::vector<VecX> q;
+  for (const ob::State* s : path.getStates()) q.push_back(ToVec(s, n));
+  return q;
+}
+
+// OMPL's shortcutting in rounds, while it still shortens the path and time is left: vertex
+// reduction, then shortcuts between points on segments, then close vertices merged. No B-spline
+// pass: it adds vertices, each new segment a dense motion check, and the quintic timing smooths
+// between waypoints anyway.
+void Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric& path, const Deadline& deadline) {
+  og::PathSimplifier simplifier(si);
+  constexpr int kRounds = 5;  // ours, as OMPL's own simplify() repeats its shortcuts
+  for (int round = 0; round < kRounds && !deadline.Passed(); ++round) {
+    const bool reduced = simplifier.reduceVertices(path);
+    if (deadline.Passed()) break;
+    const bool shortcut = simplifier.shortcutPath(path);
+    if (!reduced && !shortcut) break;
+  }
+  if (!deadline.Passed()) simplifier.collapseCloseVertices(path);
+}
+
 }  // namespace
 
 const std::vector<std::string>& OmplPlannerNames() {
@@ -94,46 +218,53 @@ void SeedOmpl(uint64_t seed) {
   });
 }
 
-Expected<std::vector<VecX>> PlanOmpl(const std::string& name, const OmplProblem& p, const OmplOptions& o) {
-  const int n = static_cast<int>(p.start.size());
-  if (n == 0 || p.goal.size() != n || p.lower.size() != n || p.upper.size() != n || !p.start.allFinite() ||
-      !p.goal.allFinite())
-    return MakeError(ErrorCode::kInvalidArgument, "OMPL: start, goal and limits must have the same finite size");
-  if (!p.valid) return MakeError(ErrorCode::kInvalidArgument, "OMPL: no validity test");
-  if (!p.valid(p.start)) return MakeError(ErrorCode::kInvalidArgument, "OMPL: the start is in collision");
-  if (!p.valid(p.goal)) return MakeError(ErrorCode::kInvalidArgument, "OMPL: the goal is in collision");
+Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& p, const OmplOptions& o) {
+  const auto t0 = Deadline::Clock::now();
+  if (!(o.time_limit_s > 0) || !std::isfinite(o.time_limit_s))
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "OMPL: time_limit_s must be positive and finite, not " + std::to_string(o.time_limit_s));
+  const Deadline deadline = Deadline::In(o.time_limit_s);
+  if (Status s = CheckProblem(p); !s.ok()) return s.error();
   ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-  auto space = std::make_shared<ob::RealVectorStateSpace>(n);
-  ob::RealVectorBounds bounds(n);
-  for (int i = 0; i < n; ++i) {
-    bounds.setLow(i, p.lower[i]);
-    bounds.setHigh(i, p.upper[i]);
-  }
-  space->setBounds(bounds);
-  og::SimpleSetup ss(space);
-  ss.setStateValidityChecker([&](const ob::State* s) { return p.valid(ToVec(s, n)); });
-  ss.getSpaceInformation()->setStateValidityCheckingResolution(p.check_resolution);
-  const ob::PlannerPtr planner = MakePlanner(name, ss.getSpaceInformation());
+  const int n = static_cast<int>(p.start.size());
+  auto ss = MakeSetup(p, deadline);
+  const ob::SpaceInformationPtr& si = ss->getSpaceInformation();
+  const ob::PlannerPtr planner = MakePlanner(name, si);
   if (!planner) {
     std::string known;
     for (const auto& k : OmplPlannerNames()) known += (known.empty() ? "" : ", ") + k;
     return MakeError(ErrorCode::kInvalidArgument, "OMPL: no planner '" + name + "' (known: " + known + ")");
   }
-  ss.setPlanner(planner);
-  ob::ScopedState<> start(space), goal(space);
-  for (int i = 0; i < n; ++i) {
-    start[i] = p.start[i];
-    goal[i] = p.goal[i];
-  }
-  ss.setStartAndGoalStates(start, goal);
-  const ob::PlannerStatus status = ss.solve(o.time_limit_s);
+  ss->setPlanner(planner);
+  ss->setup();
+  OmplResult result;
+  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(deadline.RemainingS());
+  if (o.stop_at_first_solution)
+    ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(ss->getProblemDefinition()));
+  const ob::PlannerStatus status = ss->solve(ptc);
   if (status != ob::PlannerStatus::EXACT_SOLUTION)
     return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": no solution in " + std::to_string(o.time_limit_s) +
                                                " s (" + status.asString() + ")");
-  if (o.simplify) ss.simplifySolution();
-  std::vector<VecX> path;
-  for (const ob::State* s : ss.getSolutionPath().getStates()) path.push_back(ToVec(s, n));
-  return path;
+  og::PathGeometric& path = ss->getSolutionPath();
+  result.solved_s = std::chrono::duration<double>(Deadline::Clock::now() - t0).count();
+  if (o.simplify) Simplify(si, path, deadline);
+  result.path = Waypoints(path, n);
+  return result;
+}
+
+Expected<std::vector<VecX>> SimplifyOmpl(const OmplProblem& p, const std::vector<VecX>& path, double time_s) {
+  if (Status s = CheckProblem(p); !s.ok()) return s.error();
+  if (path.size() < 2 || (path.front() - p.start).norm() > 1e-9 || (path.back() - p.goal).norm() > 1e-9)
+    return MakeError(ErrorCode::kInvalidArgument, "OMPL: the path to simplify does not join the start and the goal");
+  if (!(time_s >= 0)) return MakeError(ErrorCode::kInvalidArgument, "OMPL: a negative simplification time");
+  if (time_s == 0) return path;
+  const Deadline deadline = Deadline::In(time_s);
+  auto ss = MakeSetup(p, deadline);
+  const ob::SpaceInformationPtr& si = ss->getSpaceInformation();
+  si->setup();
+  og::PathGeometric geometric = Polyline(si, path);
+  Simplify(si, geometric, deadline);
+  return Waypoints(geometric, static_cast<int>(p.start.size()));
 }
 
 }  // namespace restock

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/common/deadline.h"
 #include "core/common/expected.h"
 #include "core/kinematics/serial_chain.h"
 
@@ -19,20 +20,36 @@ const std::vector<std::string>& OmplPlannerNames();
 struct OmplProblem {
   VecX start, goal, lower, upper;
   std::function<bool(const VecX&)> valid;
-  double check_resolution = 0.005;  // motion checks every this fraction of the space's extent (ours)
+  double step_rad = 0.005;  // motions are checked at steps of at most this per joint (the judge's
+                            // resolution, PathValidity::step_rad; not OMPL's fraction of the extent)
 };
 
 struct OmplOptions {
-  double time_limit_s = 1.0;  // anytime planners (PRM, PRM*, RRT*) use all of it
-  bool simplify = true;       // OMPL's shortcutting and smoothing of the solution
+  double time_limit_s = 1.0;            // wall time for planning and simplifying
+  bool stop_at_first_solution = false;  // anytime planners (PRM, PRM*, RRT*) otherwise use all of it
+  bool simplify = true;                 // OMPL's shortcutting and smoothing, within the time left
+};
+
+/// A solution and how it came about.
+struct OmplResult {
+  std::vector<VecX> path;
+  double solved_s = 0;  // when the path was found, before simplifying
 };
 
 /// Seeds OMPL's random generators; OMPL takes it once per process, before its first planner.
 void SeedOmpl(uint64_t seed);
 
-/// Plans with planner `name`. Errors: unknown name (listing the known), sizes or NaN, an invalid
-/// start or goal (kInvalidArgument), no exact solution in time (kNotFound).
-Expected<std::vector<VecX>> PlanOmpl(const std::string& name, const OmplProblem& problem,
-                                     const OmplOptions& options = {});
+/// Plans with planner `name` within options.time_limit_s; every motion is checked at
+/// problem.step_rad and no state after the time is up, so the call overruns its budget by at
+/// most one state check. Errors: unknown name (listing the
+/// known), sizes, NaN or a non-positive time or step, an invalid start or goal
+/// (kInvalidArgument), no exact solution in time (kNotFound).
+Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& problem, const OmplOptions& options = {});
+
+/// OMPL's path simplification (shortcuts, then B-spline smoothing) of a valid `path` on the
+/// problem's validity test and step, for at most `time_s`: the same pass the OMPL planners' paths
+/// get, for paths from elsewhere (STOMP). Returns the path unchanged if no time is left.
+/// Errors: as PlanOmpl's for the problem, or a path that does not join start and goal.
+Expected<std::vector<VecX>> SimplifyOmpl(const OmplProblem& problem, const std::vector<VecX>& path, double time_s);
 
 }  // namespace restock

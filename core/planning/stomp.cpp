@@ -84,13 +84,32 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
       cost += c.joint_limit_weight * (std::max(0.0, p.lower[j] - q[j]) + std::max(0.0, q[j] - p.upper[j]));
     return cost;
   };
-  // Per-step costs of a trajectory (rows of theta).
-  auto step_costs = [&](const Mat& theta) {
-    VecX s(n);
+  // Points between waypoints where the dense check failed: costed too from then on, each on the
+  // two steps it lies between, so the update sees what the waypoints alone do not (as MoveIt's
+  // STOMP costs states between waypoints).
+  std::vector<PathFailure> between;
+  // Point j of the trajectory: the start, the rows of theta, the goal.
+  auto point = [&](const Mat& theta, size_t j) -> VecX {
+    if (j == 0) return p.start;
+    if (j == static_cast<size_t>(n) + 1) return p.goal;
+    return theta.row(static_cast<Eigen::Index>(j) - 1).transpose();
+  };
+  // Per-step costs of a trajectory (rows of theta); stops (the rest zero) once the deadline passes.
+  bool out_of_time = false;
+  auto step_costs = [&](const Mat& theta, bool timed = true) {
+    VecX s = VecX::Zero(n);
     for (int i = 0; i < n; ++i) {
+      if (timed && (out_of_time = out_of_time || p.deadline.Passed())) return s;
       const VecX prev = i == 0 ? p.start : VecX(theta.row(i - 1).transpose());
       const VecX next = i + 1 == n ? p.goal : VecX(theta.row(i + 1).transpose());
       s[i] = state_cost(theta.row(i).transpose(), (next - prev) / 2);
+    }
+    for (const PathFailure& b : between) {
+      if (timed && (out_of_time = out_of_time || p.deadline.Passed())) return s;
+      const VecX a = point(theta, b.segment), z = point(theta, b.segment + 1);
+      const double cost = state_cost(a + b.fraction * (z - a), z - a);
+      if (b.segment >= 1) s[static_cast<Eigen::Index>(b.segment) - 1] += cost;
+      if (b.segment < static_cast<size_t>(n)) s[static_cast<Eigen::Index>(b.segment)] += cost;
     }
     return s;
   };
@@ -115,21 +134,37 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
   StompResult result;
   int valid_for = -1;
   double lowest = -std::numeric_limits<double>::infinity();
-  // A trajectory checked densely: kept when valid and clearer than the last valid one; true once
-  // STOMP has improved on the first valid one long enough.
-  auto accept = [&](const Mat& t) {
-    const std::vector<VecX> path = to_path(t);
-    const double d = MinClearanceAlong(path, p.clearance, c.check_step_rad);
+  const StateTest valid = p.valid ? p.valid : StateTest([&](const VecX& q) { return p.clearance(q) > 0; });
+  // A trajectory is kept when every state along it passes the validity test and its waypoints are
+  // clearer than the last kept one's; true once STOMP has improved on the first valid one long enough.
+  auto accept = [&](const Mat& t, bool initial) {
+    double d = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n && !(out_of_time = out_of_time || p.deadline.Passed()); ++i)
+      d = std::min(d, p.clearance(t.row(i).transpose()));
+    if (out_of_time) return false;
     lowest = std::max(lowest, d);
+    // A waypoint in collision fails the trajectory without the dense pass.
     if (d <= 0) return false;
+    const std::vector<VecX> path = to_path(t);
+    PathFailure where;
+    if (!PathPasses(path, c.check_step_rad, valid, p.deadline, &where)) {
+      out_of_time = out_of_time || p.deadline.Passed();
+      const bool known = std::any_of(between.begin(), between.end(), [&](const PathFailure& b) {
+        return b.segment == where.segment && std::fabs(b.fraction - where.fraction) < 0.1;
+      });
+      if (!out_of_time && where.fraction > 0 && !known && between.size() < static_cast<size_t>(n)) between.push_back(where);
+      return false;
+    }
     if (valid_for < 0 || d >= result.min_clearance_m) {
       result.waypoints = path;
       result.min_clearance_m = d;
+      result.optimised = !initial;
     }
     return ++valid_for >= c.iterations_after_valid;
   };
-  accept(theta);  // the initial trajectory may be valid already: never lose it to the noise
-  for (int it = 0; it < c.max_iterations; ++it) {
+  // The initial trajectory may be valid already: never lose it to the noise.
+  bool done = accept(theta, true);
+  for (int it = 0; it < c.max_iterations && !done && !out_of_time; ++it) {
     std::vector<Rollout> rollouts;
     // Reused rollouts keep their trajectory (theta_old + noise = theta + noise'), costs recomputed.
     for (auto& r : kept) {
@@ -155,6 +190,7 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
       r.total = r.costs.sum();
       rollouts.push_back(std::move(r));
     }
+    if (out_of_time) break;  // a rollout costed in part must not steer the update
     // Per step: probabilities from the exponentiated, normalized costs, then the weighted noise.
     const int K = static_cast<int>(rollouts.size());
     Mat delta = Mat::Zero(n, dof);
@@ -178,16 +214,17 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
     kept = std::move(rollouts);
 
     result.iterations = it + 1;
-    if (accept(theta)) break;
+    done = accept(theta, false);
   }
   if (result.waypoints.empty())
-    return MakeError(ErrorCode::kNotFound, "STOMP: no collision-free trajectory in " + std::to_string(c.max_iterations) +
-                                               " iterations (best lowest clearance " + std::to_string(lowest) + " m)");
+    return MakeError(ErrorCode::kNotFound, "STOMP: no valid trajectory in " + std::to_string(result.iterations) +
+                                               " iterations" + (out_of_time ? ", out of time" : "") +
+                                               " (best lowest waypoint clearance " + std::to_string(lowest) + " m)");
   Mat best(n, dof);
   for (int i = 0; i < n; ++i) best.row(i) = result.waypoints[i + 1].transpose();
   double smooth = 0;
   for (Eigen::Index j = 0; j < dof; ++j) smooth += best.col(j).dot(R * best.col(j));
-  result.cost = step_costs(best).sum() + c.smoothness_weight * smooth;
+  result.cost = step_costs(best, false).sum() + c.smoothness_weight * smooth;
   return result;
 }
 

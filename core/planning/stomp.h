@@ -12,6 +12,7 @@
 #include "core/common/expected.h"
 #include "core/kinematics/serial_chain.h"
 #include "core/planning/joint_path.h"
+#include "core/planning/path_validity.h"
 
 namespace restock {
 
@@ -38,18 +39,22 @@ struct StompProblem {
   VecX start, goal, lower, upper;
   std::function<double(const VecX&)> clearance;
   std::vector<VecX> via;  // the initial trajectory passes through these (empty: a straight line)
+  StateTest valid;        // a trajectory is accepted when every state along it passes (empty:
+                          // clearance above 0); the planners' shared PathValidity
+  Deadline deadline;      // no rollout is costed and no state checked after it
 };
 
 struct StompResult {
   std::vector<VecX> waypoints;  // start, the interior steps, goal
   int iterations = 0;
-  double min_clearance_m = 0;   // over the dense check
+  double min_clearance_m = 0;   // over the waypoints (capped as problem.clearance caps it)
   double cost = 0;
+  bool optimised = false;       // false: the initial trajectory, valid as it was, is returned
 };
 
 /// Plans a collision-free, smooth trajectory. Errors: sizes or NaN (kInvalidArgument), an end
-/// in collision (kInvalidArgument, naming which), no valid trajectory within max_iterations
-/// (kNotFound, with the lowest clearance reached).
+/// in collision (kInvalidArgument, naming which), no valid trajectory within max_iterations or
+/// before the deadline (kNotFound, with the lowest clearance reached).
 Expected<StompResult> PlanStomp(const StompProblem& problem, const StompConfig& config = {});
 
 }  // namespace restock

@@ -212,15 +212,16 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
 
 Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const JointPlanner& planner,
                             const GraspPlannerConfig& grasp_config) {
-  // The planner's answer, re-checked densely: sparse motion checks can miss a graze.
+  // The planner's answer, re-checked for collisions at the task's own step (a planner given a
+  // coarser validity step than the task's could miss a graze).
   auto plan_free = [&](const std::string& phase, const VecX& a, const VecX& b) -> Expected<std::vector<VecX>> {
-    auto path = planner(a, b);
-    if (!path.ok()) return PhaseError(phase, path.error());
-    const CollisionReport hit = FirstCollision(world, path.value(), r.check_step_rad);
+    auto plan = planner(a, b);
+    if (!plan.ok()) return PhaseError(phase, plan.error());
+    const CollisionReport hit = FirstCollision(world, plan.value().waypoints, r.check_step_rad);
     if (hit.colliding)
       return MakeError(ErrorCode::kNotFound, phase + ": the planned path collides on the dense re-check (" +
                                                  Describe(hit) + ")");
-    return path;
+    return std::move(plan).value().waypoints;
   };
   // The two free motions for one set of keyframes.
   auto free_motions = [&](const TaskKeyframes& k) -> Expected<TaskPlan> {

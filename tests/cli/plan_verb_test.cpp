@@ -69,7 +69,7 @@ TEST(PlanVerbTest, BadTargetOrPlannerIsNamed) {
 // One trial of two planners: the JSON's planners map, the OMPL log OMPL's tools read, the chart.
 TEST(PlanVerbTest, BenchPlanningWritesTheTablesOmplReads) {
   const fs::path dir = FreshTempDir("restock_bench_planning_test");
-  ASSERT_EQ(RunRestock("bench planning --trials 1 --planners STOMP,RRTConnect --ompl-time 0.5 --json " +
+  ASSERT_EQ(RunRestock("bench planning --trials 1 --planners STOMP,RRTConnect --budgets 0.25,0.5 --json " +
                            (dir / "planning.json").string() + " --out " + dir.string(),
                        dir.string() + ".log"),
             0)
@@ -84,8 +84,14 @@ TEST(PlanVerbTest, BenchPlanningWritesTheTablesOmplReads) {
     EXPECT_GE(p["success_rate"].get<double>(), 0.0);
     EXPECT_LE(p["success_rate"].get<double>(), 1.0);
     EXPECT_LE(p["time_s_median"].get<double>(), p["time_s_p95"].get<double>());
+    // Success can only grow with the budget, and never beyond the success rate.
+    const double at_quarter = p["success_at_s"]["0.25"].get<double>(), at_half = p["success_at_s"]["0.5"].get<double>();
+    EXPECT_LE(at_quarter, at_half) << name;
+    EXPECT_LE(at_half, p["success_rate"].get<double>()) << name;
   }
+  EXPECT_DOUBLE_EQ(j["budget_s"].get<double>(), 0.5);
   EXPECT_TRUE(fs::exists(dir / "success_rates.png"));
+  EXPECT_TRUE(fs::exists(dir / "success_vs_budget.png"));
   // Five runs a planner, one line each, as OMPL's benchmark log lays them out.
   std::ifstream log(dir / "ompl_benchmark.log");
   std::string first;

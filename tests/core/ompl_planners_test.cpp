@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
 #include "core/planning/stomp.h"
+#include "tests/core/planning_budget.h"
 #include "tests/core/planning_worlds.h"
 
 namespace restock {
@@ -17,17 +20,42 @@ TEST_P(OmplPlannerTest, SolvesTheForearmProblemCollisionFree) {
   const CollisionWorld world = testing::ForearmOverBallWorld();
   OmplProblem p;
   testing::SetForearmEnds(p, world);
-  // A 5 mm margin keeps the dense re-check from finding a graze between OMPL's motion checks.
-  p.valid = [&](const VecX& q) { return world.Clearance(q).clearance_m > 0.005; };
+  // No margin: the motion validator checks at the judge's 5 mrad, so nothing grazes in between.
+  p.valid = [&](const VecX& q) { return world.Clearance(q).clearance_m > 0; };
+  p.step_rad = 0.005;
+  OmplOptions o;
+  o.time_limit_s = 0.5;
+  const auto result = PlanOmpl(GetParam(), p, o);
+  ASSERT_TRUE(result.ok()) << result.error().message;
+  const auto& path = result.value().path;
+  ASSERT_GE(path.size(), 2u);
+  EXPECT_LT((path.front() - p.start).norm(), 1e-9);
+  EXPECT_LT((path.back() - p.goal).norm(), 1e-9);
+  EXPECT_GT(MinClearanceAlong(path, [&](const VecX& q) { return world.Clearance(q).clearance_m; }, 0.005), 0.0);
+  for (const auto& q : path) EXPECT_TRUE(world.chain().WithinLimits(q, 1e-12));
+}
+
+// On a problem with no solution every planner runs until its budget is spent, and stops at most
+// one validity check (and the scheduler's wake-up slack) past it: no motion is checked and no
+// state tested once the deadline has passed.
+TEST_P(OmplPlannerTest, StopsWithinOneCheckOfItsBudget) {
+  SeedOmpl(1);
+  const testing::WalledPlane plane;
+  OmplProblem p;
+  p.start = plane.start;
+  p.goal = plane.goal;
+  p.lower = plane.lower;
+  p.upper = plane.upper;
+  p.valid = [](const VecX& q) { return testing::WalledPlane::Clearance(q) > 0; };
   OmplOptions o;
   o.time_limit_s = 0.2;
-  const auto path = PlanOmpl(GetParam(), p, o);
-  ASSERT_TRUE(path.ok()) << path.error().message;
-  ASSERT_GE(path.value().size(), 2u);
-  EXPECT_LT((path.value().front() - p.start).norm(), 1e-9);
-  EXPECT_LT((path.value().back() - p.goal).norm(), 1e-9);
-  EXPECT_GT(MinClearanceAlong(path.value(), [&](const VecX& q) { return world.Clearance(q).clearance_m; }, 0.005), 0.0);
-  for (const auto& q : path.value()) EXPECT_TRUE(world.chain().WithinLimits(q, 1e-12));
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto r = PlanOmpl(GetParam(), p, o);
+  const double spent = testing::SecondsSince(t0);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kNotFound) << r.error().message;
+  EXPECT_LE(spent, o.time_limit_s + testing::kSlowCheckS + testing::kWakeUpSlackS);
+  EXPECT_GE(spent, o.time_limit_s - testing::kSlowCheckS);  // it used its budget, it did not give up
 }
 
 INSTANTIATE_TEST_SUITE_P(Figure17a, OmplPlannerTest, ::testing::ValuesIn(OmplPlannerNames()),

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+
+#include "tests/core/planning_budget.h"
 #include "tests/core/planning_worlds.h"
 
 namespace restock {
@@ -54,6 +57,29 @@ TEST(StompTest, SameSeedSamePathAndErrorsAreNamed) {
   const auto none = PlanStomp(walled, quick);
   ASSERT_FALSE(none.ok());
   EXPECT_EQ(none.error().code, ErrorCode::kNotFound);
+}
+
+// With a deadline and iterations to spare, STOMP stops at most one clearance query (and the
+// scheduler's slack) past the deadline, with an error that says it ran out of time.
+TEST(StompTest, StopsWithinOneCheckOfItsDeadline) {
+  const testing::WalledPlane plane;
+  StompProblem p;
+  p.start = plane.start;
+  p.goal = plane.goal;
+  p.lower = plane.lower;
+  p.upper = plane.upper;
+  p.clearance = &testing::WalledPlane::Clearance;
+  constexpr double kBudgetS = 0.2;
+  StompConfig c;
+  c.max_iterations = 1000;  // far more than the deadline allows
+  const auto t0 = std::chrono::steady_clock::now();
+  p.deadline = Deadline::In(kBudgetS);
+  const auto r = PlanStomp(p, c);
+  const double spent = testing::SecondsSince(t0);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("out of time"), std::string::npos) << r.error().message;
+  EXPECT_LE(spent, kBudgetS + testing::kSlowCheckS + testing::kWakeUpSlackS);
+  EXPECT_GE(spent, kBudgetS - testing::kSlowCheckS);
 }
 
 // A two-link arm (yaw, then forearm pitch) swings past a ball its forearm would hit on the

@@ -1,0 +1,55 @@
+#include "core/planning/path_validity.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace restock {
+
+Expected<StateTest> MakeStateTest(const CollisionWorld& world, const PathValidity& v, const VecX& start,
+                                  const VecX& goal) {
+  if (!(v.margin_m >= 0) || !std::isfinite(v.margin_m))
+    return MakeError(ErrorCode::kInvalidArgument, "path validity: margin_m must be >= 0, not " + std::to_string(v.margin_m));
+  if (!(v.step_rad > 0) || !std::isfinite(v.step_rad))
+    return MakeError(ErrorCode::kInvalidArgument, "path validity: step_rad must be > 0, not " + std::to_string(v.step_rad));
+  if (!(v.end_zone_rad >= 0) || !std::isfinite(v.end_zone_rad))
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "path validity: end_zone_rad must be >= 0, not " + std::to_string(v.end_zone_rad));
+  const int dof = world.chain().dof();
+  if (start.size() != dof || goal.size() != dof || !start.allFinite() || !goal.allFinite())
+    return MakeError(ErrorCode::kInvalidArgument, "path validity: start and goal need " + std::to_string(dof) +
+                                                      " finite joint values");
+  const CollisionWorld* w = &world;
+  return StateTest([w, v, start, goal](const VecX& q) {
+    if (!w->chain().WithinLimits(q, 1e-9)) return false;
+    const bool near_end = (q - start).cwiseAbs().maxCoeff() < v.end_zone_rad ||
+                          (q - goal).cwiseAbs().maxCoeff() < v.end_zone_rad;
+    if (v.margin_m <= 0 || near_end) return !w->Check(q).colliding;
+    // Pairs farther apart than the margin need no distance query.
+    const CollisionReport r = w->Clearance(q, v.margin_m);
+    return !r.colliding && r.clearance_m >= v.margin_m;
+  });
+}
+
+bool PathPasses(const std::vector<VecX>& path, double step_rad, const StateTest& valid, const Deadline& deadline,
+                PathFailure* where) {
+  if (path.empty()) return false;
+  auto fail = [where](size_t segment, double fraction) {
+    if (where) *where = {segment, fraction};
+    return false;
+  };
+  // The waypoints first: a path that fails usually fails at one of them, long before the dense pass.
+  for (size_t k = 0; k < path.size(); ++k)
+    if (deadline.Passed() || !valid(path[k])) return fail(k, 0);
+  for (size_t k = 0; k + 1 < path.size(); ++k) {
+    const VecX& a = path[k];
+    const VecX& b = path[k + 1];
+    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / step_rad)));
+    for (int s = 1; s < steps; ++s) {
+      const double f = double(s) / steps;
+      if (deadline.Passed() || !valid(a + (b - a) * f)) return fail(k, f);
+    }
+  }
+  return true;
+}
+
+}  // namespace restock

@@ -1,0 +1,45 @@
+// The one definition of a valid path that every planner (STOMP and the OMPL planners alike) plans
+// with and the planning benchmark judges with: the same clearance margin, the same joint limits,
+// motions checked at the same resolution.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "core/common/deadline.h"
+#include "core/planning/collision_world.h"
+
+namespace restock {
+
+/// What makes a path valid (docs/planning.md).
+struct PathValidity {
+  double margin_m = 0.005;     // clearance every state keeps, but near the ends (ours: the OMPL
+                               // planners' margin before issue 13; a path that grazes cannot be run)
+  double step_rad = 0.005;     // motions are checked at steps of at most this per joint (ours)
+  double end_zone_rad = 0.05;  // within this of the start or goal on every joint a state only has
+                               // to be collision-free: the ends may lie closer than the margin
+};
+
+/// A test of one configuration.
+using StateTest = std::function<bool(const VecX&)>;
+
+/// The state test of `v` for a motion from `start` to `goal` on `world` (borrowed): within the
+/// chain's limits, collision-free, and at least v.margin_m clear outside the end zones.
+/// Errors: a negative or NaN margin, step or end zone; start or goal of the wrong size.
+Expected<StateTest> MakeStateTest(const CollisionWorld& world, const PathValidity& v, const VecX& start,
+                                  const VecX& goal);
+
+/// Where a path failed: on segment `segment` (from waypoint `segment` to the next), at `fraction`
+/// of its length (0: the waypoint itself).
+struct PathFailure {
+  size_t segment = 0;
+  double fraction = 0;
+};
+
+/// Whether every state along `path` (its waypoints first, then the segments at steps of at most
+/// `step_rad` per joint) passes `valid`. Stops at the first that fails (written to `where` if
+/// given), and returns false if the deadline passes first. An empty path fails.
+bool PathPasses(const std::vector<VecX>& path, double step_rad, const StateTest& valid, const Deadline& deadline = {},
+                PathFailure* where = nullptr);
+
+}  // namespace restock
