@@ -9,6 +9,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <set>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -304,6 +305,45 @@ void PrintStartingPaths(const std::vector<std::string>& planners, const std::vec
   }
 }
 
+// Whether a run's answer is a starting path taken as it was (the same check for every planner).
+bool TookAStartingPath(const Run& r) { return r.valid && !r.starting_path.empty() && !r.optimised; }
+
+// The problems no starting path solves, where each planner plans on its own: success against
+// budget, time and jerk on exactly those problems, for every planner alike.
+void PrintHardProblems(const std::vector<std::string>& planners, const std::vector<double>& budgets,
+                       const std::vector<Run>& runs, nlohmann::json& out) {
+  std::set<std::pair<int, int>> easy;
+  for (const auto& r : runs)
+    if (TookAStartingPath(r)) easy.insert({r.trial, r.scenario});
+  std::cout << "\nproblems no starting path solves (each planner on its own):\n| planner | problems |";
+  for (double b : budgets) std::cout << " " << BudgetKey(b) << " s |";
+  std::cout << " time to path median [s] | jerk mean [rad/s^3] |\n|---|---|";
+  for (size_t i = 0; i < budgets.size(); ++i) std::cout << "---|";
+  std::cout << "---|---|\n";
+  for (const auto& name : planners) {
+    std::vector<double> times, jerk;
+    std::vector<int> ok(budgets.size(), 0);
+    int n = 0;
+    for (const auto& r : runs) {
+      if (r.planner != name || easy.count({r.trial, r.scenario})) continue;
+      ++n;
+      times.push_back(r.valid ? r.solved_s : r.time_s);
+      if (r.valid) jerk.push_back(r.jerk_mean);
+      for (size_t i = 0; i < budgets.size(); ++i) ok[i] += SolvedWithin(r, budgets[i]);
+    }
+    std::cout << "| " << name << " | " << n << " |";
+    for (size_t i = 0; i < budgets.size(); ++i) {
+      const double rate = n ? double(ok[i]) / n : 0.0;
+      out["planners"][name]["hard_success_at_s"][BudgetKey(budgets[i])] = rate;
+      std::cout << " " << std::setprecision(1) << 100 * rate << "% |";
+    }
+    out["planners"][name]["hard_problems"] = n;
+    out["planners"][name]["hard_jerk_mean"] = Summarize(jerk).mean;
+    std::cout << " " << std::setprecision(3) << Summarize(times).median << " | " << std::setprecision(1)
+              << Summarize(jerk).mean << " |\n";
+  }
+}
+
 // The success-against-budget curves, one per planner, budgets on a log scale.
 Image BudgetChart(const std::vector<std::string>& planners, const std::vector<double>& budgets,
                   const nlohmann::json& out, int trials) {
@@ -471,6 +511,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
   }
   PrintBudgetTable(opt.planners, opt.budgets_s, out);
   PrintStartingPaths(opt.planners, runs);
+  PrintHardProblems(opt.planners, opt.budgets_s, runs, out);
   std::cout << "\nsuccess by scenario:\n| planner |";
   for (const char* s : kScenarios) std::cout << " " << s << " |";
   std::cout << "\n|---|---|---|---|---|---|\n";

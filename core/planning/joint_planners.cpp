@@ -193,7 +193,7 @@ Status Smooth(const JointPlannerOptions& o, const Call& c, JointPlan& plan) {
 }
 
 // STOMP: the starting paths as they are; then optimised from each in turn, an equal share of the
-// iterations each, in rounds with fresh seeds until the deadline (ours; at most kStompRounds).
+// iterations each, in rounds with fresh seeds until the deadline (ours).
 Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start,
                                                const VecX& goal) {
   auto call = StartCall(w, o, start, goal);
@@ -216,10 +216,10 @@ Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const Jo
     StompConfig share = o.stomp;
     share.max_iterations = std::max(1, o.stomp.max_iterations / starts);
     if (o.stop_at_first_solution) share.iterations_after_valid = 0;  // its anytime part, as for OMPL's
-    constexpr int kStompRounds = 10;  // ours: a bound for generous budgets
     int iterations = 0;
     std::string last_error = "STOMP: no starting path could be made";
-    for (int round = 0; round < kStompRounds && !plan && !c.deadline.Passed(); ++round)
+    // Like the OMPL planners, STOMP keeps trying until it has a path or its budget is spent.
+    for (size_t round = 0; !plan && !c.deadline.Passed(); ++round)
       for (size_t k = 0; k < made.size() && !plan && !c.deadline.Passed(); ++k) {
         p.via = made[k].via;
         share.seed = o.stomp.seed + k + round * made.size();

@@ -2,6 +2,7 @@
 #include "core/planning/ompl_planners.h"
 
 #include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -22,6 +23,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <mutex>
 
 namespace restock {
@@ -236,11 +238,19 @@ Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& p, con
     return MakeError(ErrorCode::kInvalidArgument, "OMPL: no planner '" + name + "' (known: " + known + ")");
   }
   ss->setPlanner(planner);
+  if (o.stop_at_first_solution) {
+    // The anytime planners (PRM*, RRT*) report a solution only once their objective is met:
+    // any path's length meets an infinite threshold, so they stop at their first.
+    auto length = std::make_shared<ob::PathLengthOptimizationObjective>(si);
+    length->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
+    ss->setOptimizationObjective(length);
+  }
   ss->setup();
   OmplResult result;
   ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(deadline.RemainingS());
-  if (o.stop_at_first_solution)
+  if (o.stop_at_first_solution) {
     ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(ss->getProblemDefinition()));
+  }
   const ob::PlannerStatus status = ss->solve(ptc);
   if (status != ob::PlannerStatus::EXACT_SOLUTION)
     return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": no solution in " + std::to_string(o.time_limit_s) +

@@ -18,10 +18,10 @@ namespace restock {
 
 /// STOMP's parameters, with our defaults (docs/planning.md).
 struct StompConfig {
-  int timesteps = 30;              // interior waypoints of the trajectory
-  int max_iterations = 200;
-  int rollouts = 12;               // noisy trajectories per iteration
-  int reused_rollouts = 6;         // the best of the previous iteration re-weighted (importance sampling)
+  int timesteps = 15;              // interior waypoints of the trajectory
+  int max_iterations = 80;         // MakeJointPlanner: shared by its starting paths, per round
+  int rollouts = 8;                // noisy trajectories per iteration
+  int reused_rollouts = 4;         // the best of the previous iteration re-weighted (importance sampling)
   double noise_stddev = 0.25;      // rad, of the smooth noise at its widest
   double sensitivity = 10.0;       // h of the exponentiated cost
   double clearance_margin_m = 0.03;  // obstacle cost grows as clearance falls below this

@@ -58,6 +58,26 @@ TEST_P(OmplPlannerTest, StopsWithinOneCheckOfItsBudget) {
   EXPECT_GE(spent, o.time_limit_s - testing::kSlowCheckS);  // it used its budget, it did not give up
 }
 
+// Asked to stop at the first solution, the anytime planners (which otherwise spend the whole
+// budget improving it) return long before a 30 s budget is up.
+TEST(OmplTest, AnytimePlannersCanStopAtTheirFirstSolution) {
+  SeedOmpl(1);
+  const CollisionWorld world = testing::ForearmOverBallWorld();
+  OmplProblem p;
+  testing::SetForearmEnds(p, world);
+  p.valid = [&](const VecX& q) { return world.Clearance(q).clearance_m > 0; };
+  OmplOptions o;
+  o.time_limit_s = 30;
+  o.stop_at_first_solution = true;
+  for (const std::string name : {"PRM", "PRMstar", "RRTstar"}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto r = PlanOmpl(name, p, o);
+    ASSERT_TRUE(r.ok()) << name << ": " << r.error().message;
+    EXPECT_LT(testing::SecondsSince(t0), 0.2 * o.time_limit_s) << name << " used its budget";
+    EXPECT_LE(r.value().solved_s, testing::SecondsSince(t0));
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Figure17a, OmplPlannerTest, ::testing::ValuesIn(OmplPlannerNames()),
                          [](const ::testing::TestParamInfo<std::string>& i) { return i.param; });
 
