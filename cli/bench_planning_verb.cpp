@@ -555,7 +555,7 @@ void AddBenchPlanningVerb(CLI::App* bench) {
       ->delimiter(',');
   verb->add_option("--margin", opt->margin_m, "Clearance every planner's states keep and the judge asks [m] (default 0.005)");
   verb->add_flag("--no-starting-paths{false}", opt->starting_paths,
-                 "No planner gets the starting paths (STOMP starts from the joint line only)");
+                 "Only the straight joint line (STOMP's own initial trajectory) as a starting path, for every planner");
   verb->add_option("--json", opt->json, "Write the results as one JSON object to this file");
   verb->add_option("--out", opt->out, "Folder for runs.jsonl, success_rates.png and ompl_benchmark.log");
   verb->callback([opt] { RunPlanningBench(*opt); });

@@ -216,8 +216,10 @@ Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const Jo
     StompConfig share = o.stomp;
     share.max_iterations = std::max(1, o.stomp.max_iterations / starts);
     if (o.stop_at_first_solution) share.iterations_after_valid = 0;  // its anytime part, as for OMPL's
+    if (made.empty() && !c.deadline.Passed())  // the joint line can always be made
+      return MakeError(ErrorCode::kInternal, "STOMP: no starting path could be made");
     int iterations = 0;
-    std::string last_error = "STOMP: no starting path could be made";
+    std::string last_error = "STOMP: out of time before its first iteration";
     // Like the OMPL planners, STOMP keeps trying until it has a path or its budget is spent.
     for (size_t round = 0; !plan && !c.deadline.Passed(); ++round)
       for (size_t k = 0; k < made.size() && !plan && !c.deadline.Passed(); ++k) {

@@ -42,8 +42,8 @@ struct JointPlannerOptions {
   // Starting paths, tried in this order: the straight joint line, the TCP's straight line
   // (StraightTcpPath), then paths lifted by each of these heights first (RaisedPath). STOMP
   // optimises from each in turn, the iterations shared equally; an OMPL planner takes the first
-  // that is valid as it is, and plans otherwise. Off: STOMP starts from the joint line only and
-  // the OMPL planners from nothing.
+  // that is valid as it is, and plans otherwise. Off: only the straight joint line, for every
+  // planner (STOMP's own initial trajectory).
   bool starting_paths = true;
   std::vector<double> via_rises_m = {0.15, 0.30};
   bool stop_at_first_solution = false;  // the anytime OMPL planners stop at their first solution,

@@ -194,9 +194,11 @@ std::vector<VecX> Waypoints(og::PathGeometric& path, int n) {
 // between waypoints anyway.
 void Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric& path, const Deadline& deadline) {
   og::PathSimplifier simplifier(si);
-  constexpr int kRounds = 5;  // ours, as OMPL's own simplify() repeats its shortcuts
+  constexpr int kRounds = 5;            // ours, as OMPL's own simplify() repeats its shortcuts
+  constexpr double kAnyTwoVertices = 1;  // ours: OMPL's default 0.33 joins only nearby vertices, and
+                                         // every vertex left is a stop where a joint turns
   for (int round = 0; round < kRounds && !deadline.Passed(); ++round) {
-    const bool reduced = simplifier.reduceVertices(path);
+    const bool reduced = simplifier.reduceVertices(path, 0, 0, kAnyTwoVertices);
     if (deadline.Passed()) break;
     const bool shortcut = simplifier.shortcutPath(path);
     if (!reduced && !shortcut) break;
