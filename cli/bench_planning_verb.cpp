@@ -432,7 +432,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
       }
       for (const auto& name : opt.planners) {
         JointPlannerOptions po;
-        po.stomp.seed = seed;
+        po.seed = seed;
         po.time_limit_s = opt.budgets_s.back();
         po.stop_at_first_solution = true;
         po.starting_paths = opt.starting_paths;

@@ -134,7 +134,7 @@ void RunPlan(const PlanOptions& opt) {
   if (!place.ok()) throw RestockError(place.error());
 
   JointPlannerOptions po;
-  po.stomp.seed = setup.seed;
+  po.seed = setup.seed;
   auto planner = MakeJointPlanner(opt.planner, setup.collision(), po);
   if (!planner.ok()) throw RestockError(planner.error());
   SeedOmpl(setup.seed);

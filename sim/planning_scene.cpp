@@ -110,7 +110,12 @@ CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<Le
 
 Expected<TimedTask> PlanTimedTask(CollisionWorld& world, const TaskRequest& request, uint64_t seed) {
   JointPlannerOptions po;
-  po.stomp.seed = seed;
+  po.seed = seed;
+  // The grasp and reactive trials' fixture plan, as before issue 13 (collision-free only, STOMP's
+  // own trajectory), so that their recorded tables stay comparable: a 5 mm margin and shortcuts
+  // give the carry other accelerations, and with them other grip forces.
+  po.validity.margin_m = 0;
+  po.smooth = false;
   auto planner = MakeJointPlanner("STOMP", world, po);
   if (!planner.ok()) return planner.error();
   auto plan = PlanTask(world, request, planner.value());

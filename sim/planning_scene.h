@@ -52,7 +52,8 @@ CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<Le
                                     size_t* octomap_points = nullptr);
 
 /// A task planned with seeded STOMP and timed at the controller's 50 Hz within the chain's limits
-/// (kTimeToFullSpeedS): what the trials of the grasp and reactive benchmarks execute.
+/// (kTimeToFullSpeedS): what the trials of the grasp and reactive benchmarks execute. STOMP plans
+/// it collision-free with no margin and no shortcuts, as before issue 13 (their fixture).
 struct TimedTask {
   TaskPlan plan;
   TimedTaskPlan timed;

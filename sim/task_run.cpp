@@ -117,7 +117,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   }
   rec.place_point_B = place.value();
   JointPlannerOptions po;
-  po.stomp.seed = w.scenario().seed;
+  po.seed = w.scenario().seed;
   auto planner = MakeJointPlanner(t.options.planner, collision, po);
   if (!planner.ok()) throw RestockError(planner.error());
   TaskRequest request;

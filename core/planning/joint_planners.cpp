@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/kinematics/inverse_kinematics.h"
+#include "core/planning/path_shortcutting.h"
 
 namespace restock {
 namespace {
@@ -176,20 +177,12 @@ std::optional<JointPlan> ValidStartingPath(const CollisionWorld& w, const JointP
   return std::nullopt;
 }
 
-// Every planner's last step: OMPL's shortcutting on the validity test, for the time left.
-Status Smooth(const JointPlannerOptions& o, const Call& c, JointPlan& plan) {
-  if (!o.smooth) return Status::Ok();
-  OmplProblem p;
-  p.start = c.start;
-  p.goal = c.goal;
-  p.lower = c.lower;
-  p.upper = c.upper;
-  p.valid = c.valid;
-  p.step_rad = o.validity.step_rad;
-  auto smooth = SimplifyOmpl(p, plan.waypoints, c.deadline.RemainingS());
-  if (!smooth.ok()) return smooth.error();
-  plan.waypoints = std::move(smooth).value();
-  return Status::Ok();
+// Every planner's last step: shortcuts on the validity test, seeded, for the time left.
+void Smooth(const JointPlannerOptions& o, const Call& c, JointPlan& plan) {
+  if (!o.smooth) return;
+  ShortcutConfig config;
+  config.seed = o.seed;
+  plan.waypoints = ShortcutPath(std::move(plan.waypoints), o.validity.step_rad, c.valid, config, c.deadline);
 }
 
 // STOMP: the starting paths as they are; then optimised from each in turn, an equal share of the
@@ -224,7 +217,7 @@ Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const Jo
     for (size_t round = 0; !plan && !c.deadline.Passed(); ++round)
       for (size_t k = 0; k < made.size() && !plan && !c.deadline.Passed(); ++k) {
         p.via = made[k].via;
-        share.seed = o.stomp.seed + k + round * made.size();
+        share.seed = o.seed + k + round * made.size();
         auto r = PlanStomp(p, share);
         if (!r.ok()) {
           if (r.error().code != ErrorCode::kNotFound) return r.error();
@@ -243,7 +236,7 @@ Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const Jo
       return MakeError(ErrorCode::kNotFound, "STOMP: no valid trajectory within the " + std::to_string(o.time_limit_s) +
                                                  " s budget (last: " + last_error + ")");
   }
-  if (Status s = Smooth(o, c, *plan); !s.ok()) return s.error();
+  Smooth(o, c, *plan);
   return std::move(*plan);
 }
 
@@ -276,7 +269,7 @@ Expected<JointPlan> PlanOmplFromStartingPaths(const std::string& name, const Col
     plan->waypoints = std::move(r.value().path);
     plan->solved_s = SecondsSince(c.t0);
   }
-  if (Status s = Smooth(o, c, *plan); !s.ok()) return s.error();
+  Smooth(o, c, *plan);
   return std::move(*plan);
 }
 

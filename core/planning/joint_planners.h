@@ -48,8 +48,9 @@ struct JointPlannerOptions {
   std::vector<double> via_rises_m = {0.15, 0.30};
   bool stop_at_first_solution = false;  // the anytime OMPL planners stop at their first solution,
                                         // STOMP at its first valid trajectory
-  bool smooth = true;  // OMPL's simplification for every planner's path, STOMP's included
-  StompConfig stomp;
+  bool smooth = true;  // ShortcutPath on every planner's path, STOMP's included
+  uint64_t seed = 1;   // STOMP's rollouts and the shortcuts
+  StompConfig stomp;   // its seed is taken from `seed`
 };
 
 /// Via points along the straight line of frame 0 (the TCP) from start to goal: `points` poses

@@ -83,11 +83,6 @@ VecX ToVec(const ob::State* s, int n) {
   return q;
 }
 
-void FromVec(const VecX& q, ob::State* s) {
-  auto* r = s->as<ob::RealVectorStateSpace::StateType>();
-  for (Eigen::Index i = 0; i < q.size(); ++i) r->values[i] = q[i];
-}
-
 // Motions checked as the benchmark's judge checks them: states at most `step` apart on every
 // joint (OMPL's default steps by a fraction of the space's extent, about 14x coarser on the
 // SIA5F), and none once the deadline has passed, so a planner stops within one state check.
@@ -171,17 +166,6 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const OmplProblem& p, const Deadline&
   return ss;
 }
 
-og::PathGeometric Polyline(const ob::SpaceInformationPtr& si, const std::vector<VecX>& points) {
-  og::PathGeometric path(si);
-  ob::State* s = si->allocState();
-  for (const VecX& q : points) {
-    FromVec(q, s);
-    path.append(s);
-  }
-  si->freeState(s);
-  return path;
-}
-
 std::vector<VecX> Waypoints(og::PathGeometric& path, int n) {
   std::vector<VecX> q;
   for (const ob::State* s : path.getStates()) q.push_back(ToVec(s, n));
@@ -262,21 +246,6 @@ Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& p, con
   if (o.simplify) Simplify(si, path, deadline);
   result.path = Waypoints(path, n);
   return result;
-}
-
-Expected<std::vector<VecX>> SimplifyOmpl(const OmplProblem& p, const std::vector<VecX>& path, double time_s) {
-  if (Status s = CheckProblem(p); !s.ok()) return s.error();
-  if (path.size() < 2 || (path.front() - p.start).norm() > 1e-9 || (path.back() - p.goal).norm() > 1e-9)
-    return MakeError(ErrorCode::kInvalidArgument, "OMPL: the path to simplify does not join the start and the goal");
-  if (!(time_s >= 0)) return MakeError(ErrorCode::kInvalidArgument, "OMPL: a negative simplification time");
-  if (time_s == 0) return path;
-  const Deadline deadline = Deadline::In(time_s);
-  auto ss = MakeSetup(p, deadline);
-  const ob::SpaceInformationPtr& si = ss->getSpaceInformation();
-  si->setup();
-  og::PathGeometric geometric = Polyline(si, path);
-  Simplify(si, geometric, deadline);
-  return Waypoints(geometric, static_cast<int>(p.start.size()));
 }
 
 }  // namespace restock

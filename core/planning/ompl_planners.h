@@ -46,10 +46,4 @@ void SeedOmpl(uint64_t seed);
 /// (kInvalidArgument), no exact solution in time (kNotFound).
 Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& problem, const OmplOptions& options = {});
 
-/// OMPL's path simplification (shortcuts, then B-spline smoothing) of a valid `path` on the
-/// problem's validity test and step, for at most `time_s`: the same pass the OMPL planners' paths
-/// get, for paths from elsewhere (STOMP). Returns the path unchanged if no time is left.
-/// Errors: as PlanOmpl's for the problem, or a path that does not join start and goal.
-Expected<std::vector<VecX>> SimplifyOmpl(const OmplProblem& problem, const std::vector<VecX>& path, double time_s);
-
 }  // namespace restock
