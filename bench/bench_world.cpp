@@ -1,15 +1,17 @@
 // Prints the world's speed: physics steps per second and real-time factor with the arm moving,
 // and depth frames per second through OSMesa at 640x480 and 1280x720.
-//   bench_world [--sim-seconds S] [--frames N]
+//   bench_world [--sim-seconds S] [--frames N] [--profile]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <thread>
 
 #include "sim/mujoco_backend.h"
+#include "sim/step_profile.h"
 
 using namespace restock;
 using Clock = std::chrono::steady_clock;
@@ -31,9 +33,11 @@ std::unique_ptr<World> DefaultWorld(int width, int height) {
 int main(int argc, char** argv) {
   double sim_seconds = 10.0;
   int frames = 30;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--sim-seconds")) sim_seconds = std::atof(argv[i + 1]);
-    if (!std::strcmp(argv[i], "--frames")) frames = std::atoi(argv[i + 1]);
+  bool profile = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--profile")) profile = true;
+    if (!std::strcmp(argv[i], "--sim-seconds") && i + 1 < argc) sim_seconds = std::atof(argv[++i]);
+    if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
   }
   const char* lp = std::getenv("LP_NUM_THREADS");
   std::printf("# bench_world: default scenario, %u hardware threads, LP_NUM_THREADS=%s\n\n",
@@ -44,6 +48,8 @@ int main(int argc, char** argv) {
   const std::vector<double> q0 = backend.ReadJointState().value().position_rad;
   const double dt = backend.world().model()->opt.timestep;
   const int cycles = static_cast<int>(sim_seconds / backend.Info().command_period_s);
+  std::optional<StepProfiler> profiler;
+  if (profile) profiler.emplace(backend.mutable_world());
   const auto t0 = Clock::now();
   for (int k = 1; k <= cycles; ++k) {
     const double t = k * backend.Info().command_period_s;
@@ -53,6 +59,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_world: the backend refused the stream at t = %.2f s\n", t);
       return 1;
     }
+    if (profiler) profiler->Sample();
   }
   const double wall = Seconds(t0, Clock::now());
   const double steps = sim_seconds / dt;
@@ -60,6 +67,19 @@ int main(int argc, char** argv) {
   std::printf("|---|---|---|---|---|---|\n");
   std::printf("| full world, arm moving | %.0f ms | %.1f s | %.2f s | %.0f | %.1f |\n\n", dt * 1000,
               sim_seconds, wall, steps / wall, sim_seconds / wall);
+  if (profiler) {
+    // MuJoCo's own stage timers; what the step does not cover is ours (set points, pad friction).
+    const StepProfile p = profiler->Read();
+    const double per_step_us = 1e6 * wall / steps;
+    std::printf("profile (--profile: MuJoCo's timers on, which cost a little): %d steps, %.1f contacts, %.1f "
+                "constraint rows, %.1f solver iterations per step (sampled each 20 ms)\n\n| stage | us per step | "
+                "share of the wall time |\n|---|---|---|\n",
+                p.steps, p.contacts, p.constraint_rows, p.solver_iterations);
+    for (const StepStage& s : p.stages)
+      std::printf("| %s | %.1f | %.0f%% |\n", s.name.c_str(), s.us_per_step, 100 * s.us_per_step / per_step_us);
+    std::printf("| outside mj_step (ours) | %.1f | %.0f%% |\n\n", per_step_us - p.stages[0].us_per_step,
+                100 * (1 - p.stages[0].us_per_step / per_step_us));
+  }
 
   // Depth: the renderer alone, and the whole capture (render + camera noise model).
   GlContext gl;

@@ -185,92 +185,95 @@ void Smooth(const JointPlannerOptions& o, const Call& c, JointPlan& plan) {
   plan.waypoints = ShortcutPath(std::move(plan.waypoints), o.validity.step_rad, c.valid, config, c.deadline);
 }
 
-// STOMP: the starting paths as they are; then optimised from each in turn, an equal share of the
-// iterations each, in rounds with fresh seeds until the deadline (ours).
-Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start,
-                                               const VecX& goal) {
+// A planner's own part: given the call and the starting paths made (none valid as it was).
+using OwnPlanner = std::function<Expected<JointPlan>(const Call&, const std::vector<MadeStartingPath>&)>;
+
+// The terms every planner shares around its own part: one deadline and validity test, the
+// starting paths first, the shortcuts last.
+Expected<JointPlan> PlanOnSharedTerms(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start,
+                                      const VecX& goal, const OwnPlanner& own) {
   auto call = StartCall(w, o, start, goal);
   if (!call.ok()) return call.error();
   const Call& c = call.value();
   std::vector<MadeStartingPath> made;
   std::optional<JointPlan> plan = ValidStartingPath(w, o, c, &made);
   if (!plan) {
-    StompProblem p;
-    p.start = start;
-    p.goal = goal;
-    p.lower = c.lower;
-    p.upper = c.upper;
-    // Pairs farther apart than twice the margin cost nothing: skip their distance queries.
-    const double cap = 2 * o.stomp.clearance_margin_m;
-    p.clearance = [&w, cap](const VecX& q) { return w.Clearance(q, cap).clearance_m; };
-    p.valid = c.valid;
-    p.deadline = c.deadline;
-    const int starts = static_cast<int>(std::max<size_t>(1, o.starting_paths ? o.via_rises_m.size() + 2 : 1));
-    StompConfig share = o.stomp;
-    share.max_iterations = std::max(1, o.stomp.max_iterations / starts);
-    if (o.stop_at_first_solution) share.iterations_after_valid = 0;  // its anytime part, as for OMPL's
-    if (made.empty() && !c.deadline.Passed())  // the joint line can always be made
-      return MakeError(ErrorCode::kInternal, "STOMP: no starting path could be made");
-    int iterations = 0;
-    std::string last_error = "STOMP: out of time before its first iteration";
-    // Like the OMPL planners, STOMP keeps trying until it has a path or its budget is spent.
-    for (size_t round = 0; !plan && !c.deadline.Passed(); ++round)
-      for (size_t k = 0; k < made.size() && !plan && !c.deadline.Passed(); ++k) {
-        p.via = made[k].via;
-        share.seed = o.seed + k + round * made.size();
-        auto r = PlanStomp(p, share);
-        if (!r.ok()) {
-          if (r.error().code != ErrorCode::kNotFound) return r.error();
-          iterations += share.max_iterations;
-          last_error = r.error().message;
-          continue;
-        }
-        plan.emplace();
-        plan->starting_path = made[k].name;
-        plan->iterations = iterations + r.value().iterations;
-        plan->optimised = r.value().optimised;
-        plan->solved_s = SecondsSince(c.t0);
-        plan->waypoints = std::move(r).value().waypoints;
-      }
-    if (!plan)
-      return MakeError(ErrorCode::kNotFound, "STOMP: no valid trajectory within the " + std::to_string(o.time_limit_s) +
-                                                 " s budget (last: " + last_error + ")");
+    auto planned = own(c, made);
+    if (!planned.ok()) return planned.error();
+    plan = std::move(planned).value();
   }
   Smooth(o, c, *plan);
   return std::move(*plan);
 }
 
-// An OMPL planner: the same starting paths, validity test, deadline and smoothing.
-Expected<JointPlan> PlanOmplFromStartingPaths(const std::string& name, const CollisionWorld& w,
-                                              const JointPlannerOptions& o, const VecX& start, const VecX& goal) {
-  auto call = StartCall(w, o, start, goal);
-  if (!call.ok()) return call.error();
-  const Call& c = call.value();
-  std::vector<MadeStartingPath> made;
-  std::optional<JointPlan> plan = ValidStartingPath(w, o, c, &made);
-  if (!plan) {
-    OmplProblem p;
-    p.start = start;
-    p.goal = goal;
-    p.lower = c.lower;
-    p.upper = c.upper;
-    p.valid = c.valid;
-    p.step_rad = o.validity.step_rad;
-    OmplOptions po;
-    po.time_limit_s = c.deadline.RemainingS();
-    po.stop_at_first_solution = o.stop_at_first_solution;
-    po.simplify = false;  // smoothed below, as every planner's path is
-    if (!(po.time_limit_s > 0))
-      return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": the " + std::to_string(o.time_limit_s) +
-                                                 " s budget went on the starting paths");
-    auto r = PlanOmpl(name, p, po);
-    if (!r.ok()) return r.error();
-    plan.emplace();
-    plan->waypoints = std::move(r.value().path);
-    plan->solved_s = SecondsSince(c.t0);
-  }
-  Smooth(o, c, *plan);
-  return std::move(*plan);
+// STOMP's own part: optimised from each starting path in turn, an equal share of the iterations
+// each, in rounds with fresh seeds until it has a path or the deadline passes (ours).
+Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const JointPlannerOptions& o, const Call& c,
+                                               const std::vector<MadeStartingPath>& made) {
+  StompProblem p;
+  p.start = c.start;
+  p.goal = c.goal;
+  p.lower = c.lower;
+  p.upper = c.upper;
+  // Pairs farther apart than twice the margin cost nothing: skip their distance queries.
+  const double cap = 2 * o.stomp.clearance_margin_m;
+  p.clearance = [&w, cap](const VecX& q) { return w.Clearance(q, cap).clearance_m; };
+  p.valid = c.valid;
+  p.deadline = c.deadline;
+  const int starts = static_cast<int>(std::max<size_t>(1, o.starting_paths ? o.via_rises_m.size() + 2 : 1));
+  StompConfig share = o.stomp;
+  share.max_iterations = std::max(1, o.stomp.max_iterations / starts);
+  if (o.stop_at_first_solution) share.iterations_after_valid = 0;  // its anytime part, as for OMPL's
+  if (made.empty() && !c.deadline.Passed())  // the joint line can always be made
+    return MakeError(ErrorCode::kInternal, "STOMP: no starting path could be made");
+  int iterations = 0;
+  std::string last_error = "STOMP: out of time before its first iteration";
+  // Like the OMPL planners, STOMP keeps trying until it has a path or its budget is spent.
+  for (size_t round = 0; !c.deadline.Passed(); ++round)
+    for (size_t k = 0; k < made.size() && !c.deadline.Passed(); ++k) {
+      p.via = made[k].via;
+      share.seed = o.seed + k + round * made.size();
+      auto r = PlanStomp(p, share);
+      if (!r.ok()) {
+        if (r.error().code != ErrorCode::kNotFound) return r.error();
+        iterations += share.max_iterations;
+        last_error = r.error().message;
+        continue;
+      }
+      JointPlan plan;
+      plan.starting_path = made[k].name;
+      plan.iterations = iterations + r.value().iterations;
+      plan.optimised = r.value().optimised;
+      plan.solved_s = SecondsSince(c.t0);
+      plan.waypoints = std::move(r).value().waypoints;
+      return plan;
+    }
+  return MakeError(ErrorCode::kNotFound, "STOMP: no valid trajectory within the " + std::to_string(o.time_limit_s) +
+                                             " s budget (last: " + last_error + ")");
+}
+
+// An OMPL planner's own part: the planner from nothing, in the time left.
+Expected<JointPlan> PlanOmplOnItsOwn(const std::string& name, const JointPlannerOptions& o, const Call& c) {
+  OmplProblem p;
+  p.start = c.start;
+  p.goal = c.goal;
+  p.lower = c.lower;
+  p.upper = c.upper;
+  p.valid = c.valid;
+  p.step_rad = o.validity.step_rad;
+  OmplOptions po;
+  po.time_limit_s = c.deadline.RemainingS();
+  po.stop_at_first_solution = o.stop_at_first_solution;
+  po.simplify = false;  // shortcut after, as every planner's path is
+  if (!(po.time_limit_s > 0))
+    return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": the " + std::to_string(o.time_limit_s) +
+                                               " s budget went on the starting paths");
+  auto r = PlanOmpl(name, p, po);
+  if (!r.ok()) return r.error();
+  JointPlan plan;
+  plan.waypoints = std::move(r.value().path);
+  plan.solved_s = SecondsSince(c.t0);
+  return plan;
 }
 
 }  // namespace
@@ -282,10 +285,14 @@ Expected<JointPlanner> MakeJointPlanner(const std::string& name, const Collision
   const CollisionWorld* w = &world;
   if (name == "STOMP")
     return JointPlanner([w, options](const VecX& start, const VecX& goal) {
-      return PlanStompFromStartingPaths(*w, options, start, goal);
+      return PlanOnSharedTerms(*w, options, start, goal, [&](const Call& c, const std::vector<MadeStartingPath>& made) {
+        return PlanStompFromStartingPaths(*w, options, c, made);
+      });
     });
   return JointPlanner([w, name, options](const VecX& start, const VecX& goal) {
-    return PlanOmplFromStartingPaths(name, *w, options, start, goal);
+    return PlanOnSharedTerms(*w, options, start, goal, [&](const Call& c, const std::vector<MadeStartingPath>&) {
+      return PlanOmplOnItsOwn(name, options, c);
+    });
   });
 }
 

@@ -42,10 +42,7 @@ TEST_P(OmplPlannerTest, StopsWithinOneCheckOfItsBudget) {
   SeedOmpl(1);
   const testing::WalledPlane plane;
   OmplProblem p;
-  p.start = plane.start;
-  p.goal = plane.goal;
-  p.lower = plane.lower;
-  p.upper = plane.upper;
+  plane.SetEnds(p);
   p.valid = [](const VecX& q) { return testing::WalledPlane::Clearance(q) > 0; };
   OmplOptions o;
   o.time_limit_s = 0.2;

@@ -20,6 +20,14 @@ inline constexpr double kWakeUpSlackS = 0.015;
 struct WalledPlane {
   VecX start = Eigen::Vector2d(-0.8, 0.0), goal = Eigen::Vector2d(0.8, 0.0);
   VecX lower = Eigen::Vector2d(-1, -1), upper = Eigen::Vector2d(1, 1);
+  // Its ends and limits, for any planner's problem struct.
+  template <typename Problem>
+  void SetEnds(Problem& p) const {
+    p.start = start;
+    p.goal = goal;
+    p.lower = lower;
+    p.upper = upper;
+  }
   // Clearance to the wall, after a slow check.
   static double Clearance(const VecX& q) {
     std::this_thread::sleep_for(std::chrono::duration<double>(kSlowCheckS));

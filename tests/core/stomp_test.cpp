@@ -64,10 +64,7 @@ TEST(StompTest, SameSeedSamePathAndErrorsAreNamed) {
 TEST(StompTest, StopsWithinOneCheckOfItsDeadline) {
   const testing::WalledPlane plane;
   StompProblem p;
-  p.start = plane.start;
-  p.goal = plane.goal;
-  p.lower = plane.lower;
-  p.upper = plane.upper;
+  plane.SetEnds(p);
   p.clearance = &testing::WalledPlane::Clearance;
   constexpr double kBudgetS = 0.2;
   StompConfig c;
