@@ -9,6 +9,10 @@
 
 namespace restock {
 
+/// How many equal steps take a straight move from a to b with no joint moving more than
+/// `step_rad` in one (at least 1): every dense check steps by it.
+int StepsBetween(const VecX& a, const VecX& b, double step_rad);
+
 /// Visits the path's first state, then states along each segment at steps of at most `step_rad`
 /// per joint, up to and including its end; stops as soon as `visit` returns false. Returns
 /// whether every state was visited (false for an empty path).

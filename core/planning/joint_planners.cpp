@@ -264,7 +264,6 @@ Expected<JointPlan> PlanOmplOnItsOwn(const std::string& name, const JointPlanner
   OmplOptions po;
   po.time_limit_s = c.deadline.RemainingS();
   po.stop_at_first_solution = o.stop_at_first_solution;
-  po.simplify = false;  // shortcut after, as every planner's path is
   if (!(po.time_limit_s > 0))
     return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": the " + std::to_string(o.time_limit_s) +
                                                " s budget went on the starting paths");

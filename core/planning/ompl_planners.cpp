@@ -1,10 +1,11 @@
 // OMPL translation unit.
 #include "core/planning/ompl_planners.h"
 
+#include "core/planning/joint_path.h"
+
 #include <ompl/base/ProjectionEvaluator.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
-#include <ompl/geometric/PathSimplifier.h>
 #include <ompl/geometric/SimpleSetup.h>
 #include <ompl/geometric/planners/est/EST.h>
 #include <ompl/geometric/planners/kpiece/BKPIECE1.h>
@@ -97,7 +98,8 @@ class MaxStepMotionValidator : public ob::MotionValidator {
   }
 
   bool checkMotion(const ob::State* s1, const ob::State* s2, std::pair<ob::State*, double>& last) const override {
-    const int steps = Steps(s1, s2);
+    const int n = static_cast<int>(si_->getStateDimension());
+    const int steps = StepsBetween(ToVec(s1, n), ToVec(s2, n), step_);
     ob::State* q = si_->allocState();
     bool ok = true;
     int j = 1;
@@ -110,21 +112,13 @@ class MaxStepMotionValidator : public ob::MotionValidator {
       ++valid_;
       return true;
     }
-    last.second = double(j - 2) / steps;  // the last state that passed
+    last.second = double(j - 2) / steps;  // the last state that passed (j is one past the failure)
     if (last.first) si_->getStateSpace()->interpolate(s1, s2, last.second, last.first);
     ++invalid_;
     return false;
   }
 
  private:
-  int Steps(const ob::State* s1, const ob::State* s2) const {
-    const auto* a = s1->as<ob::RealVectorStateSpace::StateType>();
-    const auto* b = s2->as<ob::RealVectorStateSpace::StateType>();
-    double widest = 0;
-    for (unsigned i = 0; i < si_->getStateDimension(); ++i) widest = std::max(widest, std::fabs(b->values[i] - a->values[i]));
-    return std::max(1, static_cast<int>(std::ceil(widest / step_)));
-  }
-
   double step_;
   Deadline deadline_;
 };
@@ -170,24 +164,6 @@ std::vector<VecX> Waypoints(og::PathGeometric& path, int n) {
   std::vector<VecX> q;
   for (const ob::State* s : path.getStates()) q.push_back(ToVec(s, n));
   return q;
-}
-
-// OMPL's shortcutting in rounds, while it still shortens the path and time is left: vertex
-// reduction, then shortcuts between points on segments, then close vertices merged. No B-spline
-// pass: it adds vertices, each new segment a dense motion check, and the quintic timing smooths
-// between waypoints anyway.
-void Simplify(const ob::SpaceInformationPtr& si, og::PathGeometric& path, const Deadline& deadline) {
-  og::PathSimplifier simplifier(si);
-  constexpr int kRounds = 5;            // ours, as OMPL's own simplify() repeats its shortcuts
-  constexpr double kAnyTwoVertices = 1;  // ours: OMPL's default 0.33 joins only nearby vertices, and
-                                         // every vertex left is a stop where a joint turns
-  for (int round = 0; round < kRounds && !deadline.Passed(); ++round) {
-    const bool reduced = simplifier.reduceVertices(path, 0, 0, kAnyTwoVertices);
-    if (deadline.Passed()) break;
-    const bool shortcut = simplifier.shortcutPath(path);
-    if (!reduced && !shortcut) break;
-  }
-  if (!deadline.Passed()) simplifier.collapseCloseVertices(path);
 }
 
 }  // namespace
@@ -243,7 +219,6 @@ Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& p, con
                                                " s (" + status.asString() + ")");
   og::PathGeometric& path = ss->getSolutionPath();
   result.solved_s = std::chrono::duration<double>(Deadline::Clock::now() - t0).count();
-  if (o.simplify) Simplify(si, path, deadline);
   result.path = Waypoints(path, n);
   return result;
 }

@@ -25,15 +25,14 @@ struct OmplProblem {
 };
 
 struct OmplOptions {
-  double time_limit_s = 1.0;            // wall time for planning and simplifying
+  double time_limit_s = 1.0;            // wall time for planning
   bool stop_at_first_solution = false;  // anytime planners (PRM, PRM*, RRT*) otherwise use all of it
-  bool simplify = true;                 // OMPL's shortcutting and smoothing, within the time left
 };
 
 /// A solution and how it came about.
 struct OmplResult {
   std::vector<VecX> path;
-  double solved_s = 0;  // when the path was found, before simplifying
+  double solved_s = 0;  // when the path was found
 };
 
 /// Seeds OMPL's random generators; OMPL takes it once per process, before its first planner.

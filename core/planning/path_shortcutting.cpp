@@ -6,7 +6,7 @@
 namespace restock {
 namespace {
 
-// Whether the straight segment a-b is valid; its ends are known to be.
+// Whether the straight segment a-b is valid, its ends included.
 bool SegmentValid(const VecX& a, const VecX& b, double step_rad, const StateTest& valid, const Deadline& deadline) {
   return PathPasses({a, b}, step_rad, valid, deadline);
 }

@@ -1,7 +1,8 @@
 #include "core/planning/path_validity.h"
 
-#include <algorithm>
 #include <cmath>
+
+#include "core/planning/joint_path.h"
 
 namespace restock {
 
@@ -43,7 +44,7 @@ bool PathPasses(const std::vector<VecX>& path, double step_rad, const StateTest&
   for (size_t k = 0; k + 1 < path.size(); ++k) {
     const VecX& a = path[k];
     const VecX& b = path[k + 1];
-    const int steps = std::max(1, static_cast<int>(std::ceil((b - a).cwiseAbs().maxCoeff() / step_rad)));
+    const int steps = StepsBetween(a, b, step_rad);
     for (int s = 1; s < steps; ++s) {
       const double f = double(s) / steps;
       if (deadline.Passed() || !valid(a + (b - a) * f)) return fail(k, f);
