@@ -127,7 +127,7 @@ void RunPlan(const PlanOptions& opt) {
              MakeError(ErrorCode::kNotFound, "target '" + opt.target + "' was not recognized on the tray (best "
                                              "fitness " + std::to_string(setup.recognition.fitness) + ")"), t0);
   const SerialChain& chain = setup.collision().chain();
-  const int tcp = chain.FrameIndex("tcp").value();
+  const int tcp = chain.FrameIndex(setup.backend().world().robot().tcp_site).value();
   const ProductSpec& spec = *setup.target_spec;
   auto place = ShelfPlacePoint(setup.backend().world(), opt.board, spec.FootprintRadius() + kPlaceSideClearance,
                                opt.place_y, kPlaceDepth);

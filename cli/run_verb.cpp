@@ -84,6 +84,7 @@ void RunTask(RunVerbOptions opt) {
   j["threads"] = omp_get_max_threads();
   j["scenario"] = result.scenario_file;
   j["seed"] = result.seed;
+  j["robot"] = std::filesystem::relative(result.robot_description, RepositoryRoot()).string();
   j["options"] = {{"planner", opt.task.planner}, {"reactive", opt.task.reactive},
                   {"grasp_control", opt.task.grasp_control}, {"method", opt.task.method}, {"board", opt.task.board},
                   {"settle_s", opt.task.settle_s}, {"turn_budget_s", opt.task.turn_budget_s}};
@@ -110,7 +111,7 @@ void RunTask(RunVerbOptions opt) {
     Check(WritePng(GraspForcePlot(r.execution, "grasp force, " + r.label + " (Figures 20-21)", 2, 4),
                    (out / ("grasp_forces_" + r.label + ".png")).string()));
     Check(WritePng(ProximityPlot(r.execution, ReactiveMotionConfig{}, 0), (out / ("proximity_" + r.label + ".png")).string()));
-    Check(WritePng(TrackingPlot(r.execution, 0), (out / ("joints_" + r.label + ".png")).string()));
+    Check(WritePng(TrackingPlot(r.execution, 0, result.joint_names), (out / ("joints_" + r.label + ".png")).string()));
   }
   std::cout << "# " << j["command"].get<std::string>() << "\n# " << MachineLine() << "\n";
   for (const TargetRecord& r : result.targets) {

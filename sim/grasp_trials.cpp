@@ -130,7 +130,7 @@ Expected<GraspTrialPlan> PlanGraspTrial(const GraspTrialOptions& options) {
   request.product = spec;
   request.X_BO_product = X_BO;
   request.place_point_B = place.value();
-  request.tcp_frame = chain.FrameIndex("tcp").value();
+  request.tcp_frame = chain.FrameIndex(w->robot().tcp_site).value();
   request.ik_seed = options.seed;
   auto task = PlanTimedTask(world.value(), request, options.seed);
   if (!task.ok()) return task.error();

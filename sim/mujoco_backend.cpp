@@ -20,10 +20,11 @@ BackendInfo DescribeRobot(const World& w, const TaxelGrid& taxels) {
   const mjModel* m = w.model();
   BackendInfo info;
   const int vel = mj_name2id(m, mjOBJ_NUMERIC, "max_velocity");
-  for (int i = 0; i < kArmDof; ++i) {
-    const int j = mj_name2id(m, mjOBJ_JOINT, kArmJointNames[i]);
+  const RobotDescription& robot = w.robot();
+  for (size_t i = 0; i < robot.dof(); ++i) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, robot.joints[i].c_str());
     JointInfo ji;
-    ji.name = kArmJointNames[i];
+    ji.name = robot.joints[i];
     ji.lower_rad = m->jnt_range[2 * j];
     ji.upper_rad = m->jnt_range[2 * j + 1];
     ji.max_velocity_rad_s = vel >= 0 ? m->numeric_data[m->numeric_adr[vel] + i] : 1.0;
@@ -41,14 +42,16 @@ BackendInfo DescribeRobot(const World& w, const TaxelGrid& taxels) {
   }
   for (int k = 0; k < 4; ++k) {
     ProximityInfo p;
-    p.name = "prox" + std::to_string(k + 1);
-    p.frame = p.name;
+    p.name = "prox" + std::to_string(k + 1);  // as numbered in the paper's Figure 19
+    p.frame = robot.proximity_sites[k];
     p.max_range_m = w.scenario().proximity.max_range_m;
     p.out_of_range_value_m = w.scenario().proximity.out_of_range_value_m;
     info.proximity.push_back(p);
   }
   info.command_period_s = 0.02;
-  info.gripper_max_opening_m = 0.055;
+  // Opening = qL + qR: the two finger joints' upper limits.
+  const auto& fingers = w.ids().finger_joint;
+  info.gripper_max_opening_m = m->jnt_range[2 * fingers[0] + 1] + m->jnt_range[2 * fingers[1] + 1];
   info.gripper_max_force_n = kFingerMaxForce;
   info.taxel_rows = taxels.rows;
   info.taxel_cols = taxels.cols;
@@ -78,7 +81,7 @@ MujocoBackend::MujocoBackend(std::unique_ptr<World> world, GlContext* gl)
     : world_(std::move(world)), gl_(gl), noise_rng_(world_->scenario().seed ^ 0x9e3779b97f4a7c15ull) {
   info_ = DescribeRobot(*world_, taxels_);
   const mjData* d = world_->data();
-  for (int i = 0; i < kArmDof; ++i) setpoint_to_.push_back(d->qpos[world_->ids().arm_qpos[i]]);
+  for (int adr : world_->ids().arm_qpos) setpoint_to_.push_back(d->qpos[adr]);
   setpoint_from_ = setpoint_to_;
   gripper_.mode = GripperCommand::Mode::kOpening;
   gripper_.opening_m = info_.gripper_max_opening_m;
@@ -98,7 +101,7 @@ Expected<JointState> MujocoBackend::ReadJointState() {
   const mjData* d = world_->data();
   JointState s;
   s.stamp_s = d->time;
-  for (int i = 0; i < kArmDof; ++i) {
+  for (size_t i = 0; i < world_->ids().arm_qpos.size(); ++i) {
     s.position_rad.push_back(d->qpos[world_->ids().arm_qpos[i]]);
     s.velocity_rad_s.push_back(d->qvel[world_->ids().arm_dof[i]]);
   }
@@ -272,7 +275,7 @@ void MujocoBackend::StepPhysics(double alpha) {
   mjData* d = world_->data();
   const WorldIds& ids = world_->ids();
   const double period = info_.command_period_s;
-  for (int i = 0; i < kArmDof; ++i) {
+  for (size_t i = 0; i < ids.arm_actuator.size(); ++i) {
     const int a = ids.arm_actuator[i];
     // Feed-forward as an industrial controller does: the set-point velocity through the servo's
     // damping (biasprm[2] = -kv), so a ramp is tracked without lag, inside the servo law and so

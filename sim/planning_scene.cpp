@@ -16,7 +16,7 @@
 namespace restock {
 
 Expected<SerialChain> ArmChain(const World& world) {
-  return ChainFromModel(world.model(), "base_link", {"tcp", "tool0", "prox1", "prox2", "prox3", "prox4"});
+  return ChainFromModel(world.model(), world.robot().base_body, world.robot().ChainFrames());
 }
 
 Expected<std::vector<CollisionShape>> StaticFixtures(const World& world) {
@@ -46,10 +46,16 @@ Expected<std::vector<CollisionShape>> StaticFixtures(const World& world) {
   return out;
 }
 
+Expected<RobotGeometry> ArmGeometry(const World& world, const SerialChain& chain) {
+  auto geometry = RobotGeometryFromModel(world.model(), world.data(), chain, ArmJoints(world));
+  if (geometry.ok()) geometry.value().self_exclusion = world.robot().self_collision_exclusion;
+  return geometry;
+}
+
 Expected<CollisionWorld> SceneCollisionWorld(const World& world) {
   auto chain = ArmChain(world);
   if (!chain.ok()) return chain.error();
-  auto geometry = RobotGeometryFromModel(world.model(), world.data(), chain.value(), ArmJoints(world));
+  auto geometry = ArmGeometry(world, chain.value());
   if (!geometry.ok()) return geometry.error();
   auto fixtures = StaticFixtures(world);
   if (!fixtures.ok()) return fixtures.error();
@@ -128,17 +134,19 @@ Expected<TimedTask> PlanTimedTask(CollisionWorld& world, const TaskRequest& requ
 }
 
 VecX ArmJoints(const World& world) {
-  VecX q(kArmDof);
-  for (int i = 0; i < kArmDof; ++i) q[i] = world.data()->qpos[world.ids().arm_qpos[i]];
+  const auto& adr = world.ids().arm_qpos;
+  VecX q(adr.size());
+  for (size_t i = 0; i < adr.size(); ++i) q[i] = world.data()->qpos[adr[i]];
   return q;
 }
 
 void ShowArmAt(World& world, const VecX& q) {
-  if (q.size() != kArmDof || !q.allFinite())
+  const auto& adr = world.ids().arm_qpos;
+  if (q.size() != static_cast<long>(adr.size()) || !q.allFinite())
     throw RestockError(MakeError(ErrorCode::kInvalidArgument, "show arm: " + std::to_string(q.size()) +
-                                                                  " joint values for " + std::to_string(kArmDof) +
+                                                                  " joint values for " + std::to_string(adr.size()) +
                                                                   ", or a NaN"));
-  for (int i = 0; i < kArmDof; ++i) world.data()->qpos[world.ids().arm_qpos[i]] = q[i];
+  for (size_t i = 0; i < adr.size(); ++i) world.data()->qpos[adr[i]] = q[i];
   mj_forward(world.model(), world.data());
 }
 
@@ -228,7 +236,7 @@ namespace restock {
 bool WithinArmReach(const World& world, const std::string& instance, double approach_m) {
   auto chain = ArmChain(world);
   if (!chain.ok()) throw RestockError(chain.error());
-  const int tcp = chain.value().FrameIndex("tcp").value();
+  const int tcp = chain.value().FrameIndex(world.robot().tcp_site).value();
   const auto truths = TrueProductPoses(world);
   const auto specs = TrueProductSpecs(world);
   for (size_t i = 0; i < truths.size(); ++i) {

@@ -21,9 +21,13 @@ constexpr double kTimeToFullSpeedS = 0.5;     // ours: accelerations reach full 
 constexpr double kPlaceSideClearance = 0.02;  // ours: a place keeps 2 cm from its neighbours
 constexpr double kPlaceDepth = 0.15;          // ours: places stand 15 cm behind the shelf front, as stocked ones
 
-/// The robot's chain from `base_link` to `tcp` with `tool0` and `prox1`..`prox4` (the frames the
-/// planner and the reactive controller use).
+/// The robot's chain from its base to its TCP with the flange and the proximity sensors (the
+/// frames the planner and the reactive controller use), as the robot description names them.
 Expected<SerialChain> ArmChain(const World& world);
+
+/// The arm's collision geometry (fingers as they are now) with the description's self-collision
+/// exclusion.
+Expected<RobotGeometry> ArmGeometry(const World& world, const SerialChain& chain);
 
 /// Every collision geom fixed to the world body (tray, shelf, pedestal) as a base-frame shape; the
 /// floor plane becomes a 10 cm slab under it. Errors name a geom of an unsupported type.

@@ -94,7 +94,7 @@ Expected<ReactiveTrialPlan> PlanReactiveTrial(const ReactiveTrialOptions& option
   request.X_BO_product = X_BO;
   request.place_point_B = trial.place_point_B;
   request.place_approach_B = Vec3(-std::cos(a), draw.side * std::sin(a), 0);  // slanting towards the stock
-  request.tcp_frame = world.value().chain().FrameIndex("tcp").value();
+  request.tcp_frame = world.value().chain().FrameIndex(w->robot().tcp_site).value();
   request.ik_seed = options.seed;
   auto task = PlanTimedTask(world.value(), request, options.seed);
   if (!task.ok()) return task.error();
@@ -106,7 +106,6 @@ Expected<ReactiveTrialPlan> PlanReactiveTrial(const ReactiveTrialOptions& option
 ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reactive) {
   MujocoBackend backend(SettledWorld(trial.options, trial.stock_y_m), nullptr);
   World& w = backend.mutable_world();
-  const mjModel* m = w.model();
   const SerialChain chain = ArmChain(w).value();
   const ProductPlacement& target = w.scenario().tray.front();
   int product = -1;
@@ -118,14 +117,14 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
   // The judge's distance world: the robot with its fingers as they are now, the stock and the
   // shelf's walls and boards but the one the product is placed on, all at their true poses.
   auto make_judge = [&]() {
-    CollisionWorld j(chain, RobotGeometryFromModel(m, w.data(), chain, ArmJoints(w)).value());
+    CollisionWorld j(chain, ArmGeometry(w, chain).value());
     for (const CollisionShape& f : StaticFixtures(w).value())
       if (f.name.rfind("shelf", 0) == 0 && f.name != "shelf_board_" + std::to_string(kPlaceBoard)) j.AddFixture(f);
     AddTrueProductBoxes(j, w, [](const ProductTruth& t) { return t.role == "shelf"; });
     return j;
   };
   CollisionWorld judge = make_judge();
-  const int tcp_frame = chain.FrameIndex("tcp").value();
+  const int tcp_frame = chain.FrameIndex(w.robot().tcp_site).value();
 
   ReactiveTrialResult r;
   r.min_distance_m = HUGE_VAL;

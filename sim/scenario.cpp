@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <random>
 #include <set>
 
@@ -278,12 +279,26 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
       p["timestep_s"].Fail("must be 0.0005, 0.001 or 0.002 (0.5, 1 or 2 ms physics), got " +
                            p["timestep_s"].ValueText());
   }
-  s.initial_joints_rad = {0.0, 0.0, 0.0, 0.0, 0.0, -1.2, 0.0};  // ready pose above the tray, tool tilted down
+  s.robot = LoadRobotDescription(DefaultRobotDescriptionFile());
+  if (root.Has("robot") && root["robot"].Has("description")) {
+    // Relative to the scenario's own folder, like every other file a scenario names.
+    const std::filesystem::path file =
+        std::filesystem::path(path).parent_path() / root["robot"]["description"].AsString();
+    if (!std::filesystem::is_regular_file(file))
+      root["robot"]["description"].Fail("no robot description file '" + file.string() + "'");
+    s.robot = LoadRobotDescription(file.string());
+  }
+  s.initial_joints_rad = s.robot.ready_joints_rad;
   if (root.Has("robot")) {
     const Field r = root["robot"];
-    r.RequireKeysIn({"initial_joints_deg"});
-    const auto q = r["initial_joints_deg"].AsDoubles(7);
-    for (size_t i = 0; i < 7; ++i) s.initial_joints_rad[i] = q[i] * M_PI / 180.0;
+    r.RequireKeysIn({"description", "initial_joints_deg"});
+    if (r.Has("initial_joints_deg")) {
+      const Field q = r["initial_joints_deg"];
+      if (!q.IsSequence() || q.Size() != s.robot.dof())
+        q.Fail("expected " + std::to_string(s.robot.dof()) + " joint angles, one per joint of " + s.robot.file);
+      const auto deg = q.AsDoubles(s.robot.dof());
+      for (size_t i = 0; i < deg.size(); ++i) s.initial_joints_rad[i] = deg[i] * M_PI / 180.0;
+    }
   }
   if (root.Has("randomization")) s.randomization = ReadRandomization(root["randomization"]);
   if (root.Has("faults")) s.faults = ReadFaults(root["faults"], s.cameras);

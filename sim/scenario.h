@@ -11,6 +11,7 @@
 
 #include "core/catalog/product_catalog.h"
 #include "core/geometry/pose.h"
+#include "sim/robot_description.h"
 
 namespace restock {
 
@@ -175,7 +176,8 @@ struct Scenario {
   std::vector<CameraConfig> cameras;
   ProximityConfig proximity;
   double timestep_s = 0.001;
-  std::vector<double> initial_joints_rad;  // arm start configuration
+  RobotDescription robot;                  // `robot.description`, or scenes/robot/sia5f.yaml
+  std::vector<double> initial_joints_rad;  // arm start configuration, one per robot.joints
   std::vector<ProductCatalog> catalogs;    // the object set and any set distractors come from
   RandomizationConfig randomization;       // drawn per run when the world is built
   RandomizationDraw drawn;                 // what was drawn (ApplyRandomization)

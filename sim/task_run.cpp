@@ -126,7 +126,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   request.X_BO_product = X_BO_perceived;
   request.place_point_B = place.value();
   request.place_approach_B = -Vec3::UnitX();  // into the shelf, which opens towards the robot
-  request.tcp_frame = collision.chain().FrameIndex("tcp").value();
+  request.tcp_frame = collision.chain().FrameIndex(w.robot().tcp_site).value();
   request.ik_seed = w.scenario().seed;
   auto plan = PlanTask(collision, request, planner.value());
   Expected<TimedTaskPlan> timed = MakeError(ErrorCode::kNotFound, "no plan");
@@ -257,6 +257,8 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
   TaskRunResult result;
   result.scenario_file = scenario.file;
   result.seed = scenario.seed;
+  result.robot_description = scenario.robot.file;
+  result.joint_names = scenario.robot.joints;
   // Calibrate the tray camera once, as the robot would before its shift.
   const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);
   result.calibration_error_mm = calibration.trans_error_m * 1000;

@@ -60,6 +60,8 @@ struct TargetRecord {
 struct TaskRunResult {
   std::string scenario_file;
   uint64_t seed = 0;
+  std::string robot_description;         // the robot's description file
+  std::vector<std::string> joint_names;  // its arm joints, base to tip
   RandomizationDraw randomization;       // what the seed drew (applied: false when nothing is randomised)
   std::vector<FiredFault> faults_fired;  // the scenario's faults as they fired
   std::vector<std::string> faults_unfired;  // and those whose turn or phase never came

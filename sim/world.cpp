@@ -1,6 +1,7 @@
 #include "sim/world.h"
 
 #include "sim/box_box_contacts.h"
+#include "sim/chain_from_mjcf.h"
 #include "sim/domain_randomization.h"
 
 #include <cmath>
@@ -13,13 +14,70 @@
 namespace restock {
 namespace {
 
-int RequireId(const mjModel* m, mjtObj type, const std::string& name) {
+// The id of a named object the world needs; `field` says who asked for it, for the error.
+int RequireId(const mjModel* m, mjtObj type, const std::string& name, const std::string& field) {
   const int id = mj_name2id(m, type, name.c_str());
   if (id < 0)
-    throw RestockError(MakeError(ErrorCode::kNotFound,
-                                 "robot description has no " + std::string(mju_type2Str(type)) +
-                                     " named '" + name + "'"));
+    throw RestockError(MakeError(ErrorCode::kNotFound, field + ": the model has no " +
+                                                           std::string(mju_type2Str(type)) + " named '" + name + "'"));
   return id;
+}
+
+// A joint of the description: it must exist, be of `type`, and have an actuator of its name
+// driving it.
+int RequireDrivenJoint(const mjModel* m, const std::string& name, mjtJoint type, const std::string& field,
+                       int* actuator) {
+  const int j = RequireId(m, mjOBJ_JOINT, name, field);
+  if (m->jnt_type[j] != type)
+    throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+                                 field + ": joint '" + name + "' is not a " +
+                                     (type == mjJNT_HINGE ? "hinge" : "slide") + " joint"));
+  *actuator = RequireId(m, mjOBJ_ACTUATOR, name, field);
+  if (m->actuator_trntype[*actuator] != mjTRN_JOINT || m->actuator_trnid[2 * *actuator] != j)
+    throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+                                 field + ": actuator '" + name + "' does not drive joint '" + name + "'"));
+  return j;
+}
+
+// Looks up every name of the robot description in the compiled model.
+void ResolveRobot(const mjModel* m, const RobotDescription& r, WorldIds& ids) {
+  const std::string where = r.file + ": ";
+  for (size_t i = 0; i < r.dof(); ++i) {
+    int a = -1;
+    const int j = RequireDrivenJoint(m, r.joints[i], mjJNT_HINGE, where + "arm.joints[" + std::to_string(i) + "]", &a);
+    ids.arm_qpos.push_back(m->jnt_qposadr[j]);
+    ids.arm_dof.push_back(m->jnt_dofadr[j]);
+    ids.arm_actuator.push_back(a);
+  }
+  for (int k = 0; k < 2; ++k) {
+    const std::string side = "[" + std::to_string(k) + "]";
+    const int j = RequireDrivenJoint(m, r.finger_joints[k], mjJNT_SLIDE, where + "gripper.finger_joints" + side,
+                                     &ids.finger_actuator[k]);
+    ids.finger_joint[k] = j;
+    ids.finger_qpos[k] = m->jnt_qposadr[j];
+    ids.finger_dof[k] = m->jnt_dofadr[j];
+    ids.pad_geom[k] = RequireId(m, mjOBJ_GEOM, r.pad_geoms[k], where + "gripper.pad_geoms" + side);
+    ids.pad_site[k] = RequireId(m, mjOBJ_SITE, r.pad_sites[k], where + "gripper.pad_sites" + side);
+  }
+  for (int k = 0; k < 4; ++k)
+    ids.proximity_site[k] =
+        RequireId(m, mjOBJ_SITE, r.proximity_sites[k], where + "tool.proximity_sites[" + std::to_string(k) + "]");
+  ids.tcp_site = RequireId(m, mjOBJ_SITE, r.tcp_site, where + "tool.tcp_site");
+  ids.base_body = RequireId(m, mjOBJ_BODY, r.base_body, where + "arm.base_body");
+  // The arm's joints are the chain's from base to TCP, in that order (the planner's q is the
+  // world's).
+  auto chain = ChainFromModel(m, r.base_body, {r.tcp_site});
+  if (!chain.ok()) throw RestockError(MakeError(chain.error().code, where + chain.error().message));
+  std::string found;
+  for (const auto& j : chain.value().joints) found += (found.empty() ? "" : ", ") + j.name;
+  std::string listed;
+  for (const auto& j : r.joints) listed += (listed.empty() ? "" : ", ") + j;
+  if (found != listed)
+    throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+                                 where + "arm.joints: [" + listed + "], but the chain from '" + r.base_body + "' to '" +
+                                     r.tcp_site + "' has [" + found + "]"));
+  RequireId(m, mjOBJ_SITE, r.flange_site, where + "tool.flange_site");
+  ids.gripper_body = RequireId(m, mjOBJ_BODY, r.gripper_body, where + "gripper.body");
 }
 
 // A private temporary folder for the generated MJCF, removed when it goes out of scope.
@@ -46,15 +104,7 @@ mjModel* CompileXml(const std::string& xml, const std::string& dir) {
 
 }  // namespace
 
-std::string RepositoryRoot() {
-  if (const char* env = std::getenv("RESTOCK_ROOT")) return env;
-  return RESTOCK_SOURCE_DIR;
-}
-
-WorldPaths DefaultWorldPaths() {
-  const std::filesystem::path root = RepositoryRoot();
-  return {(root / "scenes" / "robot" / "sia5f.xml").string(), (root / "assets").string()};
-}
+WorldPaths DefaultWorldPaths() { return {(std::filesystem::path(RepositoryRoot()) / "assets").string()}; }
 
 std::unique_ptr<World> World::Build(Scenario scenario, const WorldPaths& paths,
                                     const FixtureLayout& layout) {
@@ -68,50 +118,36 @@ std::unique_ptr<World> World::Build(Scenario scenario, const WorldPaths& paths,
   w->data_.reset(mj_makeData(w->model_.get()));
   const mjModel* m = w->model_.get();
   WorldIds& ids = w->ids_;
-  for (int i = 0; i < kArmDof; ++i) {
-    const int j = RequireId(m, mjOBJ_JOINT, kArmJointNames[i]);
-    ids.arm_qpos[i] = m->jnt_qposadr[j];
-    ids.arm_dof[i] = m->jnt_dofadr[j];
-    ids.arm_actuator[i] = RequireId(m, mjOBJ_ACTUATOR, kArmJointNames[i]);
-  }
-  const char* sides[2] = {"left", "right"};
-  for (int k = 0; k < 2; ++k) {
-    const int j = RequireId(m, mjOBJ_JOINT, std::string("finger_") + sides[k]);
-    ids.finger_qpos[k] = m->jnt_qposadr[j];
-    ids.finger_dof[k] = m->jnt_dofadr[j];
-    ids.finger_actuator[k] = RequireId(m, mjOBJ_ACTUATOR, std::string("finger_") + sides[k]);
-    ids.pad_geom[k] = RequireId(m, mjOBJ_GEOM, std::string("pad_") + sides[k]);
-    ids.pad_site[k] = RequireId(m, mjOBJ_SITE, std::string("pad_") + sides[k]);
-    // A drawn pad friction is the pad-product contact's: the pad's priority makes MuJoCo take it.
-    if (w->scenario_.drawn.pad_friction > 0) {
+  ResolveRobot(m, w->robot(), ids);
+  // A drawn pad friction is the pad-product contact's: the pad's priority makes MuJoCo take it.
+  if (w->scenario_.drawn.pad_friction > 0)
+    for (int k = 0; k < 2; ++k) {
       w->model_->geom_priority[ids.pad_geom[k]] = 1;
       w->model_->geom_friction[3 * ids.pad_geom[k]] = w->scenario_.drawn.pad_friction;
     }
-  }
-  for (int k = 0; k < 4; ++k)
-    ids.proximity_site[k] = RequireId(m, mjOBJ_SITE, "prox" + std::to_string(k + 1));
-  ids.tcp_site = RequireId(m, mjOBJ_SITE, "tcp");
-  ids.gripper_body = RequireId(m, mjOBJ_BODY, "gripper");
-  ids.base_body = RequireId(m, mjOBJ_BODY, "base_link");
   for (const auto& cam : w->scenario_.cameras) {
-    ids.camera.push_back(RequireId(m, mjOBJ_CAMERA, cam.name));
-    ids.camera_mount.push_back(m->body_mocapid[RequireId(m, mjOBJ_BODY, CameraMountName(cam.name))]);
+    ids.camera.push_back(RequireId(m, mjOBJ_CAMERA, cam.name, "camera"));
+    ids.camera_mount.push_back(m->body_mocapid[RequireId(m, mjOBJ_BODY, CameraMountName(cam.name), "camera mount")]);
   }
   // The start configuration must respect the joint limits the model declares.
-  for (int i = 0; i < kArmDof; ++i) {
-    const int j = mj_name2id(m, mjOBJ_JOINT, kArmJointNames[i]);
+  const RobotDescription& robot = w->robot();
+  if (w->scenario_.initial_joints_rad.size() != robot.dof())
+    ThrowInvalid(w->scenario_.file + ": " + std::to_string(w->scenario_.initial_joints_rad.size()) +
+                 " initial joints for the " + std::to_string(robot.dof()) + " of " + robot.file);
+  for (size_t i = 0; i < robot.dof(); ++i) {
+    const int j = mj_name2id(m, mjOBJ_JOINT, robot.joints[i].c_str());
     const double q = w->scenario_.initial_joints_rad[i];
     if (q < m->jnt_range[2 * j] || q > m->jnt_range[2 * j + 1])
       throw RestockError(MakeError(ErrorCode::kInvalidArgument,
           w->scenario_.file + ": field 'robot.initial_joints_deg[" + std::to_string(i) + "]': joint " +
-          kArmJointNames[i] + " at " + std::to_string(q * 180 / M_PI) + " deg is outside [" +
+          robot.joints[i] + " at " + std::to_string(q * 180 / M_PI) + " deg is outside [" +
           std::to_string(m->jnt_range[2 * j] * 180 / M_PI) + ", " +
           std::to_string(m->jnt_range[2 * j + 1] * 180 / M_PI) + "]"));
   }
   auto add_products = [&](const std::vector<ProductPlacement>& list) {
     for (const auto& p : list)
       ids.products.push_back({p.instance, p.label, p.role, p.set_id,
-                              RequireId(m, mjOBJ_BODY, ProductBodyName(p.instance))});
+                              RequireId(m, mjOBJ_BODY, ProductBodyName(p.instance), "product")});
   };
   add_products(w->scenario_.tray);
   add_products(w->scenario_.shelf);
@@ -123,11 +159,11 @@ void World::Reset() {
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   mj_resetData(m, d);
-  for (int i = 0; i < kArmDof; ++i) {
+  for (size_t i = 0; i < ids_.arm_qpos.size(); ++i) {
     d->qpos[ids_.arm_qpos[i]] = scenario_.initial_joints_rad[i];
     d->ctrl[ids_.arm_actuator[i]] = scenario_.initial_joints_rad[i];
   }
-  for (int k = 0; k < 2; ++k) d->qpos[ids_.finger_qpos[k]] = 0.0275;  // open
+  for (int k = 0; k < 2; ++k) d->qpos[ids_.finger_qpos[k]] = m->jnt_range[2 * ids_.finger_joint[k] + 1];  // open
   mj_forward(m, d);
 }
 
@@ -144,7 +180,7 @@ void World::Settle(double seconds) {
   const int steps = static_cast<int>(seconds / m->opt.timestep);
   for (int s = 0; s < steps; ++s) {
     // Hold the arm with gravity compensation, as the robot controller does.
-    for (int i = 0; i < kArmDof; ++i) d->qfrc_applied[ids_.arm_dof[i]] = d->qfrc_bias[ids_.arm_dof[i]];
+    for (int dof : ids_.arm_dof) d->qfrc_applied[dof] = d->qfrc_bias[dof];
     mj_step(m, d);
   }
   d->time = 0;  // the scenario starts once products rest: readings are stamped from here

@@ -17,15 +17,13 @@ namespace restock {
 struct MjModelDeleter { void operator()(mjModel* m) const { mj_deleteModel(m); } };
 struct MjDataDeleter { void operator()(mjData* d) const { mj_deleteData(d); } };
 
-constexpr int kArmDof = 7;
-constexpr std::array<const char*, kArmDof> kArmJointNames = {"S", "L", "E", "U", "R", "B", "T"};
-
-/// Indices into the model, looked up once by name when the world is built.
+/// Indices into the model, looked up once by the robot description's names when the world is
+/// built.
 struct WorldIds {
-  std::array<int, kArmDof> arm_qpos{}, arm_dof{}, arm_actuator{};
-  std::array<int, 2> finger_qpos{}, finger_dof{}, finger_actuator{};  // left, right
+  std::vector<int> arm_qpos, arm_dof, arm_actuator;                   // base to tip
+  std::array<int, 2> finger_joint{}, finger_qpos{}, finger_dof{}, finger_actuator{};  // left, right
   std::array<int, 2> pad_geom{}, pad_site{};                          // left, right
-  std::array<int, 4> proximity_site{};                                // prox1..prox4
+  std::array<int, 4> proximity_site{};                                // the paper's prox1..prox4
   int tcp_site = -1, gripper_body = -1, base_body = -1;
   std::vector<int> camera;        // per scenario camera, in the scenario's order
   std::vector<int> camera_mount;  // its mount's mocap index (a knock moves it: sim/fault_injection.h)
@@ -49,6 +47,7 @@ class World {
   const Scenario& scenario() const { return scenario_; }
   const FixtureLayout& layout() const { return layout_; }
   const WorldIds& ids() const { return ids_; }
+  const RobotDescription& robot() const { return scenario_.robot; }
 
   /// Sets a geom's torsional friction coefficient [m]: the one model field changed at run time,
   /// for the pads' soft-contact law (sim/soft_pads.h), since MuJoCo mixes a contact's friction
@@ -70,9 +69,7 @@ class World {
   WorldIds ids_;
 };
 
-/// Default paths relative to the repository root found at build time (RESTOCK_SOURCE_DIR), or from
-/// the RESTOCK_ROOT environment variable when set.
+/// Default paths relative to RepositoryRoot().
 WorldPaths DefaultWorldPaths();
-std::string RepositoryRoot();
 
 }  // namespace restock

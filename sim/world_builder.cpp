@@ -3,6 +3,7 @@
 #include "core/catalog/product_assets.h"
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <sstream>
 
@@ -179,6 +180,11 @@ std::string ProductBodyName(const std::string& instance) { return "product:" + i
 
 std::string CameraMountName(const std::string& camera) { return "mount:" + camera; }
 
+std::string RepositoryRoot() {
+  if (const char* env = std::getenv("RESTOCK_ROOT")) return env;
+  return RESTOCK_SOURCE_DIR;
+}
+
 std::string BuildWorldXml(const Scenario& s, const FixtureLayout& layout, const WorldPaths& paths,
                           const std::string& model_dir) {
   const std::filesystem::path base = std::filesystem::absolute(model_dir);
@@ -199,7 +205,7 @@ std::string BuildWorldXml(const Scenario& s, const FixtureLayout& layout, const 
   x << "  <visual>\n    <global offwidth=\"" << off_w << "\" offheight=\"" << off_h << "\"/>\n"
     << "    <quality offsamples=\"0\" shadowsize=\"2048\"/>\n"
     << "    <map znear=\"0.01\" zfar=\"20\"/>\n  </visual>\n";
-  x << "  <include file=\"" << rel(paths.robot_mjcf) << "\"/>\n";
+  x << "  <include file=\"" << rel(s.robot.mjcf) << "\"/>\n";
 
   x << "  <asset>\n";
   x << "    <texture name=\"grid\" type=\"2d\" builtin=\"checker\" width=\"256\" height=\"256\" "

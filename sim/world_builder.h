@@ -8,11 +8,14 @@
 
 namespace restock {
 
-/// Where the builder finds the robot description and the assets.
+/// Where the builder finds the assets (the robot's MJCF comes from the scenario's description).
 struct WorldPaths {
-  std::string robot_mjcf;  // scenes/robot/sia5f.xml
   std::string assets_dir;  // assets/
 };
+
+/// The repository root found at build time (RESTOCK_SOURCE_DIR), or the RESTOCK_ROOT environment
+/// variable when set.
+std::string RepositoryRoot();
 
 /// Body name of a placed product instance in the MJCF ("product:" + instance).
 std::string ProductBodyName(const std::string& instance);

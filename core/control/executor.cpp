@@ -26,9 +26,17 @@ namespace {
 VecX ToVec(const std::vector<double>& v) { return Eigen::Map<const VecX>(v.data(), static_cast<long>(v.size())); }
 std::vector<double> ToStd(const VecX& v) { return std::vector<double>(v.data(), v.data() + v.size()); }
 
-std::array<int, 4> SensorFrames(const SerialChain& chain) {
+// The chain frames of the backend's four proximity sensors.
+std::array<int, 4> SensorFrames(const SerialChain& chain, const BackendInfo& info) {
+  if (info.proximity.size() != 4)
+    ThrowInvalid("executor: reactive control needs 4 proximity sensors, the backend has " +
+                 std::to_string(info.proximity.size()));
   std::array<int, 4> frames{};
-  for (int i = 0; i < 4; ++i) frames[i] = chain.FrameIndex("prox" + std::to_string(i + 1)).value();
+  for (int i = 0; i < 4; ++i) {
+    auto f = chain.FrameIndex(info.proximity[i].frame);
+    if (!f.ok()) ThrowInvalid("executor: proximity sensor " + info.proximity[i].name + ": " + f.error().message);
+    frames[i] = f.value();
+  }
   return frames;
 }
 
@@ -38,7 +46,7 @@ class Execution {
   Execution(RobotBackend& backend, const SerialChain& chain, const ExecutorConfig& config, const CycleHook& hook)
       : backend_(backend), chain_(chain), config_(config), hook_(hook), period_(backend.Info().command_period_s) {
     if (config.reactive)
-      reactive_.emplace(chain, SensorFrames(chain), config.reactive_motion, period_);
+      reactive_.emplace(chain, SensorFrames(chain, backend.Info()), config.reactive_motion, period_);
     result_.max_tracking_error_rad = VecX::Zero(chain.dof());
   }
 

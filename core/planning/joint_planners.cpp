@@ -22,6 +22,17 @@ void ChainLimits(const SerialChain& chain, VecX& lower, VecX& upper) {
   }
 }
 
+// How far the arm turns about the base's z axis from start to goal: the first joint's own turn
+// when it is a hinge about base z (signed by its axis, so the long way round stays long),
+// otherwise the TCP's change of bearing, the short way.
+double BaseYawTurn(const SerialChain& chain, const VecX& start, const VecX& goal, const Vec3& ps, const Vec3& pg) {
+  const ChainJoint& j0 = chain.joints.front();
+  const Vec3 axis_B = j0.X_PJ.linear() * j0.axis_J;
+  if (j0.type == ChainJoint::Type::kRevolute && std::abs(axis_B.z()) > 1 - 1e-9)
+    return (axis_B.z() > 0 ? 1.0 : -1.0) * (goal[0] - start[0]);
+  return std::remainder(std::atan2(pg.y(), pg.x()) - std::atan2(ps.y(), ps.x()), 2 * M_PI);
+}
+
 }  // namespace
 
 Expected<std::vector<VecX>> StraightTcpPath(const CollisionWorld& world, const VecX& start, const VecX& goal,
@@ -52,9 +63,9 @@ Expected<std::vector<VecX>> RaisedPath(const CollisionWorld& world, const VecX& 
   const Pose Xs = ForwardKinematics(chain, start, 0), Xg = ForwardKinematics(chain, goal, 0);
   const Vec3 ps = Xs.translation(), pg = Xg.translation();
   const double top = std::max(ps.z(), pg.z()) + rise_m;
-  // Straight up from the start, then about the base's z axis half the way the first joint turns,
-  // at the mean radius, its orientation turned likewise.
-  const double turn = goal[0] - start[0];
+  // Straight up from the start, then about the base's z axis half the way the arm turns, at the
+  // mean radius, its orientation turned likewise.
+  const double turn = BaseYawTurn(chain, start, goal, ps, pg);
   const double angle = std::atan2(ps.y(), ps.x()) + 0.5 * turn;
   const double radius = 0.5 * (ps.head<2>().norm() + pg.head<2>().norm());
   Pose up = Xs;

@@ -60,8 +60,8 @@ Expected<std::vector<VecX>> StraightTcpPath(const CollisionWorld& world, const V
                                             int points);
 
 /// Via points for an initial trajectory that lifts first: frame 0 (the TCP) straight above the
-/// start, then turned half-way about the base's z axis as the first joint turns, at the mean
-/// radius; both `rise_m` above the higher end, each solved by the IK (distance to the previous).
+/// start, then turned half-way about the base's z axis as the arm turns (the first joint's turn
+/// when it is a hinge about base z, else the TCP's change of bearing), at the mean radius; both `rise_m` above the higher end, each solved by the IK (distance to the previous).
 /// Errors: no IK solution, or a via point in collision.
 Expected<std::vector<VecX>> RaisedPath(const CollisionWorld& world, const VecX& start, const VecX& goal, double rise_m);
 

@@ -42,13 +42,15 @@ Image ProximityPlot(const ExecutionResult& e, const ReactiveMotionConfig& c, int
   return LineChart(series, "proximity distances with d_m and d_M (Figure 22b)", "time [s]", "distance [mm]");
 }
 
-Image TrackingPlot(const ExecutionResult& e, int first_phase) {
-  const char* names[3] = {"S", "L", "E"};
+Image TrackingPlot(const ExecutionResult& e, int first_phase, const std::vector<std::string>& joint_names) {
+  std::string names[3];
+  for (int j = 0; j < 3; ++j)
+    names[j] = j < static_cast<int>(joint_names.size()) ? joint_names[j] : "joint " + std::to_string(j + 1);
   const std::array<Rgb, 3> colours = {Rgb{30, 90, 220}, Rgb{20, 160, 80}, Rgb{220, 50, 40}};
   std::vector<Series> series;
   for (int j = 0; j < 3; ++j) {
-    Series planned{std::string(names[j]) + " planned", {}, {}, Rgb{150, 150, 150}};
-    Series actual{std::string(names[j]) + " actual", {}, {}, colours[j]};
+    Series planned{names[j] + " planned", {}, {}, Rgb{150, 150, 150}};
+    Series actual{names[j] + " actual", {}, {}, colours[j]};
     for (const ExecutionSample& x : e.log) {
       if (x.phase < first_phase || x.q_planned.size() < 3) continue;
       planned.x.push_back(x.t_s);

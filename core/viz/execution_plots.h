@@ -17,7 +17,8 @@ Image GraspForcePlot(const ExecutionResult& e, const std::string& title, int fir
 /// The four proximity distances from `first_phase` on, each with its d_m and d_M.
 Image ProximityPlot(const ExecutionResult& e, const ReactiveMotionConfig& c, int first_phase);
 
-/// Planned and measured S, L, E from `first_phase` on.
-Image TrackingPlot(const ExecutionResult& e, int first_phase);
+/// Planned and measured first three joints from `first_phase` on, labelled with `joint_names`
+/// ("joint 1".. where it has none).
+Image TrackingPlot(const ExecutionResult& e, int first_phase, const std::vector<std::string>& joint_names = {});
 
 }  // namespace restock

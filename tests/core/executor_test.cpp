@@ -21,10 +21,16 @@ class FakeBackend final : public RobotBackend {
     for (const auto& j : chain.joints) info_.joints.push_back({j.name, j.lower, j.upper, j.max_velocity});
     info_.command_period_s = kPeriod;
     info_.gripper_max_force_n = 40;
+    for (int k = 1; k <= 4; ++k) {
+      ProximityInfo p;
+      p.name = p.frame = "prox" + std::to_string(k);  // the chain's sensor frames
+      info_.proximity.push_back(p);
+    }
     q_.assign(chain.dof(), 0.0);
     target_ = q_;
   }
   const BackendInfo& Info() const override { return info_; }
+  BackendInfo& mutable_info() { return info_; }
   double Now() const override { return cycle * kPeriod; }
   Expected<JointState> ReadJointState() override {
     if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
@@ -238,6 +244,25 @@ TEST(ExecutorTest, ANonFiniteReadingIsABadReading) {
   const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
   EXPECT_EQ(r.stop, ExecutionStop::kBadReading);
   EXPECT_NE(r.message.find("not finite"), std::string::npos);
+}
+
+// The sensors are the backend's: a sensor frame the chain lacks, or too few sensors, is named.
+TEST(ExecutorTest, ReactiveControlNamesASensorFrameTheChainLacks) {
+  PlanFixture f;
+  FakeBackend missing(f.chain);
+  missing.mutable_info().proximity[2].frame = "nowhere";
+  EXPECT_THROW(
+      try { ExecuteTaskPlan(missing, f.chain, f.plan, f.timed, ExecutorConfig{}); } catch (const RestockError& e) {
+        EXPECT_NE(std::string(e.what()).find("nowhere"), std::string::npos) << e.what();
+        throw;
+      },
+      RestockError);
+  FakeBackend three(f.chain);
+  three.mutable_info().proximity.pop_back();
+  EXPECT_THROW(ExecuteTaskPlan(three, f.chain, f.plan, f.timed, ExecutorConfig{}), RestockError);
+  ExecutorConfig plain;
+  plain.reactive = false;  // without the reactive layer no sensor is needed
+  EXPECT_EQ(ExecuteTaskPlan(three, f.chain, f.plan, f.timed, plain).stop, ExecutionStop::kCompleted);
 }
 
 TEST(ExecutorTest, TheReactiveLayerBendsThePlanWithinTheLimitsAndReturns) {

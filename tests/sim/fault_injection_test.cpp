@@ -41,9 +41,10 @@ Watched RunF(const std::string& scenario) {
   watch.scene = [&](MujocoBackend& backend, const std::string& moment) {
     if (moment != "after") return;
     const World& world = backend.world();
-    w.q_after.resize(kArmDof);
-    w.qd_after.resize(kArmDof);
-    for (int i = 0; i < kArmDof; ++i) {
+    const int dof = static_cast<int>(world.robot().dof());
+    w.q_after.resize(dof);
+    w.qd_after.resize(dof);
+    for (int i = 0; i < dof; ++i) {
       w.q_after[i] = world.data()->qpos[world.ids().arm_qpos[i]];
       w.qd_after[i] = world.data()->qvel[world.ids().arm_dof[i]];
     }
@@ -96,8 +97,8 @@ TEST(FaultInjectionTest, LinkLostMidMotionStopsWithinOneCycleWithTheArmStill) {
   const Watched w = RunF(SceneWithFaults("link", "  - {type: link_lost, target: F, phase: manipulation, after_s: 1.0}\n"));
   ExpectOutcome(w, "link_lost", FailureCause::kLinkLost, ExecutionStop::kLinkLost);
   ExpectStoppedWithinOneCycle(w);
-  ASSERT_EQ(w.q_after.size(), kArmDof);
-  ASSERT_EQ(w.q_command_last.size(), kArmDof);  // a turn that never moved has no last command
+  ASSERT_EQ(w.q_after.size(), 7);  // the SIA5F
+  ASSERT_EQ(w.q_command_last.size(), 7);  // a turn that never moved has no last command
   EXPECT_LT((w.q_after - w.q_command_last).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT(w.qd_after.cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_FALSE(w.result.stopped_early.empty());

@@ -46,6 +46,24 @@ TEST(TaskRunTest, TheSameSeedGivesTheSameRecord) {
   EXPECT_EQ(x.success(), x.execution.stop == ExecutionStop::kCompleted && x.verdict.success);
 }
 
+// The generic six-axis arm (scenes/six_axis.yaml: other joint, site and geom names, a 6-joint
+// chain, another self-collision exclusion) sees, plans, picks and places F through the same code.
+TEST(TaskRunTest, TheSixAxisArmPicksAndPlacesThroughTheWholeTask) {
+  GlContext gl;
+  TaskRunOptions o = OneTarget("F");
+  o.scenario = RepositoryRoot() + "/scenes/six_axis.yaml";
+  const TaskRunResult r = RunShelfRefill(o, gl);
+  ASSERT_EQ(r.targets.size(), 1u);
+  const TargetRecord& x = r.targets[0];
+  std::cout << "[measured] six-axis F: " << ToString(x.cause) << " (" << x.message << "), place error "
+            << 1000 * x.verdict.position_error_m << " mm, slip " << x.slip_mm << " mm\n";
+  EXPECT_EQ(r.joint_names, (std::vector<std::string>{"j1", "j2", "j3", "j4", "j5", "j6"}));
+  ASSERT_FALSE(x.execution.log.empty());
+  EXPECT_EQ(x.execution.log.back().q_measured.size(), 6);
+  EXPECT_EQ(x.execution.stop, ExecutionStop::kCompleted) << x.execution.message;
+  EXPECT_TRUE(x.success()) << ToString(x.cause) << ": " << x.message;
+}
+
 TEST(TaskRunTest, BadOptionsAreNamed) {
   GlContext gl;
   auto message = [&](TaskRunOptions o) {

@@ -44,7 +44,8 @@ TEST(WorldTest, IdsNameEveryPartTheSensorsNeed) {
   EXPECT_EQ(std::string(mj_id2name(m, mjOBJ_SITE, ids.proximity_site[2])), "prox3");
   EXPECT_EQ(ids.products.size(), world->scenario().tray.size() + world->scenario().shelf.size());
   // Reset puts the arm at the scenario's initial joints.
-  for (int i = 0; i < kArmDof; ++i)
+  ASSERT_EQ(ids.arm_qpos.size(), 7u);  // the SIA5F of scenes/robot/sia5f.yaml
+  for (size_t i = 0; i < ids.arm_qpos.size(); ++i)
     EXPECT_DOUBLE_EQ(world->data()->qpos[ids.arm_qpos[i]], world->scenario().initial_joints_rad[i]);
 }
 
