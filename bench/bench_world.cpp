@@ -1,6 +1,6 @@
 // Prints the world's speed: physics steps per second and real-time factor with the arm moving,
 // and depth frames per second through OSMesa at 640x480 and 1280x720.
-//   bench_world [--sim-seconds S] [--frames N] [--profile]
+//   bench_world [--sim-seconds S] [--frames N] [--profile] [--timestep 0.0005|0.001|0.002]
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -20,12 +20,57 @@ namespace {
 
 double Seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
-std::unique_ptr<World> DefaultWorld(int width, int height) {
+std::unique_ptr<World> DefaultWorld(int width, int height, double timestep_s = 0.001, bool sleep_products = true) {
   const WorldPaths paths = DefaultWorldPaths();
   Scenario s = LoadScenario(RepositoryRoot() + "/scenes/default.yaml", paths.assets_dir);
   s.cameras[0].width = width;
   s.cameras[0].height = height;
+  s.sleep_products = sleep_products;
+  s.timestep_s = timestep_s;
   return World::Build(std::move(s), paths);
+}
+
+struct PhysicsRun {
+  double wall_s = 0, sleeping = 0;  // mean sleeping products, sampled every 20 ms
+  std::optional<StepProfile> profile;
+};
+
+// The arm sweeps S, L, E, U with 0.5 Hz cosines streamed at 50 Hz for `sim_seconds`.
+std::optional<PhysicsRun> Sweep(bool sleep_products, double timestep_s, double sim_seconds, bool profile) {
+  MujocoBackend backend(DefaultWorld(1280, 720, timestep_s, sleep_products), nullptr);
+  const std::vector<double> q0 = backend.ReadJointState().value().position_rad;
+  const int cycles = static_cast<int>(sim_seconds / backend.Info().command_period_s);
+  std::optional<StepProfiler> profiler;
+  if (profile) profiler.emplace(backend.mutable_world());
+  PhysicsRun run;
+  const auto t0 = Clock::now();
+  for (int k = 1; k <= cycles; ++k) {
+    const double t = k * backend.Info().command_period_s;
+    std::vector<double> q = q0;
+    for (int j : {0, 1, 2, 3}) q[j] += 0.4 * (1 - std::cos(M_PI * t));
+    if (!backend.SendJointCommand({q}).ok() || !backend.WaitForNextCycle().ok()) {
+      std::fprintf(stderr, "bench_world: the backend refused the stream at t = %.2f s\n", t);
+      return std::nullopt;
+    }
+    if (profiler) profiler->Sample();
+    run.sleeping += backend.SleepingProducts() / static_cast<double>(cycles);
+  }
+  run.wall_s = Seconds(t0, Clock::now());
+  if (profiler) run.profile = profiler->Read();
+  return run;
+}
+
+// MuJoCo's own stage timers; what the step does not cover is ours (set points, pad friction, sleep).
+void PrintProfile(const StepProfile& p, double wall_s, double steps, const char* label) {
+  const double per_step_us = 1e6 * wall_s / steps;
+  std::printf("profile, %s (--profile: MuJoCo's timers on, which cost a little): %d steps, %.1f contacts, %.1f "
+              "constraint rows, %.1f solver iterations per step (sampled each 20 ms)\n\n| stage | us per step | "
+              "share of the wall time |\n|---|---|---|\n",
+              label, p.steps, p.contacts, p.constraint_rows, p.solver_iterations);
+  for (const StepStage& s : p.stages)
+    std::printf("| %s | %.1f | %.0f%% |\n", s.name.c_str(), s.us_per_step, 100 * s.us_per_step / per_step_us);
+  std::printf("| outside mj_step (ours) | %.1f | %.0f%% |\n\n", per_step_us - p.stages[0].us_per_step,
+              100 * (1 - p.stages[0].us_per_step / per_step_us));
 }
 
 }  // namespace
@@ -34,52 +79,47 @@ int main(int argc, char** argv) {
   double sim_seconds = 10.0;
   int frames = 30;
   bool profile = false;
+  double timestep_s = 0.001;  // the scenario's default
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--profile")) profile = true;
     if (!std::strcmp(argv[i], "--sim-seconds") && i + 1 < argc) sim_seconds = std::atof(argv[++i]);
     if (!std::strcmp(argv[i], "--frames") && i + 1 < argc) frames = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--timestep") && i + 1 < argc) timestep_s = std::atof(argv[++i]);
   }
+  if (timestep_s != 0.0005 && timestep_s != 0.001 && timestep_s != 0.002) {
+    std::fprintf(stderr, "bench_world: --timestep must be 0.0005, 0.001 or 0.002 (the scenario's choices)\n");
+    return 2;
+  }
+  std::string command = "bench_world";
+  for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
+  std::printf("# %s\n", command.c_str());
   const char* lp = std::getenv("LP_NUM_THREADS");
   std::printf("# bench_world: default scenario, %u hardware threads, LP_NUM_THREADS=%s\n\n",
               std::thread::hardware_concurrency(), lp ? lp : "(unset: llvmpipe uses all cores)");
 
-  // Physics: the arm sweeps S, L, E, U with 0.5 Hz cosines streamed at 50 Hz.
-  MujocoBackend backend(DefaultWorld(1280, 720), nullptr);
-  const std::vector<double> q0 = backend.ReadJointState().value().position_rad;
-  const double dt = backend.world().model()->opt.timestep;
-  const int cycles = static_cast<int>(sim_seconds / backend.Info().command_period_s);
-  std::optional<StepProfiler> profiler;
-  if (profile) profiler.emplace(backend.mutable_world());
-  const auto t0 = Clock::now();
-  for (int k = 1; k <= cycles; ++k) {
-    const double t = k * backend.Info().command_period_s;
-    std::vector<double> q = q0;
-    for (int j : {0, 1, 2, 3}) q[j] += 0.4 * (1 - std::cos(M_PI * t));
-    if (!backend.SendJointCommand({q}).ok() || !backend.WaitForNextCycle().ok()) {
-      std::fprintf(stderr, "bench_world: the backend refused the stream at t = %.2f s\n", t);
-      return 1;
-    }
-    if (profiler) profiler->Sample();
-  }
-  const double wall = Seconds(t0, Clock::now());
+  // Physics: the same sweep with products sleeping at rest (the default) and all awake.
+  const double dt = timestep_s;
   const double steps = sim_seconds / dt;
-  std::printf("| physics | timestep | simulated | wall | steps/s | real-time factor |\n");
-  std::printf("|---|---|---|---|---|---|\n");
-  std::printf("| full world, arm moving | %.0f ms | %.1f s | %.2f s | %.0f | %.1f |\n\n", dt * 1000,
-              sim_seconds, wall, steps / wall, sim_seconds / wall);
-  if (profiler) {
-    // MuJoCo's own stage timers; what the step does not cover is ours (set points, pad friction).
-    const StepProfile p = profiler->Read();
-    const double per_step_us = 1e6 * wall / steps;
-    std::printf("profile (--profile: MuJoCo's timers on, which cost a little): %d steps, %.1f contacts, %.1f "
-                "constraint rows, %.1f solver iterations per step (sampled each 20 ms)\n\n| stage | us per step | "
-                "share of the wall time |\n|---|---|---|\n",
-                p.steps, p.contacts, p.constraint_rows, p.solver_iterations);
-    for (const StepStage& s : p.stages)
-      std::printf("| %s | %.1f | %.0f%% |\n", s.name.c_str(), s.us_per_step, 100 * s.us_per_step / per_step_us);
-    std::printf("| outside mj_step (ours) | %.1f | %.0f%% |\n\n", per_step_us - p.stages[0].us_per_step,
-                100 * (1 - p.stages[0].us_per_step / per_step_us));
+  std::printf("| physics, arm sweeping | timestep | simulated | products asleep (mean) | wall | steps/s | real-time factor |\n");
+  std::printf("|---|---|---|---|---|---|---|\n");
+  std::optional<StepProfile> profile_of_default;
+  double wall_of_default = 0;
+  for (bool sleep : {true, false}) {
+    const auto run = Sweep(sleep, timestep_s, sim_seconds, profile);
+    if (!run) return 1;
+    std::printf("| %s | %.0f ms | %.1f s | %.1f | %.2f s | %.0f | %.1f |\n",
+                sleep ? "products sleep at rest (default)" : "every product awake", dt * 1000, sim_seconds,
+                run->sleeping, run->wall_s, steps / run->wall_s, sim_seconds / run->wall_s);
+    if (sleep) {
+      profile_of_default = run->profile;
+      wall_of_default = run->wall_s;
+    } else if (profile) {
+      std::printf("\n");
+      PrintProfile(*run->profile, run->wall_s, steps, "every product awake");
+      PrintProfile(*profile_of_default, wall_of_default, steps, "products sleeping at rest");
+    }
   }
+  std::printf("\n");
 
   // Depth: the renderer alone, and the whole capture (render + camera noise model).
   GlContext gl;
@@ -97,6 +137,7 @@ int main(int argc, char** argv) {
     const double capture = Seconds(c0, Clock::now()) / frames;
     std::printf("| %dx%d | %.1f ms | %.1f ms | %.1f |\n", w, h, render * 1000, capture * 1000, 1.0 / capture);
   }
-  std::printf("\ntargets: real-time factor >= 10 at 1 kHz physics; a 1280x720 depth frame in <= 50 ms\n");
+  std::printf("\ntargets: real-time factor >= 10 at 1 kHz physics (issue 13: >= 20 for the physics alone); a "
+              "1280x720 depth frame in <= 50 ms\n");
   return 0;
 }

@@ -109,6 +109,12 @@ Pose WorldPose(const mjtNum* pos, const mjtNum* mat) {
 
 bool IsCollisionGeom(const mjModel* m, int g) { return m->geom_contype[g] != 0 || m->geom_conaffinity[g] != 0; }
 
+bool IsInSubtree(const mjModel* m, int body, int root) {
+  for (int b = body; b > 0; b = m->body_parentid[b])
+    if (b == root) return true;
+  return false;
+}
+
 Expected<CollisionShape> GeomShape(const mjModel* m, const mjData* d, int g) {
   const char* gname = mj_id2name(m, mjOBJ_GEOM, g);
   CollisionShape s;

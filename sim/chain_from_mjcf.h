@@ -27,6 +27,9 @@ Expected<SerialChain> LoadChainFromMjcf(const std::string& path, const std::stri
 /// True for a geom the physics collides (contype or conaffinity set), false for visual-only ones.
 bool IsCollisionGeom(const mjModel* model, int geom);
 
+/// True if `body` is `root` or hangs below it in the model's tree (the robot: root = its base).
+bool IsInSubtree(const mjModel* model, int body, int root);
+
 /// Geom `geom` as a collision shape posed in MuJoCo's world frame (from `data`), named after the
 /// geom or, unnamed, "<body>_geom<index>"; an error naming it unless box, sphere, capsule or cylinder.
 Expected<CollisionShape> GeomShape(const mjModel* model, const mjData* data, int geom);

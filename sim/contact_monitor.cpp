@@ -2,15 +2,10 @@
 
 #include <algorithm>
 
+#include "sim/chain_from_mjcf.h"
+
 namespace restock {
 namespace {
-
-// True if `body` belongs to the robot (a descendant of base_link).
-bool IsRobotBody(const mjModel* m, int body, int base) {
-  for (int b = body; b > 0; b = m->body_parentid[b])
-    if (b == base) return true;
-  return false;
-}
 
 std::string GeomOrBodyName(const mjModel* m, int geom) {
   const char* g = mj_id2name(m, mjOBJ_GEOM, geom);
@@ -45,7 +40,7 @@ Press LargestPress(const World& w, int held_body, const PressRules& rules) {
     const mjContact& c = d->contact[i];
     const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
     auto presses = [&](int body, int other_geom, int other_body) {
-      if (IsRobotBody(m, body, base)) return is_stock(other_body) || is_fixture(other_geom, false);
+      if (IsInSubtree(m, body, base)) return is_stock(other_body) || is_fixture(other_geom, false);
       if (body == held_body && held_body >= 0) return is_stock(other_body) || is_fixture(other_geom, true);
       return false;
     };

@@ -85,6 +85,7 @@ MujocoBackend::MujocoBackend(std::unique_ptr<World> world, GlContext* gl)
   setpoint_from_ = setpoint_to_;
   gripper_.mode = GripperCommand::Mode::kOpening;
   gripper_.opening_m = info_.gripper_max_opening_m;
+  if (world_->scenario().sleep_products) sleep_.emplace(*world_);
 }
 
 MujocoBackend::~MujocoBackend() = default;
@@ -265,6 +266,7 @@ void MujocoBackend::KnockCamera(int index, const Pose& X_delta) {
 void MujocoBackend::Pull(int body, const Vec3& force_B, double seconds) {
   if (body <= 0 || body >= world_->model()->nbody || !force_B.allFinite() || !(seconds >= 0))
     ThrowInvalid("pull: body " + std::to_string(body) + ", a non-finite force or a negative duration");
+  if (sleep_) sleep_->Wake(body);
   pull_body_ = body;
   pull_force_ = force_B;
   pull_until_s_ = Now() + seconds;
@@ -307,6 +309,7 @@ void MujocoBackend::StepPhysics(double alpha) {
     for (int i = 0; i < 3; ++i) d->xfrc_applied[6 * pull_body_ + i] = on ? pull_force_[i] : 0.0;
     if (!on) pull_body_ = -1;
   }
+  if (sleep_) sleep_->BeforeStep();
   mj_step(m, d);
   // A diverged step, or contacts dropped for lack of room, would be silent garbage: stop here.
   if (d->warning[mjWARN_BADQACC].number > 0) fault_ = "simulation diverged (MuJoCo reported bad accelerations)";

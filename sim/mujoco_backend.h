@@ -10,6 +10,7 @@
 
 #include "core/backend/robot_backend.h"
 #include "sim/gl_context.h"
+#include "sim/product_sleep.h"
 #include "sim/renderer.h"
 #include "sim/soft_pads.h"
 #include "sim/world.h"
@@ -64,8 +65,11 @@ class MujocoBackend final : public RobotBackend {
   /// Moves camera `index` on its mount by X_delta, given in its optical frame (a knock).
   void KnockCamera(int index, const Pose& X_delta);
 
-  /// Pulls `body` with `force_B` [N] at its centre of mass for `seconds` from now.
+  /// Pulls `body` with `force_B` [N] at its centre of mass for `seconds` from now (waking it).
   void Pull(int body, const Vec3& force_B, double seconds);
+
+  /// How many products sleep now (sim/product_sleep.h); 0 when the scenario turns sleeping off.
+  int SleepingProducts() const { return sleep_ ? sleep_->asleep() : 0; }
 
  private:
   void StepPhysics(double alpha);
@@ -85,6 +89,7 @@ class MujocoBackend final : public RobotBackend {
   int pull_body_ = -1;
   Vec3 pull_force_ = Vec3::Zero();
   double pull_until_s_ = 0;
+  std::optional<ProductSleep> sleep_;  // the scenario's physics.sleep_products
   std::string fault_;  // why the simulator stopped, when it did
 };
 

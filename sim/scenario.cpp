@@ -272,8 +272,9 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
   }
   if (root.Has("physics")) {
     const Field p = root["physics"];
-    p.RequireKeysIn({"timestep_s"});
+    p.RequireKeysIn({"timestep_s", "sleep_products"});
     s.timestep_s = p.Get("timestep_s", s.timestep_s);
+    s.sleep_products = p.Get("sleep_products", s.sleep_products);
     // A whole number of steps per 20 ms command period.
     if (s.timestep_s != 0.0005 && s.timestep_s != 0.001 && s.timestep_s != 0.002)
       p["timestep_s"].Fail("must be 0.0005, 0.001 or 0.002 (0.5, 1 or 2 ms physics), got " +

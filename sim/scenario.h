@@ -176,6 +176,7 @@ struct Scenario {
   std::vector<CameraConfig> cameras;
   ProximityConfig proximity;
   double timestep_s = 0.001;
+  bool sleep_products = true;              // products at rest leave collision detection (sim/product_sleep.h)
   RobotDescription robot;                  // `robot.description`, or scenes/robot/sia5f.yaml
   std::vector<double> initial_joints_rad;  // arm start configuration, one per robot.joints
   std::vector<ProductCatalog> catalogs;    // the object set and any set distractors come from

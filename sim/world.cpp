@@ -174,6 +174,14 @@ void World::SetTorsionalFriction(int geom, double mu_torsion_m) {
   model_->geom_friction[3 * geom + 1] = mu_torsion_m;
 }
 
+void World::SetCollisionMasks(int geom, int contype, int conaffinity) {
+  if (geom < 0 || geom >= model_->ngeom)
+    ThrowInvalid("collision masks for geom " + std::to_string(geom) + " (the model has " +
+                 std::to_string(model_->ngeom) + ")");
+  model_->geom_contype[geom] = contype;
+  model_->geom_conaffinity[geom] = conaffinity;
+}
+
 void World::Settle(double seconds) {
   const mjModel* m = model_.get();
   mjData* d = data_.get();

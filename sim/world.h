@@ -49,10 +49,14 @@ class World {
   const WorldIds& ids() const { return ids_; }
   const RobotDescription& robot() const { return scenario_.robot; }
 
-  /// Sets a geom's torsional friction coefficient [m]: the one model field changed at run time,
-  /// for the pads' soft-contact law (sim/soft_pads.h), since MuJoCo mixes a contact's friction
+  /// Sets a geom's torsional friction coefficient [m]: one of the two model fields changed at run
+  /// time, for the pads' soft-contact law (sim/soft_pads.h), since MuJoCo mixes a contact's friction
   /// from its geoms after every collision. Precondition (checked): a valid geom, a finite value >= 0.
   void SetTorsionalFriction(int geom, double mu_torsion_m);
+
+  /// Sets a geom's collision bitmasks: the other, for sleeping products (sim/product_sleep.h).
+  /// Precondition (checked): a valid geom.
+  void SetCollisionMasks(int geom, int contype, int conaffinity);
 
   /// Puts the arm at the scenario's initial joints, gripper open, products at rest; runs forward.
   void Reset();

@@ -4,6 +4,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <set>
 
@@ -61,6 +62,23 @@ std::string BuildError(const std::string& description) {
   return "no error";
 }
 
+// An edited description and a part of the error it must give.
+struct ErrorCase {
+  Edits edits;
+  std::string message;
+};
+
+// Every case's error, from `error_of` its description file, names that file and the case's part.
+void ExpectEachNamed(const std::string& name, const std::vector<ErrorCase>& cases,
+                     const std::function<std::string(const std::string&)>& error_of) {
+  for (const ErrorCase& c : cases) {
+    const std::string path = EditedDescription(name, c.edits);
+    const std::string e = error_of(path);
+    EXPECT_NE(e.find(path), std::string::npos) << e;
+    EXPECT_NE(e.find(c.message), std::string::npos) << e;
+  }
+}
+
 TEST(RobotDescriptionTest, TheSia5fIsDescribedByItsFile) {
   const RobotDescription r = LoadRobotDescription(DefaultRobotDescriptionFile());
   EXPECT_EQ(r.dof(), 7u);
@@ -75,11 +93,7 @@ TEST(RobotDescriptionTest, TheSia5fIsDescribedByItsFile) {
 }
 
 TEST(RobotDescriptionTest, FileErrorsNameTheFileAndTheField) {
-  struct Case {
-    Edits edits;
-    std::string field;
-  };
-  const std::vector<Case> cases = {
+  ExpectEachNamed("file_error", {
       {{{"mjcf: sia5f.xml", "mjcf: nowhere.xml"}}, "field 'mjcf'"},
       {{{"  base_body: base_link\n", ""}}, "field 'arm.base_body'"},
       {{{"[prox1, prox2, prox3, prox4]", "[prox1, prox2, prox3]"}}, "field 'tool.proximity_sites'"},
@@ -87,21 +101,11 @@ TEST(RobotDescriptionTest, FileErrorsNameTheFileAndTheField) {
       {{{"[0, 0, 0, 0, 0, -1.2, 0]", "[0, 0, 0, -1.2, 0]"}}, "field 'arm.ready_joints_rad'"},
       {{{"self_collision_exclusion: 3", "self_collision_exclusion: 7"}}, "field 'arm.self_collision_exclusion'"},
       {{{"  body: gripper\n", "  body: gripper\n  fingers: 2\n"}}, "fingers"},
-  };
-  for (const Case& c : cases) {
-    const std::string path = EditedDescription("file_error", c.edits);
-    const std::string e = LoadError(path);
-    EXPECT_NE(e.find(path), std::string::npos) << e;
-    EXPECT_NE(e.find(c.field), std::string::npos) << e;
-  }
+  }, LoadError);
 }
 
 TEST(RobotDescriptionTest, NamesTheModelLacksAreNamedWithTheirField) {
-  struct Case {
-    Edits edits;
-    std::string message;
-  };
-  const std::vector<Case> cases = {
+  ExpectEachNamed("model_error", {
       {{{"[S, L, E, U, R, B, T]", "[S, L, X, U, R, B, T]"}}, "arm.joints[2]: the model has no joint named 'X'"},
       {{{"[S, L, E, U, R, B, T]", "[S, L, E, U, R, T, B]"}}, "arm.joints: [S, L, E, U, R, T, B], but the chain"},
       {{{"[S, L, E, U, R, B, T]", "[S, L, E, U, R, B]"}, {"[0, 0, 0, 0, 0, -1.2, 0]", "[0, 0, 0, 0, 0, -1.2]"}}, "but the chain from 'base_link' to 'tcp' has [S, L, E, U, R, B, T]"},
@@ -109,13 +113,7 @@ TEST(RobotDescriptionTest, NamesTheModelLacksAreNamedWithTheirField) {
       {{{"tcp_site: tcp", "tcp_site: tool"}}, "tool.tcp_site: the model has no site named 'tool'"},
       {{{"[pad_left, pad_right]\n  pad_sites", "[pad_left, pads]\n  pad_sites"}}, "gripper.pad_geoms[1]"},
       {{{"base_body: base_link", "base_body: base"}}, "arm.base_body: the model has no body named 'base'"},
-  };
-  for (const Case& c : cases) {
-    const std::string path = EditedDescription("model_error", c.edits);
-    const std::string e = BuildError(path);
-    EXPECT_NE(e.find(path), std::string::npos) << e;
-    EXPECT_NE(e.find(c.message), std::string::npos) << e;
-  }
+  }, BuildError);
   EXPECT_EQ(BuildError(kRobots + "sia5f.yaml"), "no error");
 }
 
