@@ -2,7 +2,8 @@
 #include "core/io/pcd_io.h"
 
 #include <pcl/io/pcd_io.h>
-#include <pcl/conversions.h>
+
+#include "core/io/pcd_format.h"
 #include <pcl/point_types.h>
 
 #include <filesystem>
@@ -41,42 +42,73 @@ Status WritePcd(const std::vector<SurfacePoint>& points, const std::string& path
   return Status::Ok();
 }
 
-Expected<PointCloud> ReadPcd(const std::string& path) {
+namespace {
+
+// A file decoded by our checked reader (core/io/pcd_format.h), before any library sees it.
+Expected<PcdTable> CheckedTable(const std::string& path, const char* what) {
   if (!std::filesystem::exists(path))
-    return MakeError(ErrorCode::kNotFound, "PCD file '" + path + "' does not exist");
-  pcl::PointCloud<pcl::PointXYZ> in;
-  if (pcl::io::loadPCDFile(path, in) != 0)
-    return MakeError(ErrorCode::kParseError, "PCD file '" + path + "' could not be parsed");
+    return MakeError(ErrorCode::kNotFound, std::string(what) + " file '" + path + "' does not exist");
+  const PcdLimits limits;
+  auto bytes = ReadFileBytes(path, limits.max_file_bytes);
+  if (!bytes.ok()) return bytes.error();
+  auto table = DecodePcd(bytes.value(), path, limits);
+  if (!table.ok()) return table.error();
+  for (const char* axis : {"x", "y", "z"}) {
+    const int f = table.value().header.FieldIndex(axis);
+    if (f < 0 || table.value().header.fields[f].count != 1)
+      return MakeError(ErrorCode::kParseError, std::string(what) + " file '" + path + "' has no single-valued field '" +
+                                                   axis + "'");
+  }
+  return table;
+}
+
+// The column of a single-valued field in the table's rows.
+size_t Column(const PcdTable& t, const std::string& name) {
+  size_t column = 0;
+  for (const PcdField& f : t.header.fields) {
+    if (f.name == name) return column;
+    column += f.count;
+  }
+  return column;
+}
+
+}  // namespace
+
+Expected<PointCloud> ReadPcd(const std::string& path) {
+  auto table = CheckedTable(path, "PCD");
+  if (!table.ok()) return table.error();
+  const PcdTable& t = table.value();
+  const size_t cx = Column(t, "x"), cy = Column(t, "y"), cz = Column(t, "z");
   PointCloud cloud;
-  cloud.width = static_cast<int>(in.width);
-  cloud.height = static_cast<int>(in.height);
-  cloud.points.reserve(in.points.size());
-  for (const auto& p : in.points) cloud.points.emplace_back(p.x, p.y, p.z);
+  cloud.width = static_cast<int>(t.header.width);
+  cloud.height = static_cast<int>(t.header.height);
+  cloud.points.reserve(t.header.points);
+  for (uint64_t p = 0; p < t.header.points; ++p) {
+    const double* row = t.values.data() + p * t.stride;
+    cloud.points.emplace_back(row[cx], row[cy], row[cz]);
+  }
   return cloud;
 }
 
 Expected<OrientedCloud> ReadPcModel(const std::string& path) {
-  if (!std::filesystem::exists(path))
-    return MakeError(ErrorCode::kNotFound, "PC-model file '" + path + "' does not exist");
-  pcl::PCLPointCloud2 blob;
-  if (pcl::io::loadPCDFile(path, blob) != 0)
-    return MakeError(ErrorCode::kParseError, "PC-model file '" + path + "' could not be parsed as PCD");
-  bool has_normals = false;
-  for (const auto& f : blob.fields) has_normals = has_normals || f.name == "normal_x";
+  auto table = CheckedTable(path, "PC-model");
+  if (!table.ok()) return table.error();
+  const PcdTable& t = table.value();
+  const size_t cx = Column(t, "x"), cy = Column(t, "y"), cz = Column(t, "z");
+  const bool has_normals = t.header.FieldIndex("normal_x") >= 0 && t.header.FieldIndex("normal_y") >= 0 &&
+                           t.header.FieldIndex("normal_z") >= 0;
+  const size_t nx = Column(t, "normal_x"), ny = Column(t, "normal_y"), nz = Column(t, "normal_z");
   OrientedCloud out;
-  if (has_normals) {
-    pcl::PointCloud<pcl::PointNormal> in;
-    pcl::fromPCLPointCloud2(blob, in);
-    for (const auto& p : in.points) {
-      if (!p.getVector3fMap().allFinite() || !p.getNormalVector3fMap().allFinite()) continue;
-      out.points.push_back(p.getVector3fMap());
-      out.normals.push_back(p.getNormalVector3fMap().normalized());
+  for (uint64_t p = 0; p < t.header.points; ++p) {
+    const double* row = t.values.data() + p * t.stride;
+    const Eigen::Vector3f point(row[cx], row[cy], row[cz]);
+    if (!point.allFinite()) continue;
+    if (has_normals) {
+      const Eigen::Vector3f normal(row[nx], row[ny], row[nz]);
+      if (!normal.allFinite()) continue;
+      out.normals.push_back(normal.normalized());
     }
-  } else {
-    pcl::PointCloud<pcl::PointXYZ> in;
-    pcl::fromPCLPointCloud2(blob, in);
-    for (const auto& p : in.points)
-      if (p.getVector3fMap().allFinite()) out.points.push_back(p.getVector3fMap());
+    out.points.push_back(point);
   }
   if (out.points.empty())
     return MakeError(ErrorCode::kInvalidArgument, "PC-model file '" + path + "' holds no finite point");
