@@ -1,5 +1,7 @@
 #include "core/common/yaml_fields.h"
 
+#include "core/common/printable.h"
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -15,7 +17,7 @@ Field Field::Load(const std::string& file) {
   } catch (const YAML::Exception& e) {
     throw RestockError(MakeError(ErrorCode::kParseError, file + ": YAML syntax error at line " +
                                                              std::to_string(e.mark.line + 1) +
-                                                             ": " + e.msg));
+                                                             ": " + Printable(e.msg, 200)));
   }
 }
 
@@ -26,10 +28,10 @@ void Field::Fail(const std::string& what) const {
 }
 
 std::string Field::ValueText() const {
-  if (node_.IsScalar()) return "'" + node_.Scalar() + "'";
+  if (node_.IsScalar()) return "'" + Printable(node_.Scalar(), 80) + "'";
   std::ostringstream out;
   out << node_;
-  return "'" + out.str() + "'";
+  return "'" + Printable(out.str(), 80) + "'";
 }
 
 bool Field::Has(const std::string& key) const {

@@ -1,5 +1,7 @@
 #include "core/geometry/mesh.h"
 
+#include "core/common/file_bytes.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cstring>
@@ -72,12 +74,12 @@ Expected<TriangleMesh> ParseAsciiStl(const std::string& text, const std::string&
   return mesh;
 }
 
-}  // namespace
-
-Expected<TriangleMesh> ReadStl(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return MakeError(ErrorCode::kNotFound, "mesh file '" + path + "' does not exist");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+// Binary or ASCII STL, unchecked.
+Expected<TriangleMesh> ParseStl(const std::string& path) {
+  auto file = ReadFileBytes(path, kMaxMeshFileBytes);
+  if (!file.ok())
+    return MakeError(file.error().code, "mesh " + file.error().message);
+  const std::string& bytes = file.value();
   if (bytes.size() < 84) {
     if (bytes.rfind("solid", 0) == 0) return ParseAsciiStl(bytes, path);
     return MakeError(ErrorCode::kParseError, "mesh file '" + path + "' is too short for STL");
@@ -99,11 +101,39 @@ Expected<TriangleMesh> ReadStl(const std::string& path) {
       mesh.vertices.emplace_back(data[3 + 3 * k], data[4 + 3 * k], data[5 + 3 * k]);
     mesh.faces.emplace_back(3 * t, 3 * t + 1, 3 * t + 2);
   }
-  for (const auto& v : mesh.vertices)
-    if (!v.allFinite())
-      return MakeError(ErrorCode::kParseError, "mesh file '" + path + "' has a non-finite vertex");
   return mesh;
 }
+
+}  // namespace
+
+Status CheckMesh(const TriangleMesh& mesh, const std::string& path) {
+  for (size_t i = 0; i < mesh.vertices.size(); ++i)
+    if (!mesh.vertices[i].allFinite())
+      return MakeError(ErrorCode::kParseError, "mesh file '" + path + "': vertex " + std::to_string(i) + " is not finite");
+  bool surface = false;
+  const auto n = static_cast<long long>(mesh.vertices.size());
+  for (size_t i = 0; i < mesh.faces.size(); ++i) {
+    const Eigen::Vector3i& f = mesh.faces[i];
+    if (f.minCoeff() < 0 || f.maxCoeff() >= n)
+      return MakeError(ErrorCode::kParseError, "mesh file '" + path + "': face " + std::to_string(i) +
+                                                   " indexes a missing vertex (the mesh has " + std::to_string(n) + ")");
+    const Eigen::Vector3f &a = mesh.vertices[f[0]], &b = mesh.vertices[f[1]], &c = mesh.vertices[f[2]];
+    surface = surface || (b - a).cross(c - a).norm() > 0;
+  }
+  if (mesh.faces.empty()) return MakeError(ErrorCode::kParseError, "mesh file '" + path + "' has no faces");
+  if (!surface)
+    return MakeError(ErrorCode::kParseError, "mesh file '" + path + "': all " + std::to_string(mesh.faces.size()) +
+                                                 " faces have zero area");
+  return Status::Ok();
+}
+
+Expected<TriangleMesh> ReadStl(const std::string& path) {
+  Expected<TriangleMesh> mesh = ParseStl(path);
+  if (!mesh.ok()) return mesh;
+  if (Status s = CheckMesh(mesh.value(), path); !s.ok()) return s.error();
+  return mesh;
+}
+
 
 std::vector<SurfacePoint> SampleSurface(const TriangleMesh& mesh, size_t count, uint64_t seed) {
   std::vector<double> cumulative(mesh.faces.size());

@@ -24,8 +24,18 @@ struct TriangleMesh {
 /// Writes binary STL. Errors name the path.
 Status WriteStl(const TriangleMesh& mesh, const std::string& path);
 
-/// Reads binary or ASCII STL (vertices are not merged). Errors name the path and what is wrong.
+/// Reads binary or ASCII STL (vertices are not merged), at most kMaxMeshFileBytes, and checks the
+/// result (CheckMesh). Errors name the path and what is wrong.
 Expected<TriangleMesh> ReadStl(const std::string& path);
+
+/// The largest mesh file read (ours: 256 MB, over 5 million binary STL triangles).
+constexpr uint64_t kMaxMeshFileBytes = 256ull << 20;
+
+/// Checks a mesh read from `path`: every vertex finite, every face's indices in range, and at
+/// least one face of positive area. Zero-area faces are kept (they carry no surface, so sampling
+/// passes them by); non-manifold edges are allowed (sampling needs none). Errors name the path
+/// and the first offending vertex or face.
+Status CheckMesh(const TriangleMesh& mesh, const std::string& path);
 
 /// A point on a surface with its outward unit normal.
 struct SurfacePoint {

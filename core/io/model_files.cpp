@@ -56,6 +56,11 @@ Expected<TriangleMesh> ReadMeshFile(const std::string& path) {
   const std::string ext = Lower(fs::path(path).extension().string());
   if (ext == ".stl") return ReadStl(path);
   if (!fs::exists(path)) return MakeError(ErrorCode::kNotFound, "mesh file '" + path + "' does not exist");
+  std::error_code ec;
+  const uintmax_t bytes = fs::file_size(path, ec);
+  if (ec || bytes > kMaxMeshFileBytes)
+    return MakeError(ErrorCode::kInvalidArgument, "mesh file '" + path + "' is not a readable file of at most " +
+                                                      std::to_string(kMaxMeshFileBytes) + " bytes");
   pcl::PolygonMesh mesh;
   int rc = -1;
   if (ext == ".obj") rc = pcl::io::loadOBJFile(path, mesh);
@@ -75,7 +80,7 @@ Expected<TriangleMesh> ReadMeshFile(const std::string& path) {
       out.faces.push_back(f);
     }
   }
-  if (out.faces.empty()) return MakeError(ErrorCode::kParseError, "mesh file '" + path + "' has no faces");
+  if (Status s = CheckMesh(out, path); !s.ok()) return s.error();
   return out;
 }
 

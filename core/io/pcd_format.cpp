@@ -2,10 +2,10 @@
 
 #include <pcl/io/lzf.h>
 
+#include "core/common/printable.h"
+
 #include <cmath>
-#include <cstdio>
 #include <cstring>
-#include <fstream>
 #include <limits>
 #include <sstream>
 
@@ -35,21 +35,6 @@ bool ParseCount(const std::string& s, uint64_t max, uint64_t& out) {
   }
   out = v;
   return true;
-}
-
-// Text from the file as it may be quoted in a message: printable, at most 32 characters.
-std::string Quoted(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s.substr(0, 32)) {
-    if (c >= 0x20 && c < 0x7f) {
-      out += static_cast<char>(c);
-    } else {
-      char hex[5];
-      std::snprintf(hex, sizeof(hex), "\\x%02x", c);
-      out += hex;
-    }
-  }
-  return s.size() > 32 ? out + "..." : out;
 }
 
 bool ValidType(const PcdField& f) {
@@ -95,15 +80,15 @@ Status ReadFieldLists(const std::vector<std::vector<std::string>>& lists, const 
     PcdField f;
     f.name = names[i];
     uint64_t size = 0, count = 1;
-    if (!ParseCount(lists[1][i], 8, size)) return Bad(path, "field '" + Quoted(f.name) + "': SIZE '" + Quoted(lists[1][i]) + "'");
+    if (!ParseCount(lists[1][i], 8, size)) return Bad(path, "field '" + Printable(f.name) + "': SIZE '" + Printable(lists[1][i]) + "'");
     f.size = static_cast<int>(size);
-    if (lists[2][i].size() != 1) return Bad(path, "field '" + Quoted(f.name) + "': TYPE '" + Quoted(lists[2][i]) + "'");
+    if (lists[2][i].size() != 1) return Bad(path, "field '" + Printable(f.name) + "': TYPE '" + Printable(lists[2][i]) + "'");
     f.type = lists[2][i][0];
     if (!lists[3].empty() && (!ParseCount(lists[3][i], 1'000'000, count) || count == 0))
-      return Bad(path, "field '" + Quoted(f.name) + "': COUNT '" + Quoted(lists[3][i]) + "'");
+      return Bad(path, "field '" + Printable(f.name) + "': COUNT '" + Printable(lists[3][i]) + "'");
     f.count = static_cast<int>(count);
     if (!ValidType(f))
-      return Bad(path, "field '" + Quoted(f.name) + "': TYPE " + Quoted(std::string(1, f.type)) + " of SIZE " + lists[1][i] +
+      return Bad(path, "field '" + Printable(f.name) + "': TYPE " + Printable(std::string(1, f.type)) + " of SIZE " + lists[1][i] +
                            " (F is 4 or 8 bytes, I and U 1, 2, 4 or 8)");
     fields.push_back(f);
   }
@@ -113,7 +98,7 @@ Status ReadFieldLists(const std::vector<std::vector<std::string>>& lists, const 
 // A decoded value must be finite or NaN (a missing point); infinity is a corrupt file.
 Status CheckValue(double v, uint64_t point, const PcdField& f, const std::string& path) {
   if (std::isinf(v))
-    return Bad(path, "point " + std::to_string(point) + ", field '" + Quoted(f.name) + "': infinite value");
+    return Bad(path, "point " + std::to_string(point) + ", field '" + Printable(f.name) + "': infinite value");
   return Status::Ok();
 }
 
@@ -135,7 +120,7 @@ Status DecodeAscii(const std::string& bytes, const std::string& path, PcdTable& 
         char* end = nullptr;
         const double v = std::strtod(s, &end);
         if (end == s || *end != '\0')
-          return Bad(path, "point " + std::to_string(point) + ", field '" + Quoted(f.name) + "': '" + Quoted(words[k]) + "' is not a number");
+          return Bad(path, "point " + std::to_string(point) + ", field '" + Printable(f.name) + "': '" + Printable(words[k]) + "' is not a number");
         if (Status st = CheckValue(v, point, f, path); !st.ok()) return st;
         t.values.push_back(v);
       }
@@ -201,7 +186,7 @@ Expected<PcdHeader> ParsePcdHeader(const std::string& bytes, const std::string& 
     if (words.empty() || words[0][0] == '#') continue;
     const std::string& key = words[0];
     const std::vector<std::string> args(words.begin() + 1, words.end());
-    const std::string where = "header line " + std::to_string(line_no) + " (" + Quoted(key) + ")";
+    const std::string where = "header line " + std::to_string(line_no) + " (" + Printable(key) + ")";
     if (key == "VERSION" || key == "VIEWPOINT") continue;  // VIEWPOINT's pose is not used here
     if (key == "FIELDS" || key == "SIZE" || key == "TYPE" || key == "COUNT") {
       const int k = key == "FIELDS" ? 0 : key == "SIZE" ? 1 : key == "TYPE" ? 2 : 3;
@@ -289,21 +274,6 @@ Expected<PcdTable> DecodePcd(const std::string& bytes, const std::string& path, 
     return Bad(path, "the compressed block is corrupt (LZF)");
   if (Status s = DecodeRecords(unpacked.data(), true, path, t); !s.ok()) return s.error();
   return t;
-}
-
-Expected<std::string> ReadFileBytes(const std::string& path, uint64_t max_bytes) {
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) return MakeError(ErrorCode::kNotFound, "file '" + path + "' cannot be opened");
-  const std::streamoff size = in.tellg();
-  if (size < 0) return MakeError(ErrorCode::kNotFound, "file '" + path + "' cannot be read");
-  if (static_cast<uint64_t>(size) > max_bytes)
-    return MakeError(ErrorCode::kInvalidArgument, "file '" + path + "' is " + std::to_string(size) +
-                                                      " bytes, over the limit of " + std::to_string(max_bytes));
-  std::string bytes(static_cast<size_t>(size), '\0');
-  in.seekg(0);
-  if (size > 0 && !in.read(bytes.data(), size))
-    return MakeError(ErrorCode::kNotFound, "file '" + path + "' cannot be read");
-  return bytes;
 }
 
 }  // namespace restock

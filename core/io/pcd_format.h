@@ -58,7 +58,4 @@ Expected<PcdHeader> ParsePcdHeader(const std::string& bytes, const std::string& 
 /// the limits or the file, a short or corrupt compressed block, an unparsable ASCII value.
 Expected<PcdTable> DecodePcd(const std::string& bytes, const std::string& path, const PcdLimits& limits = {});
 
-/// Reads a file into memory, refusing files larger than `max_bytes`.
-Expected<std::string> ReadFileBytes(const std::string& path, uint64_t max_bytes);
-
 }  // namespace restock

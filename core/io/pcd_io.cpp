@@ -3,6 +3,7 @@
 
 #include <pcl/io/pcd_io.h>
 
+#include "core/common/file_bytes.h"
 #include "core/io/pcd_format.h"
 #include <pcl/point_types.h>
 

@@ -71,6 +71,43 @@ TEST(MeshTest, ReadStlNamesTheMissingOrBrokenFile) {
   EXPECT_EQ(broken.error().code, ErrorCode::kParseError);
 }
 
+TEST(MeshTest, CheckMeshNamesNonFiniteVerticesMissingIndicesAndNoSurface) {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  m.faces = {{0, 1, 2}};
+  EXPECT_TRUE(CheckMesh(m, "m.obj").ok());
+  TriangleMesh nan = m;
+  nan.vertices[1].y() = NAN;
+  EXPECT_NE(CheckMesh(nan, "m.obj").error().message.find("m.obj': vertex 1 is not finite"), std::string::npos);
+  TriangleMesh missing = m;
+  missing.faces.push_back({0, 2, 3});
+  EXPECT_NE(CheckMesh(missing, "m.obj").error().message.find("face 1 indexes a missing vertex"), std::string::npos);
+  TriangleMesh flat = m;
+  flat.vertices[2] = {2, 0, 0};  // collinear: zero area
+  flat.faces.push_back({0, 0, 1});
+  EXPECT_NE(CheckMesh(flat, "m.obj").error().message.find("all 2 faces have zero area"), std::string::npos);
+  TriangleMesh partly = m;
+  partly.faces.push_back({0, 0, 1});  // one degenerate face among good ones is kept
+  EXPECT_TRUE(CheckMesh(partly, "m.obj").ok());
+  EXPECT_FALSE(CheckMesh(TriangleMesh{}, "m.obj").ok());
+}
+
+TEST(MeshTest, ABinaryStlWithANanVertexIsRefused) {
+  const std::string path = (std::filesystem::temp_directory_path() / "restock_nan.stl").string();
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << std::string(80, ' ');
+    const uint32_t n = 1;
+    out.write(reinterpret_cast<const char*>(&n), 4);
+    const float data[12] = {0, 0, 1, 0, 0, 0, 1, 0, 0, 0, NAN, 0};
+    out.write(reinterpret_cast<const char*>(data), sizeof(data));
+    out << std::string(2, '\0');
+  }
+  auto r = ReadStl(path);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("vertex 2 is not finite"), std::string::npos) << r.error().message;
+}
+
 TEST(MeshTest, SurfaceSamplesLieOnTheSurfaceAndRepeatForASeed) {
   const double r = 0.03, h = 0.1;
   const TriangleMesh m = PartMesh(Cylinder(r, h));

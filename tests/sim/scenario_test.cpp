@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -230,6 +231,26 @@ TEST(ScenarioTest, InitialJointsOutsideTheLimitsAreNamed) {
   } catch (const RestockError& e) {
     EXPECT_NE(std::string(e.what()).find("robot.initial_joints_deg[1]"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("joint L at 120"), std::string::npos) << e.what();
+  }
+}
+
+// Binary bytes, a deeply nested document and a bad value with control bytes: each an error that
+// names the file, its message printable (no raw bytes reach a terminal or a log), never a crash.
+TEST(ScenarioTest, HostileFilesGiveAPrintableErrorNamingTheFile) {
+  const auto dir = std::filesystem::temp_directory_path();
+  std::string binary;
+  for (int i = 0; i < 512; ++i) binary += static_cast<char>((i * 37 + 11) % 256);
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"binary", binary},
+      {"nested", "name: deep\nseed: " + std::string(100000, '[') + std::string(100000, ']') + "\n"},
+      {"control", "name: ctl\nseed: \"1\\x01\\x1b[2J\"\nobject_set: 2\n"},
+  };
+  for (const auto& [name, text] : files) {
+    const std::string path = (dir / ("restock_hostile_" + name + ".yaml")).string();
+    std::ofstream(path, std::ios::binary) << text;
+    const std::string e = testing::ScenarioError(path);
+    EXPECT_NE(e.find(path), std::string::npos) << e;
+    EXPECT_TRUE(std::all_of(e.begin(), e.end(), [](char c) { return c >= 0x20 && c < 0x7f; })) << e;
   }
 }
 
