@@ -4,6 +4,7 @@
 #   scripts/setup.sh render [restock render options]   -> what the sensors see on the default scenario
 #   scripts/setup.sh test                              -> the whole test suite (ctest)
 #   scripts/setup.sh build                             -> set-up and build only
+#   scripts/setup.sh fuzz [RUNS] [TARGET...]           -> the libFuzzer targets (scripts/fuzz.sh)
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -24,6 +25,9 @@ packages=(
 # What only the tests need: a real browser for the HTML report, a real Slurm for the batch shards.
 test_packages=(chromium slurm-wlm munge)
 [ "$job" = test ] && packages+=("${test_packages[@]}")
+# What only the fuzz targets need: clang and its libFuzzer and sanitizer runtimes.
+fuzz_packages=(clang libclang-rt-dev)
+[ "$job" = fuzz ] && packages+=("${fuzz_packages[@]}")
 
 install_missing() {
   local missing=()
@@ -44,6 +48,7 @@ configure_and_build() {
 }
 
 install_missing
+[ "$job" = fuzz ] && exec "$repo/scripts/fuzz.sh" "$@"  # its own small clang build (tests/fuzz/)
 configure_and_build
 
 case "$job" in
