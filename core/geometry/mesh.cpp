@@ -75,11 +75,7 @@ Expected<TriangleMesh> ParseAsciiStl(const std::string& text, const std::string&
 }
 
 // Binary or ASCII STL, unchecked.
-Expected<TriangleMesh> ParseStl(const std::string& path) {
-  auto file = ReadFileBytes(path, kMaxMeshFileBytes);
-  if (!file.ok())
-    return MakeError(file.error().code, "mesh " + file.error().message);
-  const std::string& bytes = file.value();
+Expected<TriangleMesh> ParseStl(const std::string& bytes, const std::string& path) {
   if (bytes.size() < 84) {
     if (bytes.rfind("solid", 0) == 0) return ParseAsciiStl(bytes, path);
     return MakeError(ErrorCode::kParseError, "mesh file '" + path + "' is too short for STL");
@@ -107,9 +103,13 @@ Expected<TriangleMesh> ParseStl(const std::string& path) {
 }  // namespace
 
 Status CheckMesh(const TriangleMesh& mesh, const std::string& path) {
-  for (size_t i = 0; i < mesh.vertices.size(); ++i)
+  for (size_t i = 0; i < mesh.vertices.size(); ++i) {
     if (!mesh.vertices[i].allFinite())
       return MakeError(ErrorCode::kParseError, "mesh file '" + path + "': vertex " + std::to_string(i) + " is not finite");
+    if (mesh.vertices[i].cwiseAbs().maxCoeff() > kMaxMeshCoordinateM)
+      return MakeError(ErrorCode::kParseError, "mesh file '" + path + "': vertex " + std::to_string(i) + " lies over " +
+                                                   std::to_string(static_cast<int>(kMaxMeshCoordinateM)) + " m out");
+  }
   bool surface = false;
   const auto n = static_cast<long long>(mesh.vertices.size());
   for (size_t i = 0; i < mesh.faces.size(); ++i) {
@@ -127,11 +127,17 @@ Status CheckMesh(const TriangleMesh& mesh, const std::string& path) {
   return Status::Ok();
 }
 
-Expected<TriangleMesh> ReadStl(const std::string& path) {
-  Expected<TriangleMesh> mesh = ParseStl(path);
+Expected<TriangleMesh> DecodeStl(const std::string& bytes, const std::string& path) {
+  Expected<TriangleMesh> mesh = ParseStl(bytes, path);
   if (!mesh.ok()) return mesh;
   if (Status s = CheckMesh(mesh.value(), path); !s.ok()) return s.error();
   return mesh;
+}
+
+Expected<TriangleMesh> ReadStl(const std::string& path) {
+  auto file = ReadFileBytes(path, kMaxMeshFileBytes);
+  if (!file.ok()) return MakeError(file.error().code, "mesh " + file.error().message);
+  return DecodeStl(file.value(), path);
 }
 
 

@@ -28,11 +28,18 @@ Status WriteStl(const TriangleMesh& mesh, const std::string& path);
 /// result (CheckMesh). Errors name the path and what is wrong.
 Expected<TriangleMesh> ReadStl(const std::string& path);
 
+/// The same from a file's bytes (`path` names it in errors): the fuzz target's entry.
+Expected<TriangleMesh> DecodeStl(const std::string& bytes, const std::string& path);
+
 /// The largest mesh file read (ours: 256 MB, over 5 million binary STL triangles).
 constexpr uint64_t kMaxMeshFileBytes = 256ull << 20;
 
-/// Checks a mesh read from `path`: every vertex finite, every face's indices in range, and at
-/// least one face of positive area. Zero-area faces are kept (they carry no surface, so sampling
+/// No mesh coordinate lies farther out (ours: 10 km; products are under 1 m, and within it every
+/// float edge cross product stays finite).
+constexpr float kMaxMeshCoordinateM = 1e4f;
+
+/// Checks a mesh read from `path`: every vertex finite and within kMaxMeshCoordinateM, every
+/// face's indices in range, and at least one face of positive area. Zero-area faces are kept (they carry no surface, so sampling
 /// passes them by); non-manifold edges are allowed (sampling needs none). Errors name the path
 /// and the first offending vertex or face.
 Status CheckMesh(const TriangleMesh& mesh, const std::string& path);

@@ -297,8 +297,11 @@ TEST(ExecutorTest, AFingerPushedOpenPastTheRangeDoesNotStopTheGrasp) {
   b.pushed_open_m = 0.008;
   const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
   EXPECT_EQ(r.stop, ExecutionStop::kCompleted) << r.message;
-  for (const GripperCommand& c : b.gripper_log)
-    if (c.mode == GripperCommand::Mode::kOpening) EXPECT_LE(c.opening_m, b.Info().gripper_max_opening_m);
+  for (const GripperCommand& c : b.gripper_log) {
+    if (c.mode == GripperCommand::Mode::kOpening) {
+      EXPECT_LE(c.opening_m, b.Info().gripper_max_opening_m);
+    }
+  }
 }
 
 }  // namespace

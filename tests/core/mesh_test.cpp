@@ -79,6 +79,9 @@ TEST(MeshTest, CheckMeshNamesNonFiniteVerticesMissingIndicesAndNoSurface) {
   TriangleMesh nan = m;
   nan.vertices[1].y() = NAN;
   EXPECT_NE(CheckMesh(nan, "m.obj").error().message.find("m.obj': vertex 1 is not finite"), std::string::npos);
+  TriangleMesh far = m;
+  far.vertices[0].x() = 3e38f;  // finite, but its cross products would not be
+  EXPECT_NE(CheckMesh(far, "m.obj").error().message.find("vertex 0 lies over 10000 m out"), std::string::npos);
   TriangleMesh missing = m;
   missing.faces.push_back({0, 2, 3});
   EXPECT_NE(CheckMesh(missing, "m.obj").error().message.find("face 1 indexes a missing vertex"), std::string::npos);

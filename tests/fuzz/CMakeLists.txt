@@ -27,3 +27,4 @@ function(restock_fuzz_target name)
 endfunction()
 
 restock_fuzz_target(pcd_fuzz core/io/pcd_format.cpp core/common/expected.cpp core/common/printable.cpp)
+restock_fuzz_target(stl_fuzz core/geometry/mesh.cpp core/common/file_bytes.cpp core/common/expected.cpp)
