@@ -77,7 +77,10 @@ std::vector<float> CorrelatedField(int w, int h, double sigma_px, uint64_t seed)
   std::vector<double> g(2 * r + 1);
   double sum = 0, sum2 = 0;
   for (int k = -r; k <= r; ++k) sum += g[k + r] = std::exp(-0.5 * k * k / (sigma_px * sigma_px));
-  for (double& x : g) sum2 += (x /= sum) * x;
+  for (double& x : g) {
+    x /= sum;
+    sum2 += x * x;
+  }
   const double unit = 1.0 / sum2;  // a separable blur leaves variance (sum g^2)^2: scale its std back
   std::vector<float> across(static_cast<size_t>(pw) * h), out(static_cast<size_t>(w) * h);
 #pragma omp parallel for schedule(static)

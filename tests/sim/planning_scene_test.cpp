@@ -296,7 +296,9 @@ TEST(PlanningSceneTest, FreeShelfGapsBetweenStockedProducts) {
   for (int k = 0; k < 4; ++k) {
     const auto p = ShelfPlaceBesideStock(*w, 1, 0.0537, 0.15, row);
     ASSERT_TRUE(p.ok()) << k << ": " << p.error().message;
-    if (k < 3) EXPECT_NEAR(p.value().y(), -0.165 + 0.0537 * (2 * k + 1), 1e-3) << k;
+    if (k < 3) {
+      EXPECT_NEAR(p.value().y(), -0.165 + 0.0537 * (2 * k + 1), 1e-3) << k;
+    }
     row.push_back({p.value().y() - 0.0537, p.value().y() + 0.0537});
   }
   EXPECT_NEAR(row.back().y_min, 0.233, 1e-3);  // no room left between J and H: beside H
