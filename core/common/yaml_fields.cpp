@@ -1,5 +1,6 @@
 #include "core/common/yaml_fields.h"
 
+#include "core/common/file_bytes.h"
 #include "core/common/printable.h"
 
 #include <cmath>
@@ -9,11 +10,16 @@
 namespace restock {
 
 Field Field::Load(const std::string& file) {
-  std::ifstream probe(file);
-  if (!probe)
+  if (!std::ifstream(file))
     throw RestockError(MakeError(ErrorCode::kNotFound, "file '" + file + "' does not exist"));
+  auto text = ReadFileBytes(file, kMaxYamlBytes);
+  if (!text.ok()) throw RestockError(text.error());
+  return Parse(text.value(), file);
+}
+
+Field Field::Parse(const std::string& text, const std::string& file) {
   try {
-    return Field(YAML::LoadFile(file), file, "");
+    return Field(YAML::Load(text), file, "");
   } catch (const YAML::Exception& e) {
     throw RestockError(MakeError(ErrorCode::kParseError, file + ": YAML syntax error at line " +
                                                              std::to_string(e.mark.line + 1) +

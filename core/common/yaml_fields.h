@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,13 +15,20 @@
 namespace restock {
 
 /// A YAML node together with where it came from, e.g. file "scenes/a.yaml", path "camera.pose".
+/// The largest YAML file read (ours: 16 MB; the largest scene or catalog is a few kB).
+constexpr uint64_t kMaxYamlBytes = 16ull << 20;
+
 class Field {
  public:
   Field(YAML::Node node, std::string file, std::string path)
       : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
 
-  /// Opens a file; a missing file or a YAML syntax error throws RestockError naming it.
+  /// Opens a file; a missing file, one over kMaxYamlBytes or a YAML syntax error throws
+  /// RestockError naming it.
   static Field Load(const std::string& file);
+
+  /// The same from text already in memory; `file` names it in errors.
+  static Field Parse(const std::string& text, const std::string& file);
 
   bool Has(const std::string& key) const;
   Field operator[](const std::string& key) const;  // required child: throws if absent

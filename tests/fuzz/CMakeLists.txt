@@ -13,6 +13,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # Debian builds PCL against VTK, whose exported targets need MPI::MPI_C to exist.
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
+find_package(yaml-cpp REQUIRED)
 set(SANITIZE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
 # One target per parser: name, then its sources under the repository root.
@@ -23,8 +24,9 @@ function(restock_fuzz_target name)
   target_include_directories(${name} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_options(${name} PRIVATE -O1 -g ${SANITIZE})
   target_link_options(${name} PRIVATE ${SANITIZE})
-  target_link_libraries(${name} PRIVATE Eigen3::Eigen ${PCL_LIBRARIES})
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen ${PCL_LIBRARIES} yaml-cpp)
 endfunction()
 
 restock_fuzz_target(pcd_fuzz core/io/pcd_format.cpp core/common/expected.cpp core/common/printable.cpp)
 restock_fuzz_target(stl_fuzz core/geometry/mesh.cpp core/common/file_bytes.cpp core/common/expected.cpp)
+restock_fuzz_target(yaml_fuzz core/common/yaml_fields.cpp core/common/file_bytes.cpp core/common/printable.cpp core/common/expected.cpp)
