@@ -80,6 +80,9 @@ bool ProductSleep::IsAsleep(int body) const {
 
 void ProductSleep::BeforeStep() {
   mjData* d = world_.data();
+  // Each product's speed once: nothing below changes a velocity before the sleepers are held.
+  std::vector<char> moving(products_.size());
+  for (size_t i = 0; i < products_.size(); ++i) moving[i] = Speed(products_[i]) >= config_.still_speed_m_s;
   // Wake: moved by a hand, the robot near, or a moving product near (again for each one woken,
   // so a row of touching products wakes together).
   for (Product& p : products_) {
@@ -92,24 +95,26 @@ void ProductSleep::BeforeStep() {
     woke = false;
     for (Product& p : products_) {
       if (!p.asleep) continue;
-      for (const Product& q : products_)
-        if (!q.asleep && (Speed(q) >= config_.still_speed_m_s || q.still_steps == 0) &&
-            Near(p, d->xpos + 3 * q.body, q.radius_m)) {
+      for (size_t j = 0; j < products_.size(); ++j) {
+        const Product& q = products_[j];
+        if (!q.asleep && (moving[j] || q.still_steps == 0) && Near(p, d->xpos + 3 * q.body, q.radius_m)) {
           SetAsleep(p, false);
           woke = true;
           break;
         }
+      }
     }
   }
   // Sleep: still long enough, with nothing awake and moving near.
   const int still_steps = static_cast<int>(std::lround(config_.still_time_s / world_.model()->opt.timestep));
-  for (Product& p : products_) {
+  for (size_t i = 0; i < products_.size(); ++i) {
+    Product& p = products_[i];
     if (p.asleep) continue;
-    p.still_steps = Speed(p) < config_.still_speed_m_s ? p.still_steps + 1 : 0;
+    p.still_steps = moving[i] ? 0 : p.still_steps + 1;
     if (p.still_steps < still_steps || RobotNear(p)) continue;
     bool quiet = true;
-    for (const Product& q : products_)
-      if (&q != &p && !q.asleep && Speed(q) >= config_.still_speed_m_s && Near(p, d->xpos + 3 * q.body, q.radius_m))
+    for (size_t j = 0; j < products_.size(); ++j)
+      if (j != i && !products_[j].asleep && moving[j] && Near(p, d->xpos + 3 * products_[j].body, products_[j].radius_m))
         quiet = false;
     if (quiet) SetAsleep(p, true);
   }

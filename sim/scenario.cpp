@@ -280,7 +280,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
       p["timestep_s"].Fail("must be 0.0005, 0.001 or 0.002 (0.5, 1 or 2 ms physics), got " +
                            p["timestep_s"].ValueText());
   }
-  s.robot = LoadRobotDescription(DefaultRobotDescriptionFile());
+  if (root.Has("robot")) root["robot"].RequireKeysIn({"description", "initial_joints_deg"});
   if (root.Has("robot") && root["robot"].Has("description")) {
     // Relative to the scenario's own folder, like every other file a scenario names.
     const std::filesystem::path file =
@@ -288,11 +288,12 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
     if (!std::filesystem::is_regular_file(file))
       root["robot"]["description"].Fail("no robot description file '" + file.string() + "'");
     s.robot = LoadRobotDescription(file.string());
+  } else {
+    s.robot = LoadRobotDescription(DefaultRobotDescriptionFile());
   }
   s.initial_joints_rad = s.robot.ready_joints_rad;
   if (root.Has("robot")) {
     const Field r = root["robot"];
-    r.RequireKeysIn({"description", "initial_joints_deg"});
     if (r.Has("initial_joints_deg")) {
       const Field q = r["initial_joints_deg"];
       if (!q.IsSequence() || q.Size() != s.robot.dof())

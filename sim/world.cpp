@@ -77,6 +77,13 @@ void ResolveRobot(const mjModel* m, const RobotDescription& r, WorldIds& ids) {
                                  where + "arm.joints: [" + listed + "], but the chain from '" + r.base_body + "' to '" +
                                      r.tcp_site + "' has [" + found + "]"));
   RequireId(m, mjOBJ_SITE, r.flange_site, where + "tool.flange_site");
+  // The speed limits (the MJCF's numeric max_velocity, in arm order) cover every arm joint.
+  const int vel = mj_name2id(m, mjOBJ_NUMERIC, "max_velocity");
+  if (vel >= 0 && m->numeric_size[vel] != static_cast<int>(r.dof()))
+    throw RestockError(MakeError(ErrorCode::kInvalidArgument,
+                                 where + "the MJCF's numeric 'max_velocity' has " +
+                                     std::to_string(m->numeric_size[vel]) + " values for " +
+                                     std::to_string(r.dof()) + " arm joints"));
   ids.gripper_body = RequireId(m, mjOBJ_BODY, r.gripper_body, where + "gripper.body");
 }
 

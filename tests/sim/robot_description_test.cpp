@@ -117,6 +117,19 @@ TEST(RobotDescriptionTest, NamesTheModelLacksAreNamedWithTheirField) {
   EXPECT_EQ(BuildError(kRobots + "sia5f.yaml"), "no error");
 }
 
+// Speed limits for fewer joints than the arm has would be read past their end: refused, named.
+TEST(RobotDescriptionTest, SpeedLimitsMustCoverEveryArmJoint) {
+  const std::string path = EditedDescription("speeds", {});
+  const std::string xml_path = (std::filesystem::path(path).parent_path() / "sia5f.xml").string();
+  std::string xml = Slurp(xml_path);
+  const std::string full = "data=\"3.4907 3.4907 3.4907 3.4907 3.4907 4.0143 6.1087\"";
+  ASSERT_NE(xml.find(full), std::string::npos);
+  xml.replace(xml.find(full), full.size(), "data=\"3.4907 3.4907 3.4907 3.4907 3.4907 4.0143\"");
+  std::ofstream(xml_path) << xml;
+  const std::string e = BuildError(path);
+  EXPECT_NE(e.find(path + ": the MJCF's numeric 'max_velocity' has 6 values for 7 arm joints"), std::string::npos) << e;
+}
+
 TEST(RobotDescriptionTest, AScenarioNamesItsRobotAndOneStartAnglePerJoint) {
   const std::string six = "robot:\n  description: " + kRobots + "six_axis.yaml\n";
   EXPECT_NE(testing::ScenarioError(testing::DefaultSceneWith("nofile", "robot:\n  description: robot/none.yaml\n"))
