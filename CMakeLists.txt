@@ -35,6 +35,15 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavuti
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# AddressSanitizer and UndefinedBehaviorSanitizer for the whole tree (scripts/setup.sh sanitize;
+# docs/reliability.md). Any UB report aborts the test that hit it.
+option(RESTOCK_SANITIZE "build with -fsanitize=address,undefined" OFF)
+if(RESTOCK_SANITIZE)
+  set(RESTOCK_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_compile_options(${RESTOCK_SANITIZE_FLAGS})
+  add_link_options(${RESTOCK_SANITIZE_FLAGS})
+endif()
+
 # ---- core: the robot's brain; never includes MuJoCo or OSMesa ----
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(restock_core STATIC ${CORE_SOURCES})

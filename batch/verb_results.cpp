@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "batch/result_json.h"
 #include "core/common/expected.h"
 
 namespace restock {
@@ -17,7 +18,7 @@ std::optional<json> ReadJson(const fs::path& path) {
   if (!fs::is_regular_file(path)) return std::nullopt;
   std::ifstream in(path);
   try {
-    return json::parse(in);
+    return MergeWallTime(json::parse(in));
   } catch (const json::exception& e) {
     throw RestockError(MakeError(ErrorCode::kParseError, "'" + path.string() + "' is malformed: " + e.what()));
   }

@@ -1,11 +1,10 @@
 #include "cli/bench_context.h"
 
+#include <omp.h>
 #include <unistd.h>
 
-#include <fstream>
 #include <thread>
 
-#include "core/common/expected.h"
 #include "restock_version.h"  // generated at build time (CMakeLists.txt)
 
 namespace restock {
@@ -20,14 +19,19 @@ std::string HostName() {
 
 std::string MachineLine() {
   const char* version = RESTOCK_VERSION;
-  return "host " + HostName() + ", " + std::to_string(std::thread::hardware_concurrency()) +
-         " hardware threads, restock " + version;
+  return "host " + HostName() + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads, " +
+         std::to_string(omp_get_max_threads()) + " OpenMP threads, restock " + version;
 }
 
-void WriteJsonFile(const std::string& path, const nlohmann::json& j) {
-  std::ofstream f(path);
-  if (!f) ThrowInvalid("cannot write --json file '" + path + "'");
-  f << j.dump(2) << "\n";
+void AddThreadsOption(CLI::App* verb, int* threads) {
+  verb->add_option_function<int>(
+          "--threads",
+          [threads](int n) {
+            *threads = n;
+            omp_set_num_threads(n);
+          },
+          "OpenMP threads (default: every hardware thread); only wall times depend on it")
+      ->check(CLI::Range(1, 256));
 }
 
 }  // namespace restock

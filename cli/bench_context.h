@@ -2,12 +2,13 @@
 // machine and its thread count, and the code's version.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
 
 namespace restock {
 
-/// "host NAME, N hardware threads, restock VERSION" (VERSION from git describe when the binary was built, or
+/// "host NAME, N hardware threads, M OpenMP threads, restock VERSION" (VERSION from git describe when the binary was built, or
 /// "unknown").
 std::string MachineLine();
 
@@ -17,7 +18,9 @@ std::string HostName();
 /// The code's version (git describe when the binary was built, or "unknown").
 std::string RestockVersion();
 
-/// Writes `j` to the --json file `path`; throws RestockError naming it when it cannot.
-void WriteJsonFile(const std::string& path, const nlohmann::json& j);
+/// Adds `--threads N` to a verb whose work runs OpenMP loops (depth noise, perception): N is stored
+/// in `threads` and set as OpenMP's thread count when parsed. Results never depend on it (the
+/// determinism tests check), only wall times do.
+void AddThreadsOption(CLI::App* verb, int* threads);
 
 }  // namespace restock

@@ -16,6 +16,7 @@
 #include <random>
 #include <unistd.h>
 
+#include "batch/result_json.h"
 #include "cli/planning_setup.h"
 #include "cli/bench_context.h"
 #include "cli/bench_store.h"
@@ -32,6 +33,7 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct PlanningBenchOptions {
+  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   int trials = 50;  // as the paper
   uint64_t seed = 1;
   std::string scenario;
@@ -499,7 +501,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
       per_scenario[kScenarios[k]] = m ? double(ok) / m : 0.0;
     }
     out["planners"][name] = {{"success_rate", rate}, {"runs", n}, {"time_s_median", t.median},
-                             {"time_s_p95", t.p95}, {"path_s_median", tp.median}, {"path_s_p95", tp.p95},
+                             {"time_s_p95", t.p95}, {"path_time_s_median", tp.median}, {"path_time_s_p95", tp.p95},
                              {"path_length_median", l.median},
                              {"jerk_mean", jm.mean}, {"jerk_max", jx.max},
                              {"min_clearance_m_median", c.median}, {"success_by_scenario", per_scenario}};
@@ -535,7 +537,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
     if (!st.ok()) throw RestockError(st.error());
     WriteOmplLog(opt.out + "/ompl_benchmark.log", opt.planners, runs, opt, total_s);
   }
-  if (!opt.json.empty()) WriteJsonFile(opt.json, out);
+  if (!opt.json.empty()) WriteResultJson(opt.json, out);
 }
 
 }  // namespace
@@ -546,6 +548,7 @@ void AddBenchPlanningVerb(CLI::App* bench) {
                                                  "five task scenarios (paper, Figure 17a)");
   verb->add_option("--trials", opt->trials, "Trials per scenario (default 50, as the paper)")->check(CLI::PositiveNumber);
   verb->add_option("--seed", opt->seed, "First scene seed (default 1); seeds whose scene has no feasible task are skipped");
+  AddThreadsOption(verb, &opt->threads);
   verb->add_option("--scenario", opt->scenario, "Scene template (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--planners", opt->planners, "Planners to run (default: STOMP and the eleven OMPL planners)")
       ->delimiter(',');

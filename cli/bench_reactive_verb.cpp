@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "batch/result_json.h"
 #include "cli/bench_context.h"
 #include "cli/bench_store.h"
 #include "cli/verbs.h"
@@ -23,6 +24,7 @@ namespace restock {
 namespace {
 
 struct ReactiveBenchOptions {
+  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   int trials = 50;
   uint64_t seed = 1;
   std::string scenario;
@@ -144,7 +146,7 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
       }
       break;
     }
-  if (!opt.json.empty()) WriteJsonFile(opt.json, out);
+  if (!opt.json.empty()) WriteResultJson(opt.json, out);
 }
 
 }  // namespace
@@ -155,6 +157,7 @@ void AddBenchReactiveVerb(CLI::App* bench) {
                                                  "misses (section 3.4, Figures 22-23)");
   verb->add_option("--trials", opt->trials, "Trials (default 50)")->check(CLI::PositiveNumber);
   verb->add_option("--seed", opt->seed, "First trial seed (default 1); seeds without a plan are skipped");
+  AddThreadsOption(verb, &opt->threads);
   verb->add_option("--scenario", opt->scenario, "Trial scene (default: scenes/bench_reactive.yaml)")
       ->check(CLI::ExistingFile);
   verb->add_option("--json", opt->json, "Write the results as one JSON object to this file");

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "batch/verb_results.h"
+#include "batch/result_json.h"
 #include "cli/bench_context.h"
 #include "cli/bench_store.h"
 #include "cli/task_records.h"
@@ -42,7 +43,6 @@ void RunTaskBench(TaskBenchOptions opt) {
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/bench_task.yaml";
   const std::vector<std::string> targets = TargetList(opt.targets);
   if (targets.empty()) ThrowInvalid("--targets names no product");
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
   std::ofstream log;
   if (!opt.out.empty()) {
     std::filesystem::create_directories(opt.out);
@@ -127,7 +127,7 @@ void RunTaskBench(TaskBenchOptions opt) {
   std::cout << std::setprecision(1) << "\nsuccess " << 100 * out["success_rate"].get<double>() << "% (" << all_success
             << "/" << all_tried << "); wall time per target's turn: median " << time.median << " s, p95 " << time.p95
             << " s\n";
-  if (!opt.json.empty()) WriteJsonFile(opt.json, out);
+  if (!opt.json.empty()) WriteResultJson(opt.json, out);
 }
 
 }  // namespace
@@ -140,8 +140,7 @@ void AddBenchTaskVerb(CLI::App* bench) {
   verb->add_option("--targets", opt->targets, "Tray labels in order, comma-separated (default E,F,I,K)");
   verb->add_option("--scenes", opt->scenes, "Seeded scenes (default 20)");
   verb->add_option("--seed", opt->seed, "First scene's seed (default 1)");
-  verb->add_option("--threads", opt->threads, "Perception threads (default: every hardware thread)")
-      ->check(CLI::Range(1, 256));
+  AddThreadsOption(verb, &opt->threads);
   verb->add_option("--json", opt->json, "Write the summary as JSON");
   verb->add_option("--out", opt->out, "Folder for runs.jsonl (every target's record as it finishes) and store.sqlite (the batch store's "
                                     "format, for restock regress and report)");

@@ -9,8 +9,10 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "batch/result_json.h"
 #include "cli/json_records.h"
 #include "cli/planning_setup.h"
+#include "cli/bench_context.h"
 #include "cli/verbs.h"
 #include "core/viz/charts.h"
 #include "sim/planning_scene.h"
@@ -20,6 +22,7 @@ namespace restock {
 namespace {
 
 struct PlanOptions {
+  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   std::string scenario;
   std::optional<uint64_t> seed;
   std::string target;
@@ -110,7 +113,7 @@ nlohmann::json VecJson(const VecX& q) { return std::vector<double>(q.data(), q.d
                       {"message", error.message},
                       {"total_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
   std::filesystem::create_directories(opt.out);
-  std::ofstream(std::filesystem::path(opt.out) / "plan.json") << j.dump(2) << "\n";
+  WriteResultJson(std::filesystem::path(opt.out) / "plan.json", j);
   throw RestockError(error);
 }
 
@@ -197,7 +200,7 @@ void RunPlan(const PlanOptions& opt) {
   j["phases"] = phases;
   j["duration_s"] = start;
   j["total_time_s"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::ofstream(out / "plan.json") << j.dump(2) << "\n";
+  WriteResultJson(out / "plan.json", j);
   std::cout << "plan for " << opt.target << " with " << opt.planner << ": " << plan.value().grasp.rule << " grasp, "
             << plan.value().phases.size() << " phases planned in " << std::fixed << std::setprecision(3) << plan_s
             << " s, " << start << " s of motion at 50 Hz (" << timed.value().samples.q.size() << " samples)\n";
@@ -217,6 +220,7 @@ void AddPlanVerb(CLI::App& app) {
                                           "retreat) for a target product from its perceived pose to the shelf");
   verb->add_option("--scenario", opt->scenario, "Scenario YAML file (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--seed", opt->seed, "Override the scenario's seed");
+  AddThreadsOption(verb, &opt->threads);
   verb->add_option("--target", opt->target, "Label of the tray product to move")->required();
   verb->add_option("--planner", opt->planner, "STOMP (default) or an OMPL planner: BKPIECE, EST, KPIECE, LBKPIECE, "
                                               "PRM, PRMstar, RRTConnect, RRT, RRTstar, SBL, TRRT");

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "batch/result_json.h"
 #include "cli/verbs.h"
 #include "core/common/expected.h"
 #include "core/viz/picture.h"
@@ -67,7 +68,7 @@ void Probe(const ProbeOptions& o) {
   DrawText(picture, 12, 40, success ? "success" : "failure", {255, 255, 255}, 3);
   const Status written = WritePng(picture, (std::filesystem::path(o.out) / "probe.png").string());
   if (!written.ok()) throw RestockError(written.error());
-  std::ofstream(std::filesystem::path(o.out) / "result.json") << nlohmann::json{{"trials", {trial}}}.dump(2) << "\n";
+  WriteResultJson(std::filesystem::path(o.out) / "result.json", nlohmann::json{{"trials", {trial}}});
 }
 
 }  // namespace

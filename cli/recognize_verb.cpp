@@ -6,7 +6,9 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "batch/result_json.h"
 #include "cli/json_records.h"
+#include "cli/bench_context.h"
 #include "cli/verbs.h"
 #include "core/io/model_files.h"
 #include "core/io/pcd_io.h"
@@ -21,6 +23,7 @@ namespace restock {
 namespace {
 
 struct RecognizeOptions {
+  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   std::string scenario;
   std::optional<uint64_t> seed;
   std::string target;
@@ -150,7 +153,7 @@ void WriteResult(const RecognizeOptions& opt, const Recognition& r, const SceneS
   j["per_cluster"] = per_cluster;  // the model's row of the fitness matrix, with our score's terms
   j["icp_iterations"] = r.icp_iterations;
   std::filesystem::create_directories(opt.out);
-  std::ofstream(std::filesystem::path(opt.out) / "result.json") << j.dump(2) << "\n";
+  WriteResultJson(std::filesystem::path(opt.out) / "result.json", j);
   std::cout << j.dump(2) << "\n";
 }
 
@@ -257,6 +260,7 @@ void AddRecognizeVerb(CLI::App& app) {
   auto* verb = app.add_subcommand("recognize", "Recognize and 6D-localize a target product with the hybrid pipeline");
   verb->add_option("--scenario", opt->scenario, "Scenario YAML file (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--seed", opt->seed, "Override the scenario's seed");
+  AddThreadsOption(verb, &opt->threads);
   verb->add_option("--target", opt->target, "Label of the product to find")->required();
   verb->add_option("--method", opt->method, "OPRANSAC implementation: fast (default) | paper");
   verb->add_option("--config", opt->config, "Pipeline parameters YAML (default: built-in, docs/perception.md)")

@@ -6,6 +6,8 @@
 #include <iostream>
 #include <memory>
 
+#include "batch/result_json.h"
+#include "cli/bench_context.h"
 #include "cli/verbs.h"
 #include "core/io/pcd_io.h"
 #include "core/viz/picture.h"
@@ -17,6 +19,7 @@ namespace restock {
 namespace {
 
 struct RenderOptions {
+  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   std::string scenario;
   std::optional<uint64_t> seed;
   std::string out;
@@ -149,7 +152,7 @@ void RunRender(const RenderOptions& opt) {
   Check(WritePng(ProximityPicture(backend, prox.value()), file("proximity_rays.png")));
 
   nlohmann::json scene = SceneRecord(w, intrinsics);
-  std::ofstream(file("scene.json")) << scene.dump(2) << "\n";
+  WriteResultJson(file("scene.json"), scene);
   std::ofstream(file("world.xml")) << BuildWorldXml(w.scenario(), w.layout(), paths, out.string());
   std::cout << "wrote " << out.string() << ": colour_*.png depth_*.png segmentation_*.png "
             << "cloud_tray_base.png proximity_rays.png cloud_*.pcd scene.json world.xml\n";
@@ -170,6 +173,7 @@ void AddRenderVerb(CLI::App& app) {
   verb->add_option("--scenario", opt.scenario, "Scenario YAML file (default: scenes/default.yaml)")
       ->check(CLI::ExistingFile);
   verb->add_option("--seed", opt.seed, "Override the scenario's seed (placement and sensor noise)");
+  AddThreadsOption(verb, &opt.threads);
   verb->add_option("--out", opt.out, "Folder to write into (created)")->required();
   verb->add_option("--settle", opt.settle_s, "Seconds of physics before capturing, so products rest (default 0.5)")
       ->check(CLI::Range(0.0, 10.0));

@@ -11,6 +11,7 @@
 #include <omp.h>
 #include <sstream>
 
+#include "batch/result_json.h"
 #include "cli/bench_context.h"
 #include "cli/task_records.h"
 #include "cli/verbs.h"
@@ -38,7 +39,6 @@ void Check(const Status& s) {
 void RunTask(RunVerbOptions opt) {
   opt.task.targets = TargetList(opt.targets);
   opt.task.reactive = !opt.no_reactive;
-  if (opt.threads > 0) omp_set_num_threads(opt.threads);
   const std::filesystem::path out(opt.out);
   std::filesystem::create_directories(out);
   GlContext gl;
@@ -104,7 +104,7 @@ void RunTask(RunVerbOptions opt) {
   j["video"] = {{"file", video ? "run.mp4" : ""}, {"fps", opt.video_fps}, {"frames", video ? video->frames() : 0},
                 {"render_wall_s", video_wall_s}};
   j["totals"] = {{"targets", result.targets.size()}, {"successes", successes}};
-  WriteJsonFile((out / "result.json").string(), j);
+  WriteResultJson(out / "result.json", j);
 
   for (const TargetRecord& r : result.targets) {
     if (r.execution.log.empty()) continue;
@@ -144,9 +144,7 @@ void AddRunVerb(CLI::App& app) {
   verb->add_option("--method", opt->task.method, "OPRANSAC implementation: fast (default) | paper")
       ->check(CLI::IsMember({"fast", "paper"}));
   verb->add_option("--board", opt->task.board, "Shelf board to place on (default 1)");
-  verb->add_option("--threads", opt->threads, "Perception threads (default: every hardware thread); the result "
-                                              "does not depend on it")
-      ->check(CLI::Range(1, 256));
+  AddThreadsOption(verb, &opt->threads);
   verb->add_option("--video-fps", opt->video_fps, "Frames per simulated second of run.mp4, the workspace camera's "
                                                   "view of every executed motion (default 5; 0: no video)")
       ->check(CLI::Range(0, 50));

@@ -50,8 +50,9 @@ TEST(PlanVerbTest, PlansTheFivePhasesFromThePerceivedPose) {
     std::getline(ss, cell, ',');
     for (int j = 0; j < 7 && std::getline(ss, cell, ','); ++j) q.push_back(std::stod(cell));
     ASSERT_EQ(q.size(), 7u);
-    if (!previous.empty())
+    if (!previous.empty()) {
       for (int j = 0; j < 7; ++j) ASSERT_LE(std::abs(q[j] - previous[j]), max_speed[j] * 0.02 * 1.001) << "row " << rows;
+    }
     previous = q;
     ++rows;
   }
@@ -78,14 +79,16 @@ TEST(PlanVerbTest, BenchPlanningWritesTheTablesOmplReads) {
   ASSERT_EQ(j["planners"].size(), 2u);
   for (const char* name : {"STOMP", "RRTConnect"}) {
     const auto& p = j["planners"][name];
-    for (const char* key : {"success_rate", "time_s_median", "time_s_p95", "path_length_median", "min_clearance_m_median"})
+    const auto& wall = j["wall_time"]["planners"][name];
+    for (const char* key : {"success_rate", "path_length_median", "min_clearance_m_median"})
       EXPECT_TRUE(p.contains(key)) << name << " " << key;
+    for (const char* key : {"time_s_median", "time_s_p95", "success_at_s"}) EXPECT_TRUE(wall.contains(key)) << name << " " << key;
     EXPECT_EQ(p["runs"].get<int>(), 5) << name;
     EXPECT_GE(p["success_rate"].get<double>(), 0.0);
     EXPECT_LE(p["success_rate"].get<double>(), 1.0);
-    EXPECT_LE(p["time_s_median"].get<double>(), p["time_s_p95"].get<double>());
+    EXPECT_LE(wall["time_s_median"].get<double>(), wall["time_s_p95"].get<double>());
     // Success can only grow with the budget, and never beyond the success rate.
-    const double at_quarter = p["success_at_s"]["0.25"].get<double>(), at_half = p["success_at_s"]["0.5"].get<double>();
+    const double at_quarter = wall["success_at_s"]["0.25"].get<double>(), at_half = wall["success_at_s"]["0.5"].get<double>();
     EXPECT_LE(at_quarter, at_half) << name;
     EXPECT_LE(at_half, p["success_rate"].get<double>()) << name;
   }

@@ -23,9 +23,10 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
   ASSERT_EQ(RunRestock("run --targets F --video-fps 2 --out " + dir.string(), dir.string() + ".log"), 0)
       << Slurp(dir.string() + ".log");
   const auto j = nlohmann::json::parse(Slurp(dir / "result.json"));
-  for (const char* key : {"command", "machine", "threads", "version", "scenario", "seed", "options", "randomization",
-                          "faults", "calibration_error", "totals"})
+  for (const char* key : {"version", "scenario", "seed", "options", "randomization", "faults", "calibration_error",
+                          "totals"})
     EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"command", "machine", "threads"}) EXPECT_TRUE(j["wall_time"].contains(key)) << key;
   ASSERT_EQ(j["targets"].size(), 1u);
   const auto& t = j["targets"][0];
   EXPECT_EQ(t["label"], "F");
@@ -37,7 +38,7 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
     EXPECT_TRUE(t.contains(key)) << key;
   for (const char* stage : {"perceive", "map", "plan", "execute", "settle"}) {
     ASSERT_TRUE(t["times"].contains(stage)) << stage;
-    EXPECT_GE(t["times"][stage]["wall_s"].get<double>(), 0.0);
+    EXPECT_GE(j["wall_time"]["targets"][0]["times"][stage]["wall_s"].get<double>(), 0.0);
   }
   EXPECT_GT(t["times"]["execute"]["sim_s"].get<double>(), 1.0);  // the five phases take seconds
   EXPECT_EQ(j["totals"]["targets"], 1);
@@ -48,31 +49,6 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
   const double executed_s = t["times"]["execute"]["sim_s"].get<double>();
   EXPECT_NEAR(j["video"]["frames"].get<int>(), 2 * executed_s, 2.0);
   EXPECT_GT(fs::file_size(dir / "run.mp4"), 1000u);
-}
-
-// result.json less what may differ (wall times, the command, the thread count).
-nlohmann::json WithoutWallTimes(nlohmann::json j) {
-  for (const char* key : {"command", "threads", "video"}) j.erase(key);
-  for (auto& t : j["targets"])
-    for (auto& [stage, times] : t["times"].items()) times.erase("wall_s");
-  return j;
-}
-
-// The same seed gives the same result.json apart from wall times, on one thread and on two
-// (perception runs its OPRANSAC hypotheses and depth noise in OpenMP loops).
-TEST(RunVerbTest, TheSameSeedGivesTheSameResultOnOneOrTwoThreads) {
-  nlohmann::json results[2];
-  for (int threads : {1, 2}) {
-    const fs::path dir = FreshTempDir("restock_run_threads_" + std::to_string(threads));
-    ASSERT_EQ(RunRestock("run --targets F --seed 7 --video-fps 0 --threads " + std::to_string(threads) + " --out " + dir.string(),
-                         dir.string() + ".log"),
-              0)
-        << Slurp(dir.string() + ".log");
-    results[threads - 1] = nlohmann::json::parse(Slurp(dir / "result.json"));
-    EXPECT_EQ(results[threads - 1]["threads"], threads);
-  }
-  EXPECT_EQ(WithoutWallTimes(results[0]), WithoutWallTimes(results[1]));
-  EXPECT_GT(results[0]["targets"][0]["times"]["execute"]["sim_s"].get<double>(), 1.0);  // F is executed
 }
 
 TEST(RunVerbTest, AnUnknownTargetIsNamed) {
@@ -102,8 +78,9 @@ TEST(BenchTaskVerbTest, PrintsTable10AndWritesTheRecords) {
     EXPECT_TRUE(v == 0.0 || v == 1.0) << key << " " << v;  // one try: all or nothing
   }
   EXPECT_EQ(j["success_rate"], j["targets"]["K"]["success_rate"]);
-  EXPECT_GT(j["time_s"]["placement"]["median"].get<double>(), 0.0);
-  EXPECT_GE(j["time_s"]["placement"]["p95"].get<double>(), j["time_s"]["placement"]["median"].get<double>());
+  const auto& placement = j["wall_time"]["time_s"]["placement"];
+  EXPECT_GT(placement["median"].get<double>(), 0.0);
+  EXPECT_GE(placement["p95"].get<double>(), placement["median"].get<double>());
   std::ifstream runs(dir / "runs.jsonl");
   std::string line;
   ASSERT_TRUE(std::getline(runs, line));

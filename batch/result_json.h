@@ -1,0 +1,32 @@
+// The verbs' result JSON: what a run found, then a separate `wall_time` section with what depends
+// on how it was executed (wall-clock durations, the command line, the machine, the thread count).
+// Everything outside `wall_time` is a function of the scenario, the seed and the code alone; the
+// determinism tests (tests/cli/determinism_test.cpp) hold every verb to that, byte for byte.
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace restock {
+
+/// True for the keys that name execution facts: `wall_s`, `*_wall_s`, `time_s`, `*_time_s` (each
+/// also with a statistic's suffix, `_median`, `_p95`, `_mean`, `_min`, `_max`), `success_at_s` and
+/// `*_success_at_s` (success within wall-time budgets), and `command`, `machine`, `host`, `threads`, `hardware_threads`.
+bool IsWallTimeKey(const std::string& key);
+
+/// Moves every value under a wall-time key into `doc["wall_time"]`, at the same path it had
+/// (array elements with nothing to move stay null there, so indices line up). `doc` must be an
+/// object without a `wall_time` key of its own.
+nlohmann::json SeparateWallTime(nlohmann::json doc);
+
+/// The inverse: puts the `wall_time` section's values back where SeparateWallTime took them from.
+nlohmann::json MergeWallTime(nlohmann::json doc);
+
+/// `doc` without its `wall_time` section: the part two runs of the same seed must agree on.
+nlohmann::json WithoutWallTime(nlohmann::json doc);
+
+/// Writes SeparateWallTime(doc) to `path`, indented; throws RestockError naming `path` when it cannot.
+void WriteResultJson(const std::filesystem::path& path, const nlohmann::json& doc);
+
+}  // namespace restock
