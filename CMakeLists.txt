@@ -40,8 +40,13 @@ add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 option(RESTOCK_SANITIZE "build with -fsanitize=address,undefined" OFF)
 if(RESTOCK_SANITIZE)
   set(RESTOCK_SANITIZE_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  add_compile_options(${RESTOCK_SANITIZE_FLAGS})
+  # -O1 after the build type's -O3: half the compile time, and the checks see the same code.
+  add_compile_options(${RESTOCK_SANITIZE_FLAGS} -O1)
   add_link_options(${RESTOCK_SANITIZE_FLAGS})
+  # Eigen turns its malloc-is-aligned assumption off under ASan (Memory.h), so our inline
+  # aligned_malloc would pad pointers that PCL's and OMPL's uninstrumented aligned_free frees
+  # as plain malloc's: a bad free. ASan's malloc is 16-byte aligned, as glibc's is.
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
 
 # ---- core: the robot's brain; never includes MuJoCo or OSMesa ----
@@ -50,6 +55,11 @@ add_library(restock_core STATIC ${CORE_SOURCES})
 target_include_directories(restock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS} /usr/include/stb)
 target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBAV ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
+
+# GCC 12 at -O3 warns (-Warray-bounds) inside Eigen's Umeyama as PCL's SVD transform estimation
+# instantiates it for float: a known false positive in library code, silenced only where it fires.
+set_source_files_properties(core/perception/icp.cpp core/perception/opransac_paper.cpp
+                            PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
 
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)

@@ -1,5 +1,6 @@
 #include "batch/job.h"
 
+#include <algorithm>
 #include <cctype>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -39,8 +40,11 @@ uint64_t ParseSeed(const std::string& text, const std::string& whole) {
 void AppendJobs(const std::string& verb, const std::string& scenario, uint64_t first, uint64_t last,
                 const std::vector<std::string>& targets, const std::map<std::string, std::string>& options,
                 std::vector<Job>& jobs) {
-  if (last - first > 10'000'000) ThrowInvalid("seed range " + std::to_string(first) + ":" + std::to_string(last) +
-                                              " holds more than 10^7 seeds");
+  // Checked before a job is made: the seed count first, so that the product cannot overflow.
+  const uint64_t per_seed = TakesOneTarget(verb) ? std::max<size_t>(targets.size(), 1) : 1;
+  if (last - first >= kMaxBatchJobs || (last - first + 1) * per_seed + jobs.size() > kMaxBatchJobs)
+    ThrowInvalid("seed range " + std::to_string(first) + ":" + std::to_string(last) + " makes the batch more than " +
+                 std::to_string(kMaxBatchJobs) + " jobs");
   for (uint64_t seed = first;; ++seed) {
     Job base{verb, scenario, seed, options};
     if (TakesOneTarget(verb)) {
@@ -164,7 +168,7 @@ std::vector<Job> LoadJobsFile(const std::string& path) {
   const Field list = root["jobs"];
   const std::filesystem::path dir = std::filesystem::absolute(path).parent_path();
   std::vector<Job> jobs;
-  for (size_t i = 0; i < list.Size(); ++i) {
+  for (size_t i = 0; i < list.SizeAtMost(kMaxBatchJobs); ++i) {
     const Field e = list.At(i);
     e.RequireKeysIn({"verb", "scenario", "seed", "seeds", "targets", "options"});
     const std::string verb = e["verb"].AsString();
@@ -179,7 +183,7 @@ std::vector<Job> LoadJobsFile(const std::string& path) {
     }
     std::vector<std::string> targets;
     if (e.Has("targets"))
-      for (size_t t = 0; t < e["targets"].Size(); ++t) targets.push_back(e["targets"].At(t).AsString());
+      for (size_t t = 0; t < e["targets"].SizeAtMost(kMaxListedTargets); ++t) targets.push_back(e["targets"].At(t).AsString());
     std::map<std::string, std::string> options;
     if (e.Has("options"))
       for (const std::string& k : e["options"].Keys()) options[k] = e["options"][k].AsString();

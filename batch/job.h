@@ -2,6 +2,7 @@
 // written down (the CLI's --verb/--scenario/--seeds form, or a jobs file).
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -13,6 +14,12 @@ namespace restock {
 /// a value "true" for a flag such as run's no-reactive). `probe` is a trivial job that tests and
 /// sizes the batch layer itself.
 const std::map<std::string, std::vector<std::string>>& BatchVerbOptions();
+
+/// The most jobs one batch holds (ours: 100,000 task runs of a minute each are more than a day on
+/// a 64-core cluster; the limit keeps a typo in a seed range from filling memory).
+constexpr size_t kMaxBatchJobs = 100'000;
+/// The most targets one jobs-file entry lists.
+constexpr size_t kMaxListedTargets = 64;
 
 /// One job. Plain data; its key is its identity in a store, so two jobs with the same key are one.
 struct Job {

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/common/expected.h"
+#include "core/common/printable.h"
 
 namespace restock {
 namespace {
@@ -29,9 +30,11 @@ CREATE TABLE IF NOT EXISTS trials(
   PRIMARY KEY(job_key, idx));
 )sql";
 
+// SQLite's message may quote bytes of a corrupt file: they are shown printable.
 [[noreturn]] void Fail(const std::string& path, sqlite3* db, const std::string& what) {
-  throw RestockError(MakeError(ErrorCode::kUnavailable, "batch store '" + path + "': " + what + ": " +
-                                                            (db ? sqlite3_errmsg(db) : "no connection")));
+  throw RestockError(MakeError(ErrorCode::kUnavailable,
+                               "batch store '" + path + "': " + what + ": " +
+                                   Printable(db ? sqlite3_errmsg(db) : "no connection", 200)));
 }
 
 // One prepared statement, finalized when it goes out of scope.

@@ -133,8 +133,11 @@ int main(int argc, char** argv) {
   char timed[64], kdl_timed[64];
   std::snprintf(timed, sizeof(timed), "restock IK, speed, %g ms budget", budget_ms);
   std::snprintf(kdl_timed, sizeof(kdl_timed), "KDL NR_JL, random restarts until %g ms", budget_ms);
-  std::vector<Row> rows = {{"restock IK, speed (200 attempts)"}, {"restock IK, distance (200 attempts)"}, {timed},
-                           {"KDL NR_JL, one call (100 iterations)"}, {kdl_timed}};
+  std::vector<Row> rows;
+  for (const char* name : {"restock IK, speed (200 attempts)", "restock IK, distance (200 attempts)",
+                           static_cast<const char*>(timed), "KDL NR_JL, one call (100 iterations)",
+                           static_cast<const char*>(kdl_timed)})
+    rows.push_back(Row{name, 0, {}});
   auto timed_call = [](Row& row, auto&& solve) {
     const auto t0 = Clock::now();
     row.solved += solve();

@@ -1,6 +1,7 @@
 // restock: the simulation-first test harness for shelf-refilling robots. `restock --help`.
 #include <iostream>
 
+#include "cli/finite_numbers.h"
 #include "cli/verbs.h"
 #include "core/common/expected.h"
 
@@ -17,6 +18,7 @@ int main(int argc, char** argv) {
   restock::AddProbeVerb(app);
   restock::AddRegressVerb(app);
   restock::AddReportVerb(app);
+  restock::RejectNonFiniteNumbers(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::Error& e) {  // parse errors, and a verb's chosen exit code

@@ -45,7 +45,7 @@ const std::vector<std::string>& FaultPhases() {
 
 std::vector<FaultSpec> ReadFaults(const Field& list, const std::vector<CameraConfig>& cameras) {
   std::vector<FaultSpec> out;
-  for (size_t i = 0; i < list.Size(); ++i) {
+  for (size_t i = 0; i < list.SizeAtMost(kMaxFaults); ++i) {
     const Field f = list.At(i);
     f.RequireKeysIn({"type", "target", "phase", "after_s", "sensor", "value_m", "camera", "regions", "size_px",
                      "region_px", "translation_m", "rotation_deg", "force_n", "duration_s"});

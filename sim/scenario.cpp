@@ -174,7 +174,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
     s.random_product_count = static_cast<int>(CheckRange(tray["count"], tray["count"].AsInt(), 1,
                                                          static_cast<double>(main_set.products.size())));
   } else {
-    for (size_t i = 0; i < products.Size(); ++i) {
+    for (size_t i = 0; i < products.SizeAtMost(kMaxListedProducts); ++i) {
       const Field e = products.At(i);
       ProductPlacement p;
       const Field label_field = e.IsMap() ? e["label"] : e;
@@ -193,7 +193,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
   }
   if (tray.Has("duplicates")) {
     const Field dups = tray["duplicates"];
-    for (size_t i = 0; i < dups.Size(); ++i) {
+    for (size_t i = 0; i < dups.SizeAtMost(kMaxListedProducts); ++i) {
       const Field d = dups.At(i);
       d.RequireKeysIn({"label", "count"});
       RequireLabel(main_set, d["label"]);
@@ -205,7 +205,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
   }
   if (tray.Has("distractors")) {
     const Field ds = tray["distractors"];
-    for (size_t i = 0; i < ds.Size(); ++i) {
+    for (size_t i = 0; i < ds.SizeAtMost(kMaxListedProducts); ++i) {
       const Field d = ds.At(i);
       d.RequireKeysIn({"set", "label"});
       const int set_id = d["set"].AsInt();
@@ -234,7 +234,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
 
   if (root.Has("shelf")) {
     const Field shelf = root["shelf"];
-    for (size_t i = 0; i < shelf.Size(); ++i) {
+    for (size_t i = 0; i < shelf.SizeAtMost(kMaxListedProducts); ++i) {
       const Field e = shelf.At(i);
       e.RequireKeysIn({"board", "label", "y", "depth", "unmapped"});
       RequireLabel(main_set, e["label"]);
@@ -266,7 +266,7 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
     s.proximity.max_range_m = CheckRange(p, p.Get("max_range_m", s.proximity.max_range_m), 0.01, 5.0);
     s.proximity.noise_std_m = CheckRange(p, p.Get("noise_std_m", s.proximity.noise_std_m), 0.0, 0.1);
     s.proximity.out_of_range_value_m =
-        p.Get("out_of_range_value_m", s.proximity.max_range_m);
+        CheckRange(p, p.Get("out_of_range_value_m", s.proximity.max_range_m), 0.0, 10.0);
   } else {
     s.proximity.out_of_range_value_m = s.proximity.max_range_m;
   }

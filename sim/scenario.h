@@ -4,6 +4,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -14,6 +15,13 @@
 #include "sim/robot_description.h"
 
 namespace restock {
+
+/// The most entries a scenario's product lists (tray products, duplicates, distractors, shelf)
+/// each hold (ours: a 2 m x 2 m deck holds fewer 5 cm products 0.3 m apart), checked before
+/// anything is built, so a hostile scene fails fast instead of filling memory.
+constexpr size_t kMaxListedProducts = 64;
+/// The most faults a scenario injects (ours).
+constexpr size_t kMaxFaults = 64;
 
 /// Which depth-camera model turns the renderer's ideal depth into what the core receives.
 enum class DepthNoiseModel {

@@ -65,7 +65,7 @@ ShapePart ReadPart(const Field& f) {
     part.type = ShapePart::Type::kLathe;
     const Field prof = f["profile"];
     if (prof.Size() < 2) prof.Fail("a lathe profile needs at least 2 (r, z) points");
-    for (size_t i = 0; i < prof.Size(); ++i) {
+    for (size_t i = 0; i < prof.SizeAtMost(kMaxProfilePoints); ++i) {
       const auto rz = prof.At(i).AsDoubles(2);
       if (rz[0] < 0) prof.At(i).Fail("radius must be >= 0");
       part.profile.emplace_back(rz[0], rz[1]);
@@ -103,7 +103,7 @@ ProductSpec ReadProduct(const Field& f, const std::filesystem::path& dir, int se
   }
   const Field parts = f["parts"];
   if (parts.Size() == 0) parts.Fail("a product needs at least one part");
-  for (size_t i = 0; i < parts.Size(); ++i) p.parts.push_back(ReadPart(parts.At(i)));
+  for (size_t i = 0; i < parts.SizeAtMost(kMaxProductParts); ++i) p.parts.push_back(ReadPart(parts.At(i)));
   if (f.Has("grasp_frame")) {
     const Field g = f["grasp_frame"];
     g.RequireKeysIn({"pos", "yaw_deg"});
@@ -130,7 +130,7 @@ Expected<ProductCatalog> LoadCatalog(const std::string& yaml_path) {
     catalog.set_id = root["set"].AsInt();
     const std::filesystem::path dir = std::filesystem::path(yaml_path).parent_path();
     const Field products = root["products"];
-    for (size_t i = 0; i < products.Size(); ++i) {
+    for (size_t i = 0; i < products.SizeAtMost(kMaxCatalogProducts); ++i) {
       ProductSpec p = ReadProduct(products.At(i), dir, catalog.set_id);
       if (catalog.Find(p.label))
         products.At(i)["label"].Fail("duplicate product label '" + p.label + "'");

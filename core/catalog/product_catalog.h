@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <vector>
@@ -12,6 +13,11 @@
 #include "core/geometry/pose.h"
 
 namespace restock {
+
+/// Resource limits of a catalog file (ours; the paper's sets have 10 products of 1-3 parts).
+constexpr size_t kMaxCatalogProducts = 256;
+constexpr size_t kMaxProductParts = 64;
+constexpr size_t kMaxProfilePoints = 1024;  // a lathe part's (r, z) profile
 
 /// The symmetry classes of the grasp planner (paper, section 3.2).
 enum class Symmetry { kBox, kAxisymmetric, kNone };

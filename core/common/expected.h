@@ -53,7 +53,8 @@ class Expected {
   /// The value; calling it on an error throws RestockError so a bug never reads garbage.
   const T& value() const& { Check(); return std::get<T>(state_); }
   T& value() & { Check(); return std::get<T>(state_); }
-  T&& value() && { Check(); return std::get<T>(std::move(state_)); }
+  // By value: `for (x : F().value())` would otherwise iterate a temporary destroyed before the loop.
+  T value() && { Check(); return std::get<T>(std::move(state_)); }
   const Error& error() const { return std::get<Error>(state_); }
 
  private:

@@ -60,6 +60,12 @@ size_t Field::Size() const {
   return node_.size();
 }
 
+size_t Field::SizeAtMost(size_t max) const {
+  const size_t n = Size();
+  if (n > max) Fail(std::to_string(n) + " entries, more than the limit of " + std::to_string(max));
+  return n;
+}
+
 double Field::AsDouble() const {
   double v = 0;
   if (!node_.IsScalar() || !YAML::convert<double>::decode(node_, v))

@@ -15,8 +15,9 @@
 namespace restock {
 
 /// A YAML node together with where it came from, e.g. file "scenes/a.yaml", path "camera.pose".
-/// The largest YAML file read (ours: 16 MB; the largest scene or catalog is a few kB).
-constexpr uint64_t kMaxYamlBytes = 16ull << 20;
+/// The largest YAML file read (ours: 1 MB; the largest scene or catalog is a few kB, and a 1 MB
+/// file already costs yaml-cpp about 200 MB of nodes).
+constexpr uint64_t kMaxYamlBytes = 1ull << 20;
 
 class Field {
  public:
@@ -34,6 +35,9 @@ class Field {
   Field operator[](const std::string& key) const;  // required child: throws if absent
   Field At(size_t index) const;
   size_t Size() const;  // sequence length; throws if not a sequence
+  /// Size(), refused with an error naming the field when the list holds more than `max` entries:
+  /// the resource limit of a list before anything is built from it.
+  size_t SizeAtMost(size_t max) const;
   bool IsMap() const { return node_.IsMap(); }
   bool IsSequence() const { return node_.IsSequence(); }
 

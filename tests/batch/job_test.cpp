@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 
@@ -72,6 +73,24 @@ TEST(JobTest, BadBatchesAreRefusedByName) {
   // The same job twice would run twice: refused.
   EXPECT_NE(ErrorOf([] { ExpandBatch({"recognize", {kScenario}, 1, 1, {"E", "E"}, {}}); }).find("listed twice"),
             std::string::npos);
+}
+
+// Resource limits: a typo in a seed range or a jobs file of millions of entries fails before a
+// single job is made, naming the range or the field and the limit.
+TEST(JobTest, ABatchOfMoreThanTheLimitIsRefusedBeforeAnyJobIsMade) {
+  const std::string limit = "more than " + std::to_string(kMaxBatchJobs) + " jobs";
+  EXPECT_NE(ErrorOf([] { ExpandBatch({"probe", {""}, 1, 1'000'000'000, {}, {}}); }).find("1:1000000000 makes the batch " + limit),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { ExpandBatch({"probe", {""}, 0, UINT64_MAX, {}, {}}); }).find(limit), std::string::npos);
+  // One job per target: 60,000 seeds of two targets are 120,000 jobs.
+  EXPECT_NE(ErrorOf([] { ExpandBatch({"recognize", {kScenario}, 1, 60'000, {"E", "F"}, {}}); }).find(limit),
+            std::string::npos);
+  EXPECT_EQ(ExpandBatch({"probe", {""}, 1, kMaxBatchJobs, {}, {}}).size(), kMaxBatchJobs);  // the limit itself is fine
+  const fs::path two = WriteFile("jobs_limit.yaml", "jobs:\n  - {verb: probe, seeds: '1:60000'}\n"
+                                                    "  - {verb: probe, seeds: '60001:120000'}\n");
+  const std::string e = ErrorOf([&] { LoadJobsFile(two.string()); });
+  EXPECT_NE(e.find("jobs[1]"), std::string::npos) << e;
+  EXPECT_NE(e.find(limit), std::string::npos) << e;
 }
 
 // Scenarios are relative to the jobs file; an error names the file and the entry's field.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -106,6 +107,34 @@ TEST(ResultStoreTest, AMissingOrForeignStoreIsNamed) {
     FAIL() << "opened a text file as a store";
   } catch (const RestockError& e) {
     EXPECT_NE(std::string(e.what()).find("store.sqlite"), std::string::npos) << e.what();
+  }
+}
+
+// A real store truncated, or with bytes flipped in its schema: an error naming the store, in
+// printable text (SQLite quotes the corrupt schema), never a crash.
+TEST(ResultStoreTest, ACorruptStoreIsNamedInPrintableText) {
+  const fs::path dir = FreshDir("restock_store_corrupt");
+  {
+    ResultStore store = ResultStore::Open(dir.string(), true);
+    for (int i = 0; i < 200; ++i) store.Insert(Row(i, i % 2 == 0, "E"));
+  }
+  const std::string path = StorePath(dir.string());
+  std::ifstream in(path, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_GT(bytes.size(), 4096u);
+  std::string flipped = bytes;
+  for (size_t i = 100; i < 4096; i += 7) flipped[i] = static_cast<char>(~flipped[i]);
+  for (const std::string& damaged : {bytes.substr(0, bytes.size() / 2), flipped}) {
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << damaged;
+    try {
+      const ResultStore store = ResultStore::Open(dir.string(), false);
+      store.AllJobs();
+      FAIL() << "read a damaged store";
+    } catch (const RestockError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("store.sqlite"), std::string::npos) << m;
+      EXPECT_TRUE(std::all_of(m.begin(), m.end(), [](char c) { return c >= 0x20 && c < 0x7f; })) << m;
+    }
   }
 }
 

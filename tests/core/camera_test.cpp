@@ -54,8 +54,11 @@ TEST(CameraTest, ReprojectRecoversTheDepthImageOfAnOrganizedCloud) {
   EXPECT_NEAR(back->intrinsics.cx, d.intrinsics.cx, 1e-3);
   EXPECT_NEAR(back->intrinsics.cy, d.intrinsics.cy, 1e-3);
   EXPECT_TRUE(std::isnan(back->depth_m[100]));
-  for (int i = 0; i < 64 * 48; ++i)
-    if (i != 100) ASSERT_FLOAT_EQ(back->depth_m[i], d.depth_m[i]);
+  for (int i = 0; i < 64 * 48; ++i) {
+    if (i != 100) {
+      ASSERT_FLOAT_EQ(back->depth_m[i], d.depth_m[i]);
+    }
+  }
   PointCloud flat = cloud;
   flat.width = 64 * 48;
   flat.height = 1;

@@ -83,7 +83,9 @@ TEST(GridSearchTest, NearestWithinADistanceAndIndicesAreHonoured) {
     float near_d2 = 0;
     const bool found = grid.Nearest(q.getVector3fMap(), 0.02f, near, near_d2);
     EXPECT_EQ(found, d2[0] <= 0.02f * 0.02f);
-    if (found) EXPECT_FLOAT_EQ(near_d2, d2[0]);
+    if (found) {
+      EXPECT_FLOAT_EQ(near_d2, d2[0]);
+    }
   }
   // NaN queries and empty clouds give nothing, not a crash.
   pcl::Indices idx;

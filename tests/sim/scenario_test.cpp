@@ -6,9 +6,11 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <tuple>
 
 #include <mujoco/mujoco.h>
 
+#include "core/common/yaml_fields.h"
 #include "sim/ground_truth.h"
 #include "tests/sim/test_worlds.h"
 
@@ -251,6 +253,32 @@ TEST(ScenarioTest, HostileFilesGiveAPrintableErrorNamingTheFile) {
     const std::string e = testing::ScenarioError(path);
     EXPECT_NE(e.find(path), std::string::npos) << e;
     EXPECT_TRUE(std::all_of(e.begin(), e.end(), [](char c) { return c >= 0x20 && c < 0x7f; })) << e;
+  }
+}
+
+// Resource limits: a scene asking for a million products, or a file too large to be a scene,
+// fails while it is read, naming the field and the limit, before anything is built from it.
+TEST(ScenarioTest, AMillionProductsOrAHugeFileFailFastNamingTheLimit) {
+  const auto dir = std::filesystem::temp_directory_path();
+  std::string many_labels, many_shelf;
+  for (int i = 0; i < 100000; ++i) many_labels += (i ? ", " : "") + std::string("E");
+  for (size_t i = 0; i <= kMaxListedProducts; ++i) many_shelf += "  - {board: 1, label: E, y: 0}\n";
+  const std::string limit = "more than the limit of " + std::to_string(kMaxListedProducts);
+  const std::vector<std::tuple<std::string, std::string, std::string>> cases = {
+      {"listed", kHead + "tray: {products: [" + many_labels + "]}\n", "tray.products': 100000 entries, " + limit},
+      {"counted", kHead + "tray: {products: random, count: 1000000}\n", "tray.count"},
+      {"duplicated", kHead + "tray: {products: [E], duplicates: [{label: E, count: 1000000}]}\n",
+       "tray.duplicates[0].count"},
+      {"shelf", kHead + "tray: {products: [E]}\nshelf:\n" + many_shelf,
+       "shelf': " + std::to_string(kMaxListedProducts + 1) + " entries, " + limit},
+      {"huge", kHead + "# " + std::string(kMaxYamlBytes, 'x') + "\n", "over the limit of " + std::to_string(kMaxYamlBytes)},
+  };
+  for (const auto& [name, text, expected] : cases) {
+    const std::string path = (dir / ("restock_limit_" + name + ".yaml")).string();
+    std::ofstream(path, std::ios::binary) << text;
+    const std::string e = testing::ScenarioError(path);
+    EXPECT_NE(e.find(path), std::string::npos) << name << ": " << e;
+    EXPECT_NE(e.find(expected), std::string::npos) << name << ": " << e;
   }
 }
 
