@@ -5,6 +5,8 @@
 #   scripts/setup.sh test                              -> the whole test suite (ctest)
 #   scripts/setup.sh build                             -> set-up and build only
 #   scripts/setup.sh fuzz [RUNS] [TARGET...]           -> the libFuzzer targets (scripts/fuzz.sh)
+#   scripts/setup.sh sanitize [ctest options]          -> core, sim and batch tests under ASan + UBSan
+#   scripts/setup.sh tsan [ctest options]              -> the tests of OpenMP loops under TSan (clang)
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -25,9 +27,26 @@ packages=(
 # What only the tests need: a real browser for the HTML report, a real Slurm for the batch shards.
 test_packages=(chromium slurm-wlm munge)
 [ "$job" = test ] && packages+=("${test_packages[@]}")
+[ "$job" = sanitize ] && packages+=("${test_packages[@]}")
 # What only the fuzz targets need: clang and its libFuzzer and sanitizer runtimes.
 fuzz_packages=(clang libclang-rt-dev)
 [ "$job" = fuzz ] && packages+=("${fuzz_packages[@]}")
+# What only the ThreadSanitizer job needs: clang, LLVM's OpenMP runtime and its Archer tool.
+[ "$job" = tsan ] && packages+=(clang libomp-14-dev)
+
+# ThreadSanitizer: clang's tree, the core and sim tests whose code runs OpenMP loops (depth noise
+# and filters, segmentation, both OPRANSACs, the recognizer, the baselines, the OctoMap), with
+# Archer so that TSan sees libomp's barriers.
+run_thread_sanitized_tests() {
+  local tsan_build="${RESTOCK_TSAN_BUILD_DIR:-$repo/build-tsan}"
+  CC=clang CXX=clang++ cmake -S "$repo" -B "$tsan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_TSAN=ON >/dev/null
+  cmake --build "$tsan_build" -j "$(nproc)" --target core_tests sim_tests
+  cd "$tsan_build"
+  OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so OMP_NUM_THREADS=4 \
+  TSAN_OPTIONS="halt_on_error=1:suppressions=$repo/tests/sanitizers/tsan.supp" \
+    ctest --output-on-failure -j "$(nproc)" \
+      -R "Opransac|DepthFilters|DepthNoise|Segmentation|Recogni|Baselines|CollisionWorldTest.Mapping|Features" "$@"
+}
 
 install_missing() {
   local missing=()
@@ -47,8 +66,24 @@ configure_and_build() {
   cmake --build "$build" -j "$(nproc)"
 }
 
+# AddressSanitizer + UndefinedBehaviorSanitizer: its own tree, the core, sim and batch tests (the
+# CLI tests run the restock binary, and the regression batch is a timing-bound job; both stay in
+# the plain build). Any report fails the test that made it (docs/reliability.md, "Sanitizers").
+run_sanitized_tests() {
+  local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
+  cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null
+  cmake --build "$asan_build" -j "$(nproc)" --target core_tests sim_tests batch_tests
+  cd "$asan_build"
+  ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0" \
+  LSAN_OPTIONS="suppressions=$repo/tests/sanitizers/lsan.supp:print_suppressions=0" \
+  UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    ctest --output-on-failure -j "$(nproc)" -E "cli_tests|NOT_BUILT|RegressionBatch" "$@"
+}
+
 install_missing
 [ "$job" = fuzz ] && exec "$repo/scripts/fuzz.sh" "$@"  # its own small clang build (tests/fuzz/)
+if [ "$job" = sanitize ]; then run_sanitized_tests "$@"; exit; fi
+if [ "$job" = tsan ]; then run_thread_sanitized_tests "$@"; exit; fi
 configure_and_build
 
 case "$job" in
@@ -67,5 +102,5 @@ case "$job" in
     cd "$build"
     ctest --output-on-failure -j "$(nproc)" "$@"
     ;;
-  *) echo "setup: unknown job '$job' (run | render | test | build)" >&2; exit 2 ;;
+  *) echo "setup: unknown job '$job' (run | render | test | build | fuzz | sanitize)" >&2; exit 2 ;;
 esac
