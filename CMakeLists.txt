@@ -48,17 +48,6 @@ if(RESTOCK_SANITIZE)
   # as plain malloc's: a bad free. ASan's malloc is 16-byte aligned, as glibc's is.
   add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
 endif()
-# ThreadSanitizer for the tests that run OpenMP loops (scripts/setup.sh tsan): clang only, whose
-# OpenMP runtime (LLVM's libomp) tells TSan about its barriers through the Archer tool; GCC's
-# libgomp does not, and every parallel loop would be reported as a race.
-option(RESTOCK_TSAN "build with -fsanitize=thread (clang)" OFF)
-if(RESTOCK_TSAN)
-  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
-    message(FATAL_ERROR "RESTOCK_TSAN needs clang (libomp and Archer): -DCMAKE_CXX_COMPILER=clang++")
-  endif()
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -O1)
-  add_link_options(-fsanitize=thread)
-endif()
 
 # ---- core: the robot's brain; never includes MuJoCo or OSMesa ----
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)

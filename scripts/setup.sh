@@ -6,7 +6,7 @@
 #   scripts/setup.sh build                             -> set-up and build only
 #   scripts/setup.sh fuzz [RUNS] [TARGET...]           -> the libFuzzer targets (scripts/fuzz.sh)
 #   scripts/setup.sh sanitize [ctest options]          -> core, sim and batch tests under ASan + UBSan
-#   scripts/setup.sh tsan [ctest options]              -> the tests of OpenMP loops under TSan (clang)
+#   scripts/setup.sh tsan [gtest options]              -> the tests of OpenMP loops under TSan (clang)
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -34,18 +34,16 @@ fuzz_packages=(clang libclang-rt-dev)
 # What only the ThreadSanitizer job needs: clang, LLVM's OpenMP runtime and its Archer tool.
 [ "$job" = tsan ] && packages+=(clang libomp-14-dev)
 
-# ThreadSanitizer: clang's tree, the core and sim tests whose code runs OpenMP loops (depth noise
-# and filters, segmentation, both OPRANSACs, the recognizer, the baselines, the OctoMap), with
-# Archer so that TSan sees libomp's barriers.
+# ThreadSanitizer: a small clang build of the tests of our OpenMP loops (tests/tsan/), run with
+# 4 threads and Archer, so that TSan sees libomp's barriers.
 run_thread_sanitized_tests() {
   local tsan_build="${RESTOCK_TSAN_BUILD_DIR:-$repo/build-tsan}"
-  CC=clang CXX=clang++ cmake -S "$repo" -B "$tsan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_TSAN=ON >/dev/null
-  cmake --build "$tsan_build" -j "$(nproc)" --target core_tests sim_tests
-  cd "$tsan_build"
+  cmake -S "$repo/tests/tsan" -B "$tsan_build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake --build "$tsan_build" -j "$(nproc)"
+  cd "$repo"
   OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so OMP_NUM_THREADS=4 \
   TSAN_OPTIONS="halt_on_error=1:suppressions=$repo/tests/sanitizers/tsan.supp" \
-    ctest --output-on-failure -j "$(nproc)" \
-      -R "Opransac|DepthFilters|DepthNoise|Segmentation|Recogni|Baselines|CollisionWorldTest.Mapping|Features" "$@"
+    "$tsan_build/omp_tsan" "$@"
 }
 
 install_missing() {
@@ -69,6 +67,9 @@ configure_and_build() {
 # AddressSanitizer + UndefinedBehaviorSanitizer: its own tree, the core, sim and batch tests (the
 # CLI tests run the restock binary, and the regression batch is a timing-bound job; both stay in
 # the plain build). Any report fails the test that made it (docs/reliability.md, "Sanitizers").
+# Left out: the CLI tests and the regression batch (above), and one test that takes 32 s plain but
+# 640 s under ASan (ten task plans exhausting their IK; the IK and planner tests cover that code).
+sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
   cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null
@@ -77,7 +78,7 @@ run_sanitized_tests() {
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0" \
   LSAN_OPTIONS="suppressions=$repo/tests/sanitizers/lsan.supp:print_suppressions=0" \
   UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-    ctest --output-on-failure -j "$(nproc)" -E "cli_tests|NOT_BUILT|RegressionBatch" "$@"
+    ctest --output-on-failure -j "$(nproc)" -E "$sanitize_skip" "$@"
 }
 
 install_missing

@@ -68,6 +68,14 @@ double ChiSquare(const std::vector<float>& a, const std::vector<float>& b) {
   return d;
 }
 
+// The key of the grid cell across the line of sight (axes a, b) that holds `p`. Shifted as
+// unsigned: a left shift of a negative signed value is undefined (UBSan found it).
+int64_t CellKey(const Eigen::Vector3f& p, const Eigen::Vector3f& a, const Eigen::Vector3f& b, double cell) {
+  const auto u = static_cast<uint64_t>(static_cast<int64_t>(std::floor(p.dot(a) / cell)));
+  const auto v = static_cast<uint64_t>(static_cast<int64_t>(std::floor(p.dot(b) / cell)));
+  return static_cast<int64_t>((u << 32) ^ (v & 0xffffffffu));
+}
+
 // The model points a camera far along `direction` sees: facing it, and nearest in their cell of
 // a grid across the line of sight.
 OrientedCloud ViewOf(const OrientedCloud& model, const Eigen::Vector3f& direction, double cell) {
@@ -75,17 +83,12 @@ OrientedCloud ViewOf(const OrientedCloud& model, const Eigen::Vector3f& directio
   std::unordered_map<int64_t, size_t> nearest;
   for (size_t i = 0; i < model.size(); ++i) {
     if (model.normals[i].dot(direction) < 0.3f) continue;  // as SeenFrom: within 72.5 deg of head-on
-    const int64_t u = static_cast<int64_t>(std::floor(model.points[i].dot(a) / cell));
-    const int64_t v = static_cast<int64_t>(std::floor(model.points[i].dot(b) / cell));
-    const int64_t key = (u << 32) ^ (v & 0xffffffff);
-    auto [it, fresh] = nearest.emplace(key, i);
+    auto [it, fresh] = nearest.emplace(CellKey(model.points[i], a, b, cell), i);
     if (!fresh && model.points[i].dot(direction) > model.points[it->second].dot(direction)) it->second = i;
   }
   OrientedCloud view;
   for (size_t i = 0; i < model.size(); ++i) {
-    const int64_t u = static_cast<int64_t>(std::floor(model.points[i].dot(a) / cell));
-    const int64_t v = static_cast<int64_t>(std::floor(model.points[i].dot(b) / cell));
-    const auto it = nearest.find((u << 32) ^ (v & 0xffffffff));
+    const auto it = nearest.find(CellKey(model.points[i], a, b, cell));
     if (it == nearest.end() || it->second != i) continue;
     view.points.push_back(model.points[i]);
     view.normals.push_back(model.normals[i]);
