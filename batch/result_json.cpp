@@ -85,11 +85,6 @@ json MergeWallTime(json doc) {
   return doc;
 }
 
-json WithoutWallTime(json doc) {
-  if (doc.is_object()) doc.erase("wall_time");
-  return doc;
-}
-
 void WriteResultJson(const std::filesystem::path& path, const json& doc) {
   const std::string text = SeparateWallTime(doc).dump(2) + "\n";
   std::ofstream f(path, std::ios::binary);

@@ -23,9 +23,6 @@ nlohmann::json SeparateWallTime(nlohmann::json doc);
 /// The inverse: puts the `wall_time` section's values back where SeparateWallTime took them from.
 nlohmann::json MergeWallTime(nlohmann::json doc);
 
-/// `doc` without its `wall_time` section: the part two runs of the same seed must agree on.
-nlohmann::json WithoutWallTime(nlohmann::json doc);
-
 /// Writes SeparateWallTime(doc) to `path`, indented; throws RestockError naming `path` when it cannot.
 void WriteResultJson(const std::filesystem::path& path, const nlohmann::json& doc);
 

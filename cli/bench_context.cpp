@@ -27,7 +27,7 @@ void AddThreadsOption(CLI::App* verb, int* threads) {
   verb->add_option_function<int>(
           "--threads",
           [threads](int n) {
-            *threads = n;
+            if (threads) *threads = n;
             omp_set_num_threads(n);
           },
           "OpenMP threads (default: every hardware thread); only wall times depend on it")

@@ -18,9 +18,9 @@ std::string HostName();
 /// The code's version (git describe when the binary was built, or "unknown").
 std::string RestockVersion();
 
-/// Adds `--threads N` to a verb whose work runs OpenMP loops (depth noise, perception): N is stored
-/// in `threads` and set as OpenMP's thread count when parsed. Results never depend on it (the
-/// determinism tests check), only wall times do.
-void AddThreadsOption(CLI::App* verb, int* threads);
+/// Adds `--threads N` to a verb whose work runs OpenMP loops (depth noise, perception): N is set as
+/// OpenMP's thread count when parsed, and stored in `threads` when given (for a printed command).
+/// Results never depend on it (the determinism tests check), only wall times do.
+void AddThreadsOption(CLI::App* verb, int* threads = nullptr);
 
 }  // namespace restock

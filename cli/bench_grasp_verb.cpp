@@ -32,7 +32,6 @@ constexpr double kGripperMaxForceN = 40.0;  // MujocoBackend's finger drive limi
 constexpr double kFirmTurnDeg = 5.0;  // ours: the maximum force held the product firmly if it turned less
 
 struct GraspBenchOptions {
-  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   std::vector<std::string> products{"E", "F", "I", "K"};
   int trials = 10;
   uint64_t seed = 1;
@@ -252,7 +251,7 @@ void AddBenchGraspVerb(CLI::App* bench) {
   verb->add_option("--products", opt->products, "Products to grasp (default E,F,I,K, the paper's)")->delimiter(',');
   verb->add_option("--trials", opt->trials, "Trials per product (default 10)")->check(CLI::PositiveNumber);
   verb->add_option("--seed", opt->seed, "First trial seed (default 1); seeds without a feasible task are skipped");
-  AddThreadsOption(verb, &opt->threads);
+  AddThreadsOption(verb);
   verb->add_option("--pulses", opt->pulses, "Disturbance pulses per trial (default 3)")->check(CLI::NonNegativeNumber);
   verb->add_option("--scenario", opt->scenario, "Trial scene (default: scenes/bench_grasp.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--json", opt->json, "Write the results as one JSON object to this file");

@@ -33,7 +33,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 struct PlanningBenchOptions {
-  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   int trials = 50;  // as the paper
   uint64_t seed = 1;
   std::string scenario;
@@ -548,7 +547,7 @@ void AddBenchPlanningVerb(CLI::App* bench) {
                                                  "five task scenarios (paper, Figure 17a)");
   verb->add_option("--trials", opt->trials, "Trials per scenario (default 50, as the paper)")->check(CLI::PositiveNumber);
   verb->add_option("--seed", opt->seed, "First scene seed (default 1); seeds whose scene has no feasible task are skipped");
-  AddThreadsOption(verb, &opt->threads);
+  AddThreadsOption(verb);
   verb->add_option("--scenario", opt->scenario, "Scene template (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--planners", opt->planners, "Planners to run (default: STOMP and the eleven OMPL planners)")
       ->delimiter(',');

@@ -24,7 +24,6 @@ namespace restock {
 namespace {
 
 struct ReactiveBenchOptions {
-  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   int trials = 50;
   uint64_t seed = 1;
   std::string scenario;
@@ -157,7 +156,7 @@ void AddBenchReactiveVerb(CLI::App* bench) {
                                                  "misses (section 3.4, Figures 22-23)");
   verb->add_option("--trials", opt->trials, "Trials (default 50)")->check(CLI::PositiveNumber);
   verb->add_option("--seed", opt->seed, "First trial seed (default 1); seeds without a plan are skipped");
-  AddThreadsOption(verb, &opt->threads);
+  AddThreadsOption(verb);
   verb->add_option("--scenario", opt->scenario, "Trial scene (default: scenes/bench_reactive.yaml)")
       ->check(CLI::ExistingFile);
   verb->add_option("--json", opt->json, "Write the results as one JSON object to this file");

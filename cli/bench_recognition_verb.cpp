@@ -34,7 +34,6 @@ using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct BenchOptions {
-  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   int set = 2;
   int scenes = 0;  // 0: the paper's count (50 for set 1, 20 for set 2)
   uint64_t seed = 1;
@@ -468,7 +467,7 @@ void AddBenchRecognitionVerb(CLI::App* bench) {
   rec->add_option("--set", opt->set, "Object set: 1 or 2")->required()->check(CLI::IsMember({1, 2}));
   rec->add_option("--scenes", opt->scenes, "Number of scenes (default: 50 for set 1, 20 for set 2)")->check(CLI::PositiveNumber);
   rec->add_option("--seed", opt->seed, "First scene seed; scenes use S .. S+N-1 (default 1)");
-  AddThreadsOption(rec, &opt->threads);
+  AddThreadsOption(rec);
   rec->add_option("--method", opt->method, "paper | fast | vfh (global SoA baseline) | local (local SoA baseline) | "
                                            "both (paper and fast) | all (the four side by side; default fast)")
       ->check(CLI::IsMember({"paper", "fast", "vfh", "local", "both", "all"}));

@@ -22,7 +22,6 @@ namespace restock {
 namespace {
 
 struct PlanOptions {
-  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   std::string scenario;
   std::optional<uint64_t> seed;
   std::string target;
@@ -220,7 +219,7 @@ void AddPlanVerb(CLI::App& app) {
                                           "retreat) for a target product from its perceived pose to the shelf");
   verb->add_option("--scenario", opt->scenario, "Scenario YAML file (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--seed", opt->seed, "Override the scenario's seed");
-  AddThreadsOption(verb, &opt->threads);
+  AddThreadsOption(verb);
   verb->add_option("--target", opt->target, "Label of the tray product to move")->required();
   verb->add_option("--planner", opt->planner, "STOMP (default) or an OMPL planner: BKPIECE, EST, KPIECE, LBKPIECE, "
                                               "PRM, PRMstar, RRTConnect, RRT, RRTstar, SBL, TRRT");

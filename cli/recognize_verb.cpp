@@ -23,7 +23,6 @@ namespace restock {
 namespace {
 
 struct RecognizeOptions {
-  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   std::string scenario;
   std::optional<uint64_t> seed;
   std::string target;
@@ -260,7 +259,7 @@ void AddRecognizeVerb(CLI::App& app) {
   auto* verb = app.add_subcommand("recognize", "Recognize and 6D-localize a target product with the hybrid pipeline");
   verb->add_option("--scenario", opt->scenario, "Scenario YAML file (default: scenes/default.yaml)")->check(CLI::ExistingFile);
   verb->add_option("--seed", opt->seed, "Override the scenario's seed");
-  AddThreadsOption(verb, &opt->threads);
+  AddThreadsOption(verb);
   verb->add_option("--target", opt->target, "Label of the product to find")->required();
   verb->add_option("--method", opt->method, "OPRANSAC implementation: fast (default) | paper");
   verb->add_option("--config", opt->config, "Pipeline parameters YAML (default: built-in, docs/perception.md)")

@@ -19,7 +19,6 @@ namespace restock {
 namespace {
 
 struct RenderOptions {
-  int threads = 0;  // 0: OpenMP's default (every hardware thread)
   std::string scenario;
   std::optional<uint64_t> seed;
   std::string out;
@@ -173,7 +172,7 @@ void AddRenderVerb(CLI::App& app) {
   verb->add_option("--scenario", opt.scenario, "Scenario YAML file (default: scenes/default.yaml)")
       ->check(CLI::ExistingFile);
   verb->add_option("--seed", opt.seed, "Override the scenario's seed (placement and sensor noise)");
-  AddThreadsOption(verb, &opt.threads);
+  AddThreadsOption(verb);
   verb->add_option("--out", opt.out, "Folder to write into (created)")->required();
   verb->add_option("--settle", opt.settle_s, "Seconds of physics before capturing, so products rest (default 0.5)")
       ->check(CLI::Range(0.0, 10.0));

@@ -14,11 +14,11 @@
 
 namespace restock {
 
-/// A YAML node together with where it came from, e.g. file "scenes/a.yaml", path "camera.pose".
 /// The largest YAML file read (ours: 1 MB; the largest scene or catalog is a few kB, and a 1 MB
 /// file already costs yaml-cpp about 200 MB of nodes).
 constexpr uint64_t kMaxYamlBytes = 1ull << 20;
 
+/// A YAML node together with where it came from, e.g. file "scenes/a.yaml", path "camera.pose".
 class Field {
  public:
   Field(YAML::Node node, std::string file, std::string path)

@@ -42,7 +42,9 @@ TEST(ResultJsonTest, SeparatesAtTheSamePathsAndMergesBack) {
   const json expected_rest = {{"seed", 7},
                               {"targets",
                                {{{"label", "E"}, {"times", {{"plan", {{"sim_s", 0.0}}}}}}, {{"label", "F"}}}}};
-  EXPECT_EQ(WithoutWallTime(separated), expected_rest);
+  json rest = separated;
+  rest.erase("wall_time");
+  EXPECT_EQ(rest, expected_rest);
   EXPECT_EQ(MergeWallTime(separated), doc);
 }
 
