@@ -24,7 +24,9 @@ for t in "${targets[@]}"; do
   log="$build/$t.log"
   start=$(date +%s)
   set +e
-  "$build/$t" -runs="$runs" -max_len=4096 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  max_len=4096
+  [ "$t" = mjcf_fuzz ] && max_len=16384  # the SIA5F's MJCF seed is 10.7 kB
+  "$build/$t" -runs="$runs" -max_len="$max_len" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="$build/crashes/$t/" "$work" > "$log" 2>&1
   rc=$?
   set -e

@@ -3,6 +3,7 @@
 #include "sim/box_box_contacts.h"
 #include "sim/chain_from_mjcf.h"
 #include "sim/domain_randomization.h"
+#include "sim/model_checks.h"
 
 #include <cmath>
 #include <cstdio>
@@ -122,6 +123,10 @@ std::unique_ptr<World> World::Build(Scenario scenario, const WorldPaths& paths,
   w->scenario_ = std::move(scenario);
   const TempDir dir;
   w->model_.reset(CompileXml(BuildWorldXml(w->scenario_, w->layout_, paths, dir.path), dir.path));
+  // Before mj_makeData: a robot MJCF's <size> may ask for more than MuJoCo's int sizes hold.
+  if (Status s = CheckModelSizes(w->model_.get(), "the world of " + w->scenario_.file + " (robot " + w->robot().mjcf + ")");
+      !s.ok())
+    throw RestockError(s.error());
   w->data_.reset(mj_makeData(w->model_.get()));
   const mjModel* m = w->model_.get();
   WorldIds& ids = w->ids_;

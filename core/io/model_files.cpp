@@ -1,11 +1,7 @@
 // PCL translation unit for reading users' model files.
 #include "core/io/model_files.h"
 
-#include <pcl/PolygonMesh.h>
-#include <pcl/conversions.h>
 #include <pcl/features/normal_3d.h>
-#include <pcl/io/obj_io.h>
-#include <pcl/io/ply_io.h>
 #include <pcl/point_types.h>
 
 #include <algorithm>
@@ -13,6 +9,8 @@
 #include <map>
 
 #include "core/catalog/product_assets.h"
+#include "core/common/file_bytes.h"
+#include "core/io/mesh_formats.h"
 #include "core/io/pcd_io.h"
 
 namespace restock {
@@ -55,33 +53,11 @@ void EstimateOutwardNormals(OrientedCloud& c) {
 Expected<TriangleMesh> ReadMeshFile(const std::string& path) {
   const std::string ext = Lower(fs::path(path).extension().string());
   if (ext == ".stl") return ReadStl(path);
-  if (!fs::exists(path)) return MakeError(ErrorCode::kNotFound, "mesh file '" + path + "' does not exist");
-  std::error_code ec;
-  const uintmax_t bytes = fs::file_size(path, ec);
-  if (ec || bytes > kMaxMeshFileBytes)
-    return MakeError(ErrorCode::kInvalidArgument, "mesh file '" + path + "' is not a readable file of at most " +
-                                                      std::to_string(kMaxMeshFileBytes) + " bytes");
-  pcl::PolygonMesh mesh;
-  int rc = -1;
-  if (ext == ".obj") rc = pcl::io::loadOBJFile(path, mesh);
-  else if (ext == ".ply") rc = pcl::io::loadPLYFile(path, mesh);
-  else return MakeError(ErrorCode::kInvalidArgument, "mesh file '" + path + "': unknown extension (STL, OBJ, PLY)");
-  if (rc < 0) return MakeError(ErrorCode::kParseError, "mesh file '" + path + "' could not be parsed");
-  pcl::PointCloud<pcl::PointXYZ> vertices;
-  pcl::fromPCLPointCloud2(mesh.cloud, vertices);
-  TriangleMesh out;
-  for (const auto& v : vertices) out.vertices.push_back(v.getVector3fMap());
-  for (const auto& poly : mesh.polygons) {
-    // Fan-triangulate every polygon; indices are checked, a bad file is an error, not a crash.
-    for (size_t k = 2; k < poly.vertices.size(); ++k) {
-      const Eigen::Vector3i f(poly.vertices[0], poly.vertices[k - 1], poly.vertices[k]);
-      if (f.maxCoeff() >= static_cast<int>(out.vertices.size()) || f.minCoeff() < 0)
-        return MakeError(ErrorCode::kParseError, "mesh file '" + path + "': a face indexes a missing vertex");
-      out.faces.push_back(f);
-    }
-  }
-  if (Status s = CheckMesh(out, path); !s.ok()) return s.error();
-  return out;
+  if (ext != ".obj" && ext != ".ply")
+    return MakeError(ErrorCode::kInvalidArgument, "mesh file '" + path + "': unknown extension (STL, OBJ, PLY)");
+  auto bytes = ReadFileBytes(path, kMaxMeshFileBytes);
+  if (!bytes.ok()) return bytes.error();
+  return ext == ".obj" ? DecodeObj(bytes.value(), path) : DecodePly(bytes.value(), path);
 }
 
 Expected<std::vector<LabelledModel>> LoadModels(const std::vector<std::string>& paths) {

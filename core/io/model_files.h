@@ -13,7 +13,8 @@
 
 namespace restock {
 
-/// Reads a triangle mesh: STL (ours), OBJ or PLY (PCL). Errors name the file and the problem.
+/// Reads a triangle mesh: STL, OBJ or PLY (our own readers, core/io/mesh_formats.h), at most
+/// kMaxMeshFileBytes. Errors name the file and the problem.
 Expected<TriangleMesh> ReadMeshFile(const std::string& path);
 
 struct LabelledModel {

@@ -14,6 +14,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(MPI COMPONENTS C)
 find_package(PCL 1.13 REQUIRED COMPONENTS common io)
 find_package(yaml-cpp REQUIRED)
+find_package(mujoco 2.2.2 REQUIRED)
 set(SANITIZE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
 # One target per parser: name, then its sources under the repository root.
@@ -24,9 +25,14 @@ function(restock_fuzz_target name)
   target_include_directories(${name} SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
   target_compile_options(${name} PRIVATE -O1 -g ${SANITIZE})
   target_link_options(${name} PRIVATE ${SANITIZE})
-  target_link_libraries(${name} PRIVATE Eigen3::Eigen ${PCL_LIBRARIES} yaml-cpp)
+  target_link_libraries(${name} PRIVATE Eigen3::Eigen ${PCL_LIBRARIES} yaml-cpp mujoco::mujoco)
 endfunction()
 
 restock_fuzz_target(pcd_fuzz core/io/pcd_format.cpp core/common/expected.cpp core/common/printable.cpp)
 restock_fuzz_target(stl_fuzz core/geometry/mesh.cpp core/common/file_bytes.cpp core/common/expected.cpp)
 restock_fuzz_target(yaml_fuzz core/common/yaml_fields.cpp core/common/file_bytes.cpp core/common/printable.cpp core/common/expected.cpp)
+restock_fuzz_target(obj_fuzz core/io/mesh_formats.cpp core/geometry/mesh.cpp core/common/file_bytes.cpp core/common/expected.cpp)
+restock_fuzz_target(ply_fuzz core/io/mesh_formats.cpp core/geometry/mesh.cpp core/common/file_bytes.cpp core/common/expected.cpp)
+# MuJoCo (Debian's uninstrumented build) compiles the MJCF; our checks and readers of the model are fuzzed.
+restock_fuzz_target(mjcf_fuzz sim/chain_from_mjcf.cpp sim/model_checks.cpp core/kinematics/serial_chain.cpp
+                    core/geometry/pose.cpp core/common/expected.cpp)
