@@ -9,7 +9,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
@@ -65,7 +65,8 @@ set_source_files_properties(core/perception/icp.cpp core/perception/opransac_pap
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(restock_sim STATIC ${SIM_SOURCES})
 target_link_libraries(restock_sim PUBLIC restock_core mujoco::mujoco nlohmann_json::nlohmann_json ${OSMESA_LIBRARY} OpenMP::OpenMP_CXX)
-target_compile_definitions(restock_sim PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Only world_builder.cpp (RepositoryRoot) holds the checkout's path; ccache reuses the rest.
+set_source_files_properties(sim/world_builder.cpp PROPERTIES COMPILE_DEFINITIONS RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---- batch: the harness around the verbs (jobs, store, statistics, reports); no MuJoCo ----
 file(GLOB BATCH_SOURCES CONFIGURE_DEPENDS batch/*.cpp)
@@ -99,32 +100,38 @@ add_dependencies(bench_batch restock)
 # ---- tests: one executable per folder, each file mirrors a module ----
 enable_testing()
 include(GoogleTest)
+# The only test objects compiled with absolute paths (tests/build_paths.h), so ccache reuses all
+# the others in another checkout.
+add_library(test_paths STATIC tests/build_paths.cpp)
+target_include_directories(test_paths PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(test_paths PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+add_library(cli_test_paths STATIC tests/build_paths.cpp)
+target_include_directories(cli_test_paths PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(cli_test_paths PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                                  RESTOCK_BINARY="$<TARGET_FILE:restock>")
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS tests/core/*_test.cpp)
 add_executable(core_tests ${CORE_TESTS})
-target_link_libraries(core_tests PRIVATE restock_core GTest::gtest_main ${PCL_LIBRARIES} PkgConfig::LIBAV)
+target_link_libraries(core_tests PRIVATE restock_core test_paths GTest::gtest_main ${PCL_LIBRARIES} PkgConfig::LIBAV)
+target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(core_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})  # grid_search_test compares with PCL
-target_compile_definitions(core_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB SIM_TESTS CONFIGURE_DEPENDS tests/sim/*_test.cpp)
 add_executable(sim_tests ${SIM_TESTS})
-target_link_libraries(sim_tests PRIVATE restock_sim GTest::gtest_main)
+target_link_libraries(sim_tests PRIVATE restock_sim test_paths GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(sim_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB BATCH_TESTS CONFIGURE_DEPENDS tests/batch/*_test.cpp)
 add_executable(batch_tests ${BATCH_TESTS})
-target_link_libraries(batch_tests PRIVATE restock_batch GTest::gtest_main)
-target_compile_definitions(batch_tests PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(batch_tests PRIVATE restock_batch test_paths GTest::gtest_main)
+target_include_directories(batch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(batch_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
 add_executable(cli_tests ${CLI_TESTS})
-target_link_libraries(cli_tests PRIVATE nlohmann_json::nlohmann_json GTest::gtest_main)
+target_link_libraries(cli_tests PRIVATE cli_test_paths nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_definitions(cli_tests PRIVATE RESTOCK_BINARY="$<TARGET_FILE:restock>"
-                                             RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_dependencies(cli_tests restock)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
 

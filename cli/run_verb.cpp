@@ -76,7 +76,7 @@ void RunTask(RunVerbOptions opt) {
   nlohmann::json j;
   std::ostringstream command;
   command << "restock run --scenario " << opt.task.scenario << " --seed " << result.seed << " --planner "
-          << opt.task.planner << " --grasp-control " << opt.task.grasp_control << (opt.no_reactive ? " --no-reactive" : "")
+          << opt.task.planner << " --planning-time-s " << opt.task.planning_time_s << " --grasp-control " << opt.task.grasp_control << (opt.no_reactive ? " --no-reactive" : "")
           << (opt.targets.empty() ? "" : " --targets " + opt.targets)
           << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "") << " --out " << opt.out;
   j["command"] = command.str();
@@ -87,7 +87,7 @@ void RunTask(RunVerbOptions opt) {
   j["robot"] = std::filesystem::relative(result.robot_description, RepositoryRoot()).string();
   j["options"] = {{"planner", opt.task.planner}, {"reactive", opt.task.reactive},
                   {"grasp_control", opt.task.grasp_control}, {"method", opt.task.method}, {"board", opt.task.board},
-                  {"settle_s", opt.task.settle_s}, {"turn_budget_s", opt.task.turn_budget_s}};
+                  {"planning_time_s", opt.task.planning_time_s}, {"settle_s", opt.task.settle_s}, {"turn_budget_s", opt.task.turn_budget_s}};
   j["version"] = RestockVersion();
   j["randomization"] = RandomizationJson(result.randomization);
   j["faults"] = FaultsJson(result);
@@ -144,6 +144,9 @@ void AddRunVerb(CLI::App& app) {
   verb->add_option("--method", opt->task.method, "OPRANSAC implementation: fast (default) | paper")
       ->check(CLI::IsMember({"fast", "paper"}));
   verb->add_option("--board", opt->task.board, "Shelf board to place on (default 1)");
+  verb->add_option("--planning-time-s", opt->task.planning_time_s,
+                   "Wall time per planner call (default 5); a call cut short by it depends on the machine's speed")
+      ->check(CLI::PositiveNumber);
   AddThreadsOption(verb, &opt->threads);
   verb->add_option("--video-fps", opt->video_fps, "Frames per simulated second of run.mp4, the workspace camera's "
                                                   "view of every executed motion (default 5; 0: no video)")

@@ -13,6 +13,9 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${RESTOCK_BUILD_DIR:-$repo/build}"
 job="${1:-run}"
 shift || true
+# ccache keys on paths relative to the checkout, so a clone in another folder (CI's) reuses what
+# a build of the same sources elsewhere compiled; debug info keeps relative paths.
+export CCACHE_BASEDIR="$repo" CCACHE_NOHASHDIR=1
 
 # Debian packages the project builds and runs against (nothing else is ever downloaded).
 packages=(
@@ -67,12 +70,9 @@ configure_and_build() {
 # AddressSanitizer + UndefinedBehaviorSanitizer: its own tree, the core, sim and batch tests (the
 # CLI tests run the restock binary, and the regression batch is a timing-bound job; both stay in
 # the plain build). Any report fails the test that made it (docs/reliability.md, "Sanitizers").
-# Left out: the CLI tests and the regression batch (above); one test that takes 32 s plain but
-# 640 s under ASan (ten task plans exhausting their IK; the IK and planner tests cover that code);
-# and the same-seed task test, whose two runs differ under ASan, cause not yet found
-# (docs/reliability.md, "Determinism"; the plain build runs it).
+# Left out: the CLI tests and the regression batch (above), and one test that takes 32 s plain but
+# 640 s under ASan (ten task plans exhausting their IK; the IK and planner tests cover that code).
 sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase"
-sanitize_skip+="|TaskRunTest.TheSameSeedGivesTheSameRecord"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
   cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null

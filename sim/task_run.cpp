@@ -1,6 +1,7 @@
 #include "sim/task_run.h"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <iomanip>
 #include <sstream>
@@ -118,6 +119,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   rec.place_point_B = place.value();
   JointPlannerOptions po;
   po.seed = w.scenario().seed;
+  po.time_limit_s = t.options.planning_time_s;
   auto planner = MakeJointPlanner(t.options.planner, collision, po);
   if (!planner.ok()) throw RestockError(planner.error());
   TaskRequest request;
@@ -243,6 +245,8 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
   const std::vector<std::string> controllers = {"slipping", "static", "constant"};
   if (std::find(controllers.begin(), controllers.end(), options.grasp_control) == controllers.end())
     ThrowInvalid("grasp control '" + options.grasp_control + "' is not one of: slipping, static, constant");
+  if (!(options.planning_time_s > 0) || !std::isfinite(options.planning_time_s))
+    ThrowInvalid("planning time must be positive and finite, not " + std::to_string(options.planning_time_s) + " s");
   const WorldPaths paths = DefaultWorldPaths();
   Scenario scenario = LoadScenario(options.scenario, paths.assets_dir);
   if (options.seed) OverrideSeed(scenario, *options.seed);

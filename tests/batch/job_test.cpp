@@ -7,13 +7,14 @@
 #include <fstream>
 
 #include "core/common/expected.h"
+#include "tests/build_paths.h"
 
 namespace restock {
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kScenario = std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml";
+const std::string kScenario = restock::testing::SourceDir() + "/scenes/default.yaml";
 
 std::string ErrorOf(const std::function<void()>& f) {
   try {
@@ -95,7 +96,7 @@ TEST(JobTest, ABatchOfMoreThanTheLimitIsRefusedBeforeAnyJobIsMade) {
 
 // Scenarios are relative to the jobs file; an error names the file and the entry's field.
 TEST(JobTest, AJobsFileExpandsEachEntryAndNamesItsErrors) {
-  const fs::path dir = fs::path(RESTOCK_SOURCE_DIR) / "scenes";
+  const fs::path dir = fs::path(restock::testing::SourceDir()) / "scenes";
   const fs::path file = dir / "jobs_test_tmp.yaml";
   std::ofstream(file) << "jobs:\n"
                          "  - {verb: run, scenario: default.yaml, seeds: '1:2', targets: [E], options: {planner: RRTConnect}}\n"

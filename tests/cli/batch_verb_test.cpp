@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "tests/build_paths.h"
 #include "tests/cli/run_restock.h"
 
 namespace restock::testing {
@@ -98,7 +99,7 @@ TEST(BatchVerbTest, CrashesTimeoutsAndErrorsAreRecordedAndTheBatchGoesOn) {
 pid_t Spawn(const std::string& args, const fs::path& log) {
   const pid_t pid = fork();
   if (pid == 0) {
-    const std::string cmd = "exec " + std::string(RESTOCK_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+    const std::string cmd = "exec " + restock::testing::RestockBinary() + " " + args + " > " + log.string() + " 2>&1";
     execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
@@ -187,7 +188,7 @@ TEST(BatchVerbTest, RecognizeJobsAreJudgedAgainstGroundTruthWhateverTheWorkers) 
   std::map<int, std::vector<json>> by_workers;
   for (int workers : {1, 2}) {
     const fs::path out = root / ("w" + std::to_string(workers));
-    ASSERT_EQ(RunRestock("batch run --verb recognize --scenario " + std::string(RESTOCK_SOURCE_DIR) +
+    ASSERT_EQ(RunRestock("batch run --verb recognize --scenario " + restock::testing::SourceDir() +
                              "/scenes/default.yaml --seeds 7:8 --targets E,G --option method=fast --workers " +
                              std::to_string(workers) + " --out " + out.string(), root / "log"), 0)
         << Slurp(root / "log");

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "tests/build_paths.h"
 #include "tests/cli/run_restock.h"
 
 namespace {
@@ -32,7 +33,7 @@ std::ostream& operator<<(std::ostream& os, const VerbCase& c) { return os << c.n
 
 std::string Expand(std::string args, const fs::path& out) {
   for (const auto& [key, value] : {std::pair<std::string, std::string>{"{json}", (out / "result.json").string()},
-                                   {"{root}", RESTOCK_SOURCE_DIR}}) {
+                                   {"{root}", restock::testing::SourceDir()}}) {
     const auto at = args.find(key);
     if (at != std::string::npos) args.replace(at, key.size(), value);
   }

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "tests/build_paths.h"
 #include "tests/cli/run_restock.h"
 
 namespace {
@@ -18,7 +19,7 @@ using restock::testing::FreshTempDir;
 using restock::testing::Slurp;
 
 
-const std::string kRoot = RESTOCK_SOURCE_DIR;
+const std::string kRoot = restock::testing::SourceDir();
 
 TEST(RecognizeVerbTest, SimulatedAndRecordedRunsFindTheSameProduct) {
   const fs::path dir = FreshTempDir("restock_recognize_verb_test");

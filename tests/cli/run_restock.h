@@ -6,11 +6,13 @@
 #include <fstream>
 #include <string>
 
+#include "tests/build_paths.h"
+
 namespace restock::testing {
 
 /// Runs `restock ARGS`, its output to `log`; returns the exit code.
 inline int RunRestock(const std::string& args, const std::filesystem::path& log) {
-  const std::string cmd = std::string(RESTOCK_BINARY) + " " + args + " > " + log.string() + " 2>&1";
+  const std::string cmd = restock::testing::RestockBinary() + " " + args + " > " + log.string() + " 2>&1";
   return WEXITSTATUS(std::system(cmd.c_str()));
 }
 

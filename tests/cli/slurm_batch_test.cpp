@@ -10,6 +10,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 
+#include "tests/build_paths.h"
 #include "tests/cli/run_restock.h"
 
 namespace restock::testing {
@@ -18,7 +19,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-const std::string kCluster = std::string(RESTOCK_SOURCE_DIR) + "/tests/slurm/one_node_cluster.sh";
+const std::string kCluster = restock::testing::SourceDir() + "/tests/slurm/one_node_cluster.sh";
 
 // job id -> its exported trial.
 std::map<std::string, json> Trials(const fs::path& dir, const fs::path& log) {

@@ -2,14 +2,17 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+
 #include "core/catalog/product_catalog.h"
 #include "core/io/pcd_io.h"
 #include "core/perception/features.h"
+#include "tests/build_paths.h"
 
 namespace restock {
 namespace {
 
-const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
+const std::string kAssets = restock::testing::SourceDir() + "/assets";
 
 OrientedCloud Model(const std::string& label) {
   auto catalog = LoadCatalog(CatalogPath(kAssets, 1));
@@ -29,48 +32,73 @@ OrientedCloud Seen(const OrientedCloud& model, const Eigen::Isometry3f& X, const
 }
 
 // A simple scene: the spray bottle (no symmetry) and the large box side by side, seen from one
-// camera; both baselines must find the bottle on its own cluster and its pose within what an
+// camera; each baseline must find the bottle on its own cluster and its pose within what an
 // unoccluded noiseless view allows (5 mm, 5 deg after ICP), and the box on the other cluster.
-TEST(BaselinesTest, BothFindEachProductOfASimpleSceneAndItsPose) {
-  const PipelineConfig config;
-  const Eigen::Vector3f eye(1.1f, 0.0f, 0.35f);
+// One test per baseline, so that ctest runs them side by side.
+struct SimpleScene {
+  PipelineConfig config;
+  Eigen::Vector3f eye{1.1f, 0.0f, 0.35f};
   ModelLibrary models;
-  std::vector<Eigen::Isometry3f> poses(2, Eigen::Isometry3f::Identity());
-  const std::vector<std::string> labels = {"spray_bottle", "large_box"};
-  poses[0].linear() = Eigen::AngleAxisf(-0.6f, Eigen::Vector3f::UnitZ()).toRotationMatrix();
-  poses[0].translation() = Eigen::Vector3f(0.45f, -0.15f, 0.0f);
-  poses[1].linear() = Eigen::AngleAxisf(0.4f, Eigen::Vector3f::UnitZ()).toRotationMatrix();
-  poses[1].translation() = Eigen::Vector3f(0.5f, 0.2f, 0.0f);
+  std::vector<std::string> labels = {"spray_bottle", "large_box"};
+  std::vector<Eigen::Isometry3f> poses = std::vector<Eigen::Isometry3f>(2, Eigen::Isometry3f::Identity());
   SceneSegmentation scene;
-  scene.view = Viewpoint(eye);
-  for (size_t k = 0; k < labels.size(); ++k) {
-    const OrientedCloud model = Model(labels[k]);
-    ASSERT_TRUE(models.Add(labels[k], model, config).ok());
-    const OrientedCloud seen = Seen(model, poses[k], eye);
-    scene.clusters.push_back(seen.points);
-    auto described = PrepareForMatching(seen, config, eye);
-    ASSERT_TRUE(described.ok()) << described.error().message;
-    scene.described.push_back(std::move(described).value());
+};
+
+SimpleScene MakeSimpleScene() {
+  SimpleScene s;
+  s.poses[0].linear() = Eigen::AngleAxisf(-0.6f, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  s.poses[0].translation() = Eigen::Vector3f(0.45f, -0.15f, 0.0f);
+  s.poses[1].linear() = Eigen::AngleAxisf(0.4f, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+  s.poses[1].translation() = Eigen::Vector3f(0.5f, 0.2f, 0.0f);
+  s.scene.view = Viewpoint(s.eye);
+  for (size_t k = 0; k < s.labels.size(); ++k) {
+    const OrientedCloud model = Model(s.labels[k]);
+    EXPECT_TRUE(s.models.Add(s.labels[k], model, s.config).ok());
+    const OrientedCloud seen = Seen(model, s.poses[k], s.eye);
+    s.scene.clusters.push_back(seen.points);
+    auto described = PrepareForMatching(seen, s.config, s.eye);
+    EXPECT_TRUE(described.ok()) << described.error().message;
+    if (described.ok()) s.scene.described.push_back(std::move(described).value());
   }
-  auto views = VfhLibrary::Build(models, VfhConfig{});
-  auto local = LocalLibrary::Build(models, LocalConfig{});
+  return s;
+}
+
+// Each product's recognition by one baseline, checked as above.
+void ExpectEachFound(const SimpleScene& s, const std::string& method,
+                     const std::function<Expected<Recognition>(const std::string&)>& recognize) {
+  for (size_t k = 0; k < s.labels.size(); ++k) {
+    auto r = recognize(s.labels[k]);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(r.value().recognized) << method << " " << s.labels[k];
+    EXPECT_EQ(r.value().cluster, static_cast<int>(k)) << method << " " << s.labels[k];
+    if (k != 0 || r.value().cluster != 0) continue;  // the box's pose is ambiguous by its symmetry
+    const Eigen::Matrix4f X = r.value().X_BO;
+    EXPECT_LT((X.block<3, 1>(0, 3) - s.poses[0].translation()).norm(), 0.005) << method;
+    EXPECT_LT(Eigen::AngleAxisf(X.block<3, 3>(0, 0).transpose() * s.poses[0].linear()).angle() * 180 / M_PI, 5.0)
+        << method;
+  }
+}
+
+TEST(BaselinesTest, VfhFindsEachProductOfASimpleSceneAndItsPose) {
+  const SimpleScene s = MakeSimpleScene();
+  ASSERT_EQ(s.scene.described.size(), s.labels.size());
+  auto views = VfhLibrary::Build(s.models, VfhConfig{});
   ASSERT_TRUE(views.ok()) << views.error().message;
+  const Pose X_BC = Pose(Eigen::Translation3d(s.eye.cast<double>()));
+  ExpectEachFound(s, "vfh", [&](const std::string& label) {
+    return RecognizeVfh(s.scene, s.models, views.value(), label, X_BC, s.config);
+  });
+}
+
+TEST(BaselinesTest, LocalFeaturesFindEachProductOfASimpleSceneAndItsPose) {
+  const SimpleScene s = MakeSimpleScene();
+  ASSERT_EQ(s.scene.described.size(), s.labels.size());
+  auto local = LocalLibrary::Build(s.models, LocalConfig{});
   ASSERT_TRUE(local.ok()) << local.error().message;
-  const Pose X_BC = Pose(Eigen::Translation3d(eye.cast<double>()));
-  for (const std::string method : {"vfh", "local"}) {
-    for (size_t k = 0; k < labels.size(); ++k) {
-      auto r = method == "vfh" ? RecognizeVfh(scene, models, views.value(), labels[k], X_BC, config)
-                               : RecognizeLocal(scene, models, local.value(), labels[k], X_BC, config);
-      ASSERT_TRUE(r.ok()) << r.error().message;
-      EXPECT_TRUE(r.value().recognized) << method << " " << labels[k];
-      EXPECT_EQ(r.value().cluster, static_cast<int>(k)) << method << " " << labels[k];
-      if (k != 0 || r.value().cluster != 0) continue;  // the box's pose is ambiguous by its symmetry
-      const Eigen::Matrix4f X = r.value().X_BO;
-      EXPECT_LT((X.block<3, 1>(0, 3) - poses[0].translation()).norm(), 0.005) << method;
-      EXPECT_LT(Eigen::AngleAxisf(X.block<3, 3>(0, 0).transpose() * poses[0].linear()).angle() * 180 / M_PI, 5.0)
-          << method;
-    }
-  }
+  const Pose X_BC = Pose(Eigen::Translation3d(s.eye.cast<double>()));
+  ExpectEachFound(s, "local", [&](const std::string& label) {
+    return RecognizeLocal(s.scene, s.models, local.value(), label, X_BC, s.config);
+  });
 }
 
 TEST(BaselinesTest, BadSettingsAndUnknownTargetsAreNamed) {

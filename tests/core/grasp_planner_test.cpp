@@ -2,10 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/build_paths.h"
+
 namespace restock {
 namespace {
 
-const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
+const std::string kAssets = restock::testing::SourceDir() + "/assets";
 
 ProductSpec Spec(int set, const std::string& label) {
   return *LoadCatalog(CatalogPath(kAssets, set)).value().Find(label);

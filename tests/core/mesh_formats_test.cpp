@@ -12,6 +12,7 @@
 
 #include "core/catalog/product_catalog.h"
 #include "core/io/model_files.h"
+#include "tests/build_paths.h"
 
 namespace restock {
 namespace {
@@ -213,7 +214,7 @@ TEST(MeshFormatsTest, RandomBytesAreErrorsNotCrashes) {
 // The fuzz targets' seeds (tests/fuzz/corpus/) are valid meshes, so fuzzing starts from inside:
 // a unit cube (area 6) and a tetrahedron of 0.1 m legs (area 3 x 0.005 + sqrt(3)/2 x 0.01).
 TEST(MeshFormatsTest, TheFuzzSeedsAreValidMeshes) {
-  const std::string corpus = std::string(RESTOCK_SOURCE_DIR) + "/tests/fuzz/corpus/";
+  const std::string corpus = restock::testing::SourceDir() + "/tests/fuzz/corpus/";
   const auto cube = ReadMeshFile(corpus + "obj/cube.obj");
   ASSERT_TRUE(cube.ok()) << cube.error().message;
   EXPECT_EQ(cube.value().SurfaceArea(), 6.0);

@@ -13,6 +13,7 @@
 #include "core/perception/features.h"
 #include "core/perception/icp.h"
 #include "core/perception/segmentation.h"
+#include "tests/build_paths.h"
 
 namespace restock {
 namespace {
@@ -20,7 +21,7 @@ namespace {
 constexpr double kTransTol_m = 0.002;  // issue: a moved, cropped PC-model recovered within 2 mm
 constexpr double kRotTol_deg = 1.0;    // and 1 degree
 
-const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
+const std::string kAssets = restock::testing::SourceDir() + "/assets";
 
 OrientedCloud Model(int set, const std::string& label) {
   auto catalog = LoadCatalog(CatalogPath(kAssets, set));

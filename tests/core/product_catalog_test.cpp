@@ -9,11 +9,12 @@
 #include "core/catalog/product_assets.h"
 #include "core/geometry/mesh.h"
 #include "core/io/pcd_io.h"
+#include "tests/build_paths.h"
 
 namespace restock {
 namespace {
 
-const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
+const std::string kAssets = restock::testing::SourceDir() + "/assets";
 constexpr double kGripperOpening = 0.055;  // paper, section 5
 
 ProductCatalog Load(int set) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/ground_truth.h"
+#include "tests/build_paths.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -15,7 +16,7 @@ TEST(BoxBoxGuardTest, BenchProductsStayWhereTheyWerePlaced) {
   for (const char* file : {"bench_set1_easy.yaml", "bench_set2_easy.yaml", "bench_set1.yaml", "bench_set2.yaml"})
     for (uint64_t seed : {8, 1, 2, 3, 4, 5}) {
       const WorldPaths paths = DefaultWorldPaths();
-      Scenario s = LoadScenario(std::string(RESTOCK_SOURCE_DIR) + "/scenes/" + file, paths.assets_dir);
+      Scenario s = LoadScenario(restock::testing::SourceDir() + "/scenes/" + file, paths.assets_dir);
       OverrideSeed(s, seed);
       auto w = World::Build(std::move(s), paths);
       w->Reset();

@@ -5,10 +5,12 @@
 #include <memory>
 #include <random>
 
+#include "tests/build_paths.h"
+
 namespace restock {
 namespace {
 
-const std::string kRoot = RESTOCK_SOURCE_DIR;
+const std::string kRoot = restock::testing::SourceDir();
 
 struct ArmCase {
   std::string file, base;

@@ -4,12 +4,13 @@
 
 #include <cmath>
 
+#include "tests/build_paths.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
 namespace {
 
-const std::string kDefault = std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml";
+const std::string kDefault = restock::testing::SourceDir() + "/scenes/default.yaml";
 
 // Tracking of a 50 Hz stream by PD servos with gravity compensation: a steady-state error under
 // 2 mrad (0.1 deg) and one-cycle interpolation lag are what an industrial controller achieves.

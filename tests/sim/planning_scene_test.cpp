@@ -9,6 +9,7 @@
 #include "sim/mujoco_backend.h"
 #include "sim/gl_context.h"
 #include "sim/ground_truth.h"
+#include "tests/build_paths.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -28,7 +29,7 @@ Pose TcpDownAt(const Vec3& p) {
 // The scene's collision world agrees with the physics: the arm at its initial joints is clear of
 // every fixture, and a TCP pushed 5 cm into the tray deck is a collision with the deck.
 TEST(PlanningSceneTest, InitialPoseIsClearAndTheDeckIsSolid) {
-  auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  auto w = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml");
   w->Reset();
   auto world = SceneCollisionWorld(*w);
   ASSERT_TRUE(world.ok()) << world.error().message;
@@ -55,7 +56,7 @@ TEST(PlanningSceneTest, InitialPoseIsClearAndTheDeckIsSolid) {
 // STOMP takes the 7-DOF arm from its initial joints down to 10 cm above the deck, clear of every
 // fixture on a dense re-check.
 TEST(PlanningSceneTest, StompReachesAboveTheTray) {
-  auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  auto w = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml");
   w->Reset();
   auto world = SceneCollisionWorld(*w);
   ASSERT_TRUE(world.ok());
@@ -85,7 +86,7 @@ TEST(PlanningSceneTest, StompReachesAboveTheTray) {
 // the initial pose stays clear, and the TCP inside a product's volume collides with the OctoMap.
 TEST(PlanningSceneTest, OctomapFromTheWorkspaceCameraHoldsProductsNotTheArm) {
   GlContext gl;
-  MujocoBackend backend(testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml", 0.3), &gl);
+  MujocoBackend backend(testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml", 0.3), &gl);
   auto world = SceneCollisionWorld(backend.world());
   ASSERT_TRUE(world.ok());
   const VecX q0 = ArmJoints(backend.world());
@@ -167,7 +168,7 @@ TEST(PlanningSceneTest, UnmappedStockIsLeftOutOfTheMap) {
 TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
   SeedOmpl(1);
   GlContext gl;
-  MujocoBackend backend(testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml", 0.3), &gl);
+  MujocoBackend backend(testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml", 0.3), &gl);
   const World& w = backend.world();
   const auto truths = TrueProductPoses(w);
   const auto place = ShelfPlacePoint(w, 1, 0.1, std::nullopt);
@@ -248,7 +249,7 @@ TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
 
 // A place the arm cannot reach is an error naming the phase, not a crash or a bad plan.
 TEST(PlanningSceneTest, UnreachablePlaceIsAnErrorNamingThePhase) {
-  auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml", 0.3);
+  auto w = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml", 0.3);
   auto world = SceneCollisionWorld(*w);
   ASSERT_TRUE(world.ok());
   const auto truths = TrueProductPoses(*w);
@@ -269,7 +270,7 @@ TEST(PlanningSceneTest, UnreachablePlaceIsAnErrorNamingThePhase) {
 // Board 1 of the default scene holds J (70 mm square at y = -0.2) and H (66 mm across at 0.2):
 // three free stretches; the widest one's middle is the default place; a place on J is refused.
 TEST(PlanningSceneTest, FreeShelfGapsBetweenStockedProducts) {
-  auto w = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  auto w = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml");
   const auto gaps = FreeShelfGaps(*w, 1);
   ASSERT_TRUE(gaps.ok());
   ASSERT_EQ(gaps.value().size(), 3u);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/mujoco_backend.h"
+#include "tests/build_paths.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -39,7 +40,7 @@ TEST(ProximityRaysTest, RayToTheTrayDeckReadsTheGeometricDistance) {
 }
 
 TEST(ProximityRaysTest, OutOfRangeReportsTheConfiguredValue) {
-  auto world = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  auto world = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml");
   MujocoBackend backend(std::move(world), nullptr);
   auto r = backend.ReadProximity();
   ASSERT_TRUE(r.ok());
@@ -50,7 +51,7 @@ TEST(ProximityRaysTest, OutOfRangeReportsTheConfiguredValue) {
 
 TEST(ProximityRaysTest, TheGripperDoesNotSeeItself) {
   // Every ray starts on the gripper's surface; were the gripper visible, a ray would read ~0.
-  auto world = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  auto world = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml");
   for (int k = 0; k < 4; ++k) {
     const double dist = RayDistance(world->model(), world->data(), world->ids().proximity_site[k]);
     EXPECT_TRUE(dist < 0 || dist > 0.01) << "prox" << k + 1 << " reads " << dist;

@@ -12,13 +12,14 @@
 
 #include "core/common/yaml_fields.h"
 #include "sim/ground_truth.h"
+#include "tests/build_paths.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
 namespace {
 
-const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
-const std::string kDefault = std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml";
+const std::string kAssets = restock::testing::SourceDir() + "/assets";
+const std::string kDefault = restock::testing::SourceDir() + "/scenes/default.yaml";
 
 Scenario Placed(const std::string& path, std::optional<uint64_t> seed = {}) {
   Scenario s = LoadScenario(path, kAssets);
@@ -74,7 +75,7 @@ std::vector<std::vector<int>> FirstBodiesSeen(const World& w) {
 
 std::unique_ptr<World> SceneWorld(const std::string& file, uint64_t seed) {
   const WorldPaths paths = DefaultWorldPaths();
-  Scenario s = LoadScenario(std::string(RESTOCK_SOURCE_DIR) + "/scenes/" + file, paths.assets_dir);
+  Scenario s = LoadScenario(restock::testing::SourceDir() + "/scenes/" + file, paths.assets_dir);
   OverrideSeed(s, seed);
   auto w = World::Build(std::move(s), paths);
   w->Reset();

@@ -4,10 +4,12 @@
 
 #include <cmath>
 
+#include "tests/build_paths.h"
+
 namespace restock {
 namespace {
 
-const std::string kAssets = std::string(RESTOCK_SOURCE_DIR) + "/assets";
+const std::string kAssets = restock::testing::SourceDir() + "/assets";
 constexpr double kTol = 1e-6;
 
 ProductSpec Spec(int set, const std::string& label) {

@@ -5,12 +5,13 @@
 #include <map>
 #include <stdexcept>
 
+#include "tests/build_paths.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
 namespace {
 
-const std::string kDefault = std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml";
+const std::string kDefault = restock::testing::SourceDir() + "/scenes/default.yaml";
 
 // Ten cycles of the default world at rest: MuJoCo counts every one of the 200 steps, its stages
 // nest (each part within its whole), and the products standing on the tray and the shelf are in

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "sim/world.h"
 
 namespace restock {
@@ -17,13 +19,17 @@ TaskRunOptions OneTarget(const std::string& label) {
 // F from the default scene's tray through the whole task, twice: the same seed gives the same
 // record (every cause, measure and executed cycle), and the record's cause is the judge's for its
 // own facts.
+// Each planner call gets 60 s, not 5: the calls take about 0.2 s here but 20 times as long under
+// ASan, where a call cut short by its budget made the two runs differ (docs/reliability.md).
 TEST(TaskRunTest, TheSameSeedGivesTheSameRecord) {
   GlContext gl;
+  TaskRunOptions o = OneTarget("F");
+  o.planning_time_s = 60;
   int cycles = 0;
   TaskWatch watch;
   watch.cycle = [&](const World&, const TargetRecord&, const ExecutionSample&) { ++cycles; };
-  const TaskRunResult a = RunShelfRefill(OneTarget("F"), gl, watch);
-  const TaskRunResult b = RunShelfRefill(OneTarget("F"), gl);
+  const TaskRunResult a = RunShelfRefill(o, gl, watch);
+  const TaskRunResult b = RunShelfRefill(o, gl);
   ASSERT_EQ(a.targets.size(), 1u);
   ASSERT_EQ(b.targets.size(), 1u);
   const TargetRecord &x = a.targets[0], &y = b.targets[0];
@@ -81,6 +87,11 @@ TEST(TaskRunTest, BadOptionsAreNamed) {
   bad = OneTarget("F");
   bad.planner = "RRTfast";
   EXPECT_NE(message(bad).find("RRTfast"), std::string::npos);
+  for (double t : {0.0, -1.0, std::nan("")}) {
+    bad = OneTarget("F");
+    bad.planning_time_s = t;
+    EXPECT_NE(message(bad).find("planning time must be positive and finite"), std::string::npos) << t;
+  }
 }
 
 }  // namespace

@@ -12,16 +12,17 @@
 
 #include "sim/mujoco_backend.h"
 #include "sim/world.h"
+#include "tests/build_paths.h"
 
 namespace restock::testing {
 
 inline std::string DataFile(const std::string& name) {
-  return std::string(RESTOCK_SOURCE_DIR) + "/tests/data/" + name;
+  return restock::testing::SourceDir() + "/tests/data/" + name;
 }
 
 /// scenes/default.yaml with `extra_yaml` appended (new top-level blocks), as a temporary file.
 inline std::string DefaultSceneWith(const std::string& name, const std::string& extra_yaml) {
-  std::ifstream in(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  std::ifstream in(restock::testing::SourceDir() + "/scenes/default.yaml");
   const std::string path = ::testing::TempDir() + "/default_with_" + name + ".yaml";
   std::ofstream out(path);
   out << in.rdbuf() << "\n" << extra_yaml;

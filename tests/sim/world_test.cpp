@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sim/ground_truth.h"
+#include "tests/build_paths.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -18,7 +19,7 @@ constexpr double kRotation_deg = 0.2;
 class StandingProductsTest : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(StandingProductsTest, StayAtRest) {
-  auto world = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/" + GetParam(), 0.3);
+  auto world = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/" + GetParam(), 0.3);
   const auto before = TrueProductPoses(*world);
   world->Settle(2.0);
   const auto after = TrueProductPoses(*world);
@@ -37,7 +38,7 @@ INSTANTIATE_TEST_SUITE_P(Scenes, StandingProductsTest, ::testing::Values("defaul
                          });
 
 TEST(WorldTest, IdsNameEveryPartTheSensorsNeed) {
-  auto world = testing::BuildWorld(std::string(RESTOCK_SOURCE_DIR) + "/scenes/default.yaml");
+  auto world = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml");
   const WorldIds& ids = world->ids();
   const mjModel* m = world->model();
   EXPECT_EQ(std::string(mj_id2name(m, mjOBJ_GEOM, ids.pad_geom[0])), "pad_left");

@@ -15,6 +15,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(GTest REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
 
 set(SOURCES
   tests/core/depth_filters_test.cpp core/geometry/depth_filters.cpp
@@ -22,11 +26,12 @@ set(SOURCES
   # what those two use
   core/geometry/camera.cpp core/geometry/mesh.cpp core/geometry/pose.cpp core/common/expected.cpp
   core/common/file_bytes.cpp core/common/printable.cpp core/common/yaml_fields.cpp
-  core/catalog/product_catalog.cpp core/catalog/product_shape.cpp core/catalog/product_symmetry.cpp)
+  core/catalog/product_catalog.cpp core/catalog/product_shape.cpp core/catalog/product_symmetry.cpp
+  tests/build_paths.cpp)
 list(TRANSFORM SOURCES PREPEND "${ROOT}/")
 add_executable(omp_tsan ${SOURCES})
 target_include_directories(omp_tsan PRIVATE ${ROOT})
-target_compile_definitions(omp_tsan PRIVATE RESTOCK_SOURCE_DIR="${ROOT}")
+set_source_files_properties(${ROOT}/tests/build_paths.cpp PROPERTIES COMPILE_DEFINITIONS RESTOCK_SOURCE_DIR="${ROOT}")
 target_compile_options(omp_tsan PRIVATE -O1 -g -fsanitize=thread -fno-omit-frame-pointer)
 target_link_options(omp_tsan PRIVATE -fsanitize=thread)
 target_link_libraries(omp_tsan PRIVATE Eigen3::Eigen yaml-cpp GTest::gtest_main OpenMP::OpenMP_CXX)
