@@ -94,6 +94,19 @@ void ExpectSameMesh(const Expected<TriangleMesh>& got, const TriangleMesh& want)
   for (size_t i = 0; i < want.faces.size(); ++i) ASSERT_EQ(got.value().faces[i], want.faces[i]) << "face " << i;
 }
 
+using Decoder = Expected<TriangleMesh> (*)(const std::string&, const std::string&);
+
+// Each case (bytes, part of its error) is refused with an error naming `file` and the part.
+void ExpectEachRefused(Decoder decode, const std::string& file,
+                       const std::vector<std::pair<std::string, std::string>>& cases) {
+  for (const auto& [bytes, want] : cases) {
+    const auto mesh = decode(bytes, file);
+    ASSERT_FALSE(mesh.ok()) << "accepted: " << bytes;
+    EXPECT_NE(mesh.error().message.find("'" + file + "'"), std::string::npos) << mesh.error().message;
+    EXPECT_NE(mesh.error().message.find(want), std::string::npos) << "want '" << want << "', got: " << mesh.error().message;
+  }
+}
+
 TEST(MeshFormatsTest, ObjAndThreePlyEncodingsGiveBackTheMeshBitForBit) {
   const TriangleMesh m = Reference();
   ExpectSameMesh(DecodeObj(AsObj(m), "c.obj"), m);
@@ -132,12 +145,7 @@ TEST(MeshFormatsTest, EachBrokenObjNamesTheFileLineAndFault) {
       {v3 + "f 1 2 3\nv 0 0 0" + std::string(1, '\0') + "\n", "line 5: a NUL byte"},
       {"v 0 0 0\nv 0 0 0\nv 0 0 0\nf 1 2 3\n", "all 1 faces have zero area"},
   };
-  for (const auto& [text, want] : cases) {
-    const auto mesh = DecodeObj(text, "bad.obj");
-    ASSERT_FALSE(mesh.ok()) << "accepted: " << text;
-    EXPECT_NE(mesh.error().message.find("'bad.obj'"), std::string::npos) << mesh.error().message;
-    EXPECT_NE(mesh.error().message.find(want), std::string::npos) << "want '" << want << "', got: " << mesh.error().message;
-  }
+  ExpectEachRefused(DecodeObj, "bad.obj", cases);
 }
 
 TEST(MeshFormatsTest, EachBrokenPlyNamesTheFileAndFault) {
@@ -172,12 +180,7 @@ TEST(MeshFormatsTest, EachBrokenPlyNamesTheFileAndFault) {
        "property float z\n" + faces + std::string(100, '\0'),
        "element 'vertex' claims 1000000000000 records, more than the 100 bytes left can hold"},
   };
-  for (const auto& [text, want] : cases) {
-    const auto mesh = DecodePly(text, "bad.ply");
-    ASSERT_FALSE(mesh.ok()) << "accepted: " << text;
-    EXPECT_NE(mesh.error().message.find("'bad.ply'"), std::string::npos) << mesh.error().message;
-    EXPECT_NE(mesh.error().message.find(want), std::string::npos) << "want '" << want << "', got: " << mesh.error().message;
-  }
+  ExpectEachRefused(DecodePly, "bad.ply", cases);
 }
 
 // A header claiming more vertices than the limit, with the bytes to hold them, is refused before

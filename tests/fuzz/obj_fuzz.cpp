@@ -1,15 +1,8 @@
-// libFuzzer target: our OBJ reader and the mesh check on arbitrary bytes. A mesh it accepts must
-// be one the sampler can use: finite, indices in range, some surface.
-#include <cstddef>
-#include <cstdint>
-#include <string>
-
+// libFuzzer target: our OBJ reader on arbitrary bytes, with the
+// mesh property of mesh_property.h.
 #include "core/io/mesh_formats.h"
+#include "tests/fuzz/mesh_property.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string bytes(reinterpret_cast<const char*>(data), size);
-  const auto mesh = restock::DecodeObj(bytes, "fuzz.obj");
-  if (mesh.ok() && (!restock::CheckMesh(mesh.value(), "fuzz.obj").ok() || !(mesh.value().SurfaceArea() > 0)))
-    __builtin_trap();
-  return 0;
+  return restock::FuzzMeshReader(data, size, "fuzz.obj", restock::DecodeObj);
 }

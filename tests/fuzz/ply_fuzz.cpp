@@ -1,16 +1,8 @@
-// libFuzzer target: our PLY reader (ASCII and both binary byte orders) and the mesh check on
-// arbitrary bytes. A mesh it accepts must be one the sampler can use: finite, indices in range,
-// some surface.
-#include <cstddef>
-#include <cstdint>
-#include <string>
-
+// libFuzzer target: our PLY reader (ASCII and both binary byte orders) on arbitrary bytes, with the
+// mesh property of mesh_property.h.
 #include "core/io/mesh_formats.h"
+#include "tests/fuzz/mesh_property.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string bytes(reinterpret_cast<const char*>(data), size);
-  const auto mesh = restock::DecodePly(bytes, "fuzz.ply");
-  if (mesh.ok() && (!restock::CheckMesh(mesh.value(), "fuzz.ply").ok() || !(mesh.value().SurfaceArea() > 0)))
-    __builtin_trap();
-  return 0;
+  return restock::FuzzMeshReader(data, size, "fuzz.ply", restock::DecodePly);
 }
