@@ -34,7 +34,8 @@ for t in "${targets[@]}"; do
   execs=$(grep -o 'number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*' || echo 0)
   units=$(grep -o 'new_units_added: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
-  bad=$(ls "$build/crashes/$t" | wc -l)
+  # libFuzzer also keeps inputs slower than 10 s (slow-unit-*): kept for a look, not failures.
+  bad=$(ls "$build/crashes/$t" | grep -vc '^slow-unit-' || true)
   printf '| %s | %s | %s | %s | %s | %s |\n' "$t" "${execs:-0}" "${cov:-0}" "${units:-0}" "$bad" "$secs"
   if [ "$rc" -ne 0 ] || [ "$bad" -ne 0 ]; then
     status=1
