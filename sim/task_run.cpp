@@ -1,8 +1,8 @@
 #include "sim/task_run.h"
 
 #include <algorithm>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <iomanip>
 #include <sstream>
 #include <memory>

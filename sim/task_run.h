@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/control/executor.h"
+#include "core/planning/joint_planners.h"
 #include "sim/contact_monitor.h"
 #include "sim/fault_injection.h"
 #include "sim/gl_context.h"
@@ -32,8 +33,8 @@ struct TaskRunOptions {
   int board = 1;                         // the shelf board the targets go on
   double settle_s = 1.0;                 // after the retreat, before the judge looks (ours)
   double turn_budget_s = 60;             // simulated time one target's motion may take (ours)
-  double planning_time_s = 5;            // wall time per planner call (MoveIt's default); a call
-                                         // cut short by it makes the result depend on the machine
+  double planning_time_s = JointPlannerOptions{}.time_limit_s;  // wall time per planner call; a
+                                         // call cut short by it makes the result depend on the machine
 };
 
 /// Wall and simulated time of one stage of a target's turn.
