@@ -30,6 +30,7 @@ find_package(fcl 0.7 REQUIRED)
 find_package(ompl 1.5 REQUIRED)
 find_package(orocos_kdl REQUIRED)    # only the IK benchmark's baseline
 find_package(SQLite3 REQUIRED)      # the batch store
+find_package(ZLIB REQUIRED)         # the sensor link's depth frames
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)  # the run's MP4
 
@@ -54,7 +55,7 @@ file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(restock_core STATIC ${CORE_SOURCES})
 target_include_directories(restock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS} /usr/include/stb)
-target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBAV ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
+target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBAV ZLIB::ZLIB ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
 
 # GCC 12 at -O3 warns (-Warray-bounds) inside Eigen's Umeyama as PCL's SVD transform estimation
 # instantiates it for float: a known false positive in library code, silenced only where it fires.

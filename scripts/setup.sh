@@ -25,7 +25,7 @@ packages=(
   libnlopt-cxx-dev liborocos-kdl-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libstb-dev libgtest-dev
   libavcodec-dev libavformat-dev libswscale-dev
-  libsqlite3-dev libboost-dev
+  libsqlite3-dev libboost-dev zlib1g-dev
 )
 # What only the tests need: a real browser for the HTML report, a real Slurm for the batch shards.
 test_packages=(chromium slurm-wlm munge)

@@ -208,6 +208,8 @@ class Reader {
   const uint8_t* Bytes(size_t size);
   size_t remaining() const { return failed_ ? 0 : bytes_.size() - at_; }
   bool failed() const { return failed_; }
+  /// Marks the input bad (a count over its limit), as running out of bytes would.
+  void Fail() { failed_ = true; }
 
  private:
   uint64_t Raw(int bytes);
