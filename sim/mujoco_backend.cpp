@@ -150,16 +150,7 @@ Expected<GripperReading> MujocoBackend::ReadGripper() {
 
 Status MujocoBackend::SendGripperCommand(const GripperCommand& command) {
   if (link_lost_) return LinkLost();
-  if (command.mode == GripperCommand::Mode::kOpening &&
-      !(command.opening_m >= 0 && command.opening_m <= info_.gripper_max_opening_m))
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "gripper opening " + std::to_string(command.opening_m) + " m is outside [0, " +
-                         std::to_string(info_.gripper_max_opening_m) + "]");
-  if (command.mode == GripperCommand::Mode::kForce &&
-      !(command.force_n >= 0 && command.force_n <= info_.gripper_max_force_n))
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "grasp force " + std::to_string(command.force_n) + " N is outside [0, " +
-                         std::to_string(info_.gripper_max_force_n) + "]");
+  if (Status valid = ValidateGripperCommand(info_, command); !valid.ok()) return valid;
   gripper_ = command;
   return Status::Ok();
 }

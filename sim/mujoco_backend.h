@@ -68,6 +68,9 @@ class MujocoBackend final : public RobotBackend {
   /// Pulls `body` with `force_B` [N] at its centre of mass for `seconds` from now (waking it).
   void Pull(int body, const Vec3& force_B, double seconds);
 
+  /// The set point the servos hold or head for this cycle (a controller's command position).
+  const std::vector<double>& setpoint() const { return setpoint_to_; }
+
   /// How many products sleep now (sim/product_sleep.h); 0 when the scenario turns sleeping off.
   int SleepingProducts() const { return sleep_ ? sleep_->asleep() : 0; }
 

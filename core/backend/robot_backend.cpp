@@ -34,4 +34,15 @@ Status ValidateJointCommand(const BackendInfo& info, const JointCommand& command
   return Status::Ok();
 }
 
+Status ValidateGripperCommand(const BackendInfo& info, const GripperCommand& command) {
+  if (command.mode == GripperCommand::Mode::kOpening &&
+      !(command.opening_m >= 0 && command.opening_m <= info.gripper_max_opening_m))
+    return MakeError(ErrorCode::kInvalidArgument, "gripper opening " + std::to_string(command.opening_m) +
+                                                      " m is outside [0, " + std::to_string(info.gripper_max_opening_m) + "]");
+  if (command.mode == GripperCommand::Mode::kForce && !(command.force_n >= 0 && command.force_n <= info.gripper_max_force_n))
+    return MakeError(ErrorCode::kInvalidArgument, "grasp force " + std::to_string(command.force_n) + " N is outside [0, " +
+                                                      std::to_string(info.gripper_max_force_n) + "]");
+  return Status::Ok();
+}
+
 }  // namespace restock

@@ -130,4 +130,7 @@ class RobotBackend {
 Status ValidateJointCommand(const BackendInfo& info, const JointCommand& command,
                             const std::vector<double>* previous_position_rad);
 
+/// Checks a gripper command against the gripper's opening and force ranges, naming the value.
+Status ValidateGripperCommand(const BackendInfo& info, const GripperCommand& command);
+
 }  // namespace restock
