@@ -18,6 +18,7 @@ int main(int argc, char** argv) {
   restock::AddProbeVerb(app);
   restock::AddRegressVerb(app);
   restock::AddReportVerb(app);
+  restock::AddServeVerb(app);
   restock::RejectNonFiniteNumbers(app);
   try {
     app.parse(argc, argv);

@@ -46,10 +46,10 @@ void RunTask(RunVerbOptions opt) {
   Renderer* renderer = nullptr;  // the run's, once it has begun
   int workspace = -1;
   std::unique_ptr<VideoWriter> video;
-  watch.scene = [&](MujocoBackend& backend, const std::string& moment) {
-    renderer = backend.renderer();
+  watch.scene = [&](World& world, Renderer* scene_renderer, const std::string& moment) {
+    renderer = scene_renderer;
     if (!renderer) return;
-    const auto& cams = backend.world().scenario().cameras;
+    const auto& cams = world.scenario().cameras;
     for (size_t c = 0; c < cams.size(); ++c)
       if (cams[c].name == "workspace") workspace = static_cast<int>(c);
     if (workspace < 0) return;
@@ -78,7 +78,8 @@ void RunTask(RunVerbOptions opt) {
   command << "restock run --scenario " << opt.task.scenario << " --seed " << result.seed << " --planner "
           << opt.task.planner << " --planning-time-s " << opt.task.planning_time_s << " --grasp-control " << opt.task.grasp_control << (opt.no_reactive ? " --no-reactive" : "")
           << (opt.targets.empty() ? "" : " --targets " + opt.targets)
-          << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "") << " --out " << opt.out;
+          << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "")
+          << (opt.task.backend != "sim" ? " --backend " + opt.task.backend : "") << " --out " << opt.out;
   j["command"] = command.str();
   j["machine"] = MachineLine();
   j["threads"] = omp_get_max_threads();
@@ -100,6 +101,8 @@ void RunTask(RunVerbOptions opt) {
   }
   j["targets"] = targets;
   j["stopped_early"] = result.stopped_early;
+  if (result.backend != "sim")
+    j["link"] = {{"backend", result.backend}, {"skipped_ticks", result.skipped_ticks}, {"events", result.link_events}};
   // The execute stages' wall times include rendering the video's frames; this is how much.
   j["video"] = {{"file", video ? "run.mp4" : ""}, {"fps", opt.video_fps}, {"frames", video ? video->frames() : 0},
                 {"render_wall_s", video_wall_s}};
@@ -151,6 +154,8 @@ void AddRunVerb(CLI::App& app) {
   verb->add_option("--video-fps", opt->video_fps, "Frames per simulated second of run.mp4, the workspace camera's "
                                                   "view of every executed motion (default 5; 0: no video)")
       ->check(CLI::Range(0, 50));
+  verb->add_option("--backend", opt->task.backend,
+                   "sim (default: the simulator in this process) or remote://HOST:PORT (restock serve, or a cell; docs/backend.md)");
   verb->add_option("--out", opt->out, "Folder for result.json and the pictures")->required();
   verb->callback([opt] { RunTask(*opt); });
 }

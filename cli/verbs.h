@@ -15,6 +15,7 @@ void AddBatchVerb(CLI::App& app);
 void AddProbeVerb(CLI::App& app);
 void AddRegressVerb(CLI::App& app);
 void AddReportVerb(CLI::App& app);
+void AddServeVerb(CLI::App& app);
 
 // The benchmarks under `restock bench`.
 void AddBenchRecognitionVerb(CLI::App* bench);

@@ -78,7 +78,8 @@ void DropRegions(DepthImage& image, const MujocoBackend::DepthDropout& dropout, 
 }  // namespace
 
 MujocoBackend::MujocoBackend(std::unique_ptr<World> world, GlContext* gl)
-    : world_(std::move(world)), gl_(gl), noise_rng_(world_->scenario().seed ^ 0x9e3779b97f4a7c15ull) {
+    : world_(std::move(world)), gl_(gl), depth_rng_(world_->scenario().seed ^ 0x9e3779b97f4a7c15ull),
+      proximity_rng_(world_->scenario().seed ^ 0xc2b2ae3d27d4eb4full) {
   info_ = DescribeRobot(*world_, taxels_);
   const mjData* d = world_->data();
   for (int adr : world_->ids().arm_qpos) setpoint_to_.push_back(d->qpos[adr]);
@@ -120,7 +121,7 @@ Status MujocoBackend::SendJointCommand(const JointCommand& command) {
 Expected<ProximityReading> MujocoBackend::ReadProximity() {
   if (link_lost_) return LinkLost();
   std::array<uint64_t, 8> words;
-  for (auto& w : words) w = noise_rng_();
+  for (auto& w : words) w = proximity_rng_();
   ProximityReading r = CastProximityRays(world_->model(), world_->data(), world_->ids().proximity_site,
                                          world_->scenario().proximity, words);
   for (int k = 0; k < 4; ++k) {
@@ -203,8 +204,8 @@ Expected<DepthFrame> MujocoBackend::CaptureDepth(const std::string& camera) {
   frame.camera = camera;
   const int index = static_cast<int>(it - cams.begin());
   frame.image = r->RenderDepth(index);
-  ApplyDepthNoise(frame.image, it->noise, noise_rng_(), SurfacesSeen(*world_, *r, index, it->noise));
-  if (auto d = dropouts_.find(camera); d != dropouts_.end()) DropRegions(frame.image, d->second, noise_rng_);
+  ApplyDepthNoise(frame.image, it->noise, depth_rng_(), SurfacesSeen(*world_, *r, index, it->noise));
+  if (auto d = dropouts_.find(camera); d != dropouts_.end()) DropRegions(frame.image, d->second, depth_rng_);
   return frame;
 }
 

@@ -85,7 +85,9 @@ class MujocoBackend final : public RobotBackend {
   PadContactLaw pad_law_;
   std::vector<double> setpoint_from_, setpoint_to_;  // interpolated across the current cycle
   GripperCommand gripper_;
-  std::mt19937_64 noise_rng_;
+  // One noise stream per sensor kind, so how often one is read never changes what another sees
+  // (a served cell reads the proximity sensors every cycle, a task only while it moves).
+  std::mt19937_64 depth_rng_, proximity_rng_;
   bool link_lost_ = false;
   std::array<ProximityFault, 4> proximity_faults_{};
   std::map<std::string, DepthDropout> dropouts_;

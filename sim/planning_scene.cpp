@@ -94,17 +94,25 @@ std::vector<LeftOutBox> UnmappedStock(const World& world, double padding_m) {
 
 CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
                                     size_t* octomap_points) {
-  auto world = SceneCollisionWorld(backend.world());
+  return MappedCollisionWorld(backend.world(), backend, left_out, octomap_points);
+}
+
+CollisionWorld MappedCollisionWorld(const World& cell, RobotBackend& robot, const std::vector<LeftOutBox>& left_out,
+                                    size_t* octomap_points) {
+  auto world = SceneCollisionWorld(cell);
   if (!world.ok()) throw RestockError(world.error());
   bool has_workspace = false;
-  for (const auto& c : backend.Info().cameras) has_workspace = has_workspace || c.name == "workspace";
+  for (const auto& c : robot.Info().cameras) has_workspace = has_workspace || c.name == "workspace";
   size_t points = 0;
   if (has_workspace) {
     CameraOctomapConfig config;
     config.left_out = left_out;
     // Stock the scenario marks unmapped is cut from the cloud too, grown as the target's box.
-    for (const LeftOutBox& b : UnmappedStock(backend.world(), kLeftOutPadding)) config.left_out.push_back(b);
-    auto kept = UpdateOctomapFromCamera(world.value(), backend, "workspace", ArmJoints(backend.world()), config);
+    for (const LeftOutBox& b : UnmappedStock(cell, kLeftOutPadding)) config.left_out.push_back(b);
+    auto joints = robot.ReadJointState();
+    if (!joints.ok()) throw RestockError(joints.error());
+    const VecX q = Eigen::Map<const VecX>(joints.value().position_rad.data(), static_cast<Eigen::Index>(joints.value().position_rad.size()));
+    auto kept = UpdateOctomapFromCamera(world.value(), robot, "workspace", q, config);
     if (!kept.ok()) throw RestockError(kept.error());
     points = kept.value();
   } else {

@@ -54,6 +54,10 @@ constexpr double kLeftOutPadding = 0.04;      // ours: the target's box left out
 /// map stays empty and a note says so. Throws RestockError on a failed capture.
 CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
                                     size_t* octomap_points = nullptr);
+/// The same from the cell's description `cell` (the fixtures and the unmapped stock) and any
+/// backend's camera and joints: what a run over a remote link maps with.
+CollisionWorld MappedCollisionWorld(const World& cell, RobotBackend& robot, const std::vector<LeftOutBox>& left_out,
+                                    size_t* octomap_points = nullptr);
 
 /// A task planned with seeded STOMP and timed at the controller's 50 Hz within the chain's limits
 /// (kTimeToFullSpeedS): what the trials of the grasp and reactive benchmarks execute. STOMP plans

@@ -9,6 +9,8 @@
 #include <thread>
 
 #include "core/backend/sensor_link.h"
+#include "sim/task_run.h"
+#include "sim/truth_snapshot.h"
 
 namespace restock {
 namespace {
@@ -30,6 +32,18 @@ sm::MotionReply Answer(int32_t sequence, int32_t command, int32_t result, int32_
 }
 
 }  // namespace
+
+std::unique_ptr<World> BuildServedWorld(const std::string& scenario_file, std::optional<uint64_t> seed) {
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario scenario = LoadScenario(scenario_file, paths.assets_dir);
+  if (seed) OverrideSeed(scenario, *seed);
+  if (!scenario.faults.empty())
+    ThrowInvalid("scenario '" + scenario.file + "': faults are injected by an in-process `restock run`; a served cell "
+                 "takes faults on its link (docs/backend.md)");
+  auto world = World::Build(std::move(scenario), paths);
+  world->Settle(kSceneSettleS);
+  return world;
+}
 
 Expected<RobotServer> RobotServer::Bind(MujocoBackend& backend, const ServeOptions& options) {
   if (!(options.setpoint_timeout_s > 0) || options.queue_depth < 1 || !(options.start_tolerance_rad > 0))
@@ -114,17 +128,16 @@ sm::MotionReply RobotServer::ReplyToPoint(const sm::JointTrajPtFull& p) {
   JointCommand q;
   for (size_t i = 0; i < info.joints.size(); ++i) q.position_rad.push_back(p.positions[i]);
   if (p.sequence == 0) {
-    // A new trajectory starts where the arm is held, as MotoROS checks its command position.
-    const std::vector<double>& held = backend_->setpoint();
-    for (size_t i = 0; i < held.size(); ++i)
-      if (std::fabs(q.position_rad[i] - held[i]) > options_.start_tolerance_rad) {
+    // A new trajectory starts at the command position, as MotoROS checks: where the arm is held, or
+    // where the points still queued leave it.
+    if (!trajectory_active_ && queue_.empty()) last_queued_ = backend_->setpoint();
+    for (size_t i = 0; i < last_queued_.size(); ++i)
+      if (std::fabs(q.position_rad[i] - last_queued_[i]) > options_.start_tolerance_rad) {
         Log("point 0 refused: joint " + info.joints[i].name + " at " + std::to_string(q.position_rad[i]) +
-            " rad, the arm holds " + std::to_string(held[i]));
+            " rad, the command position is " + std::to_string(last_queued_[i]));
         return Answer(0, type, sm::kResultInvalid, sm::kInvalidDataStartPos);
       }
-    queue_.clear();
     trajectory_active_ = true;
-    last_queued_ = held;
     last_sequence_ = 0;
     last_time_ = p.time;
     last_point_wall_ = WallClock::now();
@@ -245,9 +258,10 @@ void RobotServer::ServeUntil(WallClock::time_point deadline) {
         fds[n++] = {clients_[k].stream().fd(), POLLIN, 0};
       }
     for (int k = 0; k < 3; ++k) fds[n + k] = {listeners_[k].fd(), POLLIN, 0};
+    // Late or not, what has arrived is read before the cycle runs: a stalled server must not take
+    // points waiting in its socket for missing ones.
     const double left = std::chrono::duration<double>(deadline - WallClock::now()).count();
-    if (left <= 0) return;
-    ::poll(fds, static_cast<nfds_t>(n + 3), static_cast<int>(std::ceil(left * 1000)));
+    const int ready = ::poll(fds, static_cast<nfds_t>(n + 3), left > 0 ? static_cast<int>(std::ceil(left * 1000)) : 0);
     for (int i = 0; i < n; ++i) {
       if (!(fds[i].revents & (POLLIN | POLLHUP | POLLERR))) continue;
       const Link link = links[i];
@@ -259,6 +273,8 @@ void RobotServer::ServeUntil(WallClock::time_point deadline) {
       }
       if (!m.ok()) Drop(link, m.error().message);
     }
+    if (left <= 0 && ready <= 0) return;
+    if (left <= 0) continue;  // drain until nothing more is waiting
   }
 }
 
@@ -306,6 +322,7 @@ void RobotServer::PublishTick() {
   auto p = backend_->ReadProximity();
   if (g.ok()) Send(kSensor, sensor_link::Encode(g.value()));
   if (p.ok()) Send(kSensor, sensor_link::Encode(p.value()));
+  if (options_.publish_truth) Send(kSensor, sensor_link::Encode(sensor_link::SimState{backend_->Now(), EncodeTruth(backend_->world())}));
 }
 
 Status RobotServer::Run(const std::function<bool()>& keep_going, const std::function<void(const std::string&)>& log) {
@@ -316,6 +333,17 @@ Status RobotServer::Run(const std::function<bool()>& keep_going, const std::func
   PublishTick();
   while (keep_going()) {
     ServeUntil(deadline);
+    // The cell's clock starts once a client has all three links, so that a run over the link
+    // begins at the scenario's first instant, as an in-process run does.
+    if (!started_) {
+      started_ = clients_[kMotion].open() && clients_[kState].open() && clients_[kSensor].open();
+      deadline = WallClock::now() + period;
+      if (started_) {
+        Log("all three links connected: the clock runs");
+        PublishTick();  // the first instant's tick
+      }
+      continue;
+    }
     // A cycle that starts late (a capture rendered, the machine was busy) is counted, and one late
     // by more than a period does not try to catch up.
     const double late = std::chrono::duration<double>(WallClock::now() - deadline).count();

@@ -5,7 +5,7 @@
 // (MOTO_MOTION_CTRL, JOINT_TRAJ_PT_FULL answered with MOTO_MOTION_REPLY), a state server on PORT + 1
 // (JOINT_FEEDBACK and ROBOT_STATUS every cycle), and the restock sensor link on PORT + 2. One
 // cycle of physics runs per controller cycle, paced to wall time; the trajectory queue executes
-// one point a cycle. A watchdog stops the arm (it holds the last set point and leaves trajectory
+// one point a cycle; the clock starts when a client first holds all three links. A watchdog stops the arm (it holds the last set point and leaves trajectory
 // mode) when set points stop arriving for `setpoint_timeout_s`, and at once when the motion
 // client goes away.
 //
@@ -33,6 +33,7 @@ struct ServeOptions {
   double setpoint_timeout_s = 0.1;  // the watchdog (ours; docs/backend.md)
   int queue_depth = 100;            // points the controller buffers before it answers BUSY (2 s)
   double start_tolerance_rad = 1e-3;  // point 0 against the held set point (MotoROS checks pulses)
+  bool publish_truth = true;        // SIM_STATE each cycle, for a judge in the client
 };
 
 /// What the server counted.
@@ -46,6 +47,11 @@ struct ServeStats {
   int stop_requests = 0;        // STOP_MOTION received
   int connections = 0;
 };
+
+/// The world `restock serve` serves: the scenario (its seed overridden when given), settled as an
+/// in-process run settles it before its first capture. Throws RestockError for a bad scenario, and
+/// for one with faults (those are injected by an in-process run; a served cell takes them on its link).
+std::unique_ptr<World> BuildServedWorld(const std::string& scenario_file, std::optional<uint64_t> seed);
 
 class RobotServer {
  public:
@@ -83,6 +89,7 @@ class RobotServer {
   MessageChannel clients_[3];
   std::function<void(const std::string&)> log_;
   ServeStats stats_;
+  bool started_ = false;           // the clock runs (a client had all three links)
   bool motion_ready_ = false;      // START_TRAJ_MODE received
   bool trajectory_active_ = false; // point 0 accepted, points flowing
   std::deque<std::vector<double>> queue_;

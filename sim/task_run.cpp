@@ -13,17 +13,18 @@
 #include "sim/camera_calibration.h"
 #include "sim/grasp_trials.h"
 #include "sim/ground_truth.h"
+#include "core/backend/remote_backend.h"
 #include "sim/mujoco_backend.h"
 #include "sim/planning_scene.h"
+#include "sim/renderer.h"
 #include "sim/scene_capture.h"
+#include "sim/truth_snapshot.h"
 
 namespace restock {
 namespace {
 
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-constexpr double kSceneSettleS = 0.5;  // products at rest before the first capture (ours)
 
 int BodyOf(const World& w, const std::string& instance) {
   for (const auto& p : w.ids().products)
@@ -48,7 +49,10 @@ const ProductPlacement& TrayPlacement(const Scenario& s, const std::string& labe
 // One target's turn on the shared world; fills `rec`. Returns false when the run cannot go on.
 struct Turn {
   const TaskRunOptions& options;
-  MujocoBackend& backend;
+  RobotBackend& robot;                // the body: the simulator in-process, or a remote link
+  World& w;                           // what the judge reads: the served world, or its synced twin
+  MujocoBackend* sim;                 // in-process only: faults and the disconnected settle
+  const std::function<void()>& sync;  // brings `w` to the robot's tick (nothing to do in-process)
   const Pose& X_BC;
   const ModelLibrary& library;
   const Opransac& aligner;
@@ -58,7 +62,8 @@ struct Turn {
 };
 
 bool RunTurn(const Turn& t, TargetRecord& rec) {
-  World& w = t.backend.mutable_world();
+  t.sync();
+  World& w = t.w;
   const PipelineConfig config = PipelineConfigForWorld({}, w);
   const ProductSpec& spec = *w.scenario().catalogs.front().Find(rec.label);
   const auto truths = TrueProductPoses(w);
@@ -71,9 +76,9 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   };
   // Perceive: capture the tray camera, segment, recognise and localise.
   auto t0 = Clock::now();
-  double sim0 = t.backend.Now();
-  t.faults.BeforePerceive(t.backend, rec.label);
-  auto frame = t.backend.CaptureDepth(t.backend.Info().cameras.front().name);
+  double sim0 = t.robot.Now();
+  if (t.sim) t.faults.BeforePerceive(*t.sim, rec.label);
+  auto frame = t.robot.CaptureDepth(t.robot.Info().cameras.front().name);
   if (!frame.ok()) {
     rec.message = frame.error().message;
     rec.cause = FailureCause::kLinkLost;
@@ -97,14 +102,14 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
     }
   }
   if (!scene.ok()) rec.message = "perception: " + scene.error().message;
-  rec.times.push_back({"perceive", Since(t0), t.backend.Now() - sim0});
+  rec.times.push_back({"perceive", Since(t0), t.robot.Now() - sim0});
   if (!facts.recognized) {
     if (rec.message.empty()) rec.message = "'" + rec.label + "' not recognized (best fitness " + std::to_string(rec.fitness) + ")";
     return finish(true);
   }
   // Map the workspace, leaving the perceived target out.
   t0 = Clock::now();
-  CollisionWorld collision = MappedCollisionWorld(t.backend, {AroundProduct(spec, X_BO_perceived, kLeftOutPadding)});
+  CollisionWorld collision = MappedCollisionWorld(w, t.robot, {AroundProduct(spec, X_BO_perceived, kLeftOutPadding)});
   rec.times.push_back({"map", Since(t0), 0});
   // Plan the five phases to the next place of the row: beside the stock or the last one placed.
   t0 = Clock::now();
@@ -123,7 +128,13 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   auto planner = MakeJointPlanner(t.options.planner, collision, po);
   if (!planner.ok()) throw RestockError(planner.error());
   TaskRequest request;
-  request.q_start = ArmJoints(w);
+  auto joints = t.robot.ReadJointState();
+  if (!joints.ok()) {
+    rec.message = joints.error().message;
+    rec.cause = FailureCause::kLinkLost;
+    return false;
+  }
+  request.q_start = Eigen::Map<const VecX>(joints.value().position_rad.data(), static_cast<Eigen::Index>(joints.value().position_rad.size()));
   request.product = spec;
   request.X_BO_product = X_BO_perceived;
   request.place_point_B = place.value();
@@ -164,13 +175,14 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   ExecutorConfig ec;
   ec.reactive = t.options.reactive;
   const std::string controller = t.options.grasp_control == "constant" ? "constant_max" : t.options.grasp_control;
-  auto grasp = NamedGraspController(controller, spec.mass_kg, spec.friction, t.backend.Info().gripper_max_force_n);
+  auto grasp = NamedGraspController(controller, spec.mass_kg, spec.friction, t.robot.Info().gripper_max_force_n);
   if (!grasp.ok()) throw RestockError(grasp.error());
   ec.grasp = grasp.value();
   const SlipCriteria slip_bound;  // the judge's, so a press after a judged slip is the slip's
   bool lifted = false, released = false;
   Pose X_TO_lift = Pose::Identity();
   auto cycle = [&](const ExecutionSample& s) {
+    t.sync();
     const Pose X_TO = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, body);
     if (!lifted && s.action == "move" && s.phase == 2) {
       lifted = true;
@@ -191,25 +203,26 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
                       rec.slip_mm <= 1000 * slip_bound.slip_m && rec.slip_deg <= slip_bound.slip_deg;
     const Press p = LargestPress(w, held ? body : -1, press_rules);
     if (p.force_n > rec.peak_press.force_n) rec.peak_press = p;
-    t.faults.AfterCycle(t.backend, rec.label, plan.value().phases[s.phase].name, t.backend.Now(), body);
+    if (t.sim) t.faults.AfterCycle(*t.sim, rec.label, plan.value().phases[s.phase].name, t.robot.Now(), body);
     if (t.watch.cycle) t.watch.cycle(w, rec, s);
   };
   t0 = Clock::now();
-  sim0 = t.backend.Now();
-  rec.execution = ExecuteTaskPlan(t.backend, collision.chain(), plan.value(), timed.value(), ec, cycle);
-  rec.times.push_back({"execute", Since(t0), t.backend.Now() - sim0});
+  sim0 = t.robot.Now();
+  rec.execution = ExecuteTaskPlan(t.robot, collision.chain(), plan.value(), timed.value(), ec, cycle);
+  rec.times.push_back({"execute", Since(t0), t.robot.Now() - sim0});
   facts.executed = true;
   facts.stop = rec.execution.stop;
   facts.timed_out = rec.execution.duration_s > t.options.turn_budget_s;
   if (rec.execution.stop != ExecutionStop::kCompleted) rec.message = rec.execution.message;
   // Settle, then judge where the product stands and what else moved.
   t0 = Clock::now();
-  sim0 = t.backend.Now();
+  sim0 = t.robot.Now();
   const bool link_ok = rec.execution.stop != ExecutionStop::kLinkLost;
-  for (int k = 0; link_ok && k < static_cast<int>(t.options.settle_s / t.backend.Info().command_period_s); ++k)
-    if (!t.backend.WaitForNextCycle().ok()) break;
-  if (!link_ok) t.backend.RunDisconnected(t.options.settle_s);  // the robot's controller holds the arm
-  rec.times.push_back({"settle", Since(t0), t.backend.Now() - sim0});
+  for (int k = 0; link_ok && k < static_cast<int>(t.options.settle_s / t.robot.Info().command_period_s); ++k)
+    if (!t.robot.WaitForNextCycle().ok()) break;
+  if (!link_ok && t.sim) t.sim->RunDisconnected(t.options.settle_s);  // the robot's controller holds the arm
+  rec.times.push_back({"settle", Since(t0), t.robot.Now() - sim0});
+  t.sync();
   PlacementFacts pf;
   pf.X_BO = BodyPose(w, body);
   pf.target_B = place.value();
@@ -273,13 +286,60 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
   auto aligner = MakeOpransac(options.method);
   if (!aligner.ok()) throw RestockError(aligner.error());
   auto world = World::Build(std::move(scenario), paths);
-  world->Settle(kSceneSettleS);
-  MujocoBackend backend(std::move(world), &gl);
+  // The body: the simulator in this process, or a cell over its links with a twin of its world
+  // that every judged moment is synced to (sim/truth_snapshot.h).
+  std::unique_ptr<MujocoBackend> sim;
+  std::unique_ptr<RemoteBackend> remote;
+  std::unique_ptr<World> twin;
+  std::unique_ptr<Renderer> twin_renderer;
+  RobotBackend* robot = nullptr;
+  World* judged = nullptr;
+  std::function<void()> sync = [] {};
+  bool synced_once = false;
+  if (options.backend == "sim") {
+    world->Settle(kSceneSettleS);
+    sim = std::make_unique<MujocoBackend>(std::move(world), &gl);
+    robot = sim.get();
+    judged = &sim->mutable_world();
+  } else {
+    auto url = ParseRemoteUrl(options.backend);
+    if (!url.ok()) ThrowInvalid(url.error().message);
+    if (!world->scenario().faults.empty())
+      ThrowInvalid("scenario '" + world->scenario().file + "': its faults act on a simulator in this process; over '" +
+                   options.backend + "' inject faults on the link instead (docs/backend.md)");
+    auto link = RemoteBackend::Connect(url.value());
+    if (!link.ok()) throw RestockError(MakeError(link.error().code, "backend " + options.backend + ": " + link.error().message));
+    remote = std::move(link).value();
+    twin = std::move(world);
+    robot = remote.get();
+    judged = twin.get();
+    sync = [&] {
+      auto state = remote->SimulatorState(remote->Now(), 2 * remote->Info().command_period_s);
+      if (!state) {
+        if (!synced_once)
+          ThrowInvalid("backend " + options.backend + " sends no simulator state (SIM_STATE): a real cell's run cannot be judged "
+                       "from ground truth (docs/backend.md)");
+        return;  // link lost or late: the judge keeps the last tick it saw
+      }
+      if (Status s = ApplyTruth(*state, *twin); !s.ok()) {
+        if (!synced_once) throw RestockError(MakeError(s.error().code, "backend " + options.backend + ": " + s.error().message));
+        return;
+      }
+      synced_once = true;
+    };
+    sync();
+  }
+  auto renderer = [&]() -> Renderer* {
+    if (sim) return sim->renderer();
+    if (!twin_renderer) twin_renderer = std::make_unique<Renderer>(gl, *twin);
+    return twin_renderer.get();
+  };
   std::vector<ShelfGap> placed;
-  FaultInjector faults(backend.world().scenario().faults, backend.world().scenario().seed, labels.empty() ? "" : labels.front());
-  result.randomization = backend.world().scenario().drawn;
-  const Turn turn{options, backend, calibration.X_BC, library.value(), *aligner.value(), placed, watch, faults};
-  if (watch.scene) watch.scene(backend, "before");
+  FaultInjector faults(judged->scenario().faults, judged->scenario().seed, labels.empty() ? "" : labels.front());
+  result.randomization = judged->scenario().drawn;
+  result.backend = options.backend;
+  const Turn turn{options, *robot, *judged, sim.get(), sync, calibration.X_BC, library.value(), *aligner.value(), placed, watch, faults};
+  if (watch.scene) watch.scene(*judged, renderer(), "before");
   for (const auto& [label, instance] : order) {
     TargetRecord rec;
     rec.label = label;
@@ -292,7 +352,18 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
       break;
     }
   }
-  if (watch.scene) watch.scene(backend, "after");
+  if (watch.scene) {
+    sync();
+    watch.scene(*judged, renderer(), "after");
+  }
+  if (remote) {
+    for (const LinkEvent& e : remote->events()) {
+      std::ostringstream line;
+      line << std::fixed << std::setprecision(3) << e.wall_s << " s: " << e.what;
+      result.link_events.push_back(line.str());
+    }
+    result.skipped_ticks = remote->stats().skipped_ticks;
+  }
   result.faults_fired = faults.fired();
   result.faults_unfired = faults.Unfired();
   return result;

@@ -21,6 +21,9 @@
 
 namespace restock {
 
+/// Products come to rest for this long before the first capture, in-process and served alike (ours).
+constexpr double kSceneSettleS = 0.5;
+
 struct TaskRunOptions {
   std::string scenario;
   std::optional<uint64_t> seed;          // overrides the scenario's
@@ -35,6 +38,8 @@ struct TaskRunOptions {
   double turn_budget_s = 60;             // simulated time one target's motion may take (ours)
   double planning_time_s = JointPlannerOptions{}.time_limit_s;  // wall time per planner call; a
                                          // call cut short by it makes the result depend on the machine
+  std::string backend = "sim";           // or remote://HOST:PORT: the same task over the links of
+                                         // `restock serve` (core/backend/remote_backend.h)
 };
 
 /// Wall and simulated time of one stage of a target's turn.
@@ -71,19 +76,23 @@ struct TaskRunResult {
   double calibration_error_mm = 0, calibration_error_deg = 0;
   std::vector<TargetRecord> targets;
   std::string stopped_early;  // why the remaining targets were not tried (empty: all were)
+  std::string backend = "sim";
+  std::vector<std::string> link_events;  // over a remote link: what the link did, in order
+  int skipped_ticks = 0;                 // over a remote link: cycles the client was late for
 };
 
-class MujocoBackend;
+class Renderer;
 
 /// What a caller can watch: every executed cycle (pictures, fault injection, tests), and the scene
-/// before the first target and after the last ("before", "after").
+/// before the first target and after the last ("before", "after"). The world is the served one,
+/// or over a remote link its twin at the same tick; the renderer draws it (null without GL).
 struct TaskWatch {
   std::function<void(const World&, const TargetRecord&, const ExecutionSample&)> cycle;
-  std::function<void(MujocoBackend&, const std::string& moment)> scene;
+  std::function<void(World&, Renderer*, const std::string& moment)> scene;
 };
 
 /// Runs the task. Throws RestockError for bad options (an unknown target, planner or controller,
-/// a bad scenario); a target that fails is recorded with its cause and the run goes on with the
+/// a bad scenario, a backend that cannot be reached or serves another scenario); a target that fails is recorded with its cause and the run goes on with the
 /// next one where that is safe: after a clean stop with nothing in the hand. Otherwise (the link
 /// lost, the arm blocked or a product still gripped) the rest are not tried and `stopped_early`
 /// says why.

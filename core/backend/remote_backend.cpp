@@ -101,7 +101,13 @@ Status RemoteBackend::Open() {
   while (!reply && WallClock::now() < deadline) {
     auto m = sensor_.Receive(options_.reply_timeout_s);
     if (!m.ok()) return m.error();
-    if (m.value() && m.value()->type == sensor_link::kHello) reply = m.value();
+    if (!m.value()) continue;
+    if (m.value()->type == sensor_link::kHello) {
+      reply = m.value();
+    } else {
+      std::lock_guard<std::mutex> lock(mutex_);  // a topic that came first is kept, as the monitor would
+      Handle(sensor_, *m.value());
+    }
   }
   if (!reply) return MakeError(ErrorCode::kTimeout, sensor_.name() + ": no HELLO reply within " + std::to_string(options_.connect_timeout_s) + " s");
   auto hello = sensor_link::DecodeHelloReply(*reply);
@@ -167,10 +173,12 @@ Status RemoteBackend::Reconnect(const std::string& why) {
     feedback_.clear();
     grippers_.clear();
     proximities_.clear();
+    sim_states_.clear();
     newest_ = Tick{};
     ctrl_replies_.clear();
     captures_.clear();
     unacknowledged_.clear();
+    acknowledged_point_.clear();
     capture_pending_ = false;
     lost_ = false;
     lost_why_.clear();
@@ -241,6 +249,10 @@ void RemoteBackend::Handle(MessageChannel& channel, const sm::Message& m) {
       if (!p.ok()) return DeclareLost(sensor_.name() + ": " + p.error().message);
       Keep(proximities_, p.value());
       CompleteTick();
+    } else if (m.type == sensor_link::kSimState) {
+      auto st = sensor_link::DecodeSimState(m);
+      if (!st.ok()) return DeclareLost(sensor_.name() + ": " + st.error().message);
+      Keep(sim_states_, std::move(st).value());
     } else if (m.type == sensor_link::kDepthFrame) {
       auto c = sensor_link::DecodeCaptureReply(m);
       if (!c.ok()) return DeclareLost(sensor_.name() + ": " + c.error().message);
@@ -260,7 +272,9 @@ void RemoteBackend::Handle(MessageChannel& channel, const sm::Message& m) {
         if (!SendOn(motion_, sm::Encode(it->second, options_.order)).ok()) DeclareLost(motion_.name() + ": resend failed");
         return;
       }
-      if (reply.result != sm::kResultSuccess) {
+      if (reply.result == sm::kResultSuccess) {
+        acknowledged_point_.assign(it->second.positions.begin(), it->second.positions.begin() + info_.joints.size());
+      } else {
         ++stats_.refused_points;
         point_refused_ = true;
         Log("controller refused point " + std::to_string(reply.sequence) + ": " + sm::MotionResultName(reply.result) +
@@ -270,7 +284,12 @@ void RemoteBackend::Handle(MessageChannel& channel, const sm::Message& m) {
     } else {
       // A motion-control reply, or point 0's: the control thread waits for it.
       ctrl_replies_[for_point ? INT32_MIN : reply.sequence] = reply;
-      if (for_point) unacknowledged_.erase(0);
+      if (for_point) {
+        auto zero = unacknowledged_.find(0);
+        if (zero != unacknowledged_.end() && reply.result == sm::kResultSuccess)
+          acknowledged_point_.assign(zero->second.positions.begin(), zero->second.positions.begin() + info_.joints.size());
+        unacknowledged_.erase(0);
+      }
     }
   }
   changed_.notify_all();
@@ -352,6 +371,15 @@ LinkStats RemoteBackend::stats() const {
 void RemoteBackend::set_event_sink(std::function<void(const LinkEvent&)> sink) {
   std::lock_guard<std::mutex> lock(mutex_);
   sink_ = std::move(sink);
+}
+
+std::optional<std::vector<uint8_t>> RemoteBackend::SimulatorState(double stamp_s, double wait_s) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const double half = info_.command_period_s / 2;
+  changed_.wait_for(lock, std::chrono::duration<double>(wait_s), [&] { return lost_ || Nearest(sim_states_, stamp_s, half); });
+  const sensor_link::SimState* s = Nearest(sim_states_, stamp_s, half);
+  if (!s) return std::nullopt;
+  return s->bytes;
 }
 
 double RemoteBackend::Now() const { return current_.stamp_s; }
@@ -506,8 +534,12 @@ Status RemoteBackend::SendJointCommand(const JointCommand& command) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (lost_) return Lost();
-    // A refused point (the controller left trajectory mode) means the next one starts anew.
-    if (point_refused_) trajectory_active_ = false;
+    // A refused point (the controller left trajectory mode) means the next one starts anew, from
+    // the last point the controller took.
+    if (point_refused_) {
+      trajectory_active_ = false;
+      last_point_ = acknowledged_point_;
+    }
     point_refused_ = false;
   }
   const size_t n = info_.joints.size();
@@ -523,8 +555,14 @@ Status RemoteBackend::SendJointCommand(const JointCommand& command) {
   if (!last_point_.empty()) held.assign(last_point_.begin(), last_point_.end());
   else held = current_.joints.position_rad;
   if (Status s = ValidateJointCommand(info_, as_sent, &held); !s.ok()) return s;
-  if (!trajectory_active_ || std::chrono::duration<double>(WallClock::now() - last_point_wall_).count() > options_.resume_gap_s)
+  const double gap = std::chrono::duration<double>(WallClock::now() - last_point_wall_).count();
+  if (!trajectory_active_ || gap > options_.resume_gap_s) {
+    if (trajectory_active_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      Log("no set point for " + Ms(gap) + ": a new trajectory");
+    }
     if (Status s = StartTrajectory(); !s.ok()) return s;
+  }
   return SendPoint(wire);
 }
 

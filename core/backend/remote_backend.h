@@ -96,6 +96,10 @@ class RemoteBackend final : public RobotBackend {
   bool link_lost() const;
   std::vector<LinkEvent> events() const;
   LinkStats stats() const;
+  /// The simulator's state of the tick stamped `stamp_s` (sensor_link::SimState), waiting up to
+  /// `wait_s` for it; nothing when the cell is real or the tick's state never came.
+  std::optional<std::vector<uint8_t>> SimulatorState(double stamp_s, double wait_s);
+
   /// Called for each event as it happens (from either thread); set before the first call.
   void set_event_sink(std::function<void(const LinkEvent&)> sink);
 
@@ -135,12 +139,14 @@ class RemoteBackend final : public RobotBackend {
   std::deque<simple_message::JointFeedback> feedback_;  // newest last, a few cycles of each
   std::deque<GripperReading> grippers_;
   std::deque<ProximityReading> proximities_;
+  std::deque<sensor_link::SimState> sim_states_;
   Tick newest_;                 // the newest whole tick
   std::map<int32_t, simple_message::MotionReply> ctrl_replies_;  // by request sequence
   std::map<uint32_t, sensor_link::CaptureReply> captures_;       // by request sequence
   std::map<int32_t, simple_message::JointTrajPtFull> unacknowledged_;  // points by sequence
   bool capture_pending_ = false;
   bool point_refused_ = false;  // the controller refused a point since the last command
+  std::vector<float> acknowledged_point_;  // the last point the controller took
   bool lost_ = false;
   std::string lost_why_;
   WallClock::time_point last_feedback_;

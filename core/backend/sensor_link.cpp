@@ -81,6 +81,7 @@ std::string TypeName(int32_t type) {
     case kProximity: return "PROXIMITY";
     case kCaptureRequest: return "CAPTURE_REQUEST";
     case kDepthFrame: return "DEPTH_FRAME";
+    case kSimState: return "SIM_STATE";
     default: return simple_message::MsgTypeName(type);
   }
 }
@@ -263,6 +264,25 @@ Message Encode(const CaptureReply& m, DepthEncoding encoding) {
   w.U32(static_cast<uint32_t>(packed.size()));
   w.Bytes(packed.data(), packed.size());
   return Framed(kDepthFrame, simple_message::kServiceReply, simple_message::kReplySuccess, w);
+}
+
+Message Encode(const SimState& m) {
+  Writer w(kOrder);
+  w.F64(m.stamp_s);
+  w.U32(static_cast<uint32_t>(m.bytes.size()));
+  w.Bytes(m.bytes.data(), m.bytes.size());
+  return Framed(kSimState, simple_message::kTopic, simple_message::kReplyInvalid, w);
+}
+
+Expected<SimState> DecodeSimState(const Message& m) {
+  auto r = Body(m, kSimState);
+  if (!r.ok()) return r.error();
+  SimState s;
+  s.stamp_s = r.value().F64();
+  const uint32_t n = r.value().U32();
+  const uint8_t* p = r.value().Bytes(n);
+  if (p) s.bytes.assign(p, p + n);
+  return Finish(r.value(), kSimState, std::move(s));
 }
 
 Expected<Hello> DecodeHello(const Message& m) {

@@ -33,6 +33,7 @@ enum MsgType : int32_t {
   kProximity = 1903,       // topic, cell to client, every cycle
   kCaptureRequest = 1904,  // request: a camera's name
   kDepthFrame = 1905,      // reply to kCaptureRequest
+  kSimState = 1950,        // topic, simulator only: its whole state each cycle, for the judge
 };
 
 /// The depth frame's pixel encoding after inflating.
@@ -64,6 +65,13 @@ struct CaptureReply {
   DepthFrame frame;
 };
 
+/// A simulator's state at `stamp_s`, as bytes only the simulator interprets (sim/truth_snapshot.h):
+/// how a judge in the client sees the served world's ground truth. A real cell never sends it.
+struct SimState {
+  double stamp_s = 0;
+  std::vector<uint8_t> bytes;
+};
+
 // Encoders give the whole message (header fields set); decoders check type, sizes and counts and
 // name what is wrong. A decoded message is bounded: strings under 64 KiB, at most 64 joints,
 // cameras and sensors, 4096 taxels a pad, frames under 8192 pixels a side.
@@ -74,6 +82,7 @@ simple_message::Message Encode(const GripperReading& m);
 simple_message::Message Encode(const ProximityReading& m);
 simple_message::Message Encode(const CaptureRequest& m);
 simple_message::Message Encode(const CaptureReply& m, DepthEncoding encoding = kFloat32Metres);
+simple_message::Message Encode(const SimState& m);
 
 Expected<Hello> DecodeHello(const simple_message::Message& m);
 Expected<HelloReply> DecodeHelloReply(const simple_message::Message& m);
@@ -82,6 +91,7 @@ Expected<GripperReading> DecodeGripperState(const simple_message::Message& m);
 Expected<ProximityReading> DecodeProximity(const simple_message::Message& m);
 Expected<CaptureRequest> DecodeCaptureRequest(const simple_message::Message& m);
 Expected<CaptureReply> DecodeCaptureReply(const simple_message::Message& m);
+Expected<SimState> DecodeSimState(const simple_message::Message& m);
 
 /// zlib's deflate of `bytes` (level 1: a 640 x 480 frame in a few ms) and its inverse, which
 /// refuses output other than `expected_size` bytes.

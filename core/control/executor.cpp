@@ -69,6 +69,7 @@ class Execution {
   const double period_;
   std::optional<ReactiveMotionController> reactive_;
   std::unique_ptr<GraspForceController> grasp_;
+  std::unique_ptr<const GraspForceController> grasp_prototype_;  // built before the first cycle
   Gripper gripper_ = Gripper::kOpen;
   double closing_target_m_ = 0, contact_opening_m_ = 0;
   std::vector<double> last_command_;
@@ -227,10 +228,9 @@ bool Execution::Hold(const VecX& q_hold, int phase, const char* action, double s
 bool Execution::CloseOnProduct(const VecX& q_hold, int phase) {
   auto g = backend_.ReadGripper();
   if (!g.ok()) return Stop(ExecutionStop::kLinkLost, g.error().message);
-  // The controller never asks for more than this gripper can squeeze.
-  GraspForceConfig grasp = config_.grasp;
-  grasp.max_force_n = std::min(grasp.max_force_n, backend_.Info().gripper_max_force_n);
-  grasp_ = std::make_unique<GraspForceController>(grasp, period_);
+  // A fresh controller from the one built before the motion began: its limit-surface table takes
+  // tens of milliseconds, which a real-time loop cannot spend mid-motion.
+  grasp_ = std::make_unique<GraspForceController>(*grasp_prototype_);
   gripper_ = Gripper::kClosing;
   // From where the fingers are, but never beyond the gripper's range (a finger pushed open by the
   // product reads past it, and the backend refuses such a command).
@@ -248,6 +248,10 @@ bool Execution::CloseOnProduct(const VecX& q_hold, int phase) {
 
 ExecutionResult Execution::Run(const TaskPlan& plan, const TimedTaskPlan& timed) {
   const SampledTrajectory& s = timed.samples;
+  // The controller never asks for more than this gripper can squeeze.
+  GraspForceConfig grasp = config_.grasp;
+  grasp.max_force_n = std::min(grasp.max_force_n, backend_.Info().gripper_max_force_n);
+  grasp_prototype_ = std::make_unique<const GraspForceController>(grasp, period_);
   if (s.q.empty() || !Start(s.q.front())) return result_;
   bool carrying = false;
   for (size_t k = 0; k < s.q.size(); ++k) {

@@ -38,9 +38,8 @@ Watched RunF(const std::string& scenario) {
     w.cycle_times_s.push_back(world.data()->time);
     w.q_command_last = s.q_command;
   };
-  watch.scene = [&](MujocoBackend& backend, const std::string& moment) {
+  watch.scene = [&](World& world, Renderer*, const std::string& moment) {
     if (moment != "after") return;
-    const World& world = backend.world();
     const int dof = static_cast<int>(world.robot().dof());
     w.q_after.resize(dof);
     w.qd_after.resize(dof);

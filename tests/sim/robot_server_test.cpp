@@ -10,6 +10,7 @@
 
 #include "core/backend/remote_backend.h"
 #include "tests/build_paths.h"
+#include "tests/sim/served_world.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -23,63 +24,8 @@ constexpr double kTrackingTol_rad = 0.002;
 // A stop commanded within 100 ms of the last feedback (issue 15).
 constexpr double kStopWithin_s = 0.1;
 
-/// The default world served on free loopback ports by a thread that owns it (and its GL context).
-class ServedWorld {
- public:
-  explicit ServedWorld(bool with_gl = false) {
-    std::promise<int> port;
-    auto bound = port.get_future();
-    thread_ = std::thread([this, with_gl, &port] {
-      std::unique_ptr<GlContext> gl = with_gl ? std::make_unique<GlContext>() : nullptr;
-      MujocoBackend backend(testing::BuildWorld(kDefault, 0.5), gl.get());
-      ServeOptions options;
-      options.motion_port = 0;
-      auto server = RobotServer::Bind(backend, options);
-      if (!server.ok()) {
-        port.set_value(-1);
-        return;
-      }
-      port.set_value(server.value().motion_port());
-      status_ = server.value().Run([this] { return !stop_; }, [this](const std::string& line) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        log_ += line + "\n";
-      });
-      stats_ = server.value().stats();
-    });
-    port_ = bound.get();
-  }
-  ~ServedWorld() { Stop(); }
-  void Stop() {
-    stop_ = true;
-    if (thread_.joinable()) thread_.join();
-  }
-  int port() const { return port_; }
-  std::string log() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return log_;
-  }
-  const ServeStats& stats() const { return stats_; }  // after Stop()
-
-  std::unique_ptr<RemoteBackend> Connect() {
-    RemoteOptions o;
-    o.motion_port = port_;
-    auto b = RemoteBackend::Connect(o);
-    EXPECT_TRUE(b.ok()) << b.error().message;
-    return b.ok() ? std::move(b).value() : nullptr;
-  }
-
- private:
-  std::thread thread_;
-  std::atomic<bool> stop_{false};
-  int port_ = -1;
-  std::mutex mutex_;
-  std::string log_;
-  Status status_;
-  ServeStats stats_;
-};
-
 TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
-  ServedWorld served;
+  testing::ServedWorld served(kDefault);
   ASSERT_GT(served.port(), 0);
   auto remote = served.Connect();
   ASSERT_TRUE(remote);
@@ -99,7 +45,7 @@ TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
 }
 
 TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
-  ServedWorld served;
+  testing::ServedWorld served(kDefault);
   auto remote = served.Connect();
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -127,7 +73,7 @@ TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
 
 // Set points stop: the server's watchdog stops the arm, which holds where the stream left it.
 TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
-  ServedWorld served;
+  testing::ServedWorld served(kDefault);
   auto remote = served.Connect();
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -154,7 +100,7 @@ TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
 }
 
 TEST(RobotServerTest, CommandsOutsideTheLimitsNeverLeaveTheClient) {
-  ServedWorld served;
+  testing::ServedWorld served(kDefault);
   auto remote = served.Connect();
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -175,7 +121,7 @@ TEST(RobotServerTest, CommandsOutsideTheLimitsNeverLeaveTheClient) {
 }
 
 TEST(RobotServerTest, GripperAndCameraWorkOverTheLink) {
-  ServedWorld served(/*with_gl=*/true);
+  testing::ServedWorld served(kDefault, std::nullopt, /*with_gl=*/true);
   auto remote = served.Connect();
   ASSERT_TRUE(remote);
   GripperCommand close;
@@ -206,7 +152,7 @@ TEST(RobotServerTest, GripperAndCameraWorkOverTheLink) {
 
 // The cell goes silent: the client declares the link lost and sends STOP_MOTION within 100 ms.
 TEST(RobotServerTest, ALostLinkIsDetectedAndAStopCommandedWithin100Ms) {
-  auto served = std::make_unique<ServedWorld>();
+  auto served = std::make_unique<testing::ServedWorld>(kDefault);
   auto remote = served->Connect();
   ASSERT_TRUE(remote);
   ASSERT_TRUE(remote->WaitForNextCycle().ok());
