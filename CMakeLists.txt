@@ -111,6 +111,10 @@ target_include_directories(cli_test_paths PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cli_test_paths PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                   RESTOCK_BINARY="$<TARGET_FILE:restock>")
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS tests/core/*_test.cpp)
+# The tests that keep wall-clock time over loopback links go to link_tests, run alone (below).
+set(LINK_TESTS tests/core/remote_backend_test.cpp tests/sim/robot_server_test.cpp tests/sim/task_run_link_test.cpp)
+list(TRANSFORM LINK_TESTS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+list(REMOVE_ITEM CORE_TESTS ${LINK_TESTS})
 add_executable(core_tests ${CORE_TESTS})
 target_link_libraries(core_tests PRIVATE restock_core test_paths GTest::gtest_main ${PCL_LIBRARIES} PkgConfig::LIBAV)
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -118,10 +122,18 @@ target_include_directories(core_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})  # gri
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB SIM_TESTS CONFIGURE_DEPENDS tests/sim/*_test.cpp)
+list(REMOVE_ITEM SIM_TESTS ${LINK_TESTS})
 add_executable(sim_tests ${SIM_TESTS})
 target_link_libraries(sim_tests PRIVATE restock_sim test_paths GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
+
+# A served cell, its client and the proxy share the machine's cores in real time: ctest runs these
+# with nothing beside them, so another test's load does not make a link late.
+add_executable(link_tests ${LINK_TESTS})
+target_link_libraries(link_tests PRIVATE restock_sim test_paths GTest::gtest_main)
+target_include_directories(link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
 file(GLOB BATCH_TESTS CONFIGURE_DEPENDS tests/batch/*_test.cpp)
 add_executable(batch_tests ${BATCH_TESTS})

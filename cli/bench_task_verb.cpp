@@ -28,6 +28,7 @@ struct TaskBenchOptions {
   int scenes = 20;
   uint64_t seed = 1;
   int threads = 0;  // 0: every hardware thread
+  std::string backend = "sim";
   std::string json;
   std::string out;
 };
@@ -40,6 +41,9 @@ const std::vector<FailureCause> kCauses = {
 
 void RunTaskBench(TaskBenchOptions opt) {
   if (opt.scenes < 1) ThrowInvalid("--scenes must be at least 1");
+  if (opt.backend != "sim" && opt.scenes != 1)
+    ThrowInvalid("--backend " + opt.backend + ": a served cell serves one scene, so --scenes must be 1 (its seed: --seed); "
+                 "restock bench link serves each seed itself");
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/bench_task.yaml";
   const std::vector<std::string> targets = TargetList(opt.targets);
   if (targets.empty()) ThrowInvalid("--targets names no product");
@@ -50,7 +54,8 @@ void RunTaskBench(TaskBenchOptions opt) {
   }
   std::ostringstream command;
   command << "restock bench task --scenario " << opt.scenario << " --targets " << opt.targets << " --scenes "
-          << opt.scenes << " --seed " << opt.seed << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "");
+          << opt.scenes << " --seed " << opt.seed << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "")
+          << (opt.backend != "sim" ? " --backend " + opt.backend : "");
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; one scene at a time, perception on "
             << omp_get_max_threads() << " threads\n";
   BenchStore store(opt.out, "bench-task", command.str());  // the batch store's format: regress and report read it
@@ -63,6 +68,7 @@ void RunTaskBench(TaskBenchOptions opt) {
     o.scenario = opt.scenario;
     o.seed = opt.seed + k;
     o.targets = targets;
+    o.backend = opt.backend;
     store.Start();
     const TaskRunResult result = RunShelfRefill(o, gl);
     nlohmann::json scene = {{"options", {{"planner", o.planner}, {"grasp_control", o.grasp_control},
@@ -141,6 +147,7 @@ void AddBenchTaskVerb(CLI::App* bench) {
   verb->add_option("--scenes", opt->scenes, "Seeded scenes (default 20)");
   verb->add_option("--seed", opt->seed, "First scene's seed (default 1)");
   AddThreadsOption(verb, &opt->threads);
+  verb->add_option("--backend", opt->backend, "sim (default) or remote://HOST:PORT: a served cell (restock serve --seed S) with --scenes 1 --seed S");
   verb->add_option("--json", opt->json, "Write the summary as JSON");
   verb->add_option("--out", opt->out, "Folder for runs.jsonl (every target's record as it finishes) and store.sqlite (the batch store's "
                                     "format, for restock regress and report)");

@@ -11,6 +11,7 @@ void AddBenchVerb(CLI::App& app) {
   AddBenchGraspVerb(bench);
   AddBenchReactiveVerb(bench);
   AddBenchTaskVerb(bench);
+  AddBenchLinkVerb(bench);
 }
 
 }  // namespace restock

@@ -23,5 +23,6 @@ void AddBenchPlanningVerb(CLI::App* bench);
 void AddBenchGraspVerb(CLI::App* bench);
 void AddBenchReactiveVerb(CLI::App* bench);
 void AddBenchTaskVerb(CLI::App* bench);
+void AddBenchLinkVerb(CLI::App* bench);
 
 }  // namespace restock

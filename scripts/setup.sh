@@ -72,7 +72,7 @@ configure_and_build() {
 # the plain build). Any report fails the test that made it (docs/reliability.md, "Sanitizers").
 # Left out: the CLI tests and the regression batch (above), and one test that takes 32 s plain but
 # 640 s under ASan (ten task plans exhausting their IK; the IK and planner tests cover that code).
-sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase"
+sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
   cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <iomanip>
 #include <sstream>
+#include <future>
 #include <thread>
 
 #include "core/backend/sensor_link.h"
@@ -360,6 +361,58 @@ Status RobotServer::Run(const std::function<bool()>& keep_going, const std::func
   }
   Log("served " + std::to_string(stats_.cycles) + " cycles");
   return Status::Ok();
+}
+
+// ---- a served cell on its own thread ----
+
+ServedCell::ServedCell(const std::string& scenario_file, std::optional<uint64_t> seed, bool with_gl, ServeOptions options) {
+  std::promise<int> bound;
+  auto port = bound.get_future();
+  options.motion_port = 0;
+  thread_ = std::thread([this, scenario_file, seed, with_gl, options, &bound] {
+    std::unique_ptr<GlContext> gl;
+    std::unique_ptr<MujocoBackend> backend;
+    try {
+      gl = with_gl ? std::make_unique<GlContext>() : nullptr;
+      backend = std::make_unique<MujocoBackend>(BuildServedWorld(scenario_file, seed), gl.get());
+    } catch (const RestockError& e) {
+      error_ = e.what();
+      bound.set_value(-1);
+      return;
+    }
+    auto server = RobotServer::Bind(*backend, options);
+    if (!server.ok()) {
+      error_ = server.error().message;
+      bound.set_value(-1);
+      return;
+    }
+    bound.set_value(server.value().motion_port());
+    const Status s = server.value().Run([this] { return !stop_; }, [this](const std::string& line) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      log_ += line + "\n";
+    });
+    std::lock_guard<std::mutex> lock(mutex_);
+    stats_ = server.value().stats();
+    if (!s.ok()) log_ += "stopped: " + s.error().message + "\n";
+  });
+  port_ = port.get();
+}
+
+ServedCell::~ServedCell() { Stop(); }
+
+void ServedCell::Stop() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+ServeStats ServedCell::stats() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return stats_;
+}
+
+std::string ServedCell::log() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return log_;
 }
 
 }  // namespace restock

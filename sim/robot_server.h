@@ -13,8 +13,12 @@
 // capture renders inside the loop, so the simulated clock stops for it, as it does in-process.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <deque>
+#include <memory>
+#include <mutex>
+#include <thread>
 #include <functional>
 #include <optional>
 #include <string>
@@ -97,6 +101,34 @@ class RobotServer {
   int32_t last_sequence_ = 0;
   float last_time_ = 0;
   WallClock::time_point last_point_wall_;
+};
+
+/// A served cell on a thread that owns its world, backend and GL context: `restock serve` inside
+/// another program (the tests, `restock bench link`). Binds free loopback ports.
+class ServedCell {
+ public:
+  /// Blocks until the ports are bound; port() is -1 (and error() says why) when that failed.
+  ServedCell(const std::string& scenario_file, std::optional<uint64_t> seed, bool with_gl, ServeOptions options = {});
+  ~ServedCell();
+  ServedCell(const ServedCell&) = delete;
+  ServedCell& operator=(const ServedCell&) = delete;
+
+  int port() const { return port_; }
+  std::string url() const { return "remote://127.0.0.1:" + std::to_string(port_); }
+  const std::string& error() const { return error_; }
+  /// Ends serving and joins the thread; the stats are final after it.
+  void Stop();
+  ServeStats stats() const;
+  std::string log() const;
+
+ private:
+  std::thread thread_;
+  std::atomic<bool> stop_{false};
+  int port_ = -1;
+  std::string error_;
+  mutable std::mutex mutex_;  // guards log_ and stats_
+  std::string log_;
+  ServeStats stats_;
 };
 
 }  // namespace restock

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include <poll.h>
+#include <unistd.h>
 
 #include "core/backend/robot_backend.h"
 #include "core/backend/sensor_link.h"

@@ -10,7 +10,6 @@
 
 #include "core/backend/remote_backend.h"
 #include "tests/build_paths.h"
-#include "tests/sim/served_world.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -24,10 +23,18 @@ constexpr double kTrackingTol_rad = 0.002;
 // A stop commanded within 100 ms of the last feedback (issue 15).
 constexpr double kStopWithin_s = 0.1;
 
+std::unique_ptr<RemoteBackend> Connect(const ServedCell& cell) {
+  RemoteOptions o;
+  o.motion_port = cell.port();
+  auto b = RemoteBackend::Connect(o);
+  EXPECT_TRUE(b.ok()) << b.error().message;
+  return b.ok() ? std::move(b).value() : nullptr;
+}
+
 TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
-  testing::ServedWorld served(kDefault);
+  ServedCell served(kDefault, std::nullopt, /*with_gl=*/false);
   ASSERT_GT(served.port(), 0);
-  auto remote = served.Connect();
+  auto remote = Connect(served);
   ASSERT_TRUE(remote);
   MujocoBackend local(testing::BuildWorld(kDefault), nullptr);
   const BackendInfo &a = remote->Info(), &b = local.Info();
@@ -45,8 +52,8 @@ TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
 }
 
 TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
-  testing::ServedWorld served(kDefault);
-  auto remote = served.Connect();
+  ServedCell served(kDefault, std::nullopt, /*with_gl=*/false);
+  auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
   q[0] += 0.3;
@@ -73,8 +80,8 @@ TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
 
 // Set points stop: the server's watchdog stops the arm, which holds where the stream left it.
 TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
-  testing::ServedWorld served(kDefault);
-  auto remote = served.Connect();
+  ServedCell served(kDefault, std::nullopt, /*with_gl=*/false);
+  auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
   // Half of S's speed limit for 0.5 s, then nothing.
@@ -100,8 +107,8 @@ TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
 }
 
 TEST(RobotServerTest, CommandsOutsideTheLimitsNeverLeaveTheClient) {
-  testing::ServedWorld served(kDefault);
-  auto remote = served.Connect();
+  ServedCell served(kDefault, std::nullopt, /*with_gl=*/false);
+  auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
   std::vector<double> far = q;
@@ -121,8 +128,8 @@ TEST(RobotServerTest, CommandsOutsideTheLimitsNeverLeaveTheClient) {
 }
 
 TEST(RobotServerTest, GripperAndCameraWorkOverTheLink) {
-  testing::ServedWorld served(kDefault, std::nullopt, /*with_gl=*/true);
-  auto remote = served.Connect();
+  ServedCell served(kDefault, std::nullopt, /*with_gl=*/true);
+  auto remote = Connect(served);
   ASSERT_TRUE(remote);
   GripperCommand close;
   close.opening_m = 0.02;
@@ -152,8 +159,8 @@ TEST(RobotServerTest, GripperAndCameraWorkOverTheLink) {
 
 // The cell goes silent: the client declares the link lost and sends STOP_MOTION within 100 ms.
 TEST(RobotServerTest, ALostLinkIsDetectedAndAStopCommandedWithin100Ms) {
-  auto served = std::make_unique<testing::ServedWorld>(kDefault);
-  auto remote = served->Connect();
+  auto served = std::make_unique<ServedCell>(kDefault, std::nullopt, /*with_gl=*/false);
+  auto remote = Connect(*served);
   ASSERT_TRUE(remote);
   ASSERT_TRUE(remote->WaitForNextCycle().ok());
   served.reset();  // the server process ends: every link closes
