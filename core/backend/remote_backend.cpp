@@ -392,32 +392,19 @@ void RemoteBackend::RefreshIfStale() {
   current_taken_ = WallClock::now();
 }
 
-Expected<JointState> RemoteBackend::ReadJointState() {
-  if (link_lost()) {
+template <typename T>
+Expected<T> RemoteBackend::ReadTick(T Tick::*reading) {
+  {
     std::lock_guard<std::mutex> lock(mutex_);
-    return Lost();
+    if (lost_) return Lost();
   }
   RefreshIfStale();
-  return current_.joints;
+  return current_.*reading;
 }
 
-Expected<ProximityReading> RemoteBackend::ReadProximity() {
-  if (link_lost()) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return Lost();
-  }
-  RefreshIfStale();
-  return current_.proximity;
-}
-
-Expected<GripperReading> RemoteBackend::ReadGripper() {
-  if (link_lost()) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return Lost();
-  }
-  RefreshIfStale();
-  return current_.gripper;
-}
+Expected<JointState> RemoteBackend::ReadJointState() { return ReadTick(&Tick::joints); }
+Expected<ProximityReading> RemoteBackend::ReadProximity() { return ReadTick(&Tick::proximity); }
+Expected<GripperReading> RemoteBackend::ReadGripper() { return ReadTick(&Tick::gripper); }
 
 Expected<double> RemoteBackend::WaitForNextCycle() {
   std::unique_lock<std::mutex> lock(mutex_);

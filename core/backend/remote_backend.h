@@ -125,6 +125,8 @@ class RemoteBackend final : public RobotBackend {
   Status StartTrajectory();
   Status SendPoint(const std::vector<float>& q);
   void RefreshIfStale();
+  template <typename T>
+  Expected<T> ReadTick(T Tick::*reading);  // one reading of this cycle's tick
   Error Lost() const;  // under mutex_
   double WallSince(WallClock::time_point t) const;
 

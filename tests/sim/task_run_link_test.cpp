@@ -7,19 +7,13 @@
 #include "sim/gl_context.h"
 #include "sim/robot_server.h"
 #include "sim/world.h"
+#include "tests/sim/test_worlds.h"
 
 // The task over a remote link: in link_tests, which ctest runs alone (RUN_SERIAL), because the
 // served cell and the client keep wall-clock time on the same machine.
 
 namespace restock {
 namespace {
-
-TaskRunOptions OneTarget(const std::string& label) {
-  TaskRunOptions o;
-  o.scenario = RepositoryRoot() + "/scenes/default.yaml";
-  o.targets = {label};
-  return o;
-}
 
 // The whole task over the links of a served cell on loopback (issue 15): the same code perceives,
 // plans and executes through RemoteBackend, and the judge reads a twin synced from SIM_STATE.
@@ -28,7 +22,7 @@ TaskRunOptions OneTarget(const std::string& label) {
 // that rounding, so its outcome is printed here and compared over 20 seeds by `restock bench link`.
 TEST(TaskRunTest, TheWholeTaskRunsOverTheLink) {
   constexpr double kFloat32Rad = 1e-6;  // float32's resolution near 3 rad is 2.4e-7 rad; planning amplifies it a little
-  const TaskRunOptions local = OneTarget("F");
+  const TaskRunOptions local = testing::OneTarget("F");
   ServedCell served(local.scenario, std::nullopt, /*with_gl=*/true);
   ASSERT_GT(served.port(), 0);
   GlContext gl;  // the client's: its camera calibration and the twin's pictures

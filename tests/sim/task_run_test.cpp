@@ -5,16 +5,10 @@
 #include <cmath>
 
 #include "sim/world.h"
+#include "tests/sim/test_worlds.h"
 
 namespace restock {
 namespace {
-
-TaskRunOptions OneTarget(const std::string& label) {
-  TaskRunOptions o;
-  o.scenario = RepositoryRoot() + "/scenes/default.yaml";
-  o.targets = {label};
-  return o;
-}
 
 // F from the default scene's tray through the whole task, twice: the same seed gives the same
 // record (every cause, measure and executed cycle), and the record's cause is the judge's for its
@@ -23,7 +17,7 @@ TaskRunOptions OneTarget(const std::string& label) {
 // ASan, where a call cut short by its budget made the two runs differ (docs/reliability.md).
 TEST(TaskRunTest, TheSameSeedGivesTheSameRecord) {
   GlContext gl;
-  TaskRunOptions o = OneTarget("F");
+  TaskRunOptions o = testing::OneTarget("F");
   o.planning_time_s = 60;
   int cycles = 0;
   TaskWatch watch;
@@ -56,7 +50,7 @@ TEST(TaskRunTest, TheSameSeedGivesTheSameRecord) {
 // chain, another self-collision exclusion) sees, plans, picks and places F through the same code.
 TEST(TaskRunTest, TheSixAxisArmPicksAndPlacesThroughTheWholeTask) {
   GlContext gl;
-  TaskRunOptions o = OneTarget("F");
+  TaskRunOptions o = testing::OneTarget("F");
   o.scenario = RepositoryRoot() + "/scenes/six_axis.yaml";
   const TaskRunResult r = RunShelfRefill(o, gl);
   ASSERT_EQ(r.targets.size(), 1u);
@@ -80,15 +74,15 @@ TEST(TaskRunTest, BadOptionsAreNamed) {
     }
     return std::string("no error");
   };
-  EXPECT_NE(message(OneTarget("Q")).find("'Q'"), std::string::npos);
-  TaskRunOptions bad = OneTarget("F");
+  EXPECT_NE(message(testing::OneTarget("Q")).find("'Q'"), std::string::npos);
+  TaskRunOptions bad = testing::OneTarget("F");
   bad.grasp_control = "firm";
   EXPECT_NE(message(bad).find("'firm'"), std::string::npos);
-  bad = OneTarget("F");
+  bad = testing::OneTarget("F");
   bad.planner = "RRTfast";
   EXPECT_NE(message(bad).find("RRTfast"), std::string::npos);
   for (double t : {0.0, -1.0, std::nan("")}) {
-    bad = OneTarget("F");
+    bad = testing::OneTarget("F");
     bad.planning_time_s = t;
     EXPECT_NE(message(bad).find("planning time must be positive and finite"), std::string::npos) << t;
   }

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "sim/mujoco_backend.h"
+#include "sim/task_run.h"
 #include "sim/world.h"
 #include "tests/build_paths.h"
 
@@ -44,6 +45,14 @@ inline std::unique_ptr<World> BuildWorld(const std::string& scenario_path, doubl
   auto w = World::Build(LoadScenario(scenario_path, paths.assets_dir), paths);
   if (settle_s > 0) w->Settle(settle_s);
   return w;
+}
+
+/// The task on the default scene for one tray product.
+inline TaskRunOptions OneTarget(const std::string& label) {
+  TaskRunOptions o;
+  o.scenario = RepositoryRoot() + "/scenes/default.yaml";
+  o.targets = {label};
+  return o;
 }
 
 /// Streams 50 Hz set points at half the speed limits towards q, then holds q for `hold_s`.
