@@ -1,6 +1,7 @@
 // `restock serve`: the simulated cell behind the links a real one provides (sim/robot_server.h),
-// paced to wall time, until SIGINT or SIGTERM (or --duration-s). `restock run --backend
+// paced to wall time, until SIGINT or SIGTERM (or --duration-s wall seconds). `restock run --backend
 // remote://HOST:PORT` then runs the same task over the links.
+#include <chrono>
 #include <csignal>
 #include <iostream>
 #include <optional>
@@ -38,8 +39,11 @@ void Serve(const ServeVerbOptions& opt) {
   const int port = server.value().motion_port();
   std::cout << "restock serve: scenario " << file << ", seed " << seed << ", motion " << serve.host << ":" << port
             << ", state " << port + 1 << ", sensors " << port + 2 << std::endl;
-  const double end_s = opt.duration_s > 0 ? backend.Now() + opt.duration_s : 0;
-  Status s = server.value().Run([&] { return !g_stop && (end_s == 0 || backend.Now() < end_s); },
+  const auto start = std::chrono::steady_clock::now();
+  auto within_duration = [&] {
+    return opt.duration_s == 0 || std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < opt.duration_s;
+  };
+  Status s = server.value().Run([&] { return !g_stop && within_duration(); },
                                 [](const std::string& line) { std::cerr << "serve " << line << std::endl; });
   const ServeStats& st = server.value().stats();
   std::cout << "restock serve: " << st.cycles << " cycles, " << st.points_executed << " points executed, "
@@ -63,7 +67,7 @@ void AddServeVerb(CLI::App& app) {
                    "Stop the arm when set points stop for this long (default 0.1)")
       ->check(CLI::PositiveNumber);
   verb->add_flag("--big-endian", opt->big_endian, "Speak Simple Message big-endian (default: little-endian, as MotoROS)");
-  verb->add_option("--duration-s", opt->duration_s, "Stop after this much simulated time (default 0: until SIGINT/SIGTERM)")
+  verb->add_option("--duration-s", opt->duration_s, "Stop after this many wall seconds (default 0: until SIGINT/SIGTERM)")
       ->check(CLI::NonNegativeNumber);
   verb->callback([opt] { Serve(*opt); });
 }

@@ -260,6 +260,8 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
     ThrowInvalid("grasp control '" + options.grasp_control + "' is not one of: slipping, static, constant");
   if (!(options.planning_time_s > 0) || !std::isfinite(options.planning_time_s))
     ThrowInvalid("planning time must be positive and finite, not " + std::to_string(options.planning_time_s) + " s");
+  if (options.backend != "sim")
+    if (auto url = ParseRemoteUrl(options.backend); !url.ok()) ThrowInvalid(url.error().message);
   const WorldPaths paths = DefaultWorldPaths();
   Scenario scenario = LoadScenario(options.scenario, paths.assets_dir);
   if (options.seed) OverrideSeed(scenario, *options.seed);
