@@ -163,6 +163,7 @@ sm::MotionReply RobotServer::ReplyToPoint(const sm::JointTrajPtFull& p) {
 }
 
 void RobotServer::HandleMotion(const sm::Message& m) {
+  commanded_ = true;
   if (m.type == sm::kJointTrajPtFull) {
     auto p = sm::DecodeJointTrajPtFull(m, options_.order);
     if (!p.ok()) return Drop(kMotion, p.error().message);
@@ -227,6 +228,7 @@ void RobotServer::HandleSensor(const sm::Message& m) {
   if (m.type == sensor_link::kGripperCommand) {
     auto g = sensor_link::DecodeGripperCommand(m);
     if (!g.ok()) return Drop(kSensor, g.error().message);
+    commanded_ = true;
     if (Status s = backend_->SendGripperCommand(g.value()); !s.ok()) Log("gripper command refused: " + s.error().message);
     return;
   }
@@ -334,15 +336,15 @@ Status RobotServer::Run(const std::function<bool()>& keep_going, const std::func
   PublishTick();
   while (keep_going()) {
     ServeUntil(deadline);
-    // The cell's clock starts once a client has all three links, so that a run over the link
-    // begins at the scenario's first instant, as an in-process run does.
+    // The cell's clock waits at the scenario's first instant until its client first commands the
+    // arm or the gripper, as an in-process run's does: until then every capture sees that instant,
+    // and the same tick goes out each cycle so that the link stays alive.
     if (!started_) {
-      started_ = clients_[kMotion].open() && clients_[kState].open() && clients_[kSensor].open();
+      const bool linked = clients_[kMotion].open() && clients_[kState].open() && clients_[kSensor].open();
+      if (linked) PublishTick();
+      started_ = linked && commanded_;
+      if (started_) Log("first command: the clock runs from the next cycle");
       deadline = WallClock::now() + period;
-      if (started_) {
-        Log("all three links connected: the clock runs");
-        PublishTick();  // the first instant's tick
-      }
       continue;
     }
     // A cycle that starts late (a capture rendered, the machine was busy) is counted, and one late

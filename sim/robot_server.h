@@ -5,7 +5,7 @@
 // (MOTO_MOTION_CTRL, JOINT_TRAJ_PT_FULL answered with MOTO_MOTION_REPLY), a state server on PORT + 1
 // (JOINT_FEEDBACK and ROBOT_STATUS every cycle), and the restock sensor link on PORT + 2. One
 // cycle of physics runs per controller cycle, paced to wall time; the trajectory queue executes
-// one point a cycle; the clock starts when a client first holds all three links. A watchdog stops the arm (it holds the last set point and leaves trajectory
+// one point a cycle; the clock starts at the client's first arm or gripper command. A watchdog stops the arm (it holds the last set point and leaves trajectory
 // mode) when set points stop arriving for `setpoint_timeout_s`, and at once when the motion
 // client goes away.
 //
@@ -93,7 +93,8 @@ class RobotServer {
   MessageChannel clients_[3];
   std::function<void(const std::string&)> log_;
   ServeStats stats_;
-  bool started_ = false;           // the clock runs (a client had all three links)
+  bool started_ = false;           // the clock runs (its client has commanded)
+  bool commanded_ = false;         // a motion message or a gripper command came
   bool motion_ready_ = false;      // START_TRAJ_MODE received
   bool trajectory_active_ = false; // point 0 accepted, points flowing
   std::deque<std::vector<double>> queue_;

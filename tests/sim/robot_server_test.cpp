@@ -49,6 +49,10 @@ TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
   EXPECT_TRUE(a.cameras[0].X_BC_nominal.isApprox(b.cameras[0].X_BC_nominal, 0));
   EXPECT_EQ(a.taxel_rows, b.taxel_rows);
   EXPECT_EQ(a.gripper_max_force_n, b.gripper_max_force_n);
+  // Until a first command the cell waits at its first instant, and its ticks keep the link up.
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_FALSE(remote->link_lost());
+  EXPECT_EQ(remote->ReadJointState().value().stamp_s, 0.0);
 }
 
 TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
@@ -162,6 +166,7 @@ TEST(RobotServerTest, ALostLinkIsDetectedAndAStopCommandedWithin100Ms) {
   auto served = std::make_unique<ServedCell>(kDefault, std::nullopt, /*with_gl=*/false);
   auto remote = Connect(*served);
   ASSERT_TRUE(remote);
+  ASSERT_TRUE(remote->SendGripperCommand({}).ok());  // the cell's clock runs from a first command
   ASSERT_TRUE(remote->WaitForNextCycle().ok());
   served.reset();  // the server process ends: every link closes
   const auto t0 = std::chrono::steady_clock::now();
