@@ -117,7 +117,8 @@ void RunLinkBench(LinkBenchOptions opt) {
         if (i < local.targets.size()) {
           const TargetRecord& y = local.targets[i];
           row.same_outcome += x.cause == y.cause;
-          if (x.execution.stop == ExecutionStop::kCompleted && y.execution.stop == ExecutionStop::kCompleted) {
+          auto executed = [](const TargetRecord& t) { return !t.execution.log.empty() && t.execution.stop == ExecutionStop::kCompleted; };
+          if (executed(x) && executed(y)) {
             ++row.executed_both;
             row.place_diff_mm_sum += 1000 * std::fabs(x.verdict.position_error_m - y.verdict.position_error_m);
           }
