@@ -29,25 +29,12 @@ struct LinkBenchOptions {
   std::string targets = "F";
   uint64_t seed = 1;
   int seeds = 20;
-  std::string latencies_ms = "0,10,20,50";
+  std::vector<double> latencies_ms = {0, 10, 20, 50};
   double jitter_ms = 5;
   double loss = 0;
   double planning_time_s = JointPlannerOptions{}.time_limit_s;
   std::string out;
 };
-
-std::vector<double> Latencies(const std::string& list) {
-  std::vector<double> out;
-  std::stringstream in(list);
-  for (std::string item; std::getline(in, item, ',');) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !(v >= 0) || !std::isfinite(v)) ThrowInvalid("--latency-ms: '" + item + "' is not a latency in ms >= 0");
-    out.push_back(v);
-  }
-  if (out.empty()) ThrowInvalid("--latency-ms names no latency");
-  return out;
-}
 
 struct Row {
   int targets = 0, successes = 0, same_outcome = 0, executed_both = 0, skipped_ticks = 0, refused = 0;
@@ -58,7 +45,10 @@ struct Row {
 void RunLinkBench(LinkBenchOptions opt) {
   if (opt.seeds < 1) ThrowInvalid("--seeds must be at least 1");
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/default.yaml";
-  const std::vector<double> latencies = Latencies(opt.latencies_ms);
+  const std::vector<double>& latencies = opt.latencies_ms;
+  if (latencies.empty()) ThrowInvalid("--latency-ms names no latency");
+  std::ostringstream latency_list;
+  for (size_t i = 0; i < latencies.size(); ++i) latency_list << (i ? "," : "") << latencies[i];
   const std::vector<std::string> targets = TargetList(opt.targets);
   std::ofstream log;
   if (!opt.out.empty()) {
@@ -67,7 +57,7 @@ void RunLinkBench(LinkBenchOptions opt) {
   }
   std::ostringstream command;
   command << "restock bench link --scenario " << opt.scenario << " --targets " << opt.targets << " --seed " << opt.seed
-          << " --seeds " << opt.seeds << " --latency-ms " << opt.latencies_ms << " --jitter-ms " << opt.jitter_ms
+          << " --seeds " << opt.seeds << " --latency-ms " << latency_list.str() << " --jitter-ms " << opt.jitter_ms
           << " --loss " << opt.loss << " --planning-time-s " << opt.planning_time_s;
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; client, served cell and proxy share it, perception on "
             << omp_get_max_threads() << " threads\n";
@@ -172,7 +162,9 @@ void AddBenchLinkVerb(CLI::App* bench) {
   verb->add_option("--targets", opt->targets, "Tray labels in order, comma-separated (default F)");
   verb->add_option("--seed", opt->seed, "First seed (default 1)");
   verb->add_option("--seeds", opt->seeds, "How many seeds (default 20)");
-  verb->add_option("--latency-ms", opt->latencies_ms, "Added one-way latencies, comma-separated (default 0,10,20,50; 0: direct)");
+  verb->add_option("--latency-ms", opt->latencies_ms, "Added one-way latencies, comma-separated (default 0,10,20,50; 0: direct)")
+      ->delimiter(',')
+      ->check(CLI::NonNegativeNumber);
   verb->add_option("--jitter-ms", opt->jitter_ms, "Uniform jitter on top of each non-zero latency (default 5)")->check(CLI::NonNegativeNumber);
   verb->add_option("--loss", opt->loss, "Probability a message waits a 200 ms retransmission (default 0)")->check(CLI::Range(0.0, 1.0));
   verb->add_option("--planning-time-s", opt->planning_time_s, "Wall time per planner call (default 5)")->check(CLI::PositiveNumber);

@@ -150,7 +150,8 @@ sm::MotionReply RobotServer::ReplyToPoint(const sm::JointTrajPtFull& p) {
   // The controller protects itself with the same check the client makes before sending.
   if (Status s = ValidateJointCommand(info, q, &last_queued_); !s.ok()) {
     Log("point " + std::to_string(p.sequence) + " refused: " + s.error().message);
-    const bool position = s.error().message.find("outside") != std::string::npos || s.error().message.find("finite") != std::string::npos;
+    // Without the previous point only positions are checked: if they pass, the speed was the fault.
+    const bool position = !ValidateJointCommand(info, q, nullptr).ok();
     return Answer(p.sequence, type, sm::kResultInvalid, position ? sm::kInvalidDataPosition : sm::kInvalidDataSpeed);
   }
   if (static_cast<int>(queue_.size()) >= options_.queue_depth) return Answer(p.sequence, type, sm::kResultBusy);

@@ -16,6 +16,7 @@ constexpr size_t kHistory = 16;              // cycles of each stream kept for m
 constexpr size_t kMaxUnacknowledged = 250;   // 5 s of points without a reply: the controller is gone
 constexpr double kMonitorPollS = 0.002;
 constexpr int32_t kMonitorStopSequence = -1; // the monitor's STOP_MOTION, apart from the client's
+constexpr int32_t kPointZeroKey = INT32_MIN;  // point 0's reply among the motion-control ones
 
 std::string Ms(double seconds) {
   std::ostringstream s;
@@ -283,7 +284,7 @@ void RemoteBackend::Handle(MessageChannel& channel, const sm::Message& m) {
       unacknowledged_.erase(it);
     } else {
       // A motion-control reply, or point 0's: the control thread waits for it.
-      ctrl_replies_[for_point ? INT32_MIN : reply.sequence] = reply;
+      ctrl_replies_[for_point ? kPointZeroKey : reply.sequence] = reply;
       if (for_point) {
         auto zero = unacknowledged_.find(0);
         if (zero != unacknowledged_.end() && reply.result == sm::kResultSuccess)
@@ -394,10 +395,7 @@ void RemoteBackend::RefreshIfStale() {
 
 template <typename T>
 Expected<T> RemoteBackend::ReadTick(T Tick::*reading) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (lost_) return Lost();
-  }
+  if (Status link = CheckLink(); !link.ok()) return link.error();
   RefreshIfStale();
   return current_.*reading;
 }
@@ -421,36 +419,43 @@ Expected<double> RemoteBackend::WaitForNextCycle() {
   return current_.stamp_s;
 }
 
-Expected<sm::MotionReply> RemoteBackend::Request(int32_t command) {
-  sm::MotionCtrl c;
-  c.robot_id = options_.robot_id;
-  c.sequence = ++ctrl_sequence_;
-  c.command = command;
-  if (Status s = SendOn(motion_, sm::Encode(c, options_.order)); !s.ok()) {
+Status RemoteBackend::SendOrLose(MessageChannel& channel, const sm::Message& m) {
+  if (Status s = SendOn(channel, m); !s.ok()) {
     std::lock_guard<std::mutex> lock(mutex_);
     DeclareLost(s.error().message);
     return Lost();
   }
-  std::unique_lock<std::mutex> lock(mutex_);
-  changed_.wait_for(lock, std::chrono::duration<double>(options_.reply_timeout_s),
-                    [&] { return lost_ || ctrl_replies_.count(c.sequence); });
+  return Status::Ok();
+}
+
+Status RemoteBackend::CheckLink() const {
+  std::lock_guard<std::mutex> lock(mutex_);
   if (lost_) return Lost();
-  auto it = ctrl_replies_.find(c.sequence);
+  return Status::Ok();
+}
+
+Expected<sm::MotionReply> RemoteBackend::AwaitSuccess(int32_t key, const std::string& what) {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait_for(lock, std::chrono::duration<double>(options_.reply_timeout_s), [&] { return lost_ || ctrl_replies_.count(key); });
+  if (lost_) return Lost();
+  auto it = ctrl_replies_.find(key);
   if (it == ctrl_replies_.end())
-    return MakeError(ErrorCode::kTimeout, motion_.name() + ": no reply to MOTO_MOTION_CTRL " + std::to_string(command) +
-                                              " within " + Ms(options_.reply_timeout_s));
+    return MakeError(ErrorCode::kTimeout, motion_.name() + ": no reply to " + what + " within " + Ms(options_.reply_timeout_s));
   const sm::MotionReply reply = it->second;
   ctrl_replies_.erase(it);
+  if (reply.result != sm::kResultSuccess)
+    return MakeError(ErrorCode::kUnavailable, motion_.name() + ": the controller refused " + what + ": " +
+                                                  sm::MotionResultName(reply.result) + " (subcode " + std::to_string(reply.subcode) + ")");
   return reply;
 }
 
 Status RemoteBackend::StartTrajectory() {
-  auto start = Request(sm::kStartTrajMode);
-  if (!start.ok()) return start.error();
-  if (start.value().result != sm::kResultSuccess)
-    return MakeError(ErrorCode::kUnavailable, motion_.name() + ": the controller refused START_TRAJ_MODE: " +
-                                                  sm::MotionResultName(start.value().result) + " (subcode " +
-                                                  std::to_string(start.value().subcode) + ")");
+  sm::MotionCtrl start;
+  start.robot_id = options_.robot_id;
+  start.sequence = ++ctrl_sequence_;
+  start.command = sm::kStartTrajMode;
+  if (Status s = SendOrLose(motion_, sm::Encode(start, options_.order)); !s.ok()) return s;
+  if (auto r = AwaitSuccess(start.sequence, "START_TRAJ_MODE"); !r.ok()) return r.error();
   // Point 0 is where the controller holds the arm: the last set point, or the measured joints.
   if (last_point_.empty())
     for (double q : current_.joints.position_rad) last_point_.push_back(static_cast<float>(q));
@@ -461,26 +466,13 @@ Status RemoteBackend::StartTrajectory() {
   std::copy(last_point_.begin(), last_point_.end(), p.positions.begin());
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    ctrl_replies_.erase(INT32_MIN);
+    ctrl_replies_.erase(kPointZeroKey);
     unacknowledged_[0] = p;
+    ++stats_.points_sent;
   }
-  if (Status s = SendOn(motion_, sm::Encode(p, options_.order)); !s.ok()) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    DeclareLost(s.error().message);
-    return Lost();
-  }
-  std::unique_lock<std::mutex> lock(mutex_);
-  ++stats_.points_sent;
-  changed_.wait_for(lock, std::chrono::duration<double>(options_.reply_timeout_s), [&] { return lost_ || ctrl_replies_.count(INT32_MIN); });
-  if (lost_) return Lost();
-  auto it = ctrl_replies_.find(INT32_MIN);
-  if (it == ctrl_replies_.end())
-    return MakeError(ErrorCode::kTimeout, motion_.name() + ": no reply to trajectory point 0 within " + Ms(options_.reply_timeout_s));
-  const sm::MotionReply reply = it->second;
-  ctrl_replies_.erase(it);
-  if (reply.result != sm::kResultSuccess)
-    return MakeError(ErrorCode::kUnavailable, motion_.name() + ": the controller refused trajectory point 0: " +
-                                                  sm::MotionResultName(reply.result) + " (subcode " + std::to_string(reply.subcode) + ")");
+  if (Status s = SendOrLose(motion_, sm::Encode(p, options_.order)); !s.ok()) return s;
+  if (auto r = AwaitSuccess(kPointZeroKey, "trajectory point 0"); !r.ok()) return r.error();
+  std::lock_guard<std::mutex> lock(mutex_);
   ++stats_.trajectories;
   Log("trajectory " + std::to_string(stats_.trajectories) + " started");
   trajectory_active_ = true;
@@ -507,11 +499,7 @@ Status RemoteBackend::SendPoint(const std::vector<float>& q) {
     unacknowledged_[p.sequence] = p;
     ++stats_.points_sent;
   }
-  if (Status s = SendOn(motion_, sm::Encode(p, options_.order)); !s.ok()) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    DeclareLost(s.error().message);
-    return Lost();
-  }
+  if (Status s = SendOrLose(motion_, sm::Encode(p, options_.order)); !s.ok()) return s;
   last_point_ = q;
   last_point_wall_ = WallClock::now();
   return Status::Ok();
@@ -554,24 +542,13 @@ Status RemoteBackend::SendJointCommand(const JointCommand& command) {
 }
 
 Status RemoteBackend::SendGripperCommand(const GripperCommand& command) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (lost_) return Lost();
-  }
+  if (Status link = CheckLink(); !link.ok()) return link.error();
   if (Status s = ValidateGripperCommand(info_, command); !s.ok()) return s;
-  if (Status s = SendOn(sensor_, sensor_link::Encode(command, current_.stamp_s)); !s.ok()) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    DeclareLost(s.error().message);
-    return Lost();
-  }
-  return Status::Ok();
+  return SendOrLose(sensor_, sensor_link::Encode(command, current_.stamp_s));
 }
 
 Expected<DepthFrame> RemoteBackend::CaptureDepth(const std::string& camera) {
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (lost_) return Lost();
-  }
+  if (Status link = CheckLink(); !link.ok()) return link.error();
   std::string names;
   bool known = false;
   for (const CameraInfo& c : info_.cameras) {
@@ -584,11 +561,10 @@ Expected<DepthFrame> RemoteBackend::CaptureDepth(const std::string& camera) {
     std::lock_guard<std::mutex> lock(mutex_);
     capture_pending_ = true;
   }
-  if (Status s = SendOn(sensor_, sensor_link::Encode(sensor_link::CaptureRequest{sequence, camera})); !s.ok()) {
+  if (Status s = SendOrLose(sensor_, sensor_link::Encode(sensor_link::CaptureRequest{sequence, camera})); !s.ok()) {
     std::lock_guard<std::mutex> lock(mutex_);
     capture_pending_ = false;
-    DeclareLost(s.error().message);
-    return Lost();
+    return s.error();
   }
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait_for(lock, std::chrono::duration<double>(options_.capture_timeout_s), [&] { return lost_ || captures_.count(sequence); });

@@ -121,7 +121,10 @@ class RemoteBackend final : public RobotBackend {
   void DeclareLost(const std::string& why);  // under mutex_
   void Log(const std::string& what);          // under mutex_
   Status SendOn(MessageChannel& channel, const simple_message::Message& m);
-  Expected<simple_message::MotionReply> Request(int32_t command);
+  Status SendOrLose(MessageChannel& channel, const simple_message::Message& m);  // a failed send loses the link
+  Status CheckLink() const;
+  /// The motion reply filed under `key`, once it says SUCCESS; `what` names the request in errors.
+  Expected<simple_message::MotionReply> AwaitSuccess(int32_t key, const std::string& what);
   Status StartTrajectory();
   Status SendPoint(const std::vector<float>& q);
   void RefreshIfStale();
