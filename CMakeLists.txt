@@ -142,11 +142,18 @@ target_include_directories(batch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(batch_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
+list(REMOVE_ITEM CLI_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/plan_link_test.cpp)
 add_executable(cli_tests ${CLI_TESTS})
 target_link_libraries(cli_tests PRIVATE cli_test_paths nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(cli_tests restock)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+# `restock plan` over a served cell's links, alone for the same reason as link_tests.
+add_executable(cli_link_tests tests/cli/plan_link_test.cpp)
+target_link_libraries(cli_link_tests PRIVATE cli_test_paths nlohmann_json::nlohmann_json GTest::gtest_main)
+target_include_directories(cli_link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_dependencies(cli_link_tests restock)
+gtest_discover_tests(cli_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
 # CI's short regression batch against the committed baseline (docs/batches.md).
 add_test(NAME RegressionBatch.AgainstCommittedBaseline

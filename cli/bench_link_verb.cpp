@@ -42,6 +42,16 @@ struct Row {
   double place_diff_mm_sum = 0;
 };
 
+// Both ends' logs of one run over the link, for finding what a link did to a target.
+void WriteLinkLog(const std::string& dir, uint64_t seed, double latency_ms, const TaskRunResult& run, const ServedCell& cell) {
+  std::ostringstream name;
+  name << dir << "/link_seed" << seed << "_" << latency_ms << "ms.log";
+  std::ofstream f(name.str());
+  f << "# the client's link events (wall seconds since connecting)\n";
+  for (const std::string& e : run.link_events) f << e << "\n";
+  f << "# the served cell's log (sim seconds)\n" << cell.log();
+}
+
 void RunLinkBench(LinkBenchOptions opt) {
   if (opt.seeds < 1) ThrowInvalid("--seeds must be at least 1");
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/default.yaml";
@@ -94,6 +104,7 @@ void RunLinkBench(LinkBenchOptions opt) {
       r.backend = "remote://127.0.0.1:" + std::to_string(proxy ? proxy->port() : cell.port());
       const TaskRunResult remote = RunShelfRefill(r, gl);
       cell.Stop();
+      if (!opt.out.empty()) WriteLinkLog(opt.out, seed, latency_ms, remote, cell);
       Row& row = rows[latency_ms];
       row.skipped_ticks += remote.skipped_ticks;
       row.late_cycles += cell.stats().overruns;
@@ -168,7 +179,7 @@ void AddBenchLinkVerb(CLI::App* bench) {
   verb->add_option("--jitter-ms", opt->jitter_ms, "Uniform jitter on top of each non-zero latency (default 5)")->check(CLI::NonNegativeNumber);
   verb->add_option("--loss", opt->loss, "Probability a message waits a 200 ms retransmission (default 0)")->check(CLI::Range(0.0, 1.0));
   verb->add_option("--planning-time-s", opt->planning_time_s, "Wall time per planner call (default 5)")->check(CLI::PositiveNumber);
-  verb->add_option("--out", opt->out, "Folder for runs.jsonl (as runs finish) and link.json");
+  verb->add_option("--out", opt->out, "Folder for runs.jsonl (as runs finish), link.json and each link run's logs (link_seedS_Lms.log)");
   verb->callback([opt] { RunLinkBench(*opt); });
 }
 

@@ -30,6 +30,7 @@ struct PlanOptions {
   std::string out;
   int board = 1;
   std::optional<double> place_y;
+  std::string backend = "sim";
 };
 
 const std::array<Rgb, 5> kPhaseColours = {Rgb{30, 120, 220}, Rgb{20, 170, 80}, Rgb{230, 140, 20}, Rgb{200, 40, 40},
@@ -78,9 +79,8 @@ Image JointPlot(const TaskPlan& plan, const TimedTaskPlan& timed, const SerialCh
 }
 
 // The scene from the side with the arm at the grasp, the TCP's path coloured by phase.
-Image PathPicture(MujocoBackend& backend, const TaskPlan& plan, const TimedTaskPlan& timed, const SerialChain& chain,
-                  int tcp, const Vec3& place_B) {
-  World& world = backend.mutable_world();
+Image PathPicture(World& world, Renderer& renderer, const TaskPlan& plan, const TimedTaskPlan& timed,
+                  const SerialChain& chain, int tcp, const Vec3& place_B) {
   const VecX q_before = ArmJoints(world);
   ShowArmAt(world, plan.phases[1].waypoints.back());
   std::vector<Vec3> path;
@@ -93,7 +93,7 @@ Image PathPicture(MujocoBackend& backend, const TaskPlan& plan, const TimedTaskP
     AddMarker(scene, plan.grasp.X_BG.translation(), {0.1f, 0.8f, 0.2f, 1}, 0.012);
     AddMarker(scene, place_B, {0.9f, 0.1f, 0.1f, 1}, 0.012);
   };
-  Image img = backend.renderer()->RenderColourFrom(Vec3(0.35, -1.75, 1.0), Vec3(0.0, 0.0, -0.1), 1280, 720, decorate);
+  Image img = renderer.RenderColourFrom(Vec3(0.35, -1.75, 1.0), Vec3(0.0, 0.0, -0.1), 1280, 720, decorate);
   ShowArmAt(world, q_before);
   DrawText(img, 10, 10, "TCP path by phase; green: grasp point, red: place point", {255, 255, 255}, 2);
   for (size_t k = 0; k < plan.phases.size(); ++k)
@@ -107,7 +107,7 @@ nlohmann::json VecJson(const VecX& q) { return std::vector<double>(q.data(), q.d
 // so, so a batch records it as a failed trial with its cause, and the verb exits with the error.
 [[noreturn]] void FailPlan(const PlanOptions& opt, uint64_t seed, const std::string& cause, const Error& error,
                            std::chrono::steady_clock::time_point t0) {
-  nlohmann::json j = {{"scenario", opt.scenario}, {"seed", seed}, {"target", opt.target}, {"planner", opt.planner},
+  nlohmann::json j = {{"scenario", opt.scenario}, {"seed", seed}, {"target", opt.target}, {"planner", opt.planner}, {"backend", opt.backend},
                       {"perception", {{"method", opt.method}}}, {"planned", false}, {"cause", cause},
                       {"message", error.message},
                       {"total_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
@@ -123,15 +123,16 @@ void RunPlan(const PlanOptions& opt) {
   so.scenario = opt.scenario;
   so.seed = opt.seed;
   so.method = opt.method;
+  so.backend = opt.backend;
   PlanningSetup setup = PreparePlanning(so, opt.target);
   if (!setup.recognition.recognized)
     FailPlan(opt, setup.seed, "not_recognized",
              MakeError(ErrorCode::kNotFound, "target '" + opt.target + "' was not recognized on the tray (best "
                                              "fitness " + std::to_string(setup.recognition.fitness) + ")"), t0);
   const SerialChain& chain = setup.collision().chain();
-  const int tcp = chain.FrameIndex(setup.backend().world().robot().tcp_site).value();
+  const int tcp = chain.FrameIndex(setup.world().robot().tcp_site).value();
   const ProductSpec& spec = *setup.target_spec;
-  auto place = ShelfPlacePoint(setup.backend().world(), opt.board, spec.FootprintRadius() + kPlaceSideClearance,
+  auto place = ShelfPlacePoint(setup.world(), opt.board, spec.FootprintRadius() + kPlaceSideClearance,
                                opt.place_y, kPlaceDepth);
   if (!place.ok()) throw RestockError(place.error());
 
@@ -166,15 +167,17 @@ void RunPlan(const PlanOptions& opt) {
   std::filesystem::create_directories(out);
   WriteTrajectoryCsv(out / "trajectory.csv", plan.value(), timed.value(), chain);
   Check(WritePng(JointPlot(plan.value(), timed.value(), chain), (out / "joints.png").string()));
-  Check(WritePng(PathPicture(*setup.capture.backend, plan.value(), timed.value(), chain, tcp, place.value()),
+  Check(WritePng(PathPicture(setup.world(), setup.renderer(), plan.value(), timed.value(), chain, tcp, place.value()),
                  (out / "scene_path.png").string()));
 
   nlohmann::json j;
-  j["scenario"] = setup.backend().world().scenario().file;
+  j["scenario"] = setup.world().scenario().file;
   j["seed"] = setup.seed;
   j["target"] = opt.target;
   j["planner"] = opt.planner;
   j["planned"] = true;
+  j["backend"] = opt.backend;
+  if (setup.remote) j["twin_synced"] = setup.twin_synced;
   j["perception"] = {{"method", opt.method}, {"fitness", setup.recognition.fitness},
                      {"T_base_object", RowMajorJson(setup.X_BO_perceived.matrix())},
                      {"octomap_points", setup.octomap_points}};
@@ -229,6 +232,8 @@ void AddPlanVerb(CLI::App& app) {
   verb->add_option("--place-y", opt->place_y, "Place at this y on the board [m] (default: the widest free gap)");
   verb->add_option("--out", opt->out, "Folder to write trajectory.csv, joints.png, scene_path.png, plan.json")
       ->required();
+  verb->add_option("--backend", opt->backend,
+                   "sim (default: the simulator in this process) or remote://HOST:PORT (restock serve, or a cell; docs/backend.md)");
   verb->callback([opt] { RunPlan(*opt); });
 }
 

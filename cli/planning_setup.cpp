@@ -2,11 +2,46 @@
 
 #include "sim/camera_calibration.h"
 #include "sim/planning_scene.h"
+#include "sim/task_run.h"
+#include "sim/truth_snapshot.h"
 
 namespace restock {
 
+namespace {
+
+// The cell over its links, with a twin of its world: synced to the served simulator's state, or
+// (a real cell sends none) settled as the scenario describes it, for the picture only.
+void ConnectCell(PlanningSetup& s, const std::string& url, std::unique_ptr<World> world) {
+  auto options = ParseRemoteUrl(url);
+  if (!options.ok()) ThrowInvalid(options.error().message);
+  if (!world->scenario().faults.empty())
+    ThrowInvalid("scenario '" + world->scenario().file + "': its faults act on a simulator in this process; over '" +
+                 url + "' inject faults on the link instead (docs/backend.md)");
+  auto link = RemoteBackend::Connect(options.value());
+  if (!link.ok()) throw RestockError(MakeError(link.error().code, "backend " + url + ": " + link.error().message));
+  s.remote = std::move(link).value();
+  s.twin = std::move(world);
+  if (auto state = s.remote->SimulatorState(s.remote->Now(), 2 * s.remote->Info().command_period_s)) {
+    if (Status st = ApplyTruth(*state, *s.twin); !st.ok())
+      throw RestockError(MakeError(st.error().code, "backend " + url + ": " + st.error().message));
+    s.twin_synced = true;
+  } else {
+    s.twin->Settle(kSceneSettleS);
+  }
+}
+
+}  // namespace
+
+Renderer& PlanningSetup::renderer() {
+  if (sim) return *sim->renderer();
+  if (!twin_renderer) twin_renderer = std::make_unique<Renderer>(*gl, *twin);
+  return *twin_renderer;
+}
+
 PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::string& target) {
   const WorldPaths paths = DefaultWorldPaths();
+  if (options.backend != "sim")
+    if (auto url = ParseRemoteUrl(options.backend); !url.ok()) ThrowInvalid(url.error().message);
   Scenario scenario = LoadScenario(options.scenario, paths.assets_dir);
   if (options.seed) OverrideSeed(scenario, *options.seed);
   PlanningSetup s;
@@ -20,22 +55,33 @@ PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::st
   s.target_spec = spec;
   // Perception as in `restock recognize`: calibrate the tray camera, then find the target.
   const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, *s.gl);
-  s.capture = CaptureScene(std::move(scenario), paths, *s.gl);
-  const PipelineConfig config = PipelineConfigForWorld({}, s.backend().world());
-  auto library = LibraryFromCatalog(s.backend().world().scenario().catalogs.front(), config);
+  auto world = World::Build(std::move(scenario), paths);
+  if (options.backend == "sim") {
+    world->Settle(kSceneSettleS);
+    s.sim = std::make_unique<MujocoBackend>(std::move(world), s.gl.get());
+  } else {
+    ConnectCell(s, options.backend, std::move(world));
+  }
+  auto frame = s.robot().CaptureDepth(s.robot().Info().cameras.front().name);
+  if (!frame.ok()) throw RestockError(frame.error());
+  s.frame = std::move(frame).value();
+  const PipelineConfig config = PipelineConfigForWorld({}, s.world());
+  auto library = LibraryFromCatalog(s.world().scenario().catalogs.front(), config);
   if (!library.ok()) throw RestockError(library.error());
   auto method = MakeOpransac(options.method);
   if (!method.ok()) throw RestockError(method.error());
-  auto scene = SegmentScene(s.capture.frame.image, calibration.X_BC, config);
+  auto scene = SegmentScene(s.frame.image, calibration.X_BC, config);
   if (!scene.ok()) throw RestockError(scene.error());
   auto rec = RecognizeTarget(scene.value(), library.value(), target, calibration.X_BC, *method.value(), config);
   if (!rec.ok()) throw RestockError(rec.error());
   s.recognition = rec.value();
   if (!s.recognition.recognized) return s;  // nothing to plan for; the caller says so
   s.X_BO_perceived.matrix() = s.recognition.X_BO.cast<double>();
-  s.q_start = ArmJoints(s.backend().world());
-  s.collision_world.emplace(
-      MappedCollisionWorld(s.backend(), {AroundProduct(*spec, s.X_BO_perceived, kLeftOutPadding)}, &s.octomap_points));
+  auto joints = s.robot().ReadJointState();
+  if (!joints.ok()) throw RestockError(joints.error());
+  s.q_start = Eigen::Map<const VecX>(joints.value().position_rad.data(), static_cast<long>(joints.value().position_rad.size()));
+  s.collision_world.emplace(MappedCollisionWorld(s.world(), s.robot(), {AroundProduct(*spec, s.X_BO_perceived, kLeftOutPadding)},
+                                                 &s.octomap_points));
   return s;
 }
 

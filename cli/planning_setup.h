@@ -1,12 +1,13 @@
-// What `restock plan` and `restock bench planning` both start from: a simulated scene, the
-// planner's collision world for it with the OctoMap from the workspace camera, and (for `plan`)
-// the target's pose as perception finds it.
+// What `restock plan` starts from: a scene's body (the simulator in this process, or a cell over
+// its links), the planner's collision world for it with the OctoMap from the workspace camera,
+// and the target's pose as perception finds it.
 #pragma once
 
 #include <memory>
 #include <optional>
 #include <string>
 
+#include "core/backend/remote_backend.h"
 #include "core/perception/recognizer.h"
 #include "core/planning/camera_octomap.h"
 #include "core/planning/task_planner.h"
@@ -19,12 +20,18 @@ struct PlanningSetupOptions {
   std::string scenario;
   std::optional<uint64_t> seed;
   std::string method = "fast";  // OPRANSAC implementation
+  std::string backend = "sim";  // or remote://HOST:PORT (docs/backend.md)
 };
 
-/// A scene ready to plan in. Owns its GL context, declared first so it outlives the renderer.
+/// A scene ready to plan in. Owns its GL context, declared first so it outlives the renderers.
 struct PlanningSetup {
   std::unique_ptr<GlContext> gl;
-  SceneCapture capture;
+  std::unique_ptr<MujocoBackend> sim;     // in-process
+  std::unique_ptr<RemoteBackend> remote;  // over a link
+  std::unique_ptr<World> twin;            // over a link: the cell's description (synced when it sends SIM_STATE)
+  std::unique_ptr<Renderer> twin_renderer;
+  bool twin_synced = false;               // the twin holds the served cell's state (false: as described)
+  DepthFrame frame;                       // the tray camera's capture perception ran on
   uint64_t seed = 0;
   const ProductSpec* target_spec = nullptr;
   Recognition recognition;
@@ -32,14 +39,17 @@ struct PlanningSetup {
   VecX q_start;
   size_t octomap_points = 0;
   std::optional<CollisionWorld> collision_world;
-  MujocoBackend& backend() { return *capture.backend; }
+  RobotBackend& robot() { return sim ? static_cast<RobotBackend&>(*sim) : *remote; }
+  World& world() { return sim ? sim->mutable_world() : *twin; }
+  Renderer& renderer();
   CollisionWorld& collision() { return *collision_world; }
 };
 
-/// Builds the scene, calibrates the tray camera, recognizes and localizes `target` on the tray
-/// (section 2), and maps the workspace leaving the target out. A target that is not recognized
-/// comes back with `recognition.recognized` false and no collision world. Throws RestockError
-/// naming what failed otherwise (an unknown target, a bad scenario).
+/// Builds or connects to the scene, calibrates the tray camera, recognizes and localizes `target`
+/// on the tray (section 2), and maps the workspace leaving the target out. A target that is not
+/// recognized comes back with `recognition.recognized` false and no collision world. Throws
+/// RestockError naming what failed otherwise (an unknown target, a bad scenario, a backend that
+/// does not answer or serves another scene).
 PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::string& target);
 
 }  // namespace restock

@@ -25,6 +25,7 @@ class MujocoBackend final : public RobotBackend {
 
   const BackendInfo& Info() const override { return info_; }
   double Now() const override;
+  double CommandDelayS() const override { return info_.command_period_s; }  // reached within the cycle
   Expected<JointState> ReadJointState() override;
   Status SendJointCommand(const JointCommand& command) override;
   Expected<ProximityReading> ReadProximity() override;

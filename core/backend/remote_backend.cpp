@@ -16,7 +16,6 @@ constexpr size_t kHistory = 16;              // cycles of each stream kept for m
 constexpr size_t kMaxUnacknowledged = 250;   // 5 s of points without a reply: the controller is gone
 constexpr double kMonitorPollS = 0.002;
 constexpr int32_t kMonitorStopSequence = -1; // the monitor's STOP_MOTION, apart from the client's
-constexpr int32_t kPointZeroKey = INT32_MIN;  // point 0's reply among the motion-control ones
 
 std::string Ms(double seconds) {
   std::ostringstream s;
@@ -50,21 +49,41 @@ const T* Nearest(const std::deque<T>& q, double time_s, double half_period_s) {
 
 }  // namespace
 
-Expected<RemoteOptions> ParseRemoteUrl(const std::string& url) {
-  const std::string scheme = "remote://";
-  if (url.rfind(scheme, 0) != 0) return MakeError(ErrorCode::kInvalidArgument, "backend '" + url + "' is not 'sim' or 'remote://HOST:PORT'");
-  const std::string rest = url.substr(scheme.size());
-  const size_t colon = rest.rfind(':');
+namespace {
+
+// "HOST:PORT" of `url` into host and port; `top` is the highest port allowed.
+Status ParseHostPort(const std::string& url, const std::string& part, int top, std::string& host, int& port) {
+  const size_t colon = part.rfind(':');
   if (colon == std::string::npos || colon == 0)
-    return MakeError(ErrorCode::kInvalidArgument, "backend '" + url + "' has no HOST:PORT after 'remote://'");
-  const std::string port = rest.substr(colon + 1);
-  if (port.empty() || port.size() > 5 || !std::all_of(port.begin(), port.end(), ::isdigit) || std::stoi(port) < 1 ||
-      std::stoi(port) > 65533)
-    return MakeError(ErrorCode::kInvalidArgument, "backend '" + url + "': port '" + port +
-                                                      "' is not in 1..65533 (the state and sensor links use the next two)");
+    return MakeError(ErrorCode::kInvalidArgument, "backend '" + url + "' has no HOST:PORT in '" + part + "'");
+  const std::string digits = part.substr(colon + 1);
+  if (digits.empty() || digits.size() > 5 || !std::all_of(digits.begin(), digits.end(), ::isdigit) ||
+      std::stoi(digits) < 1 || std::stoi(digits) > top)
+    return MakeError(ErrorCode::kInvalidArgument, "backend '" + url + "': port '" + digits + "' is not in 1.." +
+                                                      std::to_string(top) +
+                                                      (top < 65535 ? " (the state and sensor links use the next two)" : ""));
+  host = part.substr(0, colon);
+  port = std::stoi(digits);
+  return Status::Ok();
+}
+
+}  // namespace
+
+Expected<RemoteOptions> ParseRemoteUrl(const std::string& url) {
+  const std::string scheme = "remote://", sensors = "?sensors=";
+  if (url.rfind(scheme, 0) != 0)
+    return MakeError(ErrorCode::kInvalidArgument, "backend '" + url + "' is not 'sim' or 'remote://HOST:PORT[?sensors=HOST:PORT]'");
+  std::string rest = url.substr(scheme.size());
   RemoteOptions o;
-  o.host = rest.substr(0, colon);
-  o.motion_port = std::stoi(port);
+  if (const size_t q = rest.find('?'); q != std::string::npos) {
+    if (rest.compare(q, sensors.size(), sensors) != 0)
+      return MakeError(ErrorCode::kInvalidArgument, "backend '" + url + "': the only query is '?sensors=HOST:PORT'");
+    if (Status s = ParseHostPort(url, rest.substr(q + sensors.size()), 65535, o.sensor_host, o.sensor_port); !s.ok())
+      return s.error();
+    rest.resize(q);
+  }
+  if (rest.empty()) return MakeError(ErrorCode::kInvalidArgument, "backend '" + url + "' has no HOST:PORT after 'remote://'");
+  if (Status s = ParseHostPort(url, rest, 65533, o.host, o.motion_port); !s.ok()) return s.error();
   return o;
 }
 
@@ -82,19 +101,22 @@ Expected<std::unique_ptr<RemoteBackend>> RemoteBackend::Connect(const RemoteOpti
 }
 
 Status RemoteBackend::Open() {
-  const std::string& host = options_.host;
-  const int ports[3] = {options_.motion_port, options_.motion_port + 1, options_.motion_port + 2};
+  // The sensor bridge is on the controller's host, next port but one, unless told otherwise.
+  const std::string hosts[3] = {options_.host, options_.host, options_.sensor_host.empty() ? options_.host : options_.sensor_host};
+  const int ports[3] = {options_.motion_port, options_.motion_port + 1,
+                        options_.sensor_port > 0 ? options_.sensor_port : options_.motion_port + 2};
   const char* names[3] = {"motion link", "state link", "sensor link"};
   std::vector<TcpStream> streams;
+  std::string labels[3];
   for (int k = 0; k < 3; ++k) {
-    auto s = TcpStream::Connect(host, ports[k], options_.connect_timeout_s);
+    auto s = TcpStream::Connect(hosts[k], ports[k], options_.connect_timeout_s);
     if (!s.ok()) return MakeError(s.error().code, std::string(names[k]) + ": " + s.error().message);
     streams.push_back(std::move(s).value());
+    labels[k] = std::string(names[k]) + " " + hosts[k] + ":" + std::to_string(ports[k]);
   }
-  const std::string at = " " + host + ":";
-  motion_ = MessageChannel(std::move(streams[0]), options_.order, 4096, names[0] + at + std::to_string(ports[0]));
-  state_ = MessageChannel(std::move(streams[1]), options_.order, 4096, names[1] + at + std::to_string(ports[1]));
-  sensor_ = MessageChannel(std::move(streams[2]), sensor_link::kOrder, sensor_link::kMaxLength, names[2] + at + std::to_string(ports[2]));
+  motion_ = MessageChannel(std::move(streams[0]), options_.order, 4096, labels[0]);
+  state_ = MessageChannel(std::move(streams[1]), options_.order, 4096, labels[1]);
+  sensor_ = MessageChannel(std::move(streams[2]), sensor_link::kOrder, sensor_link::kMaxLength, labels[2]);
   // The cell's description comes first on the sensor link.
   if (Status s = sensor_.Send(sensor_link::Encode(sensor_link::Hello{})); !s.ok()) return s;
   std::optional<sm::Message> reply;
@@ -122,7 +144,7 @@ Status RemoteBackend::Open() {
     std::lock_guard<std::mutex> lock(mutex_);
     last_feedback_ = WallClock::now();
     stop_monitor_ = false;
-    Log("connected to " + host + ":" + std::to_string(ports[0]) + "-" + std::to_string(ports[2]) + " (" +
+    Log("connected to " + labels[0] + ", " + labels[1] + ", " + labels[2] + " (" +
         std::to_string(info_.joints.size()) + " joints, " + std::to_string(info_.cameras.size()) + " cameras, cycle " +
         Ms(info_.command_period_s) + ")");
   }
@@ -179,6 +201,7 @@ Status RemoteBackend::Reconnect(const std::string& why) {
     ctrl_replies_.clear();
     captures_.clear();
     unacknowledged_.clear();
+    point_sent_wall_.clear();
     acknowledged_point_.clear();
     capture_pending_ = false;
     lost_ = false;
@@ -263,8 +286,7 @@ void RemoteBackend::Handle(MessageChannel& channel, const sm::Message& m) {
     auto r = sm::DecodeMotionReply(m, options_.order);
     if (!r.ok()) return DeclareLost(motion_.name() + ": " + r.error().message);
     const sm::MotionReply& reply = r.value();
-    const bool for_point = reply.command == sm::kJointTrajPtFull;
-    if (for_point && reply.sequence > 0) {
+    if (reply.command == sm::kJointTrajPtFull) {
       auto it = unacknowledged_.find(reply.sequence);
       if (it == unacknowledged_.end()) return;
       if (reply.result == sm::kResultBusy) {
@@ -275,6 +297,7 @@ void RemoteBackend::Handle(MessageChannel& channel, const sm::Message& m) {
       }
       if (reply.result == sm::kResultSuccess) {
         acknowledged_point_.assign(it->second.positions.begin(), it->second.positions.begin() + info_.joints.size());
+        KeepRoundTrip(reply.sequence);
       } else {
         ++stats_.refused_points;
         point_refused_ = true;
@@ -282,15 +305,9 @@ void RemoteBackend::Handle(MessageChannel& channel, const sm::Message& m) {
             " (subcode " + std::to_string(reply.subcode) + ")");
       }
       unacknowledged_.erase(it);
+      point_sent_wall_.erase(reply.sequence);
     } else {
-      // A motion-control reply, or point 0's: the control thread waits for it.
-      ctrl_replies_[for_point ? kPointZeroKey : reply.sequence] = reply;
-      if (for_point) {
-        auto zero = unacknowledged_.find(0);
-        if (zero != unacknowledged_.end() && reply.result == sm::kResultSuccess)
-          acknowledged_point_.assign(zero->second.positions.begin(), zero->second.positions.begin() + info_.joints.size());
-        unacknowledged_.erase(0);
-      }
+      ctrl_replies_[reply.sequence] = reply;  // the control thread waits for it
     }
   }
   changed_.notify_all();
@@ -385,6 +402,26 @@ std::optional<std::vector<uint8_t>> RemoteBackend::SimulatorState(double stamp_s
 
 double RemoteBackend::Now() const { return current_.stamp_s; }
 
+double RemoteBackend::CommandDelayS() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const double period = info_.command_period_s;
+  if (point_round_trips_s_.empty()) return period;
+  const auto [shortest, longest] = std::minmax_element(point_round_trips_s_.begin(), point_round_trips_s_.end());
+  // A point late by the round trips' spread leaves that much backlog in the controller's queue.
+  return period * (1 + std::ceil((2 * *longest - *shortest) / period));
+}
+
+void RemoteBackend::KeepRoundTrip(int32_t sequence) {
+  auto sent = point_sent_wall_.find(sequence);
+  if (sent == point_sent_wall_.end()) return;
+  const double rtt = std::chrono::duration<double>(WallClock::now() - sent->second).count();
+  stats_.max_point_round_trip_s = std::max(stats_.max_point_round_trip_s, rtt);
+  point_round_trips_s_.push_back(rtt);
+  // One second of points at the cycle rate.
+  const size_t keep = static_cast<size_t>(std::lround(1.0 / info_.command_period_s));
+  while (point_round_trips_s_.size() > keep) point_round_trips_s_.pop_front();
+}
+
 void RemoteBackend::RefreshIfStale() {
   // Within a cycle every read sees one tick; after a pause (planning) the newest one.
   if (WallSince(current_taken_) <= 1.5 * info_.command_period_s) return;
@@ -456,7 +493,8 @@ Status RemoteBackend::StartTrajectory() {
   start.command = sm::kStartTrajMode;
   if (Status s = SendOrLose(motion_, sm::Encode(start, options_.order)); !s.ok()) return s;
   if (auto r = AwaitSuccess(start.sequence, "START_TRAJ_MODE"); !r.ok()) return r.error();
-  // Point 0 is where the controller holds the arm: the last set point, or the measured joints.
+  // Point 0 is where the controller holds the arm: the last set point, or the measured joints. It
+  // goes out with the points after it, not a round trip ahead: a refusal comes back as theirs do.
   if (last_point_.empty())
     for (double q : current_.joints.position_rad) last_point_.push_back(static_cast<float>(q));
   sm::JointTrajPtFull p;
@@ -466,12 +504,11 @@ Status RemoteBackend::StartTrajectory() {
   std::copy(last_point_.begin(), last_point_.end(), p.positions.begin());
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    ctrl_replies_.erase(kPointZeroKey);
     unacknowledged_[0] = p;
+    point_sent_wall_[0] = WallClock::now();
     ++stats_.points_sent;
   }
   if (Status s = SendOrLose(motion_, sm::Encode(p, options_.order)); !s.ok()) return s;
-  if (auto r = AwaitSuccess(kPointZeroKey, "trajectory point 0"); !r.ok()) return r.error();
   std::lock_guard<std::mutex> lock(mutex_);
   ++stats_.trajectories;
   Log("trajectory " + std::to_string(stats_.trajectories) + " started");
@@ -497,6 +534,7 @@ Status RemoteBackend::SendPoint(const std::vector<float>& q) {
       return MakeError(ErrorCode::kTimeout, motion_.name() + ": the controller has not acknowledged the last " +
                                                 std::to_string(unacknowledged_.size()) + " points");
     unacknowledged_[p.sequence] = p;
+    point_sent_wall_[p.sequence] = WallClock::now();
     ++stats_.points_sent;
   }
   if (Status s = SendOrLose(motion_, sm::Encode(p, options_.order)); !s.ok()) return s;

@@ -8,8 +8,8 @@
 // return that tick until the next one, as the simulator's do within a cycle.
 //
 // Motion: each SendJointCommand is one JOINT_TRAJ_PT_FULL of a stream. The first command after a
-// pause starts a trajectory (MOTO_MOTION_CTRL START_TRAJ_MODE, then point 0 at the held set point),
-// as MotoROS requires. A command is checked with ValidateJointCommand on the float32 values that
+// pause starts a trajectory (MOTO_MOTION_CTRL START_TRAJ_MODE, awaited; then point 0 at the held
+// set point, sent with the command's point), as MotoROS requires. A command is checked with ValidateJointCommand on the float32 values that
 // go on the wire, so no command outside the limits ever leaves this client.
 //
 // Link loss: a monitor thread reads every link. No feedback for `link_timeout_s` (or a closed
@@ -40,7 +40,9 @@ namespace restock {
 
 struct RemoteOptions {
   std::string host = "127.0.0.1";
-  int motion_port = simple_message::kMotionPort;  // state: motion + 1; sensors: motion + 2
+  int motion_port = simple_message::kMotionPort;  // state: motion + 1
+  std::string sensor_host;                         // the sensor bridge (empty: `host`)
+  int sensor_port = 0;                             // (0: motion + 2)
   simple_message::ByteOrder order = simple_message::ByteOrder::kLittleEndian;  // MotoROS's
   double connect_timeout_s = 5;
   double link_timeout_s = 0.06;    // no feedback for 3 cycles: lost (ours; a stop within 100 ms)
@@ -50,7 +52,8 @@ struct RemoteOptions {
   int robot_id = 0;                // MotoROS control group
 };
 
-/// "remote://HOST:PORT" (PORT is the motion port) into options; the error names the part.
+/// "remote://HOST:PORT" (PORT is the motion port) or "remote://HOST:PORT?sensors=HOST2:PORT2"
+/// (the sensor bridge elsewhere) into options; the error names the part.
 Expected<RemoteOptions> ParseRemoteUrl(const std::string& url);
 
 /// One thing the link did, for the log: wall seconds since connecting and what happened.
@@ -70,6 +73,7 @@ struct LinkStats {
   double loss_detected_wall_s = -1;  // when the monitor declared the link lost (-1: never)
   double last_feedback_wall_s = -1;  // the last feedback before that
   double stop_sent_wall_s = -1;      // when STOP_MOTION left (-1: it could not be sent)
+  double max_point_round_trip_s = 0; // the longest from sending a point to its SUCCESS reply
 };
 
 class RemoteBackend final : public RobotBackend {
@@ -82,6 +86,10 @@ class RemoteBackend final : public RobotBackend {
 
   const BackendInfo& Info() const override { return info_; }
   double Now() const override;
+  /// When a reading shows a set point sent: one period for the cell to play it, plus the longest
+  /// point round trip of the last second and their spread (the backlog a late point leaves in
+  /// the controller's queue), rounded up to whole periods.
+  double CommandDelayS() const override;
   Expected<JointState> ReadJointState() override;
   Status SendJointCommand(const JointCommand& command) override;
   Expected<ProximityReading> ReadProximity() override;
@@ -119,6 +127,7 @@ class RemoteBackend final : public RobotBackend {
   void Handle(MessageChannel& channel, const simple_message::Message& m);
   void CompleteTick();  // under mutex_
   void DeclareLost(const std::string& why);  // under mutex_
+  void KeepRoundTrip(int32_t sequence);       // under mutex_: a point's SUCCESS came back
   void Log(const std::string& what);          // under mutex_
   Status SendOn(MessageChannel& channel, const simple_message::Message& m);
   Status SendOrLose(MessageChannel& channel, const simple_message::Message& m);  // a failed send loses the link
@@ -149,6 +158,8 @@ class RemoteBackend final : public RobotBackend {
   std::map<int32_t, simple_message::MotionReply> ctrl_replies_;  // by request sequence
   std::map<uint32_t, sensor_link::CaptureReply> captures_;       // by request sequence
   std::map<int32_t, simple_message::JointTrajPtFull> unacknowledged_;  // points by sequence
+  std::map<int32_t, WallClock::time_point> point_sent_wall_;          // when each was first sent
+  std::deque<double> point_round_trips_s_;  // the last second's SUCCESS replies, newest last
   bool capture_pending_ = false;
   bool point_refused_ = false;  // the controller refused a point since the last command
   std::vector<float> acknowledged_point_;  // the last point the controller took

@@ -112,6 +112,11 @@ class RobotBackend {
   /// The backend clock [s]: simulated time, or the robot controller's clock.
   virtual double Now() const = 0;
 
+  /// The longest the backend expects between sending a set point (at reading stamp t) and the
+  /// first reading that shows it (stamp t + delay) [s]: one period in-process, more over a link.
+  /// The executor checks tracking against the set points sent within it.
+  virtual double CommandDelayS() const = 0;
+
   virtual Expected<JointState> ReadJointState() = 0;
   /// Queues the next 50 Hz set point; rejects wrong sizes, NaNs, limits and over-speed steps.
   virtual Status SendJointCommand(const JointCommand& command) = 0;

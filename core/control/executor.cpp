@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <memory>
 #include <optional>
 #include <sstream>
@@ -61,6 +62,9 @@ class Execution {
   bool ArmCommand(const VecX& q_planned, const VecX& q_measured, ExecutionSample& s);
   bool GripperStep(const GripperReading& g, ExecutionSample& s);
   bool Stop(ExecutionStop why, const std::string& message);
+  VecX TrackingError(const JointState& js) const;
+  bool CheckTracking(const JointState& js);
+  void RememberSetPoint(double stamp_s, const std::vector<double>& q);
 
   RobotBackend& backend_;
   const SerialChain& chain_;
@@ -74,6 +78,11 @@ class Execution {
   double closing_target_m_ = 0, contact_opening_m_ = 0;
   std::vector<double> last_command_;
   std::vector<double> last_step_;  // the last set point's change, for the acceleration limit
+  struct SentSetPoint {
+    double stamp_s;  // the reading's stamp when it was sent
+    VecX q;
+  };
+  std::deque<SentSetPoint> sent_;  // oldest first, as far back as the backend's command delay
   double t0_ = 0;
   ExecutionResult result_;
 };
@@ -101,6 +110,7 @@ bool Execution::Start(const VecX& q0) {
   }
   last_command_ = ToStd(q);
   last_step_.assign(q.size(), 0.0);
+  RememberSetPoint(t0_, last_command_);
   GripperCommand open;
   open.opening_m = backend_.Info().gripper_max_opening_m;
   if (Status s = backend_.SendGripperCommand(open); !s.ok())
@@ -138,6 +148,52 @@ bool Execution::ArmCommand(const VecX& q_planned, const VecX& q_measured, Execut
                 st.error().message);
   for (int i = 0; i < q.size(); ++i) last_step_[i] = q[i] - last_command_[i];
   last_command_ = ToStd(q);
+  RememberSetPoint(backend_.Now(), last_command_);
+  return true;
+}
+
+void Execution::RememberSetPoint(double stamp_s, const std::vector<double>& q) {
+  // Within one cycle the backend holds only the last set point sent.
+  if (!sent_.empty() && sent_.back().stamp_s == stamp_s) sent_.pop_back();
+  sent_.push_back({stamp_s, ToVec(q)});
+  // Keep the window a reading can still show, and the newest set point before it.
+  const double oldest = stamp_s - backend_.CommandDelayS() - period_ / 2;
+  while (sent_.size() > 1 && sent_[1].stamp_s < oldest) sent_.pop_front();
+}
+
+// A reading stamped t shows one of the set points sent in [t - delay, t - period]; its error is to
+// the nearest of them (in-process, exactly the previous one). With none that old yet, the set point
+// held before them.
+VecX Execution::TrackingError(const JointState& js) const {
+  const VecX q = ToVec(js.position_rad);
+  const double eps = period_ / 2;
+  const double newest = js.stamp_s - period_ + eps, oldest = js.stamp_s - backend_.CommandDelayS() - eps;
+  const SentSetPoint* held = &sent_.front();
+  const SentSetPoint* best = nullptr;
+  double best_err = HUGE_VAL;
+  for (const SentSetPoint& p : sent_) {
+    if (p.stamp_s > newest) break;
+    if (p.stamp_s < oldest) {
+      held = &p;
+      continue;
+    }
+    const double e = (q - p.q).cwiseAbs().maxCoeff();
+    if (e < best_err) best_err = e, best = &p;
+  }
+  return (q - (best ? best : held)->q).cwiseAbs();
+}
+
+bool Execution::CheckTracking(const JointState& js) {
+  const VecX err = TrackingError(js);
+  result_.max_tracking_error_rad = result_.max_tracking_error_rad.cwiseMax(err);
+  int worst = 0;
+  if (err.maxCoeff(&worst) > config_.max_tracking_error_rad) {
+    std::ostringstream m;
+    m << "joint " << backend_.Info().joints[worst].name << " is " << err[worst] << " rad off its set point (bound "
+      << config_.max_tracking_error_rad << ", against the set points of the last " << backend_.CommandDelayS() * 1000
+      << " ms)";
+    return Stop(ExecutionStop::kTrackingError, m.str());
+  }
   return true;
 }
 
@@ -189,16 +245,7 @@ bool Execution::Cycle(const VecX& q_planned, int phase, const char* action) {
   s.q_measured = ToVec(js.value().position_rad);
   if (s.q_measured.size() != chain_.dof() || !s.q_measured.allFinite())
     return Stop(ExecutionStop::kBadReading, "joint state has a wrong size or a non-finite value");
-  // The previous set point should have been reached by now.
-  const VecX err = (s.q_measured - ToVec(last_command_)).cwiseAbs();
-  result_.max_tracking_error_rad = result_.max_tracking_error_rad.cwiseMax(err);
-  int worst = 0;
-  if (err.maxCoeff(&worst) > config_.max_tracking_error_rad) {
-    std::ostringstream m;
-    m << "joint " << backend_.Info().joints[worst].name << " is " << err[worst] << " rad off its set point (bound "
-      << config_.max_tracking_error_rad << ")";
-    return Stop(ExecutionStop::kTrackingError, m.str());
-  }
+  if (!CheckTracking(js.value())) return false;
   auto g = backend_.ReadGripper();
   if (!g.ok()) return Stop(ExecutionStop::kLinkLost, g.error().message);
   s.opening_m = g.value().opening_m;
@@ -268,10 +315,8 @@ ExecutionResult Execution::Run(const TaskPlan& plan, const TimedTaskPlan& timed)
   if (result_.stop == ExecutionStop::kCompleted) {
     // The last set point's tracking, checked like every other.
     auto js = backend_.ReadJointState();
-    if (js.ok()) {
-      const VecX err = (ToVec(js.value().position_rad) - ToVec(last_command_)).cwiseAbs();
-      result_.max_tracking_error_rad = result_.max_tracking_error_rad.cwiseMax(err);
-    }
+    if (js.ok() && static_cast<int>(js.value().position_rad.size()) == chain_.dof())
+      result_.max_tracking_error_rad = result_.max_tracking_error_rad.cwiseMax(TrackingError(js.value()));
   }
   result_.duration_s = result_.log.empty() ? 0 : result_.log.back().t_s;
   return result_;

@@ -21,7 +21,8 @@
 namespace restock {
 
 struct ExecutorConfig {
-  double max_tracking_error_rad = 0.10;  // per joint, set point minus measured after a cycle (ours)
+  double max_tracking_error_rad = 0.10;  // per joint, measured minus the nearest set point the reading
+                                         // can show (RobotBackend::CommandDelayS) (ours)
   double limit_margin_rad = 0.005;       // commands stay this far inside the position limits (ours)
   double speed_fraction = 0.98;          // command steps stay within this share of the speed limits (ours)
   double time_to_full_speed_s = 0.25;    // and their change per cycle within speed limit / this (ours:

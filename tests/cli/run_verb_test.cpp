@@ -95,7 +95,7 @@ TEST(RunVerbTest, BadBackendsAreNamed) {
   const fs::path dir = FreshTempDir("restock_run_backend_test");
   const std::string log = dir.string() + ".log";
   EXPECT_EQ(RunRestock("run --targets F --backend robot:1 --out " + dir.string(), log), 2);
-  EXPECT_NE(Slurp(log).find("backend 'robot:1' is not 'sim' or 'remote://HOST:PORT'"), std::string::npos) << Slurp(log);
+  EXPECT_NE(Slurp(log).find("backend 'robot:1' is not 'sim' or 'remote://HOST:PORT[?sensors=HOST:PORT]'"), std::string::npos) << Slurp(log);
   EXPECT_EQ(RunRestock("run --targets F --backend remote://127.0.0.1:9 --out " + dir.string(), log), 2);  // nothing on 9
   EXPECT_NE(Slurp(log).find("backend remote://127.0.0.1:9: motion link: cannot connect to 127.0.0.1:9"), std::string::npos)
       << Slurp(log);

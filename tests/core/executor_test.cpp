@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <deque>
 
 #include "tests/core/control_fixtures.h"
 
@@ -13,8 +14,9 @@ using testing::PlanarArm;
 
 constexpr double kPeriod = 0.02;
 
-// A backend with an ideal arm (each set point reached within the cycle unless a joint is stuck),
-// a gripper holding a product of `width` when squeezed, scripted proximity readings and faults.
+// A backend with an ideal arm (each set point reached within the cycle unless a joint is stuck, or
+// `lag_cycles` later, as over a link), a gripper holding a product of `width` when squeezed,
+// scripted proximity readings and faults.
 class FakeBackend final : public RobotBackend {
  public:
   explicit FakeBackend(const SerialChain& chain) {
@@ -32,6 +34,9 @@ class FakeBackend final : public RobotBackend {
   const BackendInfo& Info() const override { return info_; }
   BackendInfo& mutable_info() { return info_; }
   double Now() const override { return cycle * kPeriod; }
+  double CommandDelayS() const override {
+    return claimed_delay_cycles >= 0 ? claimed_delay_cycles * kPeriod : (lag_cycles + 1) * kPeriod;
+  }
   Expected<JointState> ReadJointState() override {
     if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
     return JointState{Now(), q_, std::vector<double>(q_.size(), 0.0)};
@@ -92,8 +97,11 @@ class FakeBackend final : public RobotBackend {
   }
   Expected<double> WaitForNextCycle() override {
     if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
+    in_flight_.push_back(target_);
+    const std::vector<double> shown = in_flight_.front();
+    if (static_cast<int>(in_flight_.size()) > lag_cycles) in_flight_.pop_front();
     for (size_t i = 0; i < q_.size(); ++i)
-      if (static_cast<int>(i) != stuck_joint || cycle < stuck_from) q_[i] = target_[i];
+      if (static_cast<int>(i) != stuck_joint || cycle < stuck_from) q_[i] = shown[i];
     ++cycle;
     if (drop_at >= 0 && cycle >= drop_at) width = 0;
     return Now();
@@ -102,6 +110,8 @@ class FakeBackend final : public RobotBackend {
   int cycle = 0;
   int lose_at = -1, reject_at = -1, stuck_joint = -1, stuck_from = 0, drop_at = -1;
   int obstacle_from = -1, obstacle_to = -1;
+  int lag_cycles = 0;             // a set point shows this many cycles late
+  int claimed_delay_cycles = -1;  // what CommandDelayS says (-1: the truth, lag + 1)
   double width = 0.04, load_n = 0.8;
   double pushed_open_m = 0;  // fully open, a finger pushed open reads this much past the range
   bool nan_torsion = false, rejected = false;
@@ -113,6 +123,7 @@ class FakeBackend final : public RobotBackend {
   bool lost() const { return lose_at >= 0 && cycle >= lose_at; }
   BackendInfo info_;
   std::vector<double> q_, target_;
+  std::deque<std::vector<double>> in_flight_;
 };
 
 // Five phases like the task's, each a short joint move; the product is carried in phases 2-3.
@@ -213,6 +224,34 @@ TEST(ExecutorTest, AStuckJointIsATrackingErrorNamingTheJoint) {
   EXPECT_EQ(r.max_tracking_error_rad[0], 0);
   // The gripper was never opened after the stop: the last command is the one it had.
   EXPECT_EQ(b.gripper_log.size(), r.log.size() + 1);
+}
+
+// Over a link a reading shows a set point sent several cycles ago: judged against the set points
+// the backend says it can show, an ideal arm lagging 200 ms tracks exactly; judged against the
+// last one, as in-process, the same motion is a tracking error (the plan moves up to 0.77 rad/s,
+// 0.15 rad in 200 ms, past the 0.1 rad bound). A stuck joint is still caught behind the lag.
+TEST(ExecutorTest, ALaggingLinkIsJudgedAgainstTheSetPointsItCanShow) {
+  PlanFixture f;
+  FakeBackend honest(f.chain);
+  honest.lag_cycles = 10;
+  const ExecutionResult r = ExecuteTaskPlan(honest, f.chain, f.plan, f.timed, NoReactive());
+  ASSERT_EQ(r.stop, ExecutionStop::kCompleted) << r.message;
+  EXPECT_LT(r.max_tracking_error_rad.maxCoeff(), 1e-12);
+
+  FakeBackend one_cycle(f.chain);
+  one_cycle.lag_cycles = 10;
+  one_cycle.claimed_delay_cycles = 1;
+  const ExecutionResult old_rule = ExecuteTaskPlan(one_cycle, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(old_rule.stop, ExecutionStop::kTrackingError);
+
+  FakeBackend stuck(f.chain);
+  stuck.lag_cycles = 10;
+  stuck.stuck_joint = 1;
+  stuck.stuck_from = 5;
+  const ExecutionResult caught = ExecuteTaskPlan(stuck, f.chain, f.plan, f.timed, NoReactive());
+  EXPECT_EQ(caught.stop, ExecutionStop::kTrackingError);
+  EXPECT_NE(caught.message.find("joint j1"), std::string::npos) << caught.message;
+  EXPECT_NE(caught.message.find("220 ms"), std::string::npos) << caught.message;
 }
 
 TEST(ExecutorTest, NoProductBetweenThePadsIsNoContact) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <limits>
 #include <random>
 
@@ -33,10 +34,21 @@ TEST(RemoteBackendTest, UrlsNameTheirFaults) {
   ASSERT_TRUE(ok.ok());
   EXPECT_EQ(ok.value().host, "10.0.0.7");
   EXPECT_EQ(ok.value().motion_port, 50240);
+  EXPECT_EQ(ok.value().sensor_host, "");
+  EXPECT_EQ(ok.value().sensor_port, 0);
+  const auto split = ParseRemoteUrl("remote://10.0.0.7:50240?sensors=cellpc:60000");
+  ASSERT_TRUE(split.ok()) << split.error().message;
+  EXPECT_EQ(split.value().host, "10.0.0.7");
+  EXPECT_EQ(split.value().sensor_host, "cellpc");
+  EXPECT_EQ(split.value().sensor_port, 60000);
   for (const auto& [url, part] : std::vector<std::pair<std::string, std::string>>{
-           {"sim2", "is not 'sim' or 'remote://HOST:PORT'"},
+           {"sim2", "is not 'sim' or 'remote://HOST:PORT"},
            {"remote://", "has no HOST:PORT"},
            {"remote://robot", "has no HOST:PORT"},
+           {"remote://?sensors=pc:1", "has no HOST:PORT after"},
+           {"remote://robot:50240?sensor=pc:1", "the only query is '?sensors=HOST:PORT'"},
+           {"remote://robot:50240?sensors=pc", "has no HOST:PORT in 'pc'"},
+           {"remote://robot:50240?sensors=pc:70000", "port '70000' is not in 1..65535"},
            {"remote://robot:0", "port '0' is not in 1..65533"},
            {"remote://robot:65534", "port '65534'"},
            {"remote://robot:5x", "port '5x'"}}) {
@@ -53,6 +65,25 @@ TEST(RemoteBackendTest, AnAbsentCellIsNamed) {
   EXPECT_NE(b.error().message.find("motion link: cannot connect to 127.0.0.1:" + std::to_string(cell.port() - 3)),
             std::string::npos)
       << b.error().message;
+}
+
+// The sensor bridge on its own host and port: the client connects there, and names it when absent.
+TEST(RemoteBackendTest, TheSensorLinkGoesWhereItIsTold) {
+  testing::FakeCell cell;
+  RemoteOptions o = At(cell.port());
+  o.sensor_host = "localhost";
+  o.sensor_port = cell.port() + 2;
+  auto b = RemoteBackend::Connect(o);
+  ASSERT_TRUE(b.ok()) << b.error().message;
+  EXPECT_EQ(b.value()->Info().joints.size(), 2u);
+  b.value().reset();
+  o.sensor_host = "127.0.0.1";
+  o.sensor_port = cell.port() - 1;
+  auto absent = RemoteBackend::Connect(o);
+  ASSERT_FALSE(absent.ok());
+  EXPECT_NE(absent.error().message.find("sensor link: cannot connect to 127.0.0.1:" + std::to_string(cell.port() - 1)),
+            std::string::npos)
+      << absent.error().message;
 }
 
 TEST(RemoteBackendTest, ACellOfAnotherMajorVersionIsRefused) {
@@ -140,7 +171,7 @@ TEST(RemoteBackendTest, ASilentCellGetsAStopWithin100Ms) {
 }
 
 // Through the faulty proxy: a cut link is lost for good until the caller reconnects, explicitly
-// and in the log; latency shows in the trajectory's start (two round trips).
+// and in the log; latency shows in the trajectory's start (a round trip).
 TEST(RemoteBackendTest, ReconnectingAfterADropIsTheCallersLoggedDecision) {
   testing::FakeCell cell;
   LinkFaults faults;
@@ -153,7 +184,7 @@ TEST(RemoteBackendTest, ReconnectingAfterADropIsTheCallersLoggedDecision) {
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_TRUE(b.SendJointCommand({{0.01, 0.0}}).ok());
   const double start_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  EXPECT_GE(start_s, 4 * faults.latency_s);  // START_TRAJ_MODE and point 0, each there and back
+  EXPECT_GE(start_s, 2 * faults.latency_s);  // START_TRAJ_MODE there and back; point 0 goes with point 1
   proxy.value()->Disconnect();
   ASSERT_TRUE(WaitFor([&] { return b.link_lost(); }, 1));
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -187,6 +218,39 @@ TEST(RemoteBackendTest, LossOnTheLinkDelaysInOrder) {
   }
   EXPECT_GT(proxy.value()->retransmitted(), 0);
   EXPECT_FALSE(b.value()->link_lost());
+}
+
+// The delay the executor allows follows the link: directly, the fake cell answers within the
+// cycle; through a proxy adding 30 ms each way, every point's round trip is over 60 ms, so the
+// delay is at least one cycle more than that.
+TEST(RemoteBackendTest, TheCommandDelayFollowsThePointRoundTrips) {
+  auto delay_after_a_second = [](RemoteBackend& b) {
+    for (int k = 0; k < 50; ++k) {
+      EXPECT_TRUE(b.SendJointCommand({{0.0, 0.0}}).ok());
+      EXPECT_TRUE(b.WaitForNextCycle().ok());
+    }
+    return b.CommandDelayS();
+  };
+  testing::FakeCell cell;
+  auto direct = RemoteBackend::Connect(At(cell.port()));
+  ASSERT_TRUE(direct.ok()) << direct.error().message;
+  EXPECT_EQ(direct.value()->CommandDelayS(), 0.02);  // before any point: one cycle
+  const double near = delay_after_a_second(*direct.value());
+  direct.value().reset();
+  LinkFaults faults;
+  faults.latency_s = 0.03;
+  auto proxy = LinkProxy::Start("127.0.0.1", cell.port(), faults);
+  ASSERT_TRUE(proxy.ok());
+  auto far = RemoteBackend::Connect(At(proxy.value()->port()));
+  ASSERT_TRUE(far.ok()) << far.error().message;
+  const double slow = delay_after_a_second(*far.value());
+  std::cout << "[measured] command delay " << near * 1000 << " ms directly, " << slow * 1000
+            << " ms at 30 ms each way (longest point round trip " << far.value()->stats().max_point_round_trip_s * 1000
+            << " ms)\n";
+  EXPECT_GE(near, 0.04 - 1e-9);  // a cycle to play, and at least one more rounded up
+  EXPECT_GE(far.value()->stats().max_point_round_trip_s, 0.06);
+  EXPECT_GE(slow, 0.02 + 0.06);
+  EXPECT_GT(slow, near);
 }
 
 }  // namespace
