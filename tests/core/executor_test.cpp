@@ -228,8 +228,9 @@ TEST(ExecutorTest, AStuckJointIsATrackingErrorNamingTheJoint) {
 
 // Over a link a reading shows a set point sent several cycles ago: judged against the set points
 // the backend says it can show, an ideal arm lagging 200 ms tracks exactly; judged against the
-// last one, as in-process, the same motion is a tracking error (the plan moves up to 0.77 rad/s,
-// 0.15 rad in 200 ms, past the 0.1 rad bound). A stuck joint is still caught behind the lag.
+// last one, as in-process, the same motion is a tracking error (the plan peaks near
+// sqrt(a d) = 0.77 rad/s: 0.14 rad in the 180 ms between the two, past the 0.1 rad bound). A stuck
+// joint is still caught behind the lag.
 TEST(ExecutorTest, ALaggingLinkIsJudgedAgainstTheSetPointsItCanShow) {
   PlanFixture f;
   FakeBackend honest(f.chain);
