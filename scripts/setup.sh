@@ -67,16 +67,17 @@ configure_and_build() {
   cmake --build "$build" -j "$(nproc)"
 }
 
-# AddressSanitizer + UndefinedBehaviorSanitizer: its own tree, the core, sim and batch tests (the
+# AddressSanitizer + UndefinedBehaviorSanitizer: its own tree, the core, sim, batch and link tests (the
 # CLI tests run the restock binary, and the regression batch is a timing-bound job; both stay in
 # the plain build). Any report fails the test that made it (docs/reliability.md, "Sanitizers").
 # Left out: the CLI tests and the regression batch (above), and one test that takes 32 s plain but
-# 640 s under ASan (ten task plans exhausting their IK; the IK and planner tests cover that code).
+# 640 s under ASan (ten task plans exhausting their IK; the IK and planner tests cover that code),
+# and the served cell's tests (a cell keeps wall-clock time, which physics under ASan cannot).
 sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
   cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null
-  cmake --build "$asan_build" -j "$(nproc)" --target core_tests sim_tests batch_tests
+  cmake --build "$asan_build" -j "$(nproc)" --target core_tests sim_tests batch_tests link_tests
   cd "$asan_build"
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0" \
   LSAN_OPTIONS="suppressions=$repo/tests/sanitizers/lsan.supp:print_suppressions=0" \
