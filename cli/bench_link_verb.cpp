@@ -38,6 +38,7 @@ struct LinkBenchOptions {
 
 struct Row {
   int targets = 0, successes = 0, same_outcome = 0, executed_both = 0, skipped_ticks = 0, refused = 0;
+  int compared = 0;  // targets tried in either run: one tried in only one of them differs
   long late_cycles = 0;
   double place_diff_mm_sum = 0;
 };
@@ -109,6 +110,7 @@ void RunLinkBench(LinkBenchOptions opt) {
       row.skipped_ticks += remote.skipped_ticks;
       row.late_cycles += cell.stats().overruns;
       row.refused += static_cast<int>(cell.stats().points_refused);
+      row.compared += static_cast<int>(std::max(local.targets.size(), remote.targets.size()));
       std::cerr << "seed " << seed << " over " << latency_ms << " ms:";
       for (size_t i = 0; i < remote.targets.size(); ++i) {
         const TargetRecord& x = remote.targets[i];
@@ -140,7 +142,7 @@ void RunLinkBench(LinkBenchOptions opt) {
   std::cout << "\n" << opt.seeds << " seeds, " << opt.seed << ".." << opt.seed + opt.seeds - 1 << ", targets " << opt.targets
             << "; in-process success " << std::fixed << std::setprecision(1) << pct(inproc_row.successes, inproc_row.targets)
             << "% (" << inproc_row.successes << "/" << inproc_row.targets << ")\n\n"
-            << "| added latency | jitter | targets | success | same outcome as in-process | mean place-error difference (both executed) | late client ticks | late cell cycles | refused points |\n"
+            << "| added latency | jitter | targets | success | same outcome as in-process (of targets tried in either run) | mean place-error difference (both executed) | late client ticks | late cell cycles | refused points |\n"
             << "|---|---|---|---|---|---|---|---|---|\n";
   nlohmann::json out;
   out["command"] = command.str();
@@ -152,11 +154,11 @@ void RunLinkBench(LinkBenchOptions opt) {
     const double diff = row.executed_both ? row.place_diff_mm_sum / row.executed_both : 0;
     std::cout << "| " << std::setprecision(0) << latency << " ms" << (latency == 0 && opt.loss == 0 ? " (direct)" : "") << " | "
               << (latency > 0 ? opt.jitter_ms : 0) << " ms | " << row.targets << " | " << std::setprecision(1)
-              << pct(row.successes, row.targets) << "% (" << row.successes << ") | " << pct(row.same_outcome, row.targets) << "% ("
-              << row.same_outcome << ") | " << diff << " mm (" << row.executed_both << ") | " << row.skipped_ticks << " | "
+              << pct(row.successes, row.targets) << "% (" << row.successes << ") | " << pct(row.same_outcome, row.compared) << "% ("
+              << row.same_outcome << "/" << row.compared << ") | " << diff << " mm (" << row.executed_both << ") | " << row.skipped_ticks << " | "
               << row.late_cycles << " | " << row.refused << " |\n";
     out["latencies"].push_back({{"latency_ms", latency}, {"jitter_ms", latency > 0 ? opt.jitter_ms : 0}, {"targets", row.targets},
-                                {"successes", row.successes}, {"same_outcome", row.same_outcome},
+                                {"successes", row.successes}, {"same_outcome", row.same_outcome}, {"compared", row.compared},
                                 {"mean_place_error_difference_mm", diff}, {"late_client_ticks", row.skipped_ticks},
                                 {"late_cell_cycles", row.late_cycles}, {"refused_points", row.refused}});
   }
