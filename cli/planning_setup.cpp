@@ -3,34 +3,8 @@
 #include "sim/camera_calibration.h"
 #include "sim/planning_scene.h"
 #include "sim/task_run.h"
-#include "sim/truth_snapshot.h"
 
 namespace restock {
-
-namespace {
-
-// The cell over its links, with a twin of its world: synced to the served simulator's state, or
-// (a real cell sends none) settled as the scenario describes it, for the picture only.
-void ConnectCell(PlanningSetup& s, const std::string& url, std::unique_ptr<World> world) {
-  auto options = ParseRemoteUrl(url);
-  if (!options.ok()) ThrowInvalid(options.error().message);
-  if (!world->scenario().faults.empty())
-    ThrowInvalid("scenario '" + world->scenario().file + "': its faults act on a simulator in this process; over '" +
-                 url + "' inject faults on the link instead (docs/backend.md)");
-  auto link = RemoteBackend::Connect(options.value());
-  if (!link.ok()) throw RestockError(MakeError(link.error().code, "backend " + url + ": " + link.error().message));
-  s.remote = std::move(link).value();
-  s.twin = std::move(world);
-  if (auto state = s.remote->SimulatorState(s.remote->Now(), 2 * s.remote->Info().command_period_s)) {
-    if (Status st = ApplyTruth(*state, *s.twin); !st.ok())
-      throw RestockError(MakeError(st.error().code, "backend " + url + ": " + st.error().message));
-    s.twin_synced = true;
-  } else {
-    s.twin->Settle(kSceneSettleS);
-  }
-}
-
-}  // namespace
 
 Renderer& PlanningSetup::renderer() {
   if (sim) return *sim->renderer();
@@ -60,7 +34,14 @@ PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::st
     world->Settle(kSceneSettleS);
     s.sim = std::make_unique<MujocoBackend>(std::move(world), s.gl.get());
   } else {
-    ConnectCell(s, options.backend, std::move(world));
+    // The cell over its links, with a twin of its world: synced to the served simulator's state,
+    // or (a real cell sends none) settled as the scenario describes it, for the picture only.
+    s.remote = ConnectRemoteCell(options.backend, *world);
+    s.twin = std::move(world);
+    const Status synced = SyncTwin(*s.remote, *s.twin, options.backend);
+    if (!synced.ok() && synced.error().code != ErrorCode::kNotFound) throw RestockError(synced.error());
+    s.twin_synced = synced.ok();
+    if (!s.twin_synced) s.twin->Settle(kSceneSettleS);
   }
   auto frame = s.robot().CaptureDepth(s.robot().Info().cameras.front().name);
   if (!frame.ok()) throw RestockError(frame.error());

@@ -253,6 +253,24 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
 
 }  // namespace
 
+std::unique_ptr<RemoteBackend> ConnectRemoteCell(const std::string& url, const World& twin) {
+  auto options = ParseRemoteUrl(url);
+  if (!options.ok()) ThrowInvalid(options.error().message);
+  if (!twin.scenario().faults.empty())
+    ThrowInvalid("scenario '" + twin.scenario().file + "': its faults act on a simulator in this process; over '" + url +
+                 "' inject faults on the link instead (docs/backend.md)");
+  auto link = RemoteBackend::Connect(options.value());
+  if (!link.ok()) throw RestockError(MakeError(link.error().code, "backend " + url + ": " + link.error().message));
+  return std::move(link).value();
+}
+
+Status SyncTwin(RemoteBackend& cell, World& twin, const std::string& url) {
+  auto state = cell.SimulatorState(cell.Now(), 2 * cell.Info().command_period_s);
+  if (!state) return MakeError(ErrorCode::kNotFound, "backend " + url + " sends no simulator state (SIM_STATE)");
+  if (Status s = ApplyTruth(*state, twin); !s.ok()) return MakeError(s.error().code, "backend " + url + ": " + s.error().message);
+  return Status::Ok();
+}
+
 TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch) {
   if (Status s = CheckPlannerName(options.planner); !s.ok()) ThrowInvalid("planner: " + s.error().message);
   const std::vector<std::string> controllers = {"slipping", "static", "constant"};
@@ -304,30 +322,20 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
     robot = sim.get();
     judged = &sim->mutable_world();
   } else {
-    auto url = ParseRemoteUrl(options.backend);
-    if (!url.ok()) ThrowInvalid(url.error().message);
-    if (!world->scenario().faults.empty())
-      ThrowInvalid("scenario '" + world->scenario().file + "': its faults act on a simulator in this process; over '" +
-                   options.backend + "' inject faults on the link instead (docs/backend.md)");
-    auto link = RemoteBackend::Connect(url.value());
-    if (!link.ok()) throw RestockError(MakeError(link.error().code, "backend " + options.backend + ": " + link.error().message));
-    remote = std::move(link).value();
+    remote = ConnectRemoteCell(options.backend, *world);
     twin = std::move(world);
     robot = remote.get();
     judged = twin.get();
     sync = [&] {
-      auto state = remote->SimulatorState(remote->Now(), 2 * remote->Info().command_period_s);
-      if (!state) {
-        if (!synced_once)
-          ThrowInvalid("backend " + options.backend + " sends no simulator state (SIM_STATE): a real cell's run cannot be judged "
-                       "from ground truth (docs/backend.md)");
-        return;  // link lost or late: the judge keeps the last tick it saw
+      const Status s = SyncTwin(*remote, *twin, options.backend);
+      if (s.ok()) {
+        synced_once = true;
+      } else if (!synced_once) {
+        if (s.error().code == ErrorCode::kNotFound)
+          ThrowInvalid(s.error().message + ": a real cell's run cannot be judged from ground truth (docs/backend.md)");
+        throw RestockError(s.error());
       }
-      if (Status s = ApplyTruth(*state, *twin); !s.ok()) {
-        if (!synced_once) throw RestockError(MakeError(s.error().code, "backend " + options.backend + ": " + s.error().message));
-        return;
-      }
-      synced_once = true;
+      // Later, a lost or late link leaves the judge with the last tick it saw.
     };
     sync();
   }

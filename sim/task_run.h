@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "core/backend/remote_backend.h"
 #include "core/control/executor.h"
 #include "core/planning/joint_planners.h"
 #include "sim/contact_monitor.h"
@@ -97,5 +98,15 @@ struct TaskWatch {
 /// lost, the arm blocked or a product still gripped) the rest are not tried and `stopped_early`
 /// says why.
 TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch = {});
+
+/// The cell at `url` (remote://...) for code that keeps `twin`, a World of the same scenario.
+/// Throws RestockError naming the backend: a bad URL, a scenario whose faults act in this process
+/// (inject them on the link instead), a cell that does not answer.
+std::unique_ptr<RemoteBackend> ConnectRemoteCell(const std::string& url, const World& twin);
+
+/// Brings `twin` to the cell's current tick from its SIM_STATE (sim/truth_snapshot.h). kNotFound
+/// when none came within two cycles, as from a real cell; other errors name the backend and why
+/// the twin does not fit.
+Status SyncTwin(RemoteBackend& cell, World& twin, const std::string& url);
 
 }  // namespace restock

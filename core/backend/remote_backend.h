@@ -9,8 +9,9 @@
 //
 // Motion: each SendJointCommand is one JOINT_TRAJ_PT_FULL of a stream. The first command after a
 // pause starts a trajectory (MOTO_MOTION_CTRL START_TRAJ_MODE, awaited; then point 0 at the held
-// set point, sent with the command's point), as MotoROS requires. A command is checked with ValidateJointCommand on the float32 values that
-// go on the wire, so no command outside the limits ever leaves this client.
+// set point, sent with the command's point), as MotoROS requires. A command is checked with
+// ValidateJointCommand on the float32 values that go on the wire, so no command outside the
+// limits ever leaves this client.
 //
 // Link loss: a monitor thread reads every link. No feedback for `link_timeout_s` (or a closed
 // connection) declares the link lost: MOTO_MOTION_CTRL STOP_MOTION goes out at once, and every
