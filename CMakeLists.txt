@@ -36,6 +36,20 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavuti
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# A cold build on CI's two cores (docs/reliability.md, "Build time"): each target's sources in
+# unity batches, so the headers they share (Eigen, PCL, nlohmann/json, CLI11, GoogleTest) are
+# parsed and their templates instantiated once per batch, not once per file; and precompiled
+# headers of what every file of a target includes (restock_precompile below). Files with their
+# own compile options or definitions stay out of the batches (CMake's rule).
+option(RESTOCK_UNITY "build each target's sources in unity batches" ON)
+set(CMAKE_UNITY_BUILD ${RESTOCK_UNITY})
+set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+# The standard and Eigen headers nearly every file includes, plus `extra` (a target's own heavy ones).
+function(restock_precompile target)
+  target_precompile_headers(${target} PRIVATE <algorithm> <cmath> <functional> <map> <memory> <optional>
+                            <sstream> <string> <vector> <Eigen/Core> <Eigen/Geometry> ${ARGN})
+endfunction()
+
 # AddressSanitizer and UndefinedBehaviorSanitizer for the whole tree (scripts/setup.sh sanitize;
 # docs/reliability.md). Any UB report aborts the test that hit it.
 option(RESTOCK_SANITIZE "build with -fsanitize=address,undefined" OFF)
@@ -56,6 +70,7 @@ add_library(restock_core STATIC ${CORE_SOURCES})
 target_include_directories(restock_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(restock_core SYSTEM PRIVATE ${PCL_INCLUDE_DIRS} ${OMPL_INCLUDE_DIRS} /usr/include/stb)
 target_link_libraries(restock_core PUBLIC Eigen3::Eigen yaml-cpp OpenMP::OpenMP_CXX PRIVATE PkgConfig::LIBAV ZLIB::ZLIB ${PCL_LIBRARIES} ${NLOPT_LIBRARIES} fcl ${OCTOMAP_LIBRARIES} ${OMPL_LIBRARIES})
+restock_precompile(restock_core)
 
 # GCC 12 at -O3 warns (-Warray-bounds) inside Eigen's Umeyama as PCL's SVD transform estimation
 # instantiates it for float: a known false positive in library code, silenced only where it fires.
@@ -66,6 +81,7 @@ set_source_files_properties(core/perception/icp.cpp core/perception/opransac_pap
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(restock_sim STATIC ${SIM_SOURCES})
 target_link_libraries(restock_sim PUBLIC restock_core mujoco::mujoco nlohmann_json::nlohmann_json ${OSMESA_LIBRARY} OpenMP::OpenMP_CXX)
+restock_precompile(restock_sim <mujoco/mujoco.h> <nlohmann/json.hpp>)
 # Only world_builder.cpp (RepositoryRoot) holds the checkout's path; ccache reuses the rest.
 set_source_files_properties(sim/world_builder.cpp PROPERTIES COMPILE_DEFINITIONS RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
@@ -73,11 +89,13 @@ set_source_files_properties(sim/world_builder.cpp PROPERTIES COMPILE_DEFINITIONS
 file(GLOB BATCH_SOURCES CONFIGURE_DEPENDS batch/*.cpp)
 add_library(restock_batch STATIC ${BATCH_SOURCES})
 target_link_libraries(restock_batch PUBLIC restock_core nlohmann_json::nlohmann_json SQLite::SQLite3)
+restock_precompile(restock_batch <nlohmann/json.hpp>)
 
 # ---- the restock CLI ----
 file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
 add_executable(restock ${CLI_SOURCES})
 target_link_libraries(restock PRIVATE restock_sim restock_batch nlohmann_json::nlohmann_json CLI11::CLI11)
+restock_precompile(restock <CLI/CLI.hpp> <nlohmann/json.hpp> <mujoco/mujoco.h>)
 # The version benchmarks print beside their tables: git describe at every build (a header that
 # only changes when the version does, so nothing rebuilds needlessly).
 add_custom_target(restock_version
@@ -116,6 +134,7 @@ set(LINK_TESTS tests/core/remote_backend_test.cpp tests/sim/robot_server_test.cp
 list(TRANSFORM LINK_TESTS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 list(REMOVE_ITEM CORE_TESTS ${LINK_TESTS})
 add_executable(core_tests ${CORE_TESTS})
+restock_precompile(core_tests <gtest/gtest.h>)
 target_link_libraries(core_tests PRIVATE restock_core test_paths GTest::gtest_main ${PCL_LIBRARIES} PkgConfig::LIBAV)
 target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(core_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})  # grid_search_test compares with PCL
@@ -124,6 +143,7 @@ gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 file(GLOB SIM_TESTS CONFIGURE_DEPENDS tests/sim/*_test.cpp)
 list(REMOVE_ITEM SIM_TESTS ${LINK_TESTS})
 add_executable(sim_tests ${SIM_TESTS})
+restock_precompile(sim_tests <gtest/gtest.h>)
 target_link_libraries(sim_tests PRIVATE restock_sim test_paths GTest::gtest_main)
 target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
@@ -131,12 +151,14 @@ gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
 # A served cell, its client and the proxy share the machine's cores in real time: ctest runs these
 # with nothing beside them, so another test's load does not make a link late.
 add_executable(link_tests ${LINK_TESTS})
+restock_precompile(link_tests <gtest/gtest.h>)
 target_link_libraries(link_tests PRIVATE restock_sim test_paths GTest::gtest_main)
 target_include_directories(link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
 file(GLOB BATCH_TESTS CONFIGURE_DEPENDS tests/batch/*_test.cpp)
 add_executable(batch_tests ${BATCH_TESTS})
+restock_precompile(batch_tests <gtest/gtest.h>)
 target_link_libraries(batch_tests PRIVATE restock_batch test_paths GTest::gtest_main)
 target_include_directories(batch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(batch_tests DISCOVERY_TIMEOUT 60)
@@ -144,6 +166,7 @@ gtest_discover_tests(batch_tests DISCOVERY_TIMEOUT 60)
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
 list(REMOVE_ITEM CLI_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/plan_link_test.cpp)
 add_executable(cli_tests ${CLI_TESTS})
+target_precompile_headers(cli_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)
 target_link_libraries(cli_tests PRIVATE cli_test_paths nlohmann_json::nlohmann_json GTest::gtest_main)
 target_include_directories(cli_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(cli_tests restock)

@@ -1,6 +1,7 @@
 #include "batch/regression.h"
 
 #include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <iomanip>
 #include <map>
@@ -129,6 +130,9 @@ RegressionReport CompareWithBaseline(const Baseline& baseline, const std::vector
     row.verdict = lower[i] < alpha ? Verdict::kRegression : higher[i] < alpha ? Verdict::kImprovement
                                                                                : Verdict::kNoEvidence;
     row.slower = slower[i] < alpha;
+    row.smallest_flagged_drop = SmallestFlaggedDrop(row.base_successes, row.base_trials, row.new_trials,
+                                                    alpha / static_cast<double>(compared.size()));
+    report.unflaggable += std::isnan(row.smallest_flagged_drop);
     report.any_regression = report.any_regression || row.verdict == Verdict::kRegression;
     report.any_slowdown = report.any_slowdown || row.slower;
   }
@@ -145,6 +149,13 @@ RegressionReport CompareWithBaseline(const Baseline& baseline, const std::vector
   return report;
 }
 
+double SmallestFlaggedDrop(int s_base, int n_base, int n_new, double threshold) {
+  if (n_base <= 0 || n_new <= 0) return std::nan("");
+  for (int k = n_new; k >= 0; --k)
+    if (FisherOneSided(k, n_new, s_base, n_base, true) < threshold) return 1.0 * s_base / n_base - 1.0 * k / n_new;
+  return std::nan("");
+}
+
 void PrintRegression(const RegressionReport& r, std::ostream& out) {
   int width = 8;
   for (const RegressionRow& row : r.rows) width = std::max(width, static_cast<int>(GroupLabel(row.key).size()) + 2);
@@ -152,7 +163,7 @@ void PrintRegression(const RegressionReport& r, std::ostream& out) {
       << " groups; difference = new - baseline with Newcombe's 95% interval\n";
   out << std::left << std::setw(width) << "group" << std::right << std::setw(14) << "baseline" << std::setw(14) << "new"
       << std::setw(24) << "difference [95% CI]" << std::setw(10) << "p lower" << std::setw(10) << "p higher"
-      << "  verdict\n";
+      << std::setw(16) << "flags a drop of" << "  verdict\n";
   for (const RegressionRow& row : r.rows) {
     std::ostringstream base, now, diff;
     if (row.base_trials) base << row.base_successes << "/" << row.base_trials << " " << Percent(1.0 * row.base_successes / row.base_trials) << "%";
@@ -165,8 +176,14 @@ void PrintRegression(const RegressionReport& r, std::ostream& out) {
         << std::setw(14) << now.str() << std::setw(24) << diff.str() << std::fixed << std::setprecision(4);
     if (compared) out << std::setw(10) << row.p_lower << std::setw(10) << row.p_higher;
     else out << std::setw(10) << "" << std::setw(10) << "";
-    out << "  " << ToString(row.verdict) << "\n";
+    std::string flags;
+    if (compared) flags = std::isnan(row.smallest_flagged_drop) ? "none" : ">= " + Percent(row.smallest_flagged_drop) + "%";
+    out << std::setw(16) << flags << "  " << ToString(row.verdict)
+        << (compared && std::isnan(row.smallest_flagged_drop) ? " (too few trials to flag any drop)" : "") << "\n";
   }
+  if (r.unflaggable > 0)
+    out << "# " << r.unflaggable << " group(s) have too few trials for any drop, even to 0 successes, to be "
+           "significant: this gate cannot fail on them (an exact outcome gate can: restock regress --outcomes)\n";
   out << "\n# wall time per trial: one-sided Mann-Whitney rank test (new slower), Holm-adjusted; machines differ, so "
          "this gates only with --gate-timing\n";
   out << std::left << std::setw(width) << "group" << std::right << std::setw(14) << "baseline med" << std::setw(14)

@@ -39,12 +39,22 @@ struct RegressionRow {
   // Times: medians and the rank test of "the new trials are slower", Holm-adjusted.
   double base_median_s = 0, new_median_s = 0, p_slower = 1;
   bool slower = false;
+  // The smallest drop of the success rate (baseline - new) this group's sizes can flag, were it
+  // the only group to move (Holm's first threshold, alpha over the groups compared); NaN when no
+  // drop at all can be flagged at these sizes, not even to 0 successes.
+  double smallest_flagged_drop = 0;
 };
+
+/// The smallest drop of the rate s_base/n_base a new sample of n_new trials can show with a
+/// one-sided Fisher p-value below `threshold`: s_base/n_base - k/n_new for the largest such count
+/// k of new successes; NaN when not even k = 0 gives one.
+double SmallestFlaggedDrop(int s_base, int n_base, int n_new, double threshold);
 
 struct RegressionReport {
   double alpha = 0.05;
   std::vector<RegressionRow> rows;
   bool any_regression = false, any_slowdown = false;
+  int unflaggable = 0;  // groups compared whose sizes can flag no drop at all
 };
 
 /// Compares `current` with `baseline` group by group.

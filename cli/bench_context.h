@@ -6,6 +6,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/common/budget.h"
+
 namespace restock {
 
 /// "host NAME, N hardware threads, M OpenMP threads, restock VERSION" (VERSION from git describe when the binary was built, or
@@ -22,5 +24,17 @@ std::string RestockVersion();
 /// OpenMP's thread count when parsed, and stored in `threads` when given (for a printed command).
 /// Results never depend on it (the determinism tests check), only wall times do.
 void AddThreadsOption(CLI::App* verb, int* threads = nullptr);
+
+/// Adds `--planning-queries N` and `--planning-time-s S` to a verb that plans, writing `budget`
+/// (default: its queries as they are). Given alone, the wall time replaces the query budget; given
+/// together, both limits apply, whichever runs out first.
+void AddPlanningBudgetOptions(CLI::App* verb, BudgetSpec* budget);
+
+/// The budget's options as they would be typed (" --planning-queries N" and/or " --planning-time-s S").
+std::string PlanningBudgetArguments(const BudgetSpec& budget);
+
+/// {"kind": ..., "queries": N, "wall_limit_seconds": S}: what result files and stores record of a budget
+/// (not "wall_s": result files move measured wall times, named so, to their wall_time section).
+nlohmann::json BudgetJson(const BudgetSpec& budget);
 
 }  // namespace restock

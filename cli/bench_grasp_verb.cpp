@@ -42,7 +42,7 @@ struct GraspBenchOptions {
 };
 
 // One controller on one trial, as the table and runs.jsonl see it.
-struct Run {
+struct GraspRun {
   std::string product, controller;
   uint64_t seed = 0;
   // The gripper's maximum force held the product through the whole trial, turning it less than
@@ -56,7 +56,7 @@ struct Run {
   double wall_s = 0;        // the run's wall time
 };
 
-nlohmann::json RunJson(const Run& r) {
+nlohmann::json RunJson(const GraspRun& r) {
   const GraspTrialResult& g = r.result;
   return {{"product", r.product}, {"controller", r.controller}, {"seed", r.seed}, {"holdable", r.holdable},
           {"dropped", g.dropped}, {"stop", ToString(g.execution.stop)}, {"slip_mm", g.slip_mm},
@@ -69,7 +69,7 @@ nlohmann::json RunJson(const Run& r) {
 
 // A run as the batch store keeps it: grouped by product and controller; success is carrying the
 // product through the trial without a drop.
-TrialRow StoreTrial(const Run& r) {
+TrialRow StoreTrial(const GraspRun& r) {
   const GraspTrialResult& g = r.result;
   TrialRow row;
   row.target = r.product;
@@ -83,7 +83,7 @@ TrialRow StoreTrial(const Run& r) {
 }
 
 // Slip of every controller on the same trial, over time.
-Image SlipPlot(const std::vector<const Run*>& runs, const std::string& title) {
+Image SlipPlot(const std::vector<const GraspRun*>& runs, const std::string& title) {
   const std::array<Rgb, 4> colours = {Rgb{30, 90, 220}, Rgb{20, 160, 80}, Rgb{220, 50, 40}, Rgb{120, 120, 120}};
   std::vector<Series> series;
   for (size_t k = 0; k < runs.size(); ++k) {
@@ -96,10 +96,6 @@ Image SlipPlot(const std::vector<const Run*>& runs, const std::string& title) {
     series.push_back(s);
   }
   return LineChart(series, title, "time [s]", "slip at the contact [mm] (clipped at 25)");
-}
-
-void Check(const Status& s) {
-  if (!s.ok()) throw RestockError(s.error());
 }
 
 void RunGraspBench(GraspBenchOptions opt) {
@@ -117,7 +113,7 @@ void RunGraspBench(GraspBenchOptions opt) {
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; scene " << opt.scenario << "\n";
   BenchStore store(opt.out, "bench-grasp", command.str());
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<Run> runs;
+  std::vector<GraspRun> runs;
   nlohmann::json skipped = nlohmann::json::object();
   uint64_t last_seed = opt.seed;
   for (const std::string& product : opt.products) {
@@ -139,11 +135,11 @@ void RunGraspBench(GraspBenchOptions opt) {
       }
       last_seed = std::max(last_seed, seed);
       store.Start();
-      std::vector<Run> trial_runs;
+      std::vector<GraspRun> trial_runs;
       for (const char* name : kControllers) {
         const GraspForceConfig cfg =
             NamedGraspController(name, trial.value().product_mass_kg, trial.value().product_mu, kGripperMaxForceN).value();
-        Run r;
+        GraspRun r;
         r.product = product;
         r.controller = name;
         r.seed = seed;
@@ -152,8 +148,8 @@ void RunGraspBench(GraspBenchOptions opt) {
         r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_run).count();
         trial_runs.push_back(std::move(r));
       }
-      const Run& max_run = trial_runs.back();
-      for (Run& r : trial_runs) {
+      const GraspRun& max_run = trial_runs.back();
+      for (GraspRun& r : trial_runs) {
         r.holdable = max_run.result.execution.stop == ExecutionStop::kCompleted && !max_run.result.dropped &&
                      max_run.result.slip_deg < kFirmTurnDeg;
         r.static_min_n = max_run.result.static_min_n;
@@ -162,13 +158,13 @@ void RunGraspBench(GraspBenchOptions opt) {
         if (log.is_open()) log << RunJson(r).dump() << std::endl;
       }
       std::vector<TrialRow> rows;
-      for (const Run& r : trial_runs) rows.push_back(StoreTrial(r));
+      for (const GraspRun& r : trial_runs) rows.push_back(StoreTrial(r));
       store.Record(opt.scenario, seed, {{"product", product}, {"pulses", std::to_string(opt.pulses)}}, rows);
       std::cerr << product << " trial " << done + 1 << "/" << opt.trials << " (seed " << seed << ")"
                 << (trial_runs.front().holdable ? "" : ": beyond the gripper (40 N did not hold it firmly: " +
                                                           std::string(ToString(max_run.result.execution.stop)) + ")")
                 << "\n";
-      for (Run& r : trial_runs) runs.push_back(std::move(r));
+      for (GraspRun& r : trial_runs) runs.push_back(std::move(r));
       ++done;
     }
   }
@@ -180,25 +176,29 @@ void RunGraspBench(GraspBenchOptions opt) {
   out["seeds"] = {opt.seed, last_seed};
   out["seeds_skipped"] = skipped;
   int trials = 0, holdable = 0;
-  for (const Run& r : runs)
+  for (const GraspRun& r : runs)
     if (r.controller == std::string("slipping")) ++trials, holdable += r.holdable;
   out["trials"] = trials;
   out["trials_holdable"] = holdable;
   std::cout << "\n" << trials << " trials (" << holdable << " holdable: 40 N carried the product through, turning it "
             << "less than " << kFirmTurnDeg << " deg; the rest are beyond any grasp force and left out of the table)\n\n";
-  std::cout << "| controller | drop rate | drops, all trials | slip median [mm] | slip max [mm] | over floor max [mm] | "
+  std::cout << "Drops as the task's judge counts them (the grasp lost, or never made); slips and grips over the "
+               "holdable trials each controller completed (a run stopped early has a shortened slip)\n\n";
+  std::cout << "| controller | completed | drop rate | drops, all trials | slip median [mm] | slip max [mm] | over floor max [mm] | "
                "slip median [deg] | slip max [deg] | grip mean [N] | grip peak [N] | grip / static minimum (hold) | grip / weight's need (carry, hold) |\n"
-               "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+               "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const char* name : kControllers) {
     std::vector<double> mm, deg, ratio, need_ratio, over;
     double grip_sum = 0, grip_peak = 0;
-    int n = 0, drops = 0, drops_all = 0;
-    for (const Run& r : runs) {
+    int n = 0, drops = 0, drops_all = 0, completed = 0;
+    for (const GraspRun& r : runs) {
       if (r.controller != name) continue;
       drops_all += r.result.dropped;
       if (!r.holdable) continue;
       ++n;
       drops += r.result.dropped;
+      if (r.result.execution.stop != ExecutionStop::kCompleted) continue;
+      ++completed;
       mm.push_back(r.result.slip_mm);
       over.push_back(std::max(0.0, r.result.slip_mm - r.floor_slip_mm));
       deg.push_back(r.result.slip_deg);
@@ -209,12 +209,12 @@ void RunGraspBench(GraspBenchOptions opt) {
     }
     const Summary m = Summarize(mm), d = Summarize(deg), q = Summarize(ratio), f = Summarize(over),
                   nq = Summarize(need_ratio);
-    const double rate = n ? double(drops) / n : 0, grip_mean = n ? grip_sum / n : 0;
-    std::cout << std::fixed << "| " << name << " | " << std::setprecision(1) << 100 * rate << "% | " << drops_all << "/"
+    const double rate = n ? double(drops) / n : 0, grip_mean = completed ? grip_sum / completed : 0;
+    std::cout << std::fixed << "| " << name << " | " << completed << "/" << n << " | " << std::setprecision(1) << 100 * rate << "% | " << drops_all << "/"
               << trials << " | " << std::setprecision(2) << m.median << " | " << m.max << " | " << f.max << " | " << d.median << " | "
               << d.max << " | " << std::setprecision(1) << grip_mean << " | " << grip_peak << " | "
               << std::setprecision(2) << q.mean << " | " << nq.mean << " |\n";
-    out["controllers"][name] = {{"drop_rate", rate}, {"drops_all_trials", drops_all}, {"trials", n},
+    out["controllers"][name] = {{"drop_rate", rate}, {"drops_all_trials", drops_all}, {"trials", n}, {"completed", completed},
                                 {"slip_mm_median", m.median}, {"slip_mm_max", m.max}, {"slip_over_floor_mm_max", f.max},
                                 {"slip_deg_median", d.median},
                                 {"slip_deg_max", d.max}, {"grip_mean_n", grip_mean}, {"grip_peak_n", grip_peak},
@@ -229,13 +229,13 @@ void RunGraspBench(GraspBenchOptions opt) {
     for (size_t i = 0; i + kControllerCount <= runs.size(); i += kControllerCount) {
       if (!runs[i].holdable) continue;
       const std::string tag = runs[i].product + ", seed " + std::to_string(runs[i].seed);
-      Check(WritePng(GraspForcePlot(runs[i].result.execution, "slipping control, lift and carry (Figure 21): " + tag, 2, 2),
+      ThrowIfError(WritePng(GraspForcePlot(runs[i].result.execution, "slipping control, lift and carry (Figure 21): " + tag, 2, 2),
                      opt.out + "/lift_forces.png"));
-      Check(WritePng(GraspForcePlot(runs[i].result.execution, "slipping control under force/torque pulses (Figure 20): " + tag, 3, 3),
+      ThrowIfError(WritePng(GraspForcePlot(runs[i].result.execution, "slipping control under force/torque pulses (Figure 20): " + tag, 3, 3),
                      opt.out + "/disturbance_forces.png"));
-      std::vector<const Run*> same;
+      std::vector<const GraspRun*> same;
       for (int k = 0; k < kControllerCount; ++k) same.push_back(&runs[i + k]);
-      Check(WritePng(SlipPlot(same, "slip of the four controllers on one trial: " + tag), opt.out + "/slip.png"));
+      ThrowIfError(WritePng(SlipPlot(same, "slip of the four controllers on one trial: " + tag), opt.out + "/slip.png"));
       break;
     }
   }

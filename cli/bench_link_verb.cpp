@@ -32,7 +32,7 @@ struct LinkBenchOptions {
   std::vector<double> latencies_ms = {0, 10, 20, 50};
   double jitter_ms = 5;
   double loss = 0;
-  double planning_time_s = JointPlannerOptions{}.time_limit_s;
+  BudgetSpec planning_budget = JointPlannerOptions{}.budget;
   std::string out;
 };
 
@@ -69,7 +69,7 @@ void RunLinkBench(LinkBenchOptions opt) {
   std::ostringstream command;
   command << "restock bench link --scenario " << opt.scenario << " --targets " << opt.targets << " --seed " << opt.seed
           << " --seeds " << opt.seeds << " --latency-ms " << latency_list.str() << " --jitter-ms " << opt.jitter_ms
-          << " --loss " << opt.loss << " --planning-time-s " << opt.planning_time_s;
+          << " --loss " << opt.loss << PlanningBudgetArguments(opt.planning_budget);
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; client, served cell and proxy share it, perception on "
             << omp_get_max_threads() << " threads\n";
   GlContext gl;
@@ -81,7 +81,7 @@ void RunLinkBench(LinkBenchOptions opt) {
     o.scenario = opt.scenario;
     o.seed = seed;
     o.targets = targets;
-    o.planning_time_s = opt.planning_time_s;
+    o.planning_budget = opt.planning_budget;
     const TaskRunResult local = RunShelfRefill(o, gl);
     for (const TargetRecord& r : local.targets) inproc_row.successes += r.success(), ++inproc_row.targets;
     std::cerr << "seed " << seed << " in-process:";
@@ -180,7 +180,7 @@ void AddBenchLinkVerb(CLI::App* bench) {
       ->check(CLI::NonNegativeNumber);
   verb->add_option("--jitter-ms", opt->jitter_ms, "Uniform jitter on top of each non-zero latency (default 5)")->check(CLI::NonNegativeNumber);
   verb->add_option("--loss", opt->loss, "Probability a message waits a 200 ms retransmission (default 0)")->check(CLI::Range(0.0, 1.0));
-  verb->add_option("--planning-time-s", opt->planning_time_s, "Wall time per planner call (default 5)")->check(CLI::PositiveNumber);
+  AddPlanningBudgetOptions(verb, &opt->planning_budget);
   verb->add_option("--out", opt->out, "Folder for runs.jsonl (as runs finish), link.json and each link run's logs (link_seedS_Lms.log)");
   verb->callback([opt] { RunLinkBench(*opt); });
 }

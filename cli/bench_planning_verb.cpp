@@ -56,7 +56,7 @@ struct Problem {
 };
 
 // One planner's answer to one problem.
-struct Run {
+struct PlanningRun {
   std::string planner;
   int trial = 0, scenario = 0;
   bool solved = false;  // the planner returned a path
@@ -70,7 +70,7 @@ struct Run {
   std::string error;
 };
 
-nlohmann::json RunJson(const Run& r) {
+nlohmann::json RunJson(const PlanningRun& r) {
   return {{"planner", r.planner}, {"trial", r.trial}, {"scenario", kScenarios[r.scenario]}, {"solved", r.solved},
           {"valid", r.valid}, {"time_s", r.time_s}, {"solved_s", r.solved_s}, {"path_length_rad", r.length_rad},
           {"jerk_mean", r.jerk_mean}, {"jerk_max", r.jerk_max}, {"min_clearance_m", r.clearance_m},
@@ -82,11 +82,11 @@ nlohmann::json RunJson(const Run& r) {
 // budget and stops at its first solution, so a run with a shorter budget is the same run cut
 // short: it would have returned that path, smoothed only for the time left (the smoothing keeps
 // it valid and stops at the deadline).
-bool SolvedWithin(const Run& r, double budget_s) { return r.valid && r.solved_s <= budget_s; }
+bool SolvedWithin(const PlanningRun& r, double budget_s) { return r.valid && r.solved_s <= budget_s; }
 
 // A run as the batch store keeps it: grouped by problem and planner; success is a path that
 // re-checks valid, as the table counts it.
-TrialRow StoreTrial(const Run& r) {
+TrialRow StoreTrial(const PlanningRun& r) {
   TrialRow row;
   row.target = kScenarios[r.scenario];
   row.planner = r.planner;
@@ -184,9 +184,9 @@ std::optional<TrialSetup> DrawProblems(MujocoBackend& backend, uint64_t seed, st
 
 // Solves one problem with one planner and judges the answer with the validity every planner
 // planned with (the same margin, limits and step), whatever the planner claims.
-Run Solve(const std::string& name, const Problem& problem, CollisionWorld& world, const TaskKeyframes& task,
+PlanningRun Solve(const std::string& name, const Problem& problem, CollisionWorld& world, const TaskKeyframes& task,
           const JointPlannerOptions& options, const MotionLimits& limits) {
-  Run run;
+  PlanningRun run;
   run.planner = name;
   run.scenario = problem.scenario;
   if (problem.carrying) world.Attach(task.carried, task.carried_frame);
@@ -225,7 +225,7 @@ Run Solve(const std::string& name, const Problem& problem, CollisionWorld& world
 
 // OMPL's benchmark log (ompl::tools::Benchmark::saveResultsToStream, OMPL 1.5), so that
 // ompl_benchmark_statistics.py and Planner Arena read our runs.
-void WriteOmplLog(const std::string& path, const std::vector<std::string>& planners, const std::vector<Run>& runs,
+void WriteOmplLog(const std::string& path, const std::vector<std::string>& planners, const std::vector<PlanningRun>& runs,
                   const PlanningBenchOptions& opt, double total_s) {
   std::ofstream f(path);
   if (!f) ThrowInvalid("cannot write '" + path + "'");
@@ -234,11 +234,14 @@ void WriteOmplLog(const std::string& path, const std::vector<std::string>& plann
   const std::time_t now = std::time(nullptr);
   char date[64];
   std::strftime(date, sizeof(date), "%Y-%m-%dT%H:%M:%S", std::gmtime(&now));
-  f << "OMPL version 1.5.2\nExperiment restock_planning\nRunning on " << host << "\nStarting at " << date << "\n";
+  f << "OMPL version " << OmplVersion() << "\nExperiment restock_planning\nRunning on " << host << "\nStarting at " << date << "\n";
   const size_t per_planner = planners.empty() ? 0 : runs.size() / planners.size();
   f << "<<<|\nrestock bench planning: " << per_planner / kScenarioCount << " trials x " << kScenarioCount
     << " scenarios, scenario file " << opt.scenario << "\n|>>>\n<<<|\n|>>>\n";
-  f << opt.seed << " is the random seed\n" << opt.budgets_s.back() << " seconds per run\n4096 MB per run\n";
+  // No run has a memory limit of its own: the machine's physical memory is the one that holds.
+  const double machine_mb = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+  f << opt.seed << " is the random seed\n" << opt.budgets_s.back() << " seconds per run\n"
+    << static_cast<long>(machine_mb) << " MB per run\n";
   f << per_planner << " runs per planner\n" << total_s << " seconds spent to collect the data\n";
   f << "1 enum type\nstatus|Unknown status|Invalid start|Invalid goal|Unrecognized goal type|Timeout|"
        "Approximate solution|Exact solution|Crash|Abort|Infeasible\n";
@@ -285,7 +288,7 @@ void PrintBudgetTable(const std::vector<std::string>& planners, const std::vecto
 }
 
 // Where the answers came from: each starting path's share of the valid answers, and STOMP's work.
-void PrintStartingPaths(const std::vector<std::string>& planners, const std::vector<Run>& runs) {
+void PrintStartingPaths(const std::vector<std::string>& planners, const std::vector<PlanningRun>& runs) {
   std::cout << "\nstarting paths of the valid answers (\"own\": the OMPL planner's own path):\n"
                "| planner | answers | from | optimised | iterations median |\n|---|---|---|---|---|\n";
   for (const auto& name : planners) {
@@ -307,12 +310,12 @@ void PrintStartingPaths(const std::vector<std::string>& planners, const std::vec
 }
 
 // Whether a run's answer is a starting path taken as it was (the same check for every planner).
-bool TookAStartingPath(const Run& r) { return r.valid && !r.starting_path.empty() && !r.optimised; }
+bool TookAStartingPath(const PlanningRun& r) { return r.valid && !r.starting_path.empty() && !r.optimised; }
 
 // The problems no starting path solves, where each planner plans on its own: success against
 // budget, time and jerk on exactly those problems, for every planner alike.
 void PrintHardProblems(const std::vector<std::string>& planners, const std::vector<double>& budgets,
-                       const std::vector<Run>& runs, nlohmann::json& out) {
+                       const std::vector<PlanningRun>& runs, nlohmann::json& out) {
   std::set<std::pair<int, int>> easy;
   for (const auto& r : runs)
     if (TookAStartingPath(r)) easy.insert({r.trial, r.scenario});
@@ -374,7 +377,6 @@ void RunPlanningBench(PlanningBenchOptions opt) {
   if (opt.planners.empty()) opt.planners = JointPlannerNames();
   for (const auto& p : opt.planners)
     if (Status s = CheckPlannerName(p); !s.ok()) ThrowInvalid("--planners: " + s.error().message);
-  SeedOmpl(opt.seed);
   const WorldPaths paths = DefaultWorldPaths();
   std::ofstream log;
   if (!opt.out.empty()) {
@@ -395,7 +397,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
             << "; planners run one at a time on one thread\n";
   BenchStore store(opt.out, "bench-planning", command.str());
   GlContext gl;
-  std::vector<Run> runs;
+  std::vector<PlanningRun> runs;
   int skipped = 0;
   const auto t_all = Clock::now();
   // Seeds whose scene has no feasible task are skipped and replaced by the next, so N trials are
@@ -434,11 +436,11 @@ void RunPlanningBench(PlanningBenchOptions opt) {
       for (const auto& name : opt.planners) {
         JointPlannerOptions po;
         po.seed = seed;
-        po.time_limit_s = opt.budgets_s.back();
+        po.budget = {0, opt.budgets_s.back()};  // this benchmark measures success against wall time
         po.stop_at_first_solution = true;
         po.starting_paths = opt.starting_paths;
         po.validity.margin_m = opt.margin_m;
-        Run r = Solve(name, problem, world, drawn->task, po, limits.value());
+        PlanningRun r = Solve(name, problem, world, drawn->task, po, limits.value());
         r.trial = t;
         if (log.is_open()) log << RunJson(r).dump() << std::endl;
         trial_rows.push_back(StoreTrial(r));
@@ -463,6 +465,7 @@ void RunPlanningBench(PlanningBenchOptions opt) {
   out["last_seed"] = seed - 1;
   out["seed"] = opt.seed;
   out["budget_s"] = opt.budgets_s.back();
+  out["planning_budget"] = BudgetJson({0, opt.budgets_s.back()});
   out["margin_m"] = opt.margin_m;
   out["starting_paths"] = opt.starting_paths;
   out["command"] = command.str();

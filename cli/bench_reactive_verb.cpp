@@ -31,7 +31,7 @@ struct ReactiveBenchOptions {
   std::string out;
 };
 
-struct Run {
+struct ReactiveRun {
   uint64_t seed = 0;
   bool reactive = false;
   double gap_m = 0, slant_deg = 0;
@@ -39,24 +39,26 @@ struct Run {
   double wall_s = 0;
 };
 
-nlohmann::json RunJson(const Run& r) {
+nlohmann::json RunJson(const ReactiveRun& r) {
   const ReactiveTrialResult& g = r.result;
   return {{"seed", r.seed}, {"reactive", r.reactive}, {"gap_mm", r.gap_m * 1000}, {"slant_deg", r.slant_deg},
           {"stop", ToString(g.execution.stop)}, {"collided", g.collided}, {"first_contact", g.first_contact},
-          {"peak_contact_n", g.peak_contact_n}, {"min_distance_mm", g.min_distance_m * 1000},
+          {"peak_contact_n", g.peak_contact_n}, {"min_distance_mm", g.min_distance_m ? nlohmann::json(*g.min_distance_m * 1000) : nlohmann::json()},
           {"placement_error_mm", g.placement_error_m * 1000}};
 }
 
 // A run as the batch store keeps it: grouped by the reactive layer on or off; success is a place
 // completed without touching the stock.
-TrialRow StoreTrial(const Run& r) {
+TrialRow StoreTrial(const ReactiveRun& r) {
   const ReactiveTrialResult& g = r.result;
   TrialRow row;
   row.controller = r.reactive ? "reactive" : "no-reactive";
   row.success = !g.collided && g.execution.stop == ExecutionStop::kCompleted;
   row.cause = row.success ? "" : g.collided ? "collision" : ToString(g.execution.stop);
   row.wall_s = r.wall_s;
-  row.metrics = MetricsText({{"min_distance_mm", 1000 * g.min_distance_m}, {"peak_contact_n", g.peak_contact_n},
+  // An unmeasured distance (NaN) is left out of the metrics.
+  row.metrics = MetricsText({{"min_distance_mm", 1000 * g.min_distance_m.value_or(std::nan(""))},
+                             {"peak_contact_n", g.peak_contact_n},
                              {"placement_error_mm", 1000 * g.placement_error_m}});
   return row;
 }
@@ -73,7 +75,7 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
   command << "restock bench reactive --trials " << opt.trials << " --seed " << opt.seed;
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; scene " << opt.scenario << "\n";
   BenchStore store(opt.out, "bench-reactive", command.str());
-  std::vector<Run> runs;
+  std::vector<ReactiveRun> runs;
   std::vector<uint64_t> skipped;
   int done = 0;
   uint64_t seed = opt.seed;
@@ -89,7 +91,7 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
       continue;
     }
     for (bool reactive : {false, true}) {
-      Run r;
+      ReactiveRun r;
       r.seed = seed;
       r.reactive = reactive;
       r.gap_m = trial.value().gap_m;
@@ -116,13 +118,13 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
   for (bool reactive : {false, true}) {
     std::vector<double> dist, err;
     int n = 0, hits = 0, completed = 0, lost = 0;
-    for (const Run& r : runs) {
+    for (const ReactiveRun& r : runs) {
       if (r.reactive != reactive) continue;
       ++n;
       hits += r.result.collided;
       completed += r.result.execution.stop == ExecutionStop::kCompleted;
       lost += r.result.execution.stop == ExecutionStop::kGraspLost;
-      dist.push_back(r.result.min_distance_m * 1000);
+      if (r.result.min_distance_m) dist.push_back(*r.result.min_distance_m * 1000);  // measured runs only
       err.push_back(r.result.placement_error_m * 1000);
     }
     const Summary d = Summarize(dist), e = Summarize(err);
@@ -135,7 +137,7 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
         {"completed", completed}, {"grasp_lost", lost}, {"runs", n}};
   }
   if (!opt.out.empty())
-    for (const Run& r : runs) {
+    for (const ReactiveRun& r : runs) {
       if (!r.reactive) continue;
       const ReactiveMotionConfig config;
       for (const auto& [image, name] : {std::pair{ProximityPlot(r.result.execution, config, 3), "distances.png"},

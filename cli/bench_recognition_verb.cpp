@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "batch/result_json.h"
+#include "core/common/wall_clock.h"
 #include "cli/bench_context.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
@@ -30,8 +31,7 @@
 namespace restock {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using Clock = WallClock;
 
 struct BenchOptions {
   int set = 2;
@@ -352,7 +352,7 @@ void RunBench(const BenchOptions& opt) {
     const World& w = capture.backend->world();
     const PipelineConfig scene_config = PipelineConfigForWorld(config, w);
     auto scene = SegmentScene(capture.frame.image, X_BC, scene_config);
-    const double seg_s = Since(t_seg);
+    const double seg_s = SecondsSince(t_seg);
     const auto truths = TrueProductPoses(w);
     const auto specs = TrueProductSpecs(w);
     std::vector<int> cluster_instance;

@@ -28,6 +28,7 @@ struct TaskBenchOptions {
   int scenes = 20;
   uint64_t seed = 1;
   int threads = 0;  // 0: every hardware thread
+  BudgetSpec planning_budget = JointPlannerOptions{}.budget;
   std::string backend = "sim";
   std::string json;
   std::string out;
@@ -55,7 +56,7 @@ void RunTaskBench(TaskBenchOptions opt) {
   std::ostringstream command;
   command << "restock bench task --scenario " << opt.scenario << " --targets " << opt.targets << " --scenes "
           << opt.scenes << " --seed " << opt.seed << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "")
-          << (opt.backend != "sim" ? " --backend " + opt.backend : "");
+          << PlanningBudgetArguments(opt.planning_budget) << (opt.backend != "sim" ? " --backend " + opt.backend : "");
   std::cout << "# " << command.str() << "\n# " << MachineLine() << "; one scene at a time, perception on "
             << omp_get_max_threads() << " threads\n";
   BenchStore store(opt.out, "bench-task", command.str());  // the batch store's format: regress and report read it
@@ -69,10 +70,12 @@ void RunTaskBench(TaskBenchOptions opt) {
     o.seed = opt.seed + k;
     o.targets = targets;
     o.backend = opt.backend;
+    o.planning_budget = opt.planning_budget;
     store.Start();
     const TaskRunResult result = RunShelfRefill(o, gl);
     nlohmann::json scene = {{"options", {{"planner", o.planner}, {"grasp_control", o.grasp_control},
-                                         {"method", o.method}, {"reactive", o.reactive}}},
+                                         {"method", o.method}, {"reactive", o.reactive},
+                                         {"planning_budget", BudgetJson(o.planning_budget)}}},
                             {"targets", nlohmann::json::array()}};
     for (const TargetRecord& r : result.targets) scene["targets"].push_back(TargetRecordJson(r));
     store.Record(opt.scenario, result.seed, {{"targets", opt.targets}}, RunResultTrials(scene));
@@ -100,6 +103,7 @@ void RunTaskBench(TaskBenchOptions opt) {
   out["machine"] = MachineLine();
   out["threads"] = omp_get_max_threads();
   out["seeds"] = {opt.seed, opt.seed + opt.scenes - 1};
+  out["planning_budget"] = BudgetJson(opt.planning_budget);
   std::cout << "\n" << opt.scenes << " scenes, seeds " << opt.seed << ".." << opt.seed + opt.scenes - 1
             << " (Table 10; rates over the targets tried; beyond reach: tried targets\n"
             << "no grasp of which has an IK solution at all from their true pose, a ground-truth count)\n\n"
@@ -147,6 +151,7 @@ void AddBenchTaskVerb(CLI::App* bench) {
   verb->add_option("--scenes", opt->scenes, "Seeded scenes (default 20)");
   verb->add_option("--seed", opt->seed, "First scene's seed (default 1)");
   AddThreadsOption(verb, &opt->threads);
+  AddPlanningBudgetOptions(verb, &opt->planning_budget);
   verb->add_option("--backend", opt->backend, "sim (default) or remote://HOST:PORT: a served cell (restock serve --seed S) with --scenes 1 --seed S");
   verb->add_option("--json", opt->json, "Write the summary as JSON");
   verb->add_option("--out", opt->out, "Folder for runs.jsonl (every target's record as it finishes) and store.sqlite (the batch store's "

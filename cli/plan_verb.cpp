@@ -31,14 +31,11 @@ struct PlanOptions {
   int board = 1;
   std::optional<double> place_y;
   std::string backend = "sim";
+  BudgetSpec planning_budget = JointPlannerOptions{}.budget;
 };
 
 const std::array<Rgb, 5> kPhaseColours = {Rgb{30, 120, 220}, Rgb{20, 170, 80}, Rgb{230, 140, 20}, Rgb{200, 40, 40},
                                           Rgb{140, 60, 200}};
-
-void Check(const Status& s) {
-  if (!s.ok()) throw RestockError(s.error());
-}
 
 // time_s, phase, then each joint's position, velocity and acceleration.
 void WriteTrajectoryCsv(const std::filesystem::path& path, const TaskPlan& plan, const TimedTaskPlan& timed,
@@ -108,6 +105,7 @@ nlohmann::json VecJson(const VecX& q) { return std::vector<double>(q.data(), q.d
 [[noreturn]] void FailPlan(const PlanOptions& opt, uint64_t seed, const std::string& cause, const Error& error,
                            std::chrono::steady_clock::time_point t0) {
   nlohmann::json j = {{"scenario", opt.scenario}, {"seed", seed}, {"target", opt.target}, {"planner", opt.planner}, {"backend", opt.backend},
+                      {"planning_budget", BudgetJson(opt.planning_budget)},
                       {"perception", {{"method", opt.method}}}, {"planned", false}, {"cause", cause},
                       {"message", error.message},
                       {"total_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
@@ -138,9 +136,9 @@ void RunPlan(const PlanOptions& opt) {
 
   JointPlannerOptions po;
   po.seed = setup.seed;
+  po.budget = opt.planning_budget;
   auto planner = MakeJointPlanner(opt.planner, setup.collision(), po);
   if (!planner.ok()) throw RestockError(planner.error());
-  SeedOmpl(setup.seed);
   TaskRequest request;
   request.q_start = setup.q_start;
   request.product = spec;
@@ -166,8 +164,8 @@ void RunPlan(const PlanOptions& opt) {
   const std::filesystem::path out(opt.out);
   std::filesystem::create_directories(out);
   WriteTrajectoryCsv(out / "trajectory.csv", plan.value(), timed.value(), chain);
-  Check(WritePng(JointPlot(plan.value(), timed.value(), chain), (out / "joints.png").string()));
-  Check(WritePng(PathPicture(setup.world(), setup.renderer(), plan.value(), timed.value(), chain, tcp, place.value()),
+  ThrowIfError(WritePng(JointPlot(plan.value(), timed.value(), chain), (out / "joints.png").string()));
+  ThrowIfError(WritePng(PathPicture(setup.world(), setup.renderer(), plan.value(), timed.value(), chain, tcp, place.value()),
                  (out / "scene_path.png").string()));
 
   nlohmann::json j;
@@ -175,6 +173,7 @@ void RunPlan(const PlanOptions& opt) {
   j["seed"] = setup.seed;
   j["target"] = opt.target;
   j["planner"] = opt.planner;
+  j["planning_budget"] = BudgetJson(opt.planning_budget);
   j["planned"] = true;
   j["backend"] = opt.backend;
   if (setup.remote) j["twin_synced"] = setup.twin_synced;
@@ -228,6 +227,7 @@ void AddPlanVerb(CLI::App& app) {
                                               "PRM, PRMstar, RRTConnect, RRT, RRTstar, SBL, TRRT");
   verb->add_option("--method", opt->method, "OPRANSAC implementation for the perception: fast (default) | paper")
       ->check(CLI::IsMember({"fast", "paper"}));
+  AddPlanningBudgetOptions(verb, &opt->planning_budget);
   verb->add_option("--board", opt->board, "Shelf board to place on (0 is the lowest; default 1)");
   verb->add_option("--place-y", opt->place_y, "Place at this y on the board [m] (default: the widest free gap)");
   verb->add_option("--out", opt->out, "Folder to write trajectory.csv, joints.png, scene_path.png, plan.json")

@@ -25,10 +25,6 @@ struct RenderOptions {
   double settle_s = 0.5;
 };
 
-void Check(const Status& s) {
-  if (!s.ok()) throw RestockError(s.error());
-}
-
 // Depth-picture range from the 1st and 99th percentiles of the valid depths, rounded to 5 cm.
 std::pair<double, double> DepthRange(const DepthImage& d) {
   std::vector<float> v;
@@ -133,22 +129,22 @@ void RunRender(const RenderOptions& opt) {
     auto frame = backend.CaptureDepth(cam.name);
     if (!frame.ok()) throw RestockError(frame.error());
     const DepthImage& depth = frame.value().image;
-    Check(WritePng(backend.renderer()->RenderColour(static_cast<int>(c)), file("colour_" + cam.name + ".png")));
+    ThrowIfError(WritePng(backend.renderer()->RenderColour(static_cast<int>(c)), file("colour_" + cam.name + ".png")));
     const auto [lo, hi] = DepthRange(depth);
-    Check(WritePng(DepthPicture(depth, lo, hi), file("depth_" + cam.name + ".png")));
-    Check(WritePng(SegmentationPicture(w, backend.renderer()->RenderSegmentation(static_cast<int>(c))),
+    ThrowIfError(WritePng(DepthPicture(depth, lo, hi), file("depth_" + cam.name + ".png")));
+    ThrowIfError(WritePng(SegmentationPicture(w, backend.renderer()->RenderSegmentation(static_cast<int>(c))),
                    file("segmentation_" + cam.name + ".png")));
     const PointCloud cloud_C = Deproject(depth);
     const PointCloud cloud_B = Transform(cloud_C, cam.X_BC_nominal);
-    Check(WritePcd(cloud_C, file("cloud_" + cam.name + "_camera.pcd")));
-    Check(WritePcd(cloud_B, file("cloud_" + cam.name + "_base.pcd")));
-    if (cam.name == "tray") Check(WritePng(CloudPicture(cloud_B, w.layout()), file("cloud_tray_base.png")));
+    ThrowIfError(WritePcd(cloud_C, file("cloud_" + cam.name + "_camera.pcd")));
+    ThrowIfError(WritePcd(cloud_B, file("cloud_" + cam.name + "_base.pcd")));
+    if (cam.name == "tray") ThrowIfError(WritePng(CloudPicture(cloud_B, w.layout()), file("cloud_tray_base.png")));
     std::cout << "camera " << cam.name << ": " << depth.intrinsics.width << "x" << depth.intrinsics.height
               << ", " << cloud_C.CountFinite() << " valid points\n";
   }
   auto prox = backend.ReadProximity();
   if (!prox.ok()) throw RestockError(prox.error());
-  Check(WritePng(ProximityPicture(backend, prox.value()), file("proximity_rays.png")));
+  ThrowIfError(WritePng(ProximityPicture(backend, prox.value()), file("proximity_rays.png")));
 
   nlohmann::json scene = SceneRecord(w, intrinsics);
   WriteResultJson(file("scene.json"), scene);

@@ -32,10 +32,6 @@ struct RunVerbOptions {
   std::string out;
 };
 
-void Check(const Status& s) {
-  if (!s.ok()) throw RestockError(s.error());
-}
-
 void RunTask(RunVerbOptions opt) {
   opt.task.targets = TargetList(opt.targets);
   opt.task.reactive = !opt.no_reactive;
@@ -53,7 +49,7 @@ void RunTask(RunVerbOptions opt) {
     for (size_t c = 0; c < cams.size(); ++c)
       if (cams[c].name == "workspace") workspace = static_cast<int>(c);
     if (workspace < 0) return;
-    Check(WritePng(renderer->RenderColour(workspace), (out / ("workspace_" + moment + ".png")).string()));
+    ThrowIfError(WritePng(renderer->RenderColour(workspace), (out / ("workspace_" + moment + ".png")).string()));
     if (moment == "before" && opt.video_fps > 0) {
       const CameraConfig& cam = cams[workspace];
       auto v = VideoWriter::Open((out / "run.mp4").string(), cam.width, cam.height, opt.video_fps);
@@ -67,16 +63,16 @@ void RunTask(RunVerbOptions opt) {
     if (!video || world.data()->time < next_frame_s) return;
     const auto t0 = std::chrono::steady_clock::now();
     next_frame_s = world.data()->time + 1.0 / opt.video_fps - 1e-9;
-    Check(video->Add(renderer->RenderColour(workspace)));
+    ThrowIfError(video->Add(renderer->RenderColour(workspace)));
     video_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   const TaskRunResult result = RunShelfRefill(opt.task, gl, watch);
-  if (video) Check(video->Close());
+  if (video) ThrowIfError(video->Close());
 
   nlohmann::json j;
   std::ostringstream command;
   command << "restock run --scenario " << opt.task.scenario << " --seed " << result.seed << " --planner "
-          << opt.task.planner << " --planning-time-s " << opt.task.planning_time_s << " --grasp-control " << opt.task.grasp_control << (opt.no_reactive ? " --no-reactive" : "")
+          << opt.task.planner << PlanningBudgetArguments(opt.task.planning_budget) << " --grasp-control " << opt.task.grasp_control << (opt.no_reactive ? " --no-reactive" : "")
           << (opt.targets.empty() ? "" : " --targets " + opt.targets)
           << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "")
           << (opt.task.backend != "sim" ? " --backend " + opt.task.backend : "") << " --out " << opt.out;
@@ -88,7 +84,7 @@ void RunTask(RunVerbOptions opt) {
   j["robot"] = std::filesystem::relative(result.robot_description, RepositoryRoot()).string();
   j["options"] = {{"planner", opt.task.planner}, {"reactive", opt.task.reactive},
                   {"grasp_control", opt.task.grasp_control}, {"method", opt.task.method}, {"board", opt.task.board},
-                  {"planning_time_s", opt.task.planning_time_s}, {"settle_s", opt.task.settle_s}, {"turn_budget_s", opt.task.turn_budget_s}};
+                  {"planning_budget", BudgetJson(opt.task.planning_budget)}, {"settle_s", opt.task.settle_s}, {"turn_budget_s", opt.task.turn_budget_s}};
   j["version"] = RestockVersion();
   j["randomization"] = RandomizationJson(result.randomization);
   j["faults"] = FaultsJson(result);
@@ -111,10 +107,10 @@ void RunTask(RunVerbOptions opt) {
 
   for (const TargetRecord& r : result.targets) {
     if (r.execution.log.empty()) continue;
-    Check(WritePng(GraspForcePlot(r.execution, "grasp force, " + r.label + " (Figures 20-21)", 2, 4),
+    ThrowIfError(WritePng(GraspForcePlot(r.execution, "grasp force, " + r.label + " (Figures 20-21)", 2, 4),
                    (out / ("grasp_forces_" + r.label + ".png")).string()));
-    Check(WritePng(ProximityPlot(r.execution, ReactiveMotionConfig{}, 0), (out / ("proximity_" + r.label + ".png")).string()));
-    Check(WritePng(TrackingPlot(r.execution, 0, result.joint_names), (out / ("joints_" + r.label + ".png")).string()));
+    ThrowIfError(WritePng(ProximityPlot(r.execution, ReactiveMotionConfig{}, 0), (out / ("proximity_" + r.label + ".png")).string()));
+    ThrowIfError(WritePng(TrackingPlot(r.execution, 0, result.joint_names), (out / ("joints_" + r.label + ".png")).string()));
   }
   std::cout << "# " << j["command"].get<std::string>() << "\n# " << MachineLine() << "\n";
   for (const TargetRecord& r : result.targets) {
@@ -147,9 +143,7 @@ void AddRunVerb(CLI::App& app) {
   verb->add_option("--method", opt->task.method, "OPRANSAC implementation: fast (default) | paper")
       ->check(CLI::IsMember({"fast", "paper"}));
   verb->add_option("--board", opt->task.board, "Shelf board to place on (default 1)");
-  verb->add_option("--planning-time-s", opt->task.planning_time_s,
-                   "Wall time per planner call (default 5); a call cut short by it depends on the machine's speed")
-      ->check(CLI::PositiveNumber);
+  AddPlanningBudgetOptions(verb, &opt->task.planning_budget);
   AddThreadsOption(verb, &opt->threads);
   verb->add_option("--video-fps", opt->video_fps, "Frames per simulated second of run.mp4, the workspace camera's "
                                                   "view of every executed motion (default 5; 0: no video)")

@@ -20,6 +20,9 @@ nlohmann::json TargetRecordJson(const TargetRecord& r) {
                               {"height_above_board_mm", 1000 * v.height_above_board_m},
                               {"failed_check", v.failed}, {"max_other_moved_mm", 1000 * v.max_other_moved_m},
                               {"most_moved", v.most_moved}};
+  if (!r.stale_judge.empty()) j["stale_judge"] = r.stale_judge;
+  j["planning"] = {{"calls", r.planning.calls}, {"failed", r.planning.failed}, {"queries", r.planning.queries},
+                   {"iterations", r.planning.iterations}};
   nlohmann::json times = nlohmann::json::object();
   for (const StageTime& t : r.times) times[t.stage] = {{"wall_s", t.wall_s}, {"sim_s", t.sim_s}};
   j["times"] = times;

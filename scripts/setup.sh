@@ -14,8 +14,10 @@ build="${RESTOCK_BUILD_DIR:-$repo/build}"
 job="${1:-run}"
 shift || true
 # ccache keys on paths relative to the checkout, so a clone in another folder (CI's) reuses what
-# a build of the same sources elsewhere compiled; debug info keeps relative paths.
+# a build of the same sources elsewhere compiled; debug info keeps relative paths. The sloppiness
+# lets ccache cache the units that use precompiled headers (CMakeLists.txt).
 export CCACHE_BASEDIR="$repo" CCACHE_NOHASHDIR=1
+export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file_ctime
 
 # Debian packages the project builds and runs against (nothing else is ever downloaded).
 packages=(
@@ -50,6 +52,7 @@ run_thread_sanitized_tests() {
 }
 
 install_missing() {
+  local t0=$SECONDS
   local missing=()
   for p in "${packages[@]}"; do
     dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -60,20 +63,36 @@ install_missing() {
   [ "$(id -u)" -ne 0 ] && sudo=(sudo)
   "${sudo[@]}" apt-get update -qq
   "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+  echo "setup: installed ${#missing[@]} packages in $((SECONDS - t0)) s" >&2
 }
 
+# Builds only what the job runs: `run` and `render` need the restock binary alone, `test` every
+# test and benchmark, `build` everything. Each step's time goes to stderr.
 configure_and_build() {
+  local targets=()
+  case "$job" in run|render) targets=(--target restock) ;; esac
+  local t0=$SECONDS
   cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
-  cmake --build "$build" -j "$(nproc)"
+  cmake --build "$build" -j "$(nproc)" "${targets[@]}"
+  echo "setup: built ${targets[*]:-everything} in $((SECONDS - t0)) s" >&2
 }
 
-# AddressSanitizer + UndefinedBehaviorSanitizer: its own tree, the core, sim, batch and link tests (the
-# CLI tests run the restock binary, and the regression batch is a timing-bound job; both stay in
-# the plain build). Any report fails the test that made it (docs/reliability.md, "Sanitizers").
-# Left out: the CLI tests and the regression batch (above), and one test that takes 32 s plain but
-# 640 s under ASan (ten task plans exhausting their IK; the IK and planner tests cover that code),
+# AddressSanitizer + UndefinedBehaviorSanitizer: its own tree, the core, sim, batch and link tests
+# (the CLI tests run the restock binary, and the regression batch is a batch of whole runs; both
+# stay in the plain build). Any report fails the test that made it (docs/reliability.md,
+# "Sanitizers"). Every module's own tests run here; left out are the slowest end-to-end cases,
+# each of which the plain job runs and whose code other cases here cover (ASan's times, 2 cores):
+#   BaselinesTest.Vfh...            507 s  the VFH baseline on a whole scene (LocalFeatures... runs)
+#   FaultInjectionTest.AKnocked...  191 s  and ARandomTime... 164 s: whole task turns (the other
+#                                          fault cases, each a turn, run)
+#   TaskRunTest.TheSameSeed...      a whole turn twice beside busy threads: determinism, which ASan
+#                                   cannot change (the six-axis turn runs)
+#   PlanningSceneTest.Unreachable... 640 s: ten task plans exhausting their IK (the IK and planner
+#                                   tests cover that code)
 # and the served cell's tests (a cell keeps wall-clock time, which physics under ASan cannot).
 sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
+sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|FaultInjectionTest.AKnockedCameraMeansNotLocalized"
+sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.TheSameSeedGivesTheSameRecordOnASlowedMachine"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
   cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null

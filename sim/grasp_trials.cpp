@@ -7,6 +7,7 @@
 
 #include "sim/ground_truth.h"
 #include "sim/mujoco_backend.h"
+#include "sim/placement_judge.h"
 #include "sim/planning_scene.h"
 #include "sim/soft_pads.h"
 
@@ -14,11 +15,10 @@ namespace restock {
 namespace {
 
 constexpr double kGravity = 9.81;
-constexpr double kSettleS = 0.5;          // products come to rest before anything moves (ours)
+constexpr double kTrialSettleS = 0.5;     // products come to rest before anything moves (ours)
 constexpr double kPulseLeadS = 0.4;       // hold before the first pulse (ours)
 constexpr double kPulseSpacingS = 0.9;    // one pulse every 0.9 s (ours)
 constexpr double kHoldTailS = 0.6;        // hold after the last pulse (ours)
-constexpr double kDroppedSlip_m = 0.02;   // a product this far out of place in the gripper has gone (ours)
 constexpr uint64_t kPulseStream = 0x5eed5eedULL;  // the pulses' random stream, apart from the plan's
 
 // The trial's scenario: the file, the seed, and the product in the first tray slot.
@@ -36,7 +36,7 @@ Scenario TrialScenario(const GraspTrialOptions& o) {
 
 std::unique_ptr<World> SettledWorld(const GraspTrialOptions& o) {
   auto w = World::Build(TrialScenario(o), DefaultWorldPaths());
-  w->Settle(kSettleS);
+  w->Settle(kTrialSettleS);
   return w;
 }
 
@@ -209,7 +209,7 @@ GraspTrialResult RunGraspTrial(const GraspTrialPlan& trial, const GraspForceConf
   r.execution = ExecuteTaskPlan(backend, chain, trial.plan, trial.timed, ec, hook);
   r.grip_mean_n = grip_n ? grip_sum / grip_n : 0;
   r.static_need_mean_n = grip_n ? need_sum / grip_n : 0;
-  r.dropped = r.execution.stop == ExecutionStop::kGraspLost || r.slip_mm > kDroppedSlip_m * 1000;
+  r.dropped = IsDrop(r.execution.stop);  // the task judge's definition
   return r;
 }
 

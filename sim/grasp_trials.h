@@ -47,7 +47,7 @@ Expected<GraspTrialPlan> PlanGraspTrial(const GraspTrialOptions& options);
 /// What the judge saw of one controller on one trial.
 struct GraspTrialResult {
   ExecutionResult execution;
-  bool dropped = false;
+  bool dropped = false;  // IsDrop (sim/placement_judge.h): the task judge's definition
   // Largest motion of the product in the gripper since the lift: how far the point between the pads
   // moved over the product's surface, and how far the product turned.
   double slip_mm = 0, slip_deg = 0;

@@ -70,7 +70,7 @@ FailureCause AssignCause(const TargetFacts& f, const PlacementCriteria& c, const
   if (f.peak_press_n > c.press_n || f.stop == ExecutionStop::kTrackingError) return FailureCause::kCollision;
   if (f.stop == ExecutionStop::kLinkLost || f.stop == ExecutionStop::kBadReading) return FailureCause::kLinkLost;
   if (f.timed_out) return FailureCause::kTimeout;
-  if (f.stop == ExecutionStop::kGraspLost || f.stop == ExecutionStop::kNoContact) return FailureCause::kDropped;
+  if (IsDrop(f.stop)) return FailureCause::kDropped;
   // Completed but placed wrong: moved in the grasp, or otherwise.
   if (f.slip_m > slip.slip_m || f.slip_deg > slip.slip_deg) return FailureCause::kSlipped;
   return FailureCause::kMisplaced;

@@ -90,6 +90,10 @@ struct SlipCriteria {
   double slip_deg = 5;
 };
 
+/// A drop, as the task's judge and the grasp benchmark both count one: the product left the
+/// gripper before the place (the executor lost the grasp, or never made contact).
+inline bool IsDrop(ExecutionStop stop) { return stop == ExecutionStop::kGraspLost || stop == ExecutionStop::kNoContact; }
+
 /// The one cause of a failed target, in the order the task meets it: perception, planning, the
 /// link, a collision, the grasp, the placement.
 FailureCause AssignCause(const TargetFacts& facts, const PlacementCriteria& criteria = {},

@@ -14,7 +14,7 @@
 namespace restock {
 namespace {
 
-constexpr double kSettleS = 0.5;               // products at rest before anything moves (ours)
+constexpr double kReactiveSettleS = 0.5;               // products at rest before anything moves (ours)
 constexpr double kProductSettleS = 1.0;        // after the run, before the placement is judged (ours)
 constexpr int kPlaceBoard = 1;
 constexpr double kJudgeOpeningStepM = 5e-4;    // the judge's fingers re-posed when the real ones move more
@@ -32,13 +32,13 @@ Scenario TrialScenario(const ReactiveTrialOptions& o, double stock_y) {
 }
 
 // The trial's draws: where the stock stands, the gap beside it, the side and the slant.
-struct Draw {
+struct TrialDraw {
   double stock_y = 0, gap = 0, slant_deg = 0;
   int side = 1;
 };
-Draw DrawOffsets(const ReactiveTrialOptions& o) {
+TrialDraw DrawOffsets(const ReactiveTrialOptions& o) {
   std::mt19937_64 rng(o.seed ^ kOffsetStream);
-  Draw d;
+  TrialDraw d;
   d.stock_y = std::uniform_real_distribution<double>(-0.12, 0.12)(rng);
   d.gap = std::uniform_real_distribution<double>(o.gap_min_m, o.gap_max_m)(rng);
   d.slant_deg = std::uniform_real_distribution<double>(o.slant_min_deg, o.slant_max_deg)(rng);
@@ -48,7 +48,7 @@ Draw DrawOffsets(const ReactiveTrialOptions& o) {
 
 std::unique_ptr<World> SettledWorld(const ReactiveTrialOptions& o, double stock_y) {
   auto w = World::Build(TrialScenario(o, stock_y), DefaultWorldPaths());
-  w->Settle(kSettleS);
+  w->Settle(kReactiveSettleS);
   return w;
 }
 
@@ -61,7 +61,7 @@ const ProductPlacement& UnmappedPlacement(const World& w) {
 }  // namespace
 
 Expected<ReactiveTrialPlan> PlanReactiveTrial(const ReactiveTrialOptions& options) {
-  const Draw draw = DrawOffsets(options);
+  const TrialDraw draw = DrawOffsets(options);
   const std::unique_ptr<World> w = SettledWorld(options, draw.stock_y);
   const ProductPlacement& target = w->scenario().tray.front();
   const ProductSpec& spec = SpecOf(target, w->scenario().catalogs);
@@ -127,7 +127,6 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
   const int tcp_frame = chain.FrameIndex(w.robot().tcp_site).value();
 
   ReactiveTrialResult r;
-  r.min_distance_m = HUGE_VAL;
   int judged_phase = -1;
   double judged_opening = 0;
   auto hook = [&](const ExecutionSample& s) {
@@ -159,7 +158,7 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
       }
     }
     const double dist = judge.Clearance(s.q_measured).clearance_m;
-    r.min_distance_m = std::min(r.min_distance_m, dist);
+    r.min_distance_m = std::min(r.min_distance_m.value_or(dist), dist);
     r.t_s.push_back(s.t_s);
     r.distance_m.push_back(dist);
   };
@@ -172,7 +171,6 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
     if (!backend.WaitForNextCycle().ok()) break;
   const Vec3 base_B = BodyPose(w, product).translation();
   r.placement_error_m = (base_B - trial.place_point_B).head<2>().norm();
-  if (!std::isfinite(r.min_distance_m)) r.min_distance_m = 0;
   return r;
 }
 

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,7 +43,8 @@ struct ReactiveTrialResult {
   bool collided = false;            // a contact of the gripper or held product with stock or shelf
   double peak_contact_n = 0;        // the largest such contact's normal force
   std::string first_contact;        // "gripper_geom / stock" at the first one
-  double min_distance_m = 0;        // smallest true distance of gripper and product to them
+  std::optional<double> min_distance_m;  // smallest true distance of gripper and product to them,
+                                         // from the release on; none when the run stopped before it
   double placement_error_m = 0;     // horizontal distance of the product's base from its target
   std::vector<double> t_s;          // per cycle: time, true minimum distance
   std::vector<double> distance_m;

@@ -1,4 +1,5 @@
 #include "sim/task_run.h"
+#include "core/common/wall_clock.h"
 
 #include <algorithm>
 #include <chrono>
@@ -23,8 +24,7 @@
 namespace restock {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using Clock = WallClock;
 
 int BodyOf(const World& w, const std::string& instance) {
   for (const auto& p : w.ids().products)
@@ -52,7 +52,8 @@ struct Turn {
   RobotBackend& robot;                // the body: the simulator in-process, or a remote link
   World& w;                           // what the judge reads: the served world, or its synced twin
   MujocoBackend* sim;                 // in-process only: faults and the disconnected settle
-  const std::function<void()>& sync;  // brings `w` to the robot's tick (nothing to do in-process)
+  const std::function<Status()>& sync;  // brings `w` to the robot's tick (nothing to do in-process);
+                                        // an error: `w` is left at the last tick it saw
   const Pose& X_BC;
   const ModelLibrary& library;
   const Opransac& aligner;
@@ -62,7 +63,12 @@ struct Turn {
 };
 
 bool RunTurn(const Turn& t, TargetRecord& rec) {
-  t.sync();
+  // A sync that fails leaves the judge on old state: the turn says so and cannot be a success.
+  auto sync = [&] {
+    const Status s = t.sync();
+    if (!s.ok() && rec.stale_judge.empty()) rec.stale_judge = s.error().message;
+  };
+  sync();
   World& w = t.w;
   const PipelineConfig config = PipelineConfigForWorld({}, w);
   const ProductSpec& spec = *w.scenario().catalogs.front().Find(rec.label);
@@ -102,7 +108,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
     }
   }
   if (!scene.ok()) rec.message = "perception: " + scene.error().message;
-  rec.times.push_back({"perceive", Since(t0), t.robot.Now() - sim0});
+  rec.times.push_back({"perceive", SecondsSince(t0), t.robot.Now() - sim0});
   if (!facts.recognized) {
     if (rec.message.empty()) rec.message = "'" + rec.label + "' not recognized (best fitness " + std::to_string(rec.fitness) + ")";
     return finish(true);
@@ -110,7 +116,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   // Map the workspace, leaving the perceived target out.
   t0 = Clock::now();
   CollisionWorld collision = MappedCollisionWorld(w, t.robot, {AroundProduct(spec, X_BO_perceived, kLeftOutPadding)});
-  rec.times.push_back({"map", Since(t0), 0});
+  rec.times.push_back({"map", SecondsSince(t0), 0});
   // Plan the five phases to the next place of the row: beside the stock or the last one placed.
   t0 = Clock::now();
   const double radius = spec.FootprintRadius() + kPlaceSideClearance;
@@ -118,13 +124,13 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   if (!place.ok()) {
     facts.plan_failure = TargetFacts::PlanFailure::kNoPlan;
     rec.message = place.error().message;
-    rec.times.push_back({"plan", Since(t0), 0});
+    rec.times.push_back({"plan", SecondsSince(t0), 0});
     return finish(true);
   }
   rec.place_point_B = place.value();
   JointPlannerOptions po;
   po.seed = w.scenario().seed;
-  po.time_limit_s = t.options.planning_time_s;
+  po.budget = t.options.planning_budget;
   auto planner = MakeJointPlanner(t.options.planner, collision, po);
   if (!planner.ok()) throw RestockError(planner.error());
   TaskRequest request;
@@ -141,7 +147,19 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   request.place_approach_B = -Vec3::UnitX();  // into the shelf, which opens towards the robot
   request.tcp_frame = collision.chain().FrameIndex(w.robot().tcp_site).value();
   request.ik_seed = w.scenario().seed;
-  auto plan = PlanTask(collision, request, planner.value());
+  // Every planner call's work, for the record.
+  const JointPlanner counted = [&](const VecX& a, const VecX& b) {
+    auto r = planner.value()(a, b);
+    ++rec.planning.calls;
+    if (!r.ok()) {
+      ++rec.planning.failed;
+    } else {
+      rec.planning.queries += r.value().queries;
+      rec.planning.iterations += r.value().iterations;
+    }
+    return r;
+  };
+  auto plan = PlanTask(collision, request, counted);
   Expected<TimedTaskPlan> timed = MakeError(ErrorCode::kNotFound, "no plan");
   if (plan.ok()) {
     auto limits = ChainMotionLimits(collision.chain(), kTimeToFullSpeedS);
@@ -157,7 +175,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
     }
     t.faults.PlanTimed(rec.label, names, durations);
   }
-  rec.times.push_back({"plan", Since(t0), 0});
+  rec.times.push_back({"plan", SecondsSince(t0), 0});
   if (!plan.ok() || !timed.ok()) {
     const Error& e = plan.ok() ? timed.error() : plan.error();
     rec.message = "plan: " + e.message;
@@ -182,7 +200,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   bool lifted = false, released = false;
   Pose X_TO_lift = Pose::Identity();
   auto cycle = [&](const ExecutionSample& s) {
-    t.sync();
+    sync();
     const Pose X_TO = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, body);
     if (!lifted && s.action == "move" && s.phase == 2) {
       lifted = true;
@@ -209,7 +227,7 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   t0 = Clock::now();
   sim0 = t.robot.Now();
   rec.execution = ExecuteTaskPlan(t.robot, collision.chain(), plan.value(), timed.value(), ec, cycle);
-  rec.times.push_back({"execute", Since(t0), t.robot.Now() - sim0});
+  rec.times.push_back({"execute", SecondsSince(t0), t.robot.Now() - sim0});
   facts.executed = true;
   facts.stop = rec.execution.stop;
   facts.timed_out = rec.execution.duration_s > t.options.turn_budget_s;
@@ -221,8 +239,8 @@ bool RunTurn(const Turn& t, TargetRecord& rec) {
   for (int k = 0; link_ok && k < static_cast<int>(t.options.settle_s / t.robot.Info().command_period_s); ++k)
     if (!t.robot.WaitForNextCycle().ok()) break;
   if (!link_ok && t.sim) t.sim->RunDisconnected(t.options.settle_s);  // the robot's controller holds the arm
-  rec.times.push_back({"settle", Since(t0), t.robot.Now() - sim0});
-  t.sync();
+  rec.times.push_back({"settle", SecondsSince(t0), t.robot.Now() - sim0});
+  sync();
   PlacementFacts pf;
   pf.X_BO = BodyPose(w, body);
   pf.target_B = place.value();
@@ -271,13 +289,18 @@ Status SyncTwin(RemoteBackend& cell, World& twin, const std::string& url) {
   return Status::Ok();
 }
 
+void RefuseStaleVerdict(TargetRecord& rec) {
+  if (rec.stale_judge.empty() || !rec.success()) return;
+  rec.cause = FailureCause::kLinkLost;
+  rec.message = "not judged: the twin missed a sync (" + rec.stale_judge + ")";
+}
+
 TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch) {
   if (Status s = CheckPlannerName(options.planner); !s.ok()) ThrowInvalid("planner: " + s.error().message);
   const std::vector<std::string> controllers = {"slipping", "static", "constant"};
   if (std::find(controllers.begin(), controllers.end(), options.grasp_control) == controllers.end())
     ThrowInvalid("grasp control '" + options.grasp_control + "' is not one of: slipping, static, constant");
-  if (!(options.planning_time_s > 0) || !std::isfinite(options.planning_time_s))
-    ThrowInvalid("planning time must be positive and finite, not " + std::to_string(options.planning_time_s) + " s");
+  if (std::string problem = options.planning_budget.Problem("planning budget"); !problem.empty()) ThrowInvalid(problem);
   if (options.backend != "sim")
     if (auto url = ParseRemoteUrl(options.backend); !url.ok()) ThrowInvalid(url.error().message);
   const WorldPaths paths = DefaultWorldPaths();
@@ -314,7 +337,7 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
   std::unique_ptr<Renderer> twin_renderer;
   RobotBackend* robot = nullptr;
   World* judged = nullptr;
-  std::function<void()> sync = [] {};
+  std::function<Status()> sync = [] { return Status::Ok(); };
   bool synced_once = false;
   if (options.backend == "sim") {
     world->Settle(kSceneSettleS);
@@ -335,9 +358,10 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
           ThrowInvalid(s.error().message + ": a real cell's run cannot be judged from ground truth (docs/backend.md)");
         throw RestockError(s.error());
       }
-      // Later, a lost or late link leaves the judge with the last tick it saw.
+      // Later, a lost or late link leaves the judge with the last tick it saw: the turn records it.
+      return s;
     };
-    sync();
+    (void)sync();
   }
   auto renderer = [&]() -> Renderer* {
     if (sim) return sim->renderer();
@@ -355,6 +379,7 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
     rec.label = label;
     rec.instance = instance;
     const bool go_on = RunTurn(turn, rec);
+    RefuseStaleVerdict(rec);
     result.targets.push_back(std::move(rec));
     if (!go_on) {
       result.stopped_early = "after '" + label + "' (" + ToString(result.targets.back().cause) + "): " +
@@ -363,7 +388,7 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
     }
   }
   if (watch.scene) {
-    sync();
+    (void)sync();  // the picture only: a stale one is still a picture
     watch.scene(*judged, renderer(), "after");
   }
   if (remote) {

@@ -37,8 +37,8 @@ struct TaskRunOptions {
   int board = 1;                         // the shelf board the targets go on
   double settle_s = 1.0;                 // after the retreat, before the judge looks (ours)
   double turn_budget_s = 60;             // simulated time one target's motion may take (ours)
-  double planning_time_s = JointPlannerOptions{}.time_limit_s;  // wall time per planner call; a
-                                         // call cut short by it makes the result depend on the machine
+  BudgetSpec planning_budget = JointPlannerOptions{}.budget;  // per planner call: collision queries
+                                         // by default; a wall time makes the result depend on the machine
   std::string backend = "sim";           // or remote://HOST:PORT: the same task over the links of
                                          // `restock serve` (core/backend/remote_backend.h)
 };
@@ -47,6 +47,13 @@ struct TaskRunOptions {
 struct StageTime {
   std::string stage;  // perceive, map, plan, execute, settle
   double wall_s = 0, sim_s = 0;
+};
+
+/// The planner's work over one target's turn: what a budget counted in queries makes repeatable.
+struct PlanningWork {
+  int calls = 0, failed = 0;  // planner calls, and those that returned no path
+  int64_t queries = 0;        // collision queries the calls that found a path spent
+  int iterations = 0;         // STOMP's iterations in those calls
 };
 
 /// One target's turn, as result.json records it.
@@ -62,6 +69,9 @@ struct TargetRecord {
   double slip_mm = 0, slip_deg = 0;          // in the grasp, from the lift to the release
   Press peak_press;                          // the hardest press of the turn
   std::vector<StageTime> times;
+  PlanningWork planning;
+  std::string stale_judge;                   // over a link: why the judge's twin missed a sync (the
+                                             // judge saw old state; such a turn is never a success)
   ExecutionResult execution;                 // every cycle, for the plots
   bool success() const { return cause == FailureCause::kNone; }
 };
@@ -91,6 +101,10 @@ struct TaskWatch {
   std::function<void(const World&, const TargetRecord&, const ExecutionSample&)> cycle;
   std::function<void(World&, Renderer*, const std::string& moment)> scene;
 };
+
+/// A success judged on a twin that missed a sync is no success: link_lost, saying so. Other
+/// outcomes stand (the failure came first); `stale_judge` stays in the record either way.
+void RefuseStaleVerdict(TargetRecord& rec);
 
 /// Runs the task. Throws RestockError for bad options (an unknown target, planner or controller,
 /// a bad scenario, a backend that cannot be reached or serves another scenario); a target that fails is recorded with its cause and the run goes on with the

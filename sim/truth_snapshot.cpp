@@ -16,13 +16,13 @@ using simple_message::Writer;
 constexpr uint32_t kMagic = 0x52535431;  // "RST1"
 
 // Each array with its length: (pointer, count) in the order they are written.
-struct Field {
+struct StateField {
   mjtNum* data;
   int count;
   const char* name;
 };
 
-std::vector<Field> Fields(const mjModel* m, mjData* d) {
+std::vector<StateField> StateFields(const mjModel* m, mjData* d) {
   return {{d->qpos, m->nq, "qpos"},         {d->qvel, m->nv, "qvel"},
           {d->act, m->na, "act"},           {d->ctrl, m->nu, "ctrl"},
           {d->qacc_warmstart, m->nv, "qacc_warmstart"}, {d->qfrc_applied, m->nv, "qfrc_applied"},
@@ -34,13 +34,13 @@ std::vector<Field> Fields(const mjModel* m, mjData* d) {
 
 std::vector<uint8_t> EncodeTruth(const World& world) {
   const mjModel* m = world.model();
-  mjData* d = const_cast<mjData*>(world.data());  // only read: Fields lists pointers
+  mjData* d = const_cast<mjData*>(world.data());  // only read: StateFields lists pointers
   Writer w(ByteOrder::kLittleEndian);
   w.U32(kMagic);
   w.U32(static_cast<uint32_t>(world.scenario().seed));
   w.U32(static_cast<uint32_t>(world.scenario().seed >> 32));
   w.F64(d->time);
-  for (const Field& f : Fields(m, d)) {
+  for (const StateField& f : StateFields(m, d)) {
     w.U32(static_cast<uint32_t>(f.count));
     for (int i = 0; i < f.count; ++i) w.F64(f.data[i]);
   }
@@ -60,7 +60,7 @@ Status ApplyTruth(const std::vector<uint8_t>& bytes, World& twin) {
   const double time = r.F64();
   // Check every size before writing anything, so a mismatch leaves the twin as it was.
   Reader sizes = r;
-  for (const Field& f : Fields(m, d)) {
+  for (const StateField& f : StateFields(m, d)) {
     const uint32_t n = sizes.U32();
     if (sizes.failed() || n != static_cast<uint32_t>(f.count))
       return MakeError(ErrorCode::kInvalidArgument, std::string("simulator state: ") + f.name + " has " + std::to_string(n) +
@@ -70,7 +70,7 @@ Status ApplyTruth(const std::vector<uint8_t>& bytes, World& twin) {
   }
   if (sizes.failed() || sizes.remaining() != 0) return MakeError(ErrorCode::kParseError, "simulator state: truncated or overlong");
   d->time = time;
-  for (const Field& f : Fields(m, d)) {
+  for (const StateField& f : StateFields(m, d)) {
     r.U32();
     for (int i = 0; i < f.count; ++i) f.data[i] = r.F64();
   }

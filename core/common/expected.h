@@ -85,4 +85,9 @@ inline Error MakeError(ErrorCode code, std::string message) { return Error{code,
 /// Throws RestockError with an invalid-argument error; for user-input boundaries.
 [[noreturn]] void ThrowInvalid(const std::string& message);
 
+/// Throws RestockError with the status's error unless it is ok; for a verb that cannot go on.
+inline void ThrowIfError(const Status& s) {
+  if (!s.ok()) throw RestockError(s.error());
+}
+
 }  // namespace restock

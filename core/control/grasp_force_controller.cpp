@@ -7,7 +7,6 @@
 namespace restock {
 namespace {
 
-std::string Num(double v) { return std::to_string(v); }
 
 bool Finite(const PadReading& p) {
   return std::isfinite(p.normal_force_n) && p.tangential_force_n.allFinite() && std::isfinite(p.torsional_moment_nm);
@@ -35,16 +34,16 @@ const char* ToString(GraspForceLaw law) {
 GraspForceController::GraspForceController(const GraspForceConfig& config, double period_s)
     : config_(config), period_s_(period_s), ls_(config.pad.k), observer_(config.observer, period_s) {
   const auto& c = config;
-  if (!(period_s > 0)) ThrowInvalid("grasp control: period " + Num(period_s) + " s must be positive");
+  if (!(period_s > 0)) ThrowInvalid("grasp control: period " + std::to_string(period_s) + " s must be positive");
   if (!(c.max_force_n > 0) || !(c.min_force_n >= 0) || c.min_force_n > c.max_force_n)
-    ThrowInvalid("grasp control: force range [" + Num(c.min_force_n) + ", " + Num(c.max_force_n) + "] N is empty");
-  if (!(c.safety_factor >= 1)) ThrowInvalid("grasp control: safety factor " + Num(c.safety_factor) + " must be >= 1");
+    ThrowInvalid("grasp control: force range [" + std::to_string(c.min_force_n) + ", " + std::to_string(c.max_force_n) + "] N is empty");
+  if (!(c.safety_factor >= 1)) ThrowInvalid("grasp control: safety factor " + std::to_string(c.safety_factor) + " must be >= 1");
   if (c.law == GraspForceLaw::kConstant && !(c.constant_force_n > 0 && c.constant_force_n <= c.max_force_n))
-    ThrowInvalid("grasp control: constant force " + Num(c.constant_force_n) + " N must lie in (0, " +
-                 Num(c.max_force_n) + "]");
+    ThrowInvalid("grasp control: constant force " + std::to_string(c.constant_force_n) + " N must lie in (0, " +
+                 std::to_string(c.max_force_n) + "]");
   if (!(c.dynamic.ki > 0) || !(c.dynamic.kdc > 0) || !(c.dynamic.kp >= 0))
-    ThrowInvalid("grasp control: dynamic gains K_i " + Num(c.dynamic.ki) + ", K_dc " + Num(c.dynamic.kdc) +
-                 ", K_p " + Num(c.dynamic.kp) + " must be positive");
+    ThrowInvalid("grasp control: dynamic gains K_i " + std::to_string(c.dynamic.ki) + ", K_dc " + std::to_string(c.dynamic.kdc) +
+                 ", K_p " + std::to_string(c.dynamic.kp) + " must be positive");
 }
 
 Expected<GraspForceOutput> GraspForceController::Measure(const GripperReading& reading) const {
@@ -55,7 +54,7 @@ Expected<GraspForceOutput> GraspForceController::Measure(const GripperReading& r
     const PadReading& p = reading.pads[i];
     if (!Finite(p))
       return MakeError(ErrorCode::kInvalidArgument, "grasp control: pad " + std::to_string(i) + " reading (f_n " +
-                                                        Num(p.normal_force_n) + ", tau " + Num(p.torsional_moment_nm) +
+                                                        std::to_string(p.normal_force_n) + ", tau " + std::to_string(p.torsional_moment_nm) +
                                                         ") is not finite");
     const double ft = p.tangential_force_n.norm(), tau = std::fabs(p.torsional_moment_nm);
     auto ls = MinimumNormalForce(ls_, pad, ft, tau);

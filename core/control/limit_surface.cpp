@@ -12,7 +12,6 @@ constexpr int kTableRadial = 64, kTableAngular = 128;
 
 double Pressure(double k, double rho) { return std::pow(std::max(0.0, 1 - std::pow(rho, k)), 1 / k); }
 
-std::string Num(double v) { return std::to_string(v); }
 
 }  // namespace
 
@@ -62,7 +61,7 @@ LimitSurfacePoint LimitSurface::Integrate(double k, double cor, int radial, int 
 }
 
 LimitSurface::LimitSurface(double k) : k_(k) {
-  if (!(k > 0) || !std::isfinite(k)) ThrowInvalid("limit surface: pressure exponent k = " + Num(k) + " must be > 0");
+  if (!(k > 0) || !std::isfinite(k)) ThrowInvalid("limit surface: pressure exponent k = " + std::to_string(k) + " must be > 0");
   xi_nu_ = XiNu(k);
   u0_ = std::log(kMinCor);
   du_ = (std::log(kMaxCor) - u0_) / (kTableNodes - 1);
@@ -96,7 +95,7 @@ double LimitSurface::Interpolate(const std::vector<Hermite>& table, double u) co
 }
 
 LimitSurfacePoint LimitSurface::At(double cor) const {
-  if (!(cor >= 0)) ThrowInvalid("limit surface: centre of rotation " + Num(cor) + " must be >= 0");
+  if (!(cor >= 0)) ThrowInvalid("limit surface: centre of rotation " + std::to_string(cor) + " must be >= 0");
   if (cor < kMinCor) return Integrate(k_, cor, kTableRadial, kTableAngular);
   if (cor > kMaxCor) return {1.0, std::exp(Interpolate(log_moment_, std::log(kMaxCor))) * kMaxCor / cor};
   const double u = std::log(cor);
@@ -108,11 +107,11 @@ LimitSurfacePoint LimitSurface::At(double cor) const {
 Expected<LimitSurfaceForce> MinimumNormalForce(const LimitSurface& ls, const SoftPadModel& pad,
                                                double tangential_force_n, double torsional_moment_nm) {
   if (!std::isfinite(tangential_force_n) || !std::isfinite(torsional_moment_nm))
-    return MakeError(ErrorCode::kInvalidArgument, "limit surface: load f_t = " + Num(tangential_force_n) +
-                                                      " N, tau_n = " + Num(torsional_moment_nm) + " N m is not finite");
+    return MakeError(ErrorCode::kInvalidArgument, "limit surface: load f_t = " + std::to_string(tangential_force_n) +
+                                                      " N, tau_n = " + std::to_string(torsional_moment_nm) + " N m is not finite");
   if (!(pad.mu > 0) || !(pad.delta_m > 0) || !(pad.gamma >= 0) || !std::isfinite(pad.mu + pad.delta_m + pad.gamma))
-    return MakeError(ErrorCode::kInvalidArgument, "limit surface: pad constants mu = " + Num(pad.mu) + ", delta = " +
-                                                      Num(pad.delta_m) + " m, gamma = " + Num(pad.gamma) +
+    return MakeError(ErrorCode::kInvalidArgument, "limit surface: pad constants mu = " + std::to_string(pad.mu) + ", delta = " +
+                                                      std::to_string(pad.delta_m) + " m, gamma = " + std::to_string(pad.gamma) +
                                                       " must be positive");
   const double ft = std::fabs(tangential_force_n), tau = std::fabs(torsional_moment_nm);
   const double g1 = 1 + pad.gamma;

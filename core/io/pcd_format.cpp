@@ -16,7 +16,7 @@ Error Bad(const std::string& path, const std::string& what) {
   return MakeError(ErrorCode::kParseError, "PCD file '" + path + "': " + what);
 }
 
-std::vector<std::string> Words(const std::string& line) {
+std::vector<std::string> PcdWords(const std::string& line) {
   std::istringstream in(line);
   std::vector<std::string> out;
   for (std::string w; in >> w;) out.push_back(w);
@@ -108,7 +108,7 @@ Status DecodeAscii(const std::string& bytes, const std::string& path, PcdTable& 
   std::string line;
   uint64_t point = 0;
   while (point < h.points && std::getline(in, line)) {
-    const auto words = Words(line);
+    const auto words = PcdWords(line);
     if (words.empty()) continue;
     if (words.size() != t.stride)
       return Bad(path, "point " + std::to_string(point) + " has " + std::to_string(words.size()) + " values, not " +
@@ -182,7 +182,7 @@ Expected<PcdHeader> ParsePcdHeader(const std::string& bytes, const std::string& 
     const std::string line = bytes.substr(pos, end - pos);
     pos = end + 1;
     if (line.find('\0') != std::string::npos) return Bad(path, "header line " + std::to_string(line_no) + " holds a NUL byte: not a PCD header");
-    const auto words = Words(line);
+    const auto words = PcdWords(line);
     if (words.empty() || words[0][0] == '#') continue;
     const std::string& key = words[0];
     const std::vector<std::string> args(words.begin() + 1, words.end());

@@ -9,7 +9,7 @@
 #include <limits>
 #include <random>
 
-#include "core/common/deadline.h"
+#include "core/common/budget.h"
 #include "core/geometry/mesh.h"
 
 namespace restock {
@@ -141,7 +141,7 @@ Expected<IkSolution> SolveIk(const SerialChain& chain, int frame, const Pose& X_
   if (!(o.max_time_s >= 0) || !std::isfinite(o.max_time_s))
     return MakeError(ErrorCode::kInvalidArgument, "IK: the time budget must be a finite number >= 0 s, got " +
                                                       std::to_string(o.max_time_s));
-  const Deadline deadline = Deadline::In(o.max_time_s);  // zero: no budget
+  const Budget budget = Budget::WallTime(o.max_time_s);  // zero: no budget
   bool timed_out = false;
   const Solver solver(chain, frame, X_BF_target, o);
   std::mt19937_64 rng(o.seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull);
@@ -162,7 +162,7 @@ Expected<IkSolution> SolveIk(const SerialChain& chain, int frame, const Pose& X_
       if (o.type == IkSolveType::kSpeed) break;
     }
     if (first_hit >= 0 && attempts - first_hit >= o.extra_attempts) break;
-    if (deadline.Passed()) {
+    if (budget.Exhausted()) {
       timed_out = true;
       break;
     }

@@ -1,5 +1,6 @@
 // PCL translation unit for the two state-of-the-art baselines (global VFH, local SHOT).
 #include "core/perception/baselines.h"
+#include "core/common/wall_clock.h"
 
 #include <pcl/correspondence.h>
 #include <pcl/features/shot_omp.h>
@@ -26,8 +27,7 @@
 namespace restock {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using Clock = WallClock;
 using Cloud = pcl::PointCloud<pcl::PointNormal>;
 
 Cloud::Ptr ToPcl(const OrientedCloud& c) {
@@ -147,7 +147,7 @@ Expected<Recognition> Finish(Recognition r, const SceneSegmentation& scene, cons
   const auto t0 = Clock::now();
   auto refined = RefineIcp(VisibleSide(model, X0, scene.view), scene.described[r.cluster].cloud, X0, config.icp);
   if (!refined.ok()) return refined.error();
-  r.times.icp = Since(t0);
+  r.times.icp = SecondsSince(t0);
   r.X_BO_coarse = X0;
   r.X_BO = refined.value().X_CM;
   r.icp_iterations = refined.value().iterations;
@@ -237,7 +237,7 @@ Expected<Recognition> RecognizeVfh(const SceneSegmentation& scene, const ModelLi
       chosen_vfh = std::move(vfh);
     }
   }
-  r.times.opransac = Since(t0);  // the matching stage's time, in the slot the tables read
+  r.times.opransac = SecondsSince(t0);  // the matching stage's time, in the slot the tables read
   if (r.cluster < 0) return r;
   r.recognized = true;
   r.score = 1 / (1 + best);
@@ -263,7 +263,7 @@ Expected<Recognition> RecognizeVfh(const SceneSegmentation& scene, const ModelLi
     }
   }
   const ClusterAlignment best_pose = BestRefined(*model, cluster, starts, scene.view, config);
-  r.times.verify = Since(t1);
+  r.times.verify = SecondsSince(t1);
   return Finish(std::move(r), scene, *model, best_pose.X_CM, X_BC, config);
 }
 
@@ -323,13 +323,13 @@ Expected<Recognition> RecognizeLocal(const SceneSegmentation& scene, const Model
       starts.assign(poses.begin(), poses.end());
     }
   }
-  r.times.opransac = Since(t0);
+  r.times.opransac = SecondsSince(t0);
   if (r.cluster < 0) return r;
   r.recognized = true;
   r.score = static_cast<double>(best);
   const auto t1 = Clock::now();
   const ClusterAlignment best_pose = BestRefined(*model, scene.described[r.cluster], starts, scene.view, config);
-  r.times.verify = Since(t1);
+  r.times.verify = SecondsSince(t1);
   return Finish(std::move(r), scene, *model, best_pose.X_CM, X_BC, config);
 }
 

@@ -1,4 +1,5 @@
 #include "core/perception/recognizer.h"
+#include "core/common/wall_clock.h"
 
 #include "core/io/pcd_io.h"
 
@@ -13,8 +14,7 @@
 namespace restock {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using Clock = WallClock;
 
 }  // namespace
 
@@ -112,20 +112,20 @@ Expected<SceneSegmentation> SegmentFiltered(const PointCloud& cloud_B, const Eig
   auto kept = PassThrough(cloud_B, config.pass_through);
   if (!kept.ok()) return kept.error();
   s.after_pass_through = std::move(kept).value();
-  t.pass_through = Since(t0);
+  t.pass_through = SecondsSince(t0);
 
   t0 = Clock::now();
   auto plane = SegmentPlane(s.after_pass_through, config.plane, up_B, config.opransac.seed);
   if (!plane.ok()) return plane.error();
   s.plane = plane.value().coefficients;
   s.above_plane = std::move(plane.value().above);
-  t.plane = Since(t0);
+  t.plane = SecondsSince(t0);
 
   t0 = Clock::now();
   auto clusters = ExtractClusters(s.above_plane, config.cluster);
   if (!clusters.ok()) return clusters.error();
   s.clusters = std::move(clusters).value();
-  t.clusters = Since(t0);
+  t.clusters = SecondsSince(t0);
 
   t0 = Clock::now();
   s.described.resize(s.clusters.size());
@@ -137,7 +137,7 @@ Expected<SceneSegmentation> SegmentFiltered(const PointCloud& cloud_B, const Eig
     // A cluster too thin to describe stays in the list, empty, so indices keep matching.
     if (d.ok()) s.described[j] = std::move(d).value();
   }
-  t.describe_clusters = Since(t0);
+  t.describe_clusters = SecondsSince(t0);
   return s;
 }
 
@@ -190,7 +190,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   const Viewpoint& view = scene.view;
   auto aligned = opransac.Run(*model, scene.described, config.opransac, view);
   if (!aligned.ok()) return aligned.error();
-  r.times.opransac = Since(t0);
+  r.times.opransac = SecondsSince(t0);
   OpransacResult a = aligned.value();
   const std::vector<ClusterAlignment> coarse = a.per_cluster;  // before any verification refines them
   t0 = Clock::now();
@@ -248,7 +248,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
       }
     }
   }
-  r.times.verify = Since(t0);
+  r.times.verify = SecondsSince(t0);
   r.per_cluster = a.per_cluster;
   r.fitness = a.fitness;
   r.score = a.score;
@@ -260,7 +260,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   t0 = Clock::now();
   auto refined = RefineIcp(VisibleSide(*model, a.X_CM, view), scene.described[a.cluster].cloud, a.X_CM, config.icp);
   if (!refined.ok()) return refined.error();
-  r.times.icp = Since(t0);
+  r.times.icp = SecondsSince(t0);
   r.X_BO = refined.value().X_CM;
   r.icp_iterations = refined.value().iterations;
   r.X_CO = X_BC.inverse().matrix().cast<float>() * r.X_BO;

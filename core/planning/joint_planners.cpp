@@ -7,6 +7,7 @@
 #include <optional>
 #include <sstream>
 
+#include "core/common/wall_clock.h"
 #include "core/kinematics/inverse_kinematics.h"
 #include "core/planning/path_shortcutting.h"
 
@@ -125,30 +126,25 @@ std::vector<StartingPath> StartingPaths(const CollisionWorld& w, const JointPlan
 }
 
 Status CheckOptions(const JointPlannerOptions& o) {
-  if (!(o.time_limit_s > 0) || !std::isfinite(o.time_limit_s))
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "planner: time_limit_s must be positive and finite, not " + std::to_string(o.time_limit_s));
+  if (std::string problem = o.budget.Problem("planner budget"); !problem.empty())
+    return MakeError(ErrorCode::kInvalidArgument, problem);
   for (double rise : o.via_rises_m)
     if (!std::isfinite(rise)) return MakeError(ErrorCode::kInvalidArgument, "planner: a via_rises_m value is not finite");
   return Status::Ok();
 }
 
-double SecondsSince(Deadline::Clock::time_point t0) {
-  return std::chrono::duration<double>(Deadline::Clock::now() - t0).count();
-}
-
-// One planning call's shared parts: its deadline, the validity test, the problem's limits.
+// One planning call's shared parts: its budget, the validity test, the problem's limits.
 struct Call {
-  Deadline::Clock::time_point t0;
-  Deadline deadline;
+  Budget::Clock::time_point t0;
+  Budget budget;
   StateTest valid;
   VecX start, goal, lower, upper;
 };
 
 Expected<Call> StartCall(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start, const VecX& goal) {
   Call c;
-  c.t0 = Deadline::Clock::now();
-  c.deadline = Deadline::In(o.time_limit_s);
+  c.t0 = Budget::Clock::now();
+  c.budget = o.budget.Start();
   auto valid = MakeStateTest(w, o.validity, start, goal);
   if (!valid.ok()) return valid.error();
   c.valid = valid.value();
@@ -170,13 +166,13 @@ struct MadeStartingPath {
 std::optional<JointPlan> ValidStartingPath(const CollisionWorld& w, const JointPlannerOptions& o, const Call& c,
                                            std::vector<MadeStartingPath>* made) {
   for (const StartingPath& s : StartingPaths(w, o, c.start, c.goal)) {
-    if (c.deadline.Passed()) break;
+    if (c.budget.Exhausted()) break;
     auto via = s.via();
     if (!via.ok()) continue;
     std::vector<VecX> polyline = {c.start};
     polyline.insert(polyline.end(), via.value().begin(), via.value().end());
     polyline.push_back(c.goal);
-    if (PathPasses(polyline, o.validity.step_rad, c.valid, c.deadline)) {
+    if (PathPasses(polyline, o.validity.step_rad, c.valid, c.budget)) {
       JointPlan plan;
       plan.waypoints = std::move(polyline);
       plan.starting_path = s.name;
@@ -193,13 +189,13 @@ void Smooth(const JointPlannerOptions& o, const Call& c, JointPlan& plan) {
   if (!o.smooth) return;
   ShortcutConfig config;
   config.seed = o.seed;
-  plan.waypoints = ShortcutPath(std::move(plan.waypoints), o.validity.step_rad, c.valid, config, c.deadline);
+  plan.waypoints = ShortcutPath(std::move(plan.waypoints), o.validity.step_rad, c.valid, config, c.budget);
 }
 
 // A planner's own part: given the call and the starting paths made (none valid as it was).
 using OwnPlanner = std::function<Expected<JointPlan>(const Call&, const std::vector<MadeStartingPath>&)>;
 
-// The terms every planner shares around its own part: one deadline and validity test, the
+// The terms every planner shares around its own part: one budget and validity test, the
 // starting paths first, the shortcuts last.
 Expected<JointPlan> PlanOnSharedTerms(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start,
                                       const VecX& goal, const OwnPlanner& own) {
@@ -214,11 +210,12 @@ Expected<JointPlan> PlanOnSharedTerms(const CollisionWorld& w, const JointPlanne
     plan = std::move(planned).value();
   }
   Smooth(o, c, *plan);
+  plan->queries = c.budget.spent();
   return std::move(*plan);
 }
 
 // STOMP's own part: optimised from each starting path in turn, an equal share of the iterations
-// each, in rounds with fresh seeds until it has a path or the deadline passes (ours).
+// each, in rounds with fresh seeds until it has a path or the budget passes (ours).
 Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const JointPlannerOptions& o, const Call& c,
                                                const std::vector<MadeStartingPath>& made) {
   StompProblem p;
@@ -230,24 +227,26 @@ Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const Jo
   const double cap = 2 * o.stomp.clearance_margin_m;
   p.clearance = [&w, cap](const VecX& q) { return w.Clearance(q, cap).clearance_m; };
   p.valid = c.valid;
-  p.deadline = c.deadline;
+  p.budget = c.budget;
   const int starts = static_cast<int>(std::max<size_t>(1, o.starting_paths ? o.via_rises_m.size() + 2 : 1));
   StompConfig share = o.stomp;
   share.max_iterations = std::max(1, o.stomp.max_iterations / starts);
   if (o.stop_at_first_solution) share.iterations_after_valid = 0;  // its anytime part, as for OMPL's
-  if (made.empty() && !c.deadline.Passed())  // the joint line can always be made
+  if (made.empty() && !c.budget.Exhausted())  // the joint line can always be made
     return MakeError(ErrorCode::kInternal, "STOMP: no starting path could be made");
-  int iterations = 0;
+  int iterations = 0;      // before the run that succeeds: each failed run counts its share
+  int failed_runs = 0;
   std::string last_error = "STOMP: out of time before its first iteration";
   // Like the OMPL planners, STOMP keeps trying until it has a path or its budget is spent.
-  for (size_t round = 0; !c.deadline.Passed(); ++round)
-    for (size_t k = 0; k < made.size() && !c.deadline.Passed(); ++k) {
+  for (size_t round = 0; !c.budget.Exhausted(); ++round)
+    for (size_t k = 0; k < made.size() && !c.budget.Exhausted(); ++k) {
       p.via = made[k].via;
       share.seed = o.seed + k + round * made.size();
       auto r = PlanStomp(p, share);
       if (!r.ok()) {
         if (r.error().code != ErrorCode::kNotFound) return r.error();
         iterations += share.max_iterations;
+        ++failed_runs;
         last_error = r.error().message;
         continue;
       }
@@ -259,8 +258,9 @@ Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const Jo
       plan.waypoints = std::move(r).value().waypoints;
       return plan;
     }
-  return MakeError(ErrorCode::kNotFound, "STOMP: no valid trajectory within the " + std::to_string(o.time_limit_s) +
-                                             " s budget (last: " + last_error + ")");
+  return MakeError(ErrorCode::kNotFound, "STOMP: no valid trajectory within " + c.budget.Describe() + " (" +
+                                             std::to_string(failed_runs) + " runs from its starting paths; last: " +
+                                             last_error + ")");
 }
 
 // An OMPL planner's own part: the planner from nothing, in the time left.
@@ -273,11 +273,12 @@ Expected<JointPlan> PlanOmplOnItsOwn(const std::string& name, const JointPlanner
   p.valid = c.valid;
   p.step_rad = o.validity.step_rad;
   OmplOptions po;
-  po.time_limit_s = c.deadline.RemainingS();
+  po.budget = c.budget;  // the same count: what the starting paths spent is gone
   po.stop_at_first_solution = o.stop_at_first_solution;
-  if (!(po.time_limit_s > 0))
-    return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": the " + std::to_string(o.time_limit_s) +
-                                               " s budget went on the starting paths");
+  po.seed = o.seed;
+  if (c.budget.Exhausted())
+    return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": the budget of " + c.budget.Describe() +
+                                               " went on the starting paths");
   auto r = PlanOmpl(name, p, po);
   if (!r.ok()) return r.error();
   JointPlan plan;

@@ -20,6 +20,7 @@ struct JointPlan {
   std::string starting_path;    // the starting path it came from ("joint line", "TCP line",
                                 // "raised 0.15 m", ...), or "" for an OMPL planner's own path
   int iterations = 0;           // STOMP's iterations, over every starting path it tried
+  int64_t queries = 0;          // collision queries the whole call spent (its budget's count)
   bool optimised = false;       // STOMP changed its starting path (false: returned it as it was)
   double solved_s = 0;          // when a valid path was in hand, before smoothing
 };
@@ -27,18 +28,23 @@ struct JointPlan {
 /// A joint-space planner from start to goal, or why not.
 using JointPlanner = std::function<Expected<JointPlan>(const VecX& start, const VecX& goal)>;
 
+/// The default planning budget in collision queries (docs/planning.md, "Planners by name").
+inline constexpr int64_t kDefaultPlanningQueries = 150000;
+
 /// Every planner name: "STOMP", then OmplPlannerNames() ("BKPIECE", ..., "TRRT").
 std::vector<std::string> JointPlannerNames();
 
 /// Whether `name` is a planner; the error (kNotFound) lists the known ones.
 Status CheckPlannerName(const std::string& name);
 
-/// What every planner gets alike: one validity definition, one wall-time budget, the same
-/// starting paths and the same smoothing.
+/// What every planner gets alike: one validity definition, one budget, the same starting paths
+/// and the same smoothing.
 struct JointPlannerOptions {
   PathValidity validity;
-  double time_limit_s = 5.0;  // wall time per call for everything the planner does (MoveIt's
-                              // default planning time; the planning benchmark sets its own)
+  // Per call, for everything the planner does: collision queries by default, so that a seed gives
+  // one outcome on any machine (ours: about MoveIt's 5 s default planning time on the 2-core
+  // machine of docs/planning.md); a wall time only when a user asks for one.
+  BudgetSpec budget{kDefaultPlanningQueries, 0};
   // Starting paths, tried in this order: the straight joint line, the TCP's straight line
   // (StraightTcpPath), then paths lifted by each of these heights first (RaisedPath). STOMP
   // optimises from each in turn, the iterations shared equally; an OMPL planner takes the first
@@ -49,7 +55,7 @@ struct JointPlannerOptions {
   bool stop_at_first_solution = false;  // the anytime OMPL planners stop at their first solution,
                                         // STOMP at its first valid trajectory
   bool smooth = true;  // ShortcutPath on every planner's path, STOMP's included
-  uint64_t seed = 1;   // STOMP's rollouts and the shortcuts
+  uint64_t seed = 1;   // STOMP's rollouts, the OMPL planners' streams and the shortcuts
   StompConfig stomp;   // its seed is taken from `seed`
 };
 

@@ -4,6 +4,7 @@
 #include "core/planning/joint_path.h"
 
 #include <ompl/base/ProjectionEvaluator.h>
+#include <ompl/config.h>
 #include <ompl/base/objectives/PathLengthOptimizationObjective.h>
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/geometric/SimpleSetup.h>
@@ -25,7 +26,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <mutex>
 
 namespace restock {
 namespace {
@@ -86,11 +86,11 @@ VecX ToVec(const ob::State* s, int n) {
 
 // Motions checked as the benchmark's judge checks them: states at most `step` apart on every
 // joint (OMPL's default steps by a fraction of the space's extent, about 14x coarser on the
-// SIA5F), and none once the deadline has passed, so a planner stops within one state check.
+// SIA5F), and none once the budget is used up, so a planner stops within one state check.
 class MaxStepMotionValidator : public ob::MotionValidator {
  public:
-  MaxStepMotionValidator(const ob::SpaceInformationPtr& si, double step, Deadline deadline)
-      : ob::MotionValidator(si), step_(step), deadline_(deadline) {}
+  MaxStepMotionValidator(const ob::SpaceInformationPtr& si, double step, Budget budget)
+      : ob::MotionValidator(si), step_(step), budget_(budget) {}
 
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     std::pair<ob::State*, double> last(nullptr, 0.0);
@@ -105,7 +105,7 @@ class MaxStepMotionValidator : public ob::MotionValidator {
     int j = 1;
     for (; j <= steps && ok; ++j) {
       si_->getStateSpace()->interpolate(s1, s2, double(j) / steps, q);
-      ok = !deadline_.Passed() && si_->isValid(q);
+      ok = !budget_.Exhausted() && si_->isValid(q);
     }
     si_->freeState(q);
     if (ok) {
@@ -120,7 +120,7 @@ class MaxStepMotionValidator : public ob::MotionValidator {
 
  private:
   double step_;
-  Deadline deadline_;
+  Budget budget_;
 };
 
 Status CheckProblem(const OmplProblem& p) {
@@ -137,7 +137,7 @@ Status CheckProblem(const OmplProblem& p) {
 }
 
 // The problem's space, validity test and motion validator; the start and goal set.
-std::unique_ptr<og::SimpleSetup> MakeSetup(const OmplProblem& p, const Deadline& deadline) {
+std::unique_ptr<og::SimpleSetup> MakeSetup(const OmplProblem& p, const Budget& budget) {
   const int n = static_cast<int>(p.start.size());
   auto space = std::make_shared<ob::RealVectorStateSpace>(n);
   ob::RealVectorBounds bounds(n);
@@ -148,9 +148,12 @@ std::unique_ptr<og::SimpleSetup> MakeSetup(const OmplProblem& p, const Deadline&
   space->setBounds(bounds);
   auto ss = std::make_unique<og::SimpleSetup>(space);
   const std::function<bool(const VecX&)> valid = p.valid;
-  ss->setStateValidityChecker([valid, n](const ob::State* s) { return valid(ToVec(s, n)); });
+  // Every state OMPL checks, in motions or on its own, is one query of the budget; none is
+  // tested once it is used up (PRM's roadmap thread races the main one for the last queries).
+  ss->setStateValidityChecker(
+      [valid, n, budget](const ob::State* s) { return budget.TrySpend() && valid(ToVec(s, n)); });
   const ob::SpaceInformationPtr& si = ss->getSpaceInformation();
-  si->setMotionValidator(std::make_shared<MaxStepMotionValidator>(si, p.step_rad, deadline));
+  si->setMotionValidator(std::make_shared<MaxStepMotionValidator>(si, p.step_rad, budget));
   ob::ScopedState<> start(space), goal(space);
   for (int i = 0; i < n; ++i) {
     start[i] = p.start[i];
@@ -174,24 +177,27 @@ const std::vector<std::string>& OmplPlannerNames() {
   return names;
 }
 
+std::string OmplVersion() {
+  return std::to_string(OMPL_MAJOR_VERSION) + "." + std::to_string(OMPL_MINOR_VERSION) + "." +
+         std::to_string(OMPL_PATCH_VERSION);
+}
+
 void SeedOmpl(uint64_t seed) {
-  static std::once_flag once;
-  std::call_once(once, [seed] {
-    ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed & 0xffffffffu) | 1u);
-  });
+  // OMPL 1.5 restarts its seed sequence from the new seed even once generation has begun, but
+  // logs an error saying it may not: silenced, since restarting it is the point.
+  ompl::msg::setLogLevel(ompl::msg::LOG_NONE);
+  ompl::RNG::setSeed(static_cast<std::uint_fast32_t>(seed & 0xffffffffu) | 1u);
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
 }
 
 Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& p, const OmplOptions& o) {
-  const auto t0 = Deadline::Clock::now();
-  if (!(o.time_limit_s > 0) || !std::isfinite(o.time_limit_s))
-    return MakeError(ErrorCode::kInvalidArgument,
-                     "OMPL: time_limit_s must be positive and finite, not " + std::to_string(o.time_limit_s));
-  const Deadline deadline = Deadline::In(o.time_limit_s);
+  const auto t0 = Budget::Clock::now();
+  if (!o.budget.limited()) return MakeError(ErrorCode::kInvalidArgument, "OMPL: the budget has no limit");
+  const Budget& budget = o.budget;
   if (Status s = CheckProblem(p); !s.ok()) return s.error();
-  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+  SeedOmpl(o.seed);  // before the planner and its samplers draw their seeds
   const int n = static_cast<int>(p.start.size());
-  auto ss = MakeSetup(p, deadline);
+  auto ss = MakeSetup(p, budget);
   const ob::SpaceInformationPtr& si = ss->getSpaceInformation();
   const ob::PlannerPtr planner = MakePlanner(name, si);
   if (!planner) {
@@ -209,16 +215,16 @@ Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& p, con
   }
   ss->setup();
   OmplResult result;
-  ob::PlannerTerminationCondition ptc = ob::timedPlannerTerminationCondition(deadline.RemainingS());
+  ob::PlannerTerminationCondition ptc([budget] { return budget.Exhausted(); });
   if (o.stop_at_first_solution) {
     ptc = ob::plannerOrTerminationCondition(ptc, ob::exactSolnPlannerTerminationCondition(ss->getProblemDefinition()));
   }
   const ob::PlannerStatus status = ss->solve(ptc);
   if (status != ob::PlannerStatus::EXACT_SOLUTION)
-    return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": no solution in " + std::to_string(o.time_limit_s) +
-                                               " s (" + status.asString() + ")");
+    return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": no solution within " + budget.Describe() + " (" +
+                                               status.asString() + ")");
   og::PathGeometric& path = ss->getSolutionPath();
-  result.solved_s = std::chrono::duration<double>(Deadline::Clock::now() - t0).count();
+  result.solved_s = std::chrono::duration<double>(Budget::Clock::now() - t0).count();
   result.path = Waypoints(path, n);
   return result;
 }

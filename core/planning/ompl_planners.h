@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "core/common/deadline.h"
+#include "core/common/budget.h"
 #include "core/common/expected.h"
 #include "core/kinematics/serial_chain.h"
 
@@ -25,8 +25,10 @@ struct OmplProblem {
 };
 
 struct OmplOptions {
-  double time_limit_s = 1.0;            // wall time for planning
+  Budget budget = Budget::Queries(20000);  // each state validity check spends one query; it must
+                                           // have a limit (its wall clock runs from its making)
   bool stop_at_first_solution = false;  // anytime planners (PRM, PRM*, RRT*) otherwise use all of it
+  uint64_t seed = 1;                    // OMPL's streams for this call (SeedOmpl), whatever ran before
 };
 
 /// A solution and how it came about.
@@ -35,14 +37,19 @@ struct OmplResult {
   double solved_s = 0;  // when the path was found
 };
 
-/// Seeds OMPL's random generators; OMPL takes it once per process, before its first planner.
+/// The OMPL this binary is built against, "MAJOR.MINOR.PATCH" (Debian's OMPL_VERSION is empty).
+std::string OmplVersion();
+
+/// Seeds OMPL's process-wide generator of its generators' seeds: the planners and samplers made
+/// after it draw the same streams whatever ran before. PlanOmpl calls it with options.seed.
 void SeedOmpl(uint64_t seed);
 
-/// Plans with planner `name` within options.time_limit_s; every motion is checked at
-/// problem.step_rad and no state after the time is up, so the call overruns its budget by at
-/// most one state check. Errors: unknown name (listing the
-/// known), sizes, NaN or a non-positive time or step, an invalid start or goal
-/// (kInvalidArgument), no exact solution in time (kNotFound).
+/// Plans with planner `name` within options.budget, its random streams seeded by options.seed
+/// (OMPL's seeds are process-wide: calls must not run concurrently); every motion is checked at problem.step_rad
+/// and no state once the budget is used up, so the call overruns it by at most one state check.
+/// Errors: unknown name (listing the known), sizes, NaN, an unlimited budget or a non-positive
+/// step, an invalid start or goal (kInvalidArgument), no exact solution within the budget
+/// (kNotFound).
 Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& problem, const OmplOptions& options = {});
 
 }  // namespace restock

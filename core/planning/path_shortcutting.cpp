@@ -7,8 +7,8 @@ namespace restock {
 namespace {
 
 // Whether the straight segment a-b is valid, its ends included.
-bool SegmentValid(const VecX& a, const VecX& b, double step_rad, const StateTest& valid, const Deadline& deadline) {
-  return PathPasses({a, b}, step_rad, valid, deadline);
+bool SegmentValid(const VecX& a, const VecX& b, double step_rad, const StateTest& valid, const Budget& budget) {
+  return PathPasses({a, b}, step_rad, valid, budget);
 }
 
 // The point at arc length s along the path, and the segment it lies on.
@@ -22,14 +22,14 @@ VecX PointAt(const std::vector<VecX>& path, const std::vector<double>& at, doubl
 }
 
 // From each kept vertex, straight to the farthest later vertex it reaches validly. Cut short by
-// the deadline, the path is returned as it was (whole and valid).
+// the budget, the path is returned as it was (whole and valid).
 std::vector<VecX> ReduceVertices(std::vector<VecX> path, double step_rad, const StateTest& valid,
-                                 const Deadline& deadline) {
+                                 const Budget& budget) {
   std::vector<VecX> reduced = {path.front()};
   for (size_t i = 0; i + 1 < path.size();) {
     size_t reach = i + 1;
-    for (size_t j = i + 2; j < path.size() && SegmentValid(path[i], path[j], step_rad, valid, deadline); ++j) reach = j;
-    if (deadline.Passed()) return path;
+    for (size_t j = i + 2; j < path.size() && SegmentValid(path[i], path[j], step_rad, valid, budget); ++j) reach = j;
+    if (budget.Exhausted()) return path;
     reduced.push_back(path[reach]);
     i = reach;
   }
@@ -39,12 +39,12 @@ std::vector<VecX> ReduceVertices(std::vector<VecX> path, double step_rad, const 
 }  // namespace
 
 std::vector<VecX> ShortcutPath(std::vector<VecX> path, double step_rad, const StateTest& valid,
-                               const ShortcutConfig& config, const Deadline& deadline) {
+                               const ShortcutConfig& config, const Budget& budget) {
   if (path.size() < 3) return path;
-  path = ReduceVertices(std::move(path), step_rad, valid, deadline);
+  path = ReduceVertices(std::move(path), step_rad, valid, budget);
   // Random shortcuts between two points on different segments.
   std::mt19937_64 rng(config.seed * 0x9e3779b97f4a7c15ull + 0x632be59bd9b4e019ull);
-  for (int attempt = 0; attempt < config.random_shortcuts && path.size() >= 3 && !deadline.Passed(); ++attempt) {
+  for (int attempt = 0; attempt < config.random_shortcuts && path.size() >= 3 && !budget.Exhausted(); ++attempt) {
     std::vector<double> at = {0};
     for (size_t k = 1; k < path.size(); ++k) at.push_back(at.back() + (path[k] - path[k - 1]).norm());
     std::uniform_real_distribution<double> along(0, at.back());
@@ -53,7 +53,7 @@ std::vector<VecX> ShortcutPath(std::vector<VecX> path, double step_rad, const St
     size_t k1 = 0, k2 = 0;
     const VecX p1 = PointAt(path, at, s1, &k1), p2 = PointAt(path, at, s2, &k2);
     if (k1 == k2) continue;  // on one segment already straight
-    if (!SegmentValid(p1, p2, step_rad, valid, deadline)) continue;
+    if (!SegmentValid(p1, p2, step_rad, valid, budget)) continue;
     std::vector<VecX> shorter(path.begin(), path.begin() + static_cast<long>(k1) + 1);
     if ((p1 - shorter.back()).norm() > 1e-12) shorter.push_back(p1);
     if ((p2 - path[k2 + 1]).norm() > 1e-12) shorter.push_back(p2);
@@ -61,7 +61,7 @@ std::vector<VecX> ShortcutPath(std::vector<VecX> path, double step_rad, const St
     path = std::move(shorter);
   }
   // A shortcut adds its two ends as vertices: join what it left straight where possible.
-  return ReduceVertices(std::move(path), step_rad, valid, deadline);
+  return ReduceVertices(std::move(path), step_rad, valid, budget);
 }
 
 }  // namespace restock

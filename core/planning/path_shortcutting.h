@@ -20,8 +20,8 @@ struct ShortcutConfig {
 /// A path through fewer waypoints and no longer than `path`: first each kept vertex joined
 /// straight to the farthest later vertex it reaches validly, then random shortcuts between points
 /// on two segments, each kept only if valid (checked as PathPasses checks, at `step_rad`). Stops
-/// at the deadline with what it has. Precondition: `path` is valid; the result then is too.
+/// at the budget with what it has. Precondition: `path` is valid; the result then is too.
 std::vector<VecX> ShortcutPath(std::vector<VecX> path, double step_rad, const StateTest& valid,
-                               const ShortcutConfig& config = {}, const Deadline& deadline = {});
+                               const ShortcutConfig& config = {}, const Budget& budget = {});
 
 }  // namespace restock

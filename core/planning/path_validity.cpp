@@ -31,23 +31,25 @@ Expected<StateTest> MakeStateTest(const CollisionWorld& world, const PathValidit
   });
 }
 
-bool PathPasses(const std::vector<VecX>& path, double step_rad, const StateTest& valid, const Deadline& deadline,
+bool PathPasses(const std::vector<VecX>& path, double step_rad, const StateTest& valid, const Budget& budget,
                 PathFailure* where) {
   if (path.empty()) return false;
   auto fail = [where](size_t segment, double fraction) {
     if (where) *where = {segment, fraction};
     return false;
   };
+  // Each state tested is one query spent; none is tested once the budget is used up.
+  auto passes = [&](const VecX& q) { return budget.TrySpend() && valid(q); };
   // The waypoints first: a path that fails usually fails at one of them, long before the dense pass.
   for (size_t k = 0; k < path.size(); ++k)
-    if (deadline.Passed() || !valid(path[k])) return fail(k, 0);
+    if (!passes(path[k])) return fail(k, 0);
   for (size_t k = 0; k + 1 < path.size(); ++k) {
     const VecX& a = path[k];
     const VecX& b = path[k + 1];
     const int steps = StepsBetween(a, b, step_rad);
     for (int s = 1; s < steps; ++s) {
       const double f = double(s) / steps;
-      if (deadline.Passed() || !valid(a + (b - a) * f)) return fail(k, f);
+      if (!passes(a + (b - a) * f)) return fail(k, f);
     }
   }
   return true;

@@ -6,7 +6,7 @@
 #include <functional>
 #include <vector>
 
-#include "core/common/deadline.h"
+#include "core/common/budget.h"
 #include "core/planning/collision_world.h"
 
 namespace restock {
@@ -38,8 +38,9 @@ struct PathFailure {
 
 /// Whether every state along `path` (its waypoints first, then the segments at steps of at most
 /// `step_rad` per joint) passes `valid`. Stops at the first that fails (written to `where` if
-/// given), and returns false if the deadline passes first. An empty path fails.
-bool PathPasses(const std::vector<VecX>& path, double step_rad, const StateTest& valid, const Deadline& deadline = {},
+/// given), and returns false if the budget runs out first; each state tested spends one query of
+/// it. An empty path fails.
+bool PathPasses(const std::vector<VecX>& path, double step_rad, const StateTest& valid, const Budget& budget = {},
                 PathFailure* where = nullptr);
 
 }  // namespace restock

@@ -76,9 +76,14 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
   std::mt19937_64 rng(c.seed * 0x9e3779b97f4a7c15ull + 0x2545f4914f6cdd1dull);
   std::normal_distribution<double> normal(0, 1);
 
+  // Every clearance query from here on is one query of the budget.
+  auto clearance = [&](const VecX& q) {
+    p.budget.Spend();
+    return p.clearance(q);
+  };
   auto state_cost = [&](const VecX& q, const VecX& velocity) {
     double cost = 0;
-    const double d = p.clearance(q);
+    const double d = clearance(q);
     if (d < c.clearance_margin_m) cost += c.obstacle_weight * (c.clearance_margin_m - d) * (1 + velocity.norm());
     for (Eigen::Index j = 0; j < dof; ++j)
       cost += c.joint_limit_weight * (std::max(0.0, p.lower[j] - q[j]) + std::max(0.0, q[j] - p.upper[j]));
@@ -94,18 +99,18 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
     if (j == static_cast<size_t>(n) + 1) return p.goal;
     return theta.row(static_cast<Eigen::Index>(j) - 1).transpose();
   };
-  // Per-step costs of a trajectory (rows of theta); stops (the rest zero) once the deadline passes.
+  // Per-step costs of a trajectory (rows of theta); stops (the rest zero) once the budget runs out.
   bool out_of_time = false;
   auto step_costs = [&](const Mat& theta, bool timed = true) {
     VecX s = VecX::Zero(n);
     for (int i = 0; i < n; ++i) {
-      if (timed && (out_of_time = out_of_time || p.deadline.Passed())) return s;
+      if (timed && (out_of_time = out_of_time || p.budget.Exhausted())) return s;
       const VecX prev = i == 0 ? p.start : VecX(theta.row(i - 1).transpose());
       const VecX next = i + 1 == n ? p.goal : VecX(theta.row(i + 1).transpose());
       s[i] = state_cost(theta.row(i).transpose(), (next - prev) / 2);
     }
     for (const PathFailure& b : between) {
-      if (timed && (out_of_time = out_of_time || p.deadline.Passed())) return s;
+      if (timed && (out_of_time = out_of_time || p.budget.Exhausted())) return s;
       const VecX a = point(theta, b.segment), z = point(theta, b.segment + 1);
       const double cost = state_cost(a + b.fraction * (z - a), z - a);
       if (b.segment >= 1) s[static_cast<Eigen::Index>(b.segment) - 1] += cost;
@@ -139,16 +144,16 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
   // clearer than the last kept one's; true once STOMP has improved on the first valid one long enough.
   auto accept = [&](const Mat& t, bool initial) {
     double d = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < n && !(out_of_time = out_of_time || p.deadline.Passed()); ++i)
-      d = std::min(d, p.clearance(t.row(i).transpose()));
+    for (int i = 0; i < n && !(out_of_time = out_of_time || p.budget.Exhausted()); ++i)
+      d = std::min(d, clearance(t.row(i).transpose()));
     if (out_of_time) return false;
     lowest = std::max(lowest, d);
     // A waypoint in collision fails the trajectory without the dense pass.
     if (d <= 0) return false;
     const std::vector<VecX> path = to_path(t);
     PathFailure where;
-    if (!PathPasses(path, c.check_step_rad, valid, p.deadline, &where)) {
-      out_of_time = out_of_time || p.deadline.Passed();
+    if (!PathPasses(path, c.check_step_rad, valid, p.budget, &where)) {
+      out_of_time = out_of_time || p.budget.Exhausted();
       const bool known = std::any_of(between.begin(), between.end(), [&](const PathFailure& b) {
         return b.segment == where.segment && std::fabs(b.fraction - where.fraction) < 0.1;
       });
@@ -218,7 +223,7 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
   }
   if (result.waypoints.empty())
     return MakeError(ErrorCode::kNotFound, "STOMP: no valid trajectory in " + std::to_string(result.iterations) +
-                                               " iterations" + (out_of_time ? ", out of time" : "") +
+                                               " iterations" + (out_of_time ? ", its budget used up" : "") +
                                                " (best lowest waypoint clearance " + std::to_string(lowest) + " m)");
   Mat best(n, dof);
   for (int i = 0; i < n; ++i) best.row(i) = result.waypoints[i + 1].transpose();

@@ -41,7 +41,8 @@ struct StompProblem {
   std::vector<VecX> via;  // the initial trajectory passes through these (empty: a straight line)
   StateTest valid;        // a trajectory is accepted when every state along it passes (empty:
                           // clearance above 0); the planners' shared PathValidity
-  Deadline deadline;      // no rollout is costed and no state checked after it
+  Budget budget;          // each clearance query and state check spends one; no rollout is costed
+                          // and no state checked once it is used up
 };
 
 struct StompResult {
@@ -54,7 +55,7 @@ struct StompResult {
 
 /// Plans a collision-free, smooth trajectory. Errors: sizes or NaN (kInvalidArgument), an end
 /// in collision (kInvalidArgument, naming which), no valid trajectory within max_iterations or
-/// before the deadline (kNotFound, with the lowest clearance reached).
+/// before the budget runs out (kNotFound, with the lowest clearance reached).
 Expected<StompResult> PlanStomp(const StompProblem& problem, const StompConfig& config = {});
 
 }  // namespace restock

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <fstream>
 
 #include "core/common/expected.h"
@@ -43,6 +45,25 @@ TEST(RegressionTest, ASmallDipIsNoEvidence) {
   EXPECT_EQ(r.rows[0].verdict, Verdict::kNoEvidence);
   EXPECT_NEAR(r.rows[0].p_lower, 0.5, 1e-12);
   EXPECT_FALSE(r.any_regression);
+}
+
+// The smallest drop a group can flag, from the hypergeometric tail by hand: against 20/20, 15/20
+// has P = C(20,5)/C(40,5) = 0.0236 < 0.05 and 16/20 has C(20,4)/C(40,4) = 0.053, so 25% is the
+// smallest flagged drop; 1/1 against 0/1 has P = 0.5, so one trial each can flag nothing.
+TEST(RegressionTest, TheSmallestFlaggedDropFollowsTheSampleSizes) {
+  EXPECT_NEAR(SmallestFlaggedDrop(20, 20, 20, 0.05), 0.25, 1e-12);
+  EXPECT_TRUE(std::isnan(SmallestFlaggedDrop(1, 1, 1, 0.05)));
+  EXPECT_TRUE(std::isnan(SmallestFlaggedDrop(2, 2, 2, 0.05 / 6)));  // CI's old plan groups: 2/2 -> 0/2
+  Baseline base;
+  base.groups = {Counts("E", 1, 1), Counts("F", 20, 20)};
+  const RegressionReport r = CompareWithBaseline(base, {Counts("E", 0, 1), Counts("F", 20, 20)});
+  EXPECT_EQ(r.unflaggable, 1);
+  EXPECT_TRUE(std::isnan(r.rows[0].smallest_flagged_drop));
+  // Holm's first threshold over two groups is 0.025: 15/20 (P 0.0236) is still flagged.
+  EXPECT_NEAR(r.rows[1].smallest_flagged_drop, 0.25, 1e-12);
+  std::ostringstream printed;
+  PrintRegression(r, printed);
+  EXPECT_NE(printed.str().find("too few trials to flag any drop"), std::string::npos) << printed.str();
 }
 
 TEST(RegressionTest, MissingAndNewGroupsAreReportedNotTested) {

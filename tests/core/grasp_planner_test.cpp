@@ -14,7 +14,7 @@ ProductSpec Spec(int set, const std::string& label) {
 }
 
 // Catalog extents come from float mesh vertices: 1 um is far below any grasp tolerance.
-constexpr double kTol = 1e-6;
+constexpr double kExtentTol = 1e-6;
 
 // E is 90 x 45 x 190 mm: only its two 45 mm ends fit the gripper; the one nearer the base wins,
 // and the TCP goes in past it to the middle (the 45 mm grasp depth is half of E's 90 mm), so the
@@ -27,16 +27,16 @@ TEST(GraspPlannerTest, BoxIsTakenAtTheNearestFaceThatFitsApproachingInwards) {
   ASSERT_EQ(c.value().size(), 6u);  // the 90 mm sides are dropped; each end level, then pitched twice
   const Pose& first = c.value()[0].X_BG;
   EXPECT_EQ(c.value()[0].pitch_deg, 0);
-  EXPECT_NEAR(first.translation().x(), 0.5 - 0.045 + 0.045, kTol);  // the -x end, nearer the base
-  EXPECT_NEAR(c.value()[0].depth_m, 0.045, kTol);
-  EXPECT_NEAR(first.translation().y(), 0.0, kTol);
-  EXPECT_NEAR(first.translation().z(), -0.15 + 0.19 - 0.01 - 0.0125, kTol);  // high, pad inside
-  EXPECT_LT((first.linear().col(0) - Vec3::UnitX()).norm(), kTol);  // approach into the product
-  EXPECT_LT((first.linear().col(2) - Vec3::UnitZ()).norm(), kTol);
-  EXPECT_NEAR(first.linear().determinant(), 1.0, kTol);
-  EXPECT_NEAR(c.value()[0].across_m, 0.045, kTol);
-  EXPECT_NEAR(c.value()[3].X_BG.translation().x(), 0.5 + 0.045 - 0.045, kTol);
-  EXPECT_LT((c.value()[3].X_BG.linear().col(0) + Vec3::UnitX()).norm(), kTol);
+  EXPECT_NEAR(first.translation().x(), 0.5 - 0.045 + 0.045, kExtentTol);  // the -x end, nearer the base
+  EXPECT_NEAR(c.value()[0].depth_m, 0.045, kExtentTol);
+  EXPECT_NEAR(first.translation().y(), 0.0, kExtentTol);
+  EXPECT_NEAR(first.translation().z(), -0.15 + 0.19 - 0.01 - 0.0125, kExtentTol);  // high, pad inside
+  EXPECT_LT((first.linear().col(0) - Vec3::UnitX()).norm(), kExtentTol);  // approach into the product
+  EXPECT_LT((first.linear().col(2) - Vec3::UnitZ()).norm(), kExtentTol);
+  EXPECT_NEAR(first.linear().determinant(), 1.0, kExtentTol);
+  EXPECT_NEAR(c.value()[0].across_m, 0.045, kExtentTol);
+  EXPECT_NEAR(c.value()[3].X_BG.translation().x(), 0.5 + 0.045 - 0.045, kExtentTol);
+  EXPECT_LT((c.value()[3].X_BG.linear().col(0) + Vec3::UnitX()).norm(), kExtentTol);
   EXPECT_EQ(c.value()[3].pitch_deg, 0);
 }
 
@@ -50,11 +50,11 @@ TEST(GraspPlannerTest, PitchedGraspsTurnAboutTheClosingAxisThroughTheFacePoint) 
   const GraspCandidate &level = c.value()[0], &pitched = c.value()[1];
   EXPECT_EQ(pitched.pitch_deg, 30);
   EXPECT_NE(pitched.rule.find("pitch 30"), std::string::npos);
-  EXPECT_LT((pitched.X_BG.linear().col(1) - level.X_BG.linear().col(1)).norm(), kTol);
-  EXPECT_NEAR(pitched.X_BG.linear().col(0).z(), -std::sin(30 * M_PI / 180), kTol);
-  EXPECT_NEAR(pitched.X_BG.linear().determinant(), 1.0, kTol);
+  EXPECT_LT((pitched.X_BG.linear().col(1) - level.X_BG.linear().col(1)).norm(), kExtentTol);
+  EXPECT_NEAR(pitched.X_BG.linear().col(0).z(), -std::sin(30 * M_PI / 180), kExtentTol);
+  EXPECT_NEAR(pitched.X_BG.linear().determinant(), 1.0, kExtentTol);
   const Vec3 face_point = level.X_BG.translation() - level.depth_m * level.X_BG.linear().col(0);
-  EXPECT_LT((pitched.X_BG.translation() - pitched.depth_m * pitched.X_BG.linear().col(0) - face_point).norm(), kTol);
+  EXPECT_LT((pitched.X_BG.translation() - pitched.depth_m * pitched.X_BG.linear().col(0) - face_point).norm(), kExtentTol);
   GraspPlannerConfig level_only;
   level_only.pitches_deg = {0};
   EXPECT_EQ(GraspCandidates(e, PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0), level_only).value().size(), 2u);
@@ -66,9 +66,9 @@ TEST(GraspPlannerTest, TurnedBoxIsApproachedAcrossItsNarrowSide) {
   ASSERT_TRUE(c.ok());
   ASSERT_EQ(c.value().size(), 6u);
   for (const auto& g : c.value())
-    EXPECT_NEAR(std::fabs(g.X_BG.linear().col(0).y()), std::cos(g.pitch_deg * M_PI / 180), kTol);
+    EXPECT_NEAR(std::fabs(g.X_BG.linear().col(0).y()), std::cos(g.pitch_deg * M_PI / 180), kExtentTol);
   // The nearer end is the one at y = 0.2 - 0.045.
-  EXPECT_NEAR(c.value()[0].X_BG.translation().y(), 0.2 - 0.045 + 0.045, kTol);
+  EXPECT_NEAR(c.value()[0].X_BG.translation().y(), 0.2 - 0.045 + 0.045, kExtentTol);
 }
 
 TEST(GraspPlannerTest, GraspDepthIsHalfTheProductAtMostAndChecked) {
@@ -78,12 +78,12 @@ TEST(GraspPlannerTest, GraspDepthIsHalfTheProductAtMostAndChecked) {
   deep.grasp_depth_m = 0.2;  // deeper than the product: the TCP stops at its middle
   const auto c = GraspCandidates(e, X_BO, deep);
   ASSERT_TRUE(c.ok());
-  EXPECT_NEAR(c.value()[0].depth_m, 0.045, kTol);
-  EXPECT_NEAR(c.value()[0].X_BG.translation().x(), 0.5, kTol);
+  EXPECT_NEAR(c.value()[0].depth_m, 0.045, kExtentTol);
+  EXPECT_NEAR(c.value()[0].X_BG.translation().x(), 0.5, kExtentTol);
   shallow.grasp_depth_m = 0.02;  // shallower than half: taken as asked
   const auto s = GraspCandidates(e, X_BO, shallow);
   ASSERT_TRUE(s.ok());
-  EXPECT_NEAR(s.value()[0].X_BG.translation().x(), 0.5 - 0.045 + 0.02, kTol);
+  EXPECT_NEAR(s.value()[0].X_BG.translation().x(), 0.5 - 0.045 + 0.02, kExtentTol);
   GraspPlannerConfig bad;
   bad.grasp_depth_m = -0.01;
   const auto refused = GraspCandidates(e, X_BO, bad);
@@ -98,10 +98,10 @@ TEST(GraspPlannerTest, CylinderFrontallyWhenFarInclinedWhenNear) {
   ASSERT_FALSE(far.value().empty());
   const Vec3 frontal = Vec3(0.6, 0.2, 0).normalized();
   const Pose& g = far.value()[0].X_BG;
-  EXPECT_LT((g.linear().col(0) - frontal).norm(), kTol);  // straight from the base
+  EXPECT_LT((g.linear().col(0) - frontal).norm(), kExtentTol);  // straight from the base
   // The TCP on the axis: the pads close on a diameter.
-  EXPECT_LT((Vec3(g.translation().x(), g.translation().y(), 0) - Vec3(0.6, 0.2, 0)).norm(), kTol);
-  EXPECT_NEAR(far.value()[0].depth_m, 0.025, kTol);
+  EXPECT_LT((Vec3(g.translation().x(), g.translation().y(), 0) - Vec3(0.6, 0.2, 0)).norm(), kExtentTol);
+  EXPECT_NEAR(far.value()[0].depth_m, 0.025, kExtentTol);
   const auto near = GraspCandidates(k, PoseFromXyzYaw(Vec3(0.3, 0.1, -0.15), 0));
   ASSERT_TRUE(near.ok());
   const Vec3 frontal_near = Vec3(0.3, 0.1, 0).normalized();
@@ -115,7 +115,7 @@ TEST(GraspPlannerTest, FixedFrameTooWideAndFeasibilityFilter) {
   const auto fixed = GraspCandidates(spray, X_BO);
   ASSERT_TRUE(fixed.ok());
   ASSERT_EQ(fixed.value().size(), 1u);
-  EXPECT_TRUE(fixed.value()[0].X_BG.isApprox(X_BO * *spray.X_OG, kTol));
+  EXPECT_TRUE(fixed.value()[0].X_BG.isApprox(X_BO * *spray.X_OG, kExtentTol));
   // H is 66 mm across: no grasp fits the gripper, and PlanGrasp says so.
   const auto wide = PlanGrasp(Spec(2, "H"), X_BO, [](const Pose&) { return true; });
   ASSERT_FALSE(wide.ok());
@@ -125,7 +125,7 @@ TEST(GraspPlannerTest, FixedFrameTooWideAndFeasibilityFilter) {
   const Pose X_E = PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0);
   const auto second = PlanGrasp(e, X_E, [](const Pose& X) { return X.linear().col(0).x() < 0; });
   ASSERT_TRUE(second.ok());
-  EXPECT_LT((second.value().X_BG.linear().col(0) + Vec3::UnitX()).norm(), kTol);  // from the far end
+  EXPECT_LT((second.value().X_BG.linear().col(0) + Vec3::UnitX()).norm(), kExtentTol);  // from the far end
   Pose nan = X_E;
   nan.translation().x() = std::nan("");
   EXPECT_FALSE(GraspCandidates(e, nan).ok());

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <random>
+#include <tuple>
 
 #include "tests/core/planning_budget.h"
 #include "tests/core/planning_worlds.h"
@@ -34,18 +36,25 @@ TEST(JointPlannersTest, PlannersByNameSolveTheForearmProblem) {
   }
 }
 
-// A wall along the first link's way from the start's yaw to the goal's (its joint does not wrap
-// around): no planner can solve it, so each runs until its budget is spent and must stop within
-// one collision query (the slowest measured here) and the scheduler's slack of it.
-TEST(JointPlannersTest, EveryPlannerKeepsTheSameWallTimeBudget) {
-  SeedOmpl(1);
+// The forearm world with a wall along the first link's way from the start's yaw to the goal's (its
+// joint does not wrap around): no planner can solve it.
+CollisionWorld WalledForearmWorld() {
   CollisionWorld world = testing::ForearmOverBallWorld();
   CollisionShape wall;
   wall.size = Vec3(0.2, 0.01, 2.0);
   wall.X_FS.translation() = Vec3(0.2, 0, 0);
   wall.name = "wall";
   world.AddFixture(wall);
-  const VecX start = Eigen::Vector2d(-0.8, 0.0), goal = Eigen::Vector2d(0.8, 0.0);
+  return world;
+}
+const VecX kWalledStart = Eigen::Vector2d(-0.8, 0.0), kWalledGoal = Eigen::Vector2d(0.8, 0.0);
+
+// On the walled problem each planner runs until its wall-time budget is spent and must stop within
+// one collision query (the slowest measured here) and the scheduler's slack of it.
+TEST(JointPlannersTest, EveryPlannerKeepsTheSameWallTimeBudget) {
+  SeedOmpl(1);
+  const CollisionWorld world = WalledForearmWorld();
+  const VecX start = kWalledStart, goal = kWalledGoal;
   ASSERT_FALSE(world.Check(start).colliding);
   ASSERT_FALSE(world.Check(goal).colliding);
   ASSERT_TRUE(world.Check(Eigen::Vector2d(0.0, 0.0)).colliding) << "the wall must block the yaw";
@@ -57,8 +66,9 @@ TEST(JointPlannersTest, EveryPlannerKeepsTheSameWallTimeBudget) {
     (void)world.Clearance(Eigen::Vector2d(joint(rng), joint(rng)), 0.06);
     slowest_query_s = std::max(slowest_query_s, testing::SecondsSince(t0));
   }
+  const double budget_s = 0.3;
   JointPlannerOptions o;
-  o.time_limit_s = 0.3;
+  o.budget = {0, budget_s};
   for (const std::string& name : JointPlannerNames()) {
     auto planner = MakeJointPlanner(name, world, o);
     ASSERT_TRUE(planner.ok());
@@ -67,20 +77,80 @@ TEST(JointPlannersTest, EveryPlannerKeepsTheSameWallTimeBudget) {
     const double spent = testing::SecondsSince(t0);
     ASSERT_FALSE(plan.ok()) << name;
     EXPECT_EQ(plan.error().code, ErrorCode::kNotFound) << name << ": " << plan.error().message;
-    EXPECT_LE(spent, o.time_limit_s + slowest_query_s + testing::kWakeUpSlackS) << name;
-    EXPECT_GE(spent, 0.9 * o.time_limit_s) << name << " gave up before its budget was spent";
+    EXPECT_LE(spent, budget_s + slowest_query_s + testing::kWakeUpSlackS) << name;
+    EXPECT_GE(spent, 0.9 * budget_s) << name << " gave up before its budget was spent";
+    EXPECT_NE(plan.error().message.find("0.3 s wall time"), std::string::npos) << plan.error().message;
   }
 }
 
-// A budget that is not a positive time is refused, naming the option.
+// With the default budget, counted in collision queries, a planner gives the same answer on a
+// machine slowed down by busy threads on every core: the same path where one exists, the same
+// failure (STOMP's names its iterations) where none does. PRM and PRM* are left out: OMPL grows
+// their roadmap on a second thread, so their answer follows the threads' timing whatever the
+// budget (docs/planning.md).
+TEST(JointPlannersTest, AQueryBudgetGivesTheSameAnswerOnASlowedMachine) {
+  SeedOmpl(1);
+  const CollisionWorld open = testing::ForearmOverBallWorld();
+  const CollisionWorld walled = WalledForearmWorld();
+  constexpr int64_t kOpenQueries = 200000, kWalledQueries = 4000;  // the walled problem spends it all
+  struct Answer {
+    std::vector<VecX> path;
+    int64_t queries = 0;
+    std::string failure;
+  };
+  auto solve = [&](const std::string& name) {
+    std::vector<Answer> answers;
+    for (const auto& [world, start, goal, queries] :
+         {std::tuple{&open, testing::kForearmStart, testing::kForearmGoal, kOpenQueries},
+          std::tuple{&walled, kWalledStart, kWalledGoal, kWalledQueries}}) {
+      JointPlannerOptions o;
+      o.budget = {queries, 0};
+      auto planner = MakeJointPlanner(name, *world, o);
+      EXPECT_TRUE(planner.ok());
+      const auto plan = planner.value()(start, goal);
+      Answer a;
+      if (plan.ok()) a.path = plan.value().waypoints, a.queries = plan.value().queries;
+      else a.failure = plan.error().message;
+      answers.push_back(a);
+    }
+    return answers;
+  };
+  for (const std::string& name : JointPlannerNames()) {
+    if (name == "PRM" || name == "PRMstar") continue;
+    const std::vector<Answer> idle = solve(name);
+    std::vector<Answer> loaded;
+    {
+      const testing::CpuHog hog;
+      loaded = solve(name);
+    }
+    ASSERT_FALSE(idle[0].path.empty()) << name << " did not solve the open problem: " << idle[0].failure;
+    EXPECT_LE(idle[0].queries, kOpenQueries) << name;
+    EXPECT_FALSE(idle[1].failure.empty()) << name << " solved the walled problem";
+    EXPECT_NE(idle[1].failure.find("4000 collision queries"), std::string::npos) << name << ": " << idle[1].failure;
+    for (int k = 0; k < 2; ++k) {
+      EXPECT_EQ(idle[k].failure, loaded[k].failure) << name;
+      EXPECT_EQ(idle[k].queries, loaded[k].queries) << name;
+      ASSERT_EQ(idle[k].path.size(), loaded[k].path.size()) << name;
+      for (size_t i = 0; i < idle[k].path.size(); ++i) EXPECT_EQ(idle[k].path[i], loaded[k].path[i]) << name;
+    }
+  }
+}
+
+// A budget with no limit, a negative count or a time that is not a number is refused, naming the option.
 TEST(JointPlannersTest, ABadBudgetOrMarginIsNamed) {
   const CollisionWorld world = testing::ForearmOverBallWorld();
   JointPlannerOptions o;
-  o.time_limit_s = 0;
+  o.budget = {0, 0};
   const auto p = MakeJointPlanner("STOMP", world, o);
   ASSERT_FALSE(p.ok());
-  EXPECT_NE(p.error().message.find("time_limit_s"), std::string::npos) << p.error().message;
-  o.time_limit_s = 1;
+  EXPECT_NE(p.error().message.find("planner budget: give a number of collision queries or a wall time"),
+            std::string::npos) << p.error().message;
+  o.budget = {-5, 0};
+  EXPECT_NE(MakeJointPlanner("STOMP", world, o).error().message.find("-5"), std::string::npos);
+  o.budget = {0, std::nan("")};
+  EXPECT_NE(MakeJointPlanner("STOMP", world, o).error().message.find("wall time must be a finite number"),
+            std::string::npos);
+  o.budget = JointPlannerOptions{}.budget;
   o.validity.margin_m = -0.001;
   const auto q = MakeJointPlanner("RRTConnect", world, o);
   ASSERT_TRUE(q.ok());  // the validity is checked per call: it is a property of the problem's ends too

@@ -24,7 +24,7 @@ TEST_P(OmplPlannerTest, SolvesTheForearmProblemCollisionFree) {
   p.valid = [&](const VecX& q) { return world.Clearance(q).clearance_m > 0; };
   p.step_rad = 0.005;
   OmplOptions o;
-  o.time_limit_s = 0.5;
+  o.budget = Budget::Queries(100000);
   const auto result = PlanOmpl(GetParam(), p, o);
   ASSERT_TRUE(result.ok()) << result.error().message;
   const auto& path = result.value().path;
@@ -37,40 +37,64 @@ TEST_P(OmplPlannerTest, SolvesTheForearmProblemCollisionFree) {
 
 // On a problem with no solution every planner runs until its budget is spent, and stops at most
 // one validity check (and the scheduler's wake-up slack) past it: no motion is checked and no
-// state tested once the deadline has passed.
+// state tested once the budget has passed.
 TEST_P(OmplPlannerTest, StopsWithinOneCheckOfItsBudget) {
   SeedOmpl(1);
   const testing::WalledPlane plane;
   OmplProblem p;
   plane.SetEnds(p);
   p.valid = [](const VecX& q) { return testing::WalledPlane::Clearance(q) > 0; };
+  const double budget_s = 0.2;
   OmplOptions o;
-  o.time_limit_s = 0.2;
+  o.budget = Budget::WallTime(budget_s);
   const auto t0 = std::chrono::steady_clock::now();
   const auto r = PlanOmpl(GetParam(), p, o);
   const double spent = testing::SecondsSince(t0);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, ErrorCode::kNotFound) << r.error().message;
-  EXPECT_LE(spent, o.time_limit_s + testing::kSlowCheckS + testing::kWakeUpSlackS);
-  EXPECT_GE(spent, o.time_limit_s - testing::kSlowCheckS);  // it used its budget, it did not give up
+  EXPECT_LE(spent, budget_s + testing::kSlowCheckS + testing::kWakeUpSlackS);
+  EXPECT_GE(spent, budget_s - testing::kSlowCheckS);  // it used its budget, it did not give up
+}
+
+// A budget of N collision queries tests exactly N states besides the start and the goal, on a
+// problem with no solution: every planner uses all of it, and none tests a state past it.
+TEST_P(OmplPlannerTest, TestsExactlyItsQueryBudget) {
+  SeedOmpl(1);
+  constexpr int64_t kQueries = 1500;
+  OmplProblem p;
+  p.start = Eigen::Vector2d(-0.8, 0.0);
+  p.goal = Eigen::Vector2d(0.8, 0.0);
+  p.lower = Eigen::Vector2d(-1, -1);
+  p.upper = Eigen::Vector2d(1, 1);
+  int64_t tested = 0;
+  p.valid = [&](const VecX& q) { return ++tested, std::fabs(q.x()) > 0.2; };  // a wall across the space
+  OmplOptions o;
+  o.budget = Budget::Queries(kQueries);
+  const auto r = PlanOmpl(GetParam(), p, o);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, ErrorCode::kNotFound) << r.error().message;
+  EXPECT_NE(r.error().message.find("1500 collision queries"), std::string::npos) << r.error().message;
+  EXPECT_EQ(tested, kQueries + 2) << "the start and goal are checked once each, then the budget";
+  EXPECT_EQ(o.budget.spent(), kQueries);
 }
 
 // Asked to stop at the first solution, the anytime planners (which otherwise spend the whole
-// budget improving it) return long before a 30 s budget is up.
+// budget improving it) return long before their budget is up.
 TEST(OmplTest, AnytimePlannersCanStopAtTheirFirstSolution) {
   SeedOmpl(1);
   const CollisionWorld world = testing::ForearmOverBallWorld();
   OmplProblem p;
   testing::SetForearmEnds(p, world);
   p.valid = [&](const VecX& q) { return world.Clearance(q).clearance_m > 0; };
-  OmplOptions o;
-  o.time_limit_s = 30;
-  o.stop_at_first_solution = true;
+  constexpr int64_t kQueries = 2000000;
   for (const std::string name : {"PRM", "PRMstar", "RRTstar"}) {
+    OmplOptions o;
+    o.budget = Budget::Queries(kQueries);
+    o.stop_at_first_solution = true;
     const auto t0 = std::chrono::steady_clock::now();
     const auto r = PlanOmpl(name, p, o);
     ASSERT_TRUE(r.ok()) << name << ": " << r.error().message;
-    EXPECT_LT(testing::SecondsSince(t0), 0.2 * o.time_limit_s) << name << " used its budget";
+    EXPECT_LT(o.budget.spent(), kQueries / 2) << name << " used its budget";  // PRM: about 0.75 M
     EXPECT_LE(r.value().solved_s, testing::SecondsSince(t0));
   }
 }

@@ -49,7 +49,7 @@ TEST(PathShortcuttingTest, TheSameSeedGivesTheSamePath) {
 // Out of time before it starts, the path comes back as it was.
 TEST(PathShortcuttingTest, APassedDeadlineLeavesThePath) {
   const auto before = WideDetour();
-  const auto after = ShortcutPath(before, 0.005, kOutsideDisc, {}, Deadline::In(1e-9));
+  const auto after = ShortcutPath(before, 0.005, kOutsideDisc, {}, Budget::WallTime(1e-9));
   ASSERT_EQ(after.size(), before.size());
   for (size_t k = 0; k < after.size(); ++k) EXPECT_EQ(after[k], before[k]);
 }

@@ -50,8 +50,8 @@ TEST(PathValidityTest, AFailureBetweenWaypointsIsFoundAndPlaced) {
   const double first_contact = (0.5 - std::asin(0.05 / 0.27)) / 1.0;
   EXPECT_NEAR(where.fraction, first_contact, v.step_rad / 1.0);
   EXPECT_TRUE(PathPasses({a, Eigen::Vector2d(1.0, 0.5), Eigen::Vector2d(1.0, -0.5)}, v.step_rad, test));
-  // A deadline already passed fails even a valid path; an empty path fails.
-  EXPECT_FALSE(PathPasses({a}, v.step_rad, test, Deadline::In(1e-9)));
+  // A budget already passed fails even a valid path; an empty path fails.
+  EXPECT_FALSE(PathPasses({a}, v.step_rad, test, Budget::WallTime(1e-9)));
   EXPECT_FALSE(PathPasses({}, v.step_rad, test));
 }
 

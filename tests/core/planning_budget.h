@@ -1,10 +1,12 @@
 // A planning problem with no solution whose every validity check takes a known time, shared by
-// the planners' budget tests: a planner can only stop on its deadline, and how far past it it
+// the planners' budget tests: a planner can only stop on its budget, and how far past it it
 // stops is measured in checks.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <thread>
+#include <vector>
 
 #include "core/kinematics/serial_chain.h"
 
@@ -33,6 +35,30 @@ struct WalledPlane {
     std::this_thread::sleep_for(std::chrono::duration<double>(kSlowCheckS));
     return std::fabs(q.x()) - 0.2;
   }
+};
+
+// Loads every core of the machine with busy threads while it lives: a machine slowed down, for the
+// tests that a budget counted in work gives the same outcome whatever the machine's speed.
+class CpuHog {
+ public:
+  explicit CpuHog(unsigned threads_per_core = 2) {
+    const unsigned n = threads_per_core * std::max(1u, std::thread::hardware_concurrency());
+    for (unsigned k = 0; k < n; ++k)
+      threads_.emplace_back([this] {
+        volatile double x = 1;
+        while (!stop_.load(std::memory_order_relaxed)) x = x * 1.0000001 + 1e-9;
+      });
+  }
+  ~CpuHog() {
+    stop_ = true;
+    for (auto& t : threads_) t.join();
+  }
+  CpuHog(const CpuHog&) = delete;
+  CpuHog& operator=(const CpuHog&) = delete;
+
+ private:
+  std::atomic<bool> stop_{false};
+  std::vector<std::thread> threads_;
 };
 
 inline double SecondsSince(std::chrono::steady_clock::time_point t0) {

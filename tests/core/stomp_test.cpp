@@ -59,8 +59,8 @@ TEST(StompTest, SameSeedSamePathAndErrorsAreNamed) {
   EXPECT_EQ(none.error().code, ErrorCode::kNotFound);
 }
 
-// With a deadline and iterations to spare, STOMP stops at most one clearance query (and the
-// scheduler's slack) past the deadline, with an error that says it ran out of time.
+// With a wall-time budget and iterations to spare, STOMP stops at most one clearance query (and
+// the scheduler's slack) past the budget, with an error that says it used its budget up.
 TEST(StompTest, StopsWithinOneCheckOfItsDeadline) {
   const testing::WalledPlane plane;
   StompProblem p;
@@ -68,15 +68,33 @@ TEST(StompTest, StopsWithinOneCheckOfItsDeadline) {
   p.clearance = &testing::WalledPlane::Clearance;
   constexpr double kBudgetS = 0.2;
   StompConfig c;
-  c.max_iterations = 1000;  // far more than the deadline allows
+  c.max_iterations = 1000;  // far more than the budget allows
   const auto t0 = std::chrono::steady_clock::now();
-  p.deadline = Deadline::In(kBudgetS);
+  p.budget = Budget::WallTime(kBudgetS);
   const auto r = PlanStomp(p, c);
   const double spent = testing::SecondsSince(t0);
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.error().message.find("out of time"), std::string::npos) << r.error().message;
+  EXPECT_NE(r.error().message.find("budget used up"), std::string::npos) << r.error().message;
   EXPECT_LE(spent, kBudgetS + testing::kSlowCheckS + testing::kWakeUpSlackS);
   EXPECT_GE(spent, kBudgetS - testing::kSlowCheckS);
+}
+
+// With a budget of N collision queries and iterations to spare, STOMP makes exactly N clearance
+// queries besides its two checks of the ends, then says it used its budget up.
+TEST(StompTest, MakesExactlyItsQueryBudget) {
+  StompProblem p;
+  testing::WalledPlane().SetEnds(p);
+  int64_t queries = 0;
+  p.clearance = [&](const VecX& q) { return ++queries, std::fabs(q.x()) - 0.2; };
+  constexpr int64_t kQueries = 700;
+  p.budget = Budget::Queries(kQueries);
+  StompConfig c;
+  c.max_iterations = 100000;  // far more than the budget allows
+  const auto r = PlanStomp(p, c);
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("budget used up"), std::string::npos) << r.error().message;
+  EXPECT_EQ(queries, kQueries + 2);
+  EXPECT_EQ(p.budget.spent(), kQueries);
 }
 
 // A two-link arm (yaw, then forearm pitch) swings past a ball its forearm would hit on the

@@ -42,7 +42,7 @@ Probe ProbeFile(const std::string& path) {
 
 // 25 frames at 10 fps: an H.264 MP4 of 2.5 s with every frame in it.
 TEST(VideoWriterTest, WritesEveryFrameAtItsRate) {
-  const std::string path = testing::TempDir() + "/video_writer_test.mp4";
+  const std::string path = ::testing::TempDir() + "/video_writer_test.mp4";
   auto w = VideoWriter::Open(path, 64, 48, 10);
   ASSERT_TRUE(w.ok()) << w.error().message;
   for (int k = 0; k < 25; ++k) {
@@ -62,7 +62,7 @@ TEST(VideoWriterTest, WritesEveryFrameAtItsRate) {
 }
 
 TEST(VideoWriterTest, BadSizesAreNamed) {
-  const std::string path = testing::TempDir() + "/video_writer_bad.mp4";
+  const std::string path = ::testing::TempDir() + "/video_writer_bad.mp4";
   auto odd = VideoWriter::Open(path, 63, 48, 10);
   ASSERT_FALSE(odd.ok());
   EXPECT_NE(odd.error().message.find("63x48"), std::string::npos) << odd.error().message;

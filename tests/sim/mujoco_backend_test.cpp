@@ -10,14 +10,13 @@
 namespace restock {
 namespace {
 
-const std::string kDefault = restock::testing::SourceDir() + "/scenes/default.yaml";
 
 // Tracking of a 50 Hz stream by PD servos with gravity compensation: a steady-state error under
 // 2 mrad (0.1 deg) and one-cycle interpolation lag are what an industrial controller achieves.
 constexpr double kTrackingTol_rad = 0.002;
 
 TEST(MujocoBackendTest, DescribesTheSevenJointsWithTheirLimits) {
-  MujocoBackend b(testing::BuildWorld(kDefault), nullptr);
+  MujocoBackend b(testing::BuildWorld(testing::DefaultScenePath()), nullptr);
   const BackendInfo& info = b.Info();
   ASSERT_EQ(info.joints.size(), 7u);
   const char* names[7] = {"S", "L", "E", "U", "R", "B", "T"};
@@ -35,7 +34,7 @@ class StreamTest : public ::testing::TestWithParam<double> {};
 
 std::unique_ptr<World> DefaultWorldAt(double timestep_s) {
   const WorldPaths paths = DefaultWorldPaths();
-  Scenario s = LoadScenario(kDefault, paths.assets_dir);
+  Scenario s = LoadScenario(testing::DefaultScenePath(), paths.assets_dir);
   s.timestep_s = timestep_s;
   return World::Build(std::move(s), paths);
 }
@@ -80,7 +79,7 @@ INSTANTIATE_TEST_SUITE_P(Timesteps, StreamTest, ::testing::Values(0.001, 0.002),
                          });
 
 TEST(MujocoBackendTest, BadCommandsAreRejectedAndDoNotMoveTheArm) {
-  MujocoBackend b(testing::BuildWorld(kDefault), nullptr);
+  MujocoBackend b(testing::BuildWorld(testing::DefaultScenePath()), nullptr);
   std::vector<double> q = b.ReadJointState().value().position_rad;
   std::vector<double> jump = q;
   jump[0] += 0.5;  // 25 rad/s
@@ -99,7 +98,7 @@ TEST(MujocoBackendTest, BadCommandsAreRejectedAndDoNotMoveTheArm) {
 }
 
 TEST(MujocoBackendTest, GripperOpensToTheCommandedWidth) {
-  MujocoBackend b(testing::BuildWorld(kDefault), nullptr);
+  MujocoBackend b(testing::BuildWorld(testing::DefaultScenePath()), nullptr);
   GripperCommand g;
   g.opening_m = 0.03;
   ASSERT_TRUE(b.SendGripperCommand(g).ok());
@@ -108,7 +107,7 @@ TEST(MujocoBackendTest, GripperOpensToTheCommandedWidth) {
 }
 
 TEST(MujocoBackendTest, ALostLinkFailsEveryCallWithLinkLost) {
-  MujocoBackend b(testing::BuildWorld(kDefault), nullptr);
+  MujocoBackend b(testing::BuildWorld(testing::DefaultScenePath()), nullptr);
   b.InjectLinkLoss();
   EXPECT_EQ(b.ReadJointState().error().code, ErrorCode::kLinkLost);
   EXPECT_EQ(b.WaitForNextCycle().error().code, ErrorCode::kLinkLost);
@@ -120,8 +119,8 @@ TEST(MujocoBackendTest, ALostLinkFailsEveryCallWithLinkLost) {
 
 TEST(MujocoBackendTest, DepthFramesRepeatForASeedAndNameUnknownCameras) {
   GlContext gl;
-  MujocoBackend a(testing::BuildWorld(kDefault), &gl);
-  MujocoBackend b(testing::BuildWorld(kDefault), &gl);
+  MujocoBackend a(testing::BuildWorld(testing::DefaultScenePath()), &gl);
+  MujocoBackend b(testing::BuildWorld(testing::DefaultScenePath()), &gl);
   auto fa = a.CaptureDepth("tray");
   auto fb = b.CaptureDepth("tray");
   ASSERT_TRUE(fa.ok() && fb.ok());

@@ -11,7 +11,6 @@
 namespace restock {
 namespace {
 
-const std::string kDefault = RepositoryRoot() + "/scenes/default.yaml";
 
 // Steps the physics `seconds` with the arm held by gravity compensation, `sleep` deciding first.
 void StepFor(World& w, ProductSleep* sleep, double seconds) {
@@ -27,8 +26,8 @@ void StepFor(World& w, ProductSleep* sleep, double seconds) {
 Vec3 Position(const World& w, int body) { return Vec3(w.data()->xpos + 3 * body); }
 
 TEST(ProductSleepTest, ProductsAtRestSleepWhereTheyRestAndDropTheirContacts) {
-  auto asleep_world = testing::BuildWorld(kDefault, 1.0);
-  auto awake_world = testing::BuildWorld(kDefault, 1.0);
+  auto asleep_world = testing::BuildWorld(testing::DefaultScenePath(), 1.0);
+  auto awake_world = testing::BuildWorld(testing::DefaultScenePath(), 1.0);
   ProductSleep sleep(*asleep_world);
   const SleepConfig config;
   StepFor(*asleep_world, &sleep, config.still_time_s + 0.1);
@@ -51,7 +50,7 @@ TEST(ProductSleepTest, ProductsAtRestSleepWhereTheyRestAndDropTheirContacts) {
 }
 
 TEST(ProductSleepTest, AHandOrAPullWakesAProductAndItSettlesBackWhereItSlept) {
-  auto w = testing::BuildWorld(kDefault, 1.0);
+  auto w = testing::BuildWorld(testing::DefaultScenePath(), 1.0);
   ProductSleep sleep(*w);
   const SleepConfig config;
   StepFor(*w, &sleep, config.still_time_s + 0.1);
@@ -75,7 +74,7 @@ TEST(ProductSleepTest, AHandOrAPullWakesAProductAndItSettlesBackWhereItSlept) {
 }
 
 TEST(ProductSleepTest, TheRobotNearAProductWakesItBeforeItCanTouchIt) {
-  auto w = testing::BuildWorld(kDefault, 1.0);
+  auto w = testing::BuildWorld(testing::DefaultScenePath(), 1.0);
   ProductSleep sleep(*w);
   StepFor(*w, &sleep, 0.5);
   // Every tray product sleeps with the arm at its ready pose; put the TCP 3 cm above the first.
@@ -94,7 +93,7 @@ TEST(ProductSleepTest, TheRobotNearAProductWakesItBeforeItCanTouchIt) {
 
 // scenes/default.yaml with its physics block given `line` as well.
 std::string DefaultSceneWithPhysics(const std::string& name, const std::string& line) {
-  std::ifstream in(kDefault);
+  std::ifstream in(testing::DefaultScenePath());
   std::string text((std::istreambuf_iterator<char>(in)), {});
   const std::string block = "physics:\n  timestep_s: 0.001\n";
   text.replace(text.find(block), block.size(), block + "  " + line + "\n");
@@ -105,7 +104,7 @@ std::string DefaultSceneWithPhysics(const std::string& name, const std::string& 
 
 TEST(ProductSleepTest, TheScenarioTurnsItOff) {
   MujocoBackend off(testing::BuildWorld(DefaultSceneWithPhysics("off", "sleep_products: false"), 1.0), nullptr);
-  MujocoBackend on(testing::BuildWorld(kDefault, 1.0), nullptr);
+  MujocoBackend on(testing::BuildWorld(testing::DefaultScenePath(), 1.0), nullptr);
   for (int k = 0; k < 50; ++k) {
     ASSERT_TRUE(off.WaitForNextCycle().ok());
     ASSERT_TRUE(on.WaitForNextCycle().ok());

@@ -26,12 +26,13 @@ TEST(ReactiveTrialsTest, TheProximityLayerKeepsTheGripperOffStockTheMapMisses) {
   for (const auto* r : {&off, &on})
     std::cout << "[measured] reactive " << (r == &on) << ": " << ToString(r->execution.stop) << ", collided "
               << r->collided << " (" << r->first_contact << ", peak " << r->peak_contact_n << " N), min distance "
-              << r->min_distance_m * 1000 << " mm, placement error " << r->placement_error_m * 1000 << " mm\n";
+              << 1000 * r->min_distance_m.value_or(std::nan("")) << " mm, placement error " << r->placement_error_m * 1000 << " mm\n";
   EXPECT_TRUE(off.collided);
-  EXPECT_LT(off.min_distance_m, 0);
+  ASSERT_TRUE(off.min_distance_m && on.min_distance_m) << "both runs reach the release";
+  EXPECT_LT(*off.min_distance_m, 0);
   ASSERT_EQ(on.execution.stop, ExecutionStop::kCompleted) << on.execution.message;
   EXPECT_FALSE(on.collided) << on.first_contact;
-  EXPECT_GT(on.min_distance_m, off.min_distance_m + kMoreClearance_m);
+  EXPECT_GT(*on.min_distance_m, *off.min_distance_m + kMoreClearance_m);
   int triggered = 0;
   double max_dq = 0;
   for (const ExecutionSample& s : on.execution.log) {

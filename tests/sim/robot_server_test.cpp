@@ -15,13 +15,12 @@
 namespace restock {
 namespace {
 
-const std::string kDefault = restock::testing::SourceDir() + "/scenes/default.yaml";
 
 // The servos' steady-state tracking bound of the in-process stream (mujoco_backend_test), plus
 // float32 rounding on the wire (6e-8 rad at 1 rad): the link must not add error of its own.
 constexpr double kTrackingTol_rad = 0.002;
 // A stop commanded within 100 ms of the last feedback (issue 15).
-constexpr double kStopWithin_s = 0.1;
+constexpr double kCellStopWithin_s = 0.1;
 
 std::unique_ptr<RemoteBackend> Connect(const ServedCell& cell) {
   RemoteOptions o;
@@ -32,11 +31,11 @@ std::unique_ptr<RemoteBackend> Connect(const ServedCell& cell) {
 }
 
 TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
-  ServedCell served(kDefault, std::nullopt, /*with_gl=*/false);
+  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
   ASSERT_GT(served.port(), 0);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
-  MujocoBackend local(testing::BuildWorld(kDefault), nullptr);
+  MujocoBackend local(testing::BuildWorld(testing::DefaultScenePath()), nullptr);
   const BackendInfo &a = remote->Info(), &b = local.Info();
   ASSERT_EQ(a.joints.size(), b.joints.size());
   for (size_t i = 0; i < a.joints.size(); ++i) {
@@ -56,7 +55,7 @@ TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
 }
 
 TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
-  ServedCell served(kDefault, std::nullopt, /*with_gl=*/false);
+  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -84,7 +83,7 @@ TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
 
 // Set points stop: the server's watchdog stops the arm, which holds where the stream left it.
 TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
-  ServedCell served(kDefault, std::nullopt, /*with_gl=*/false);
+  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -111,7 +110,7 @@ TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
 }
 
 TEST(RobotServerTest, CommandsOutsideTheLimitsNeverLeaveTheClient) {
-  ServedCell served(kDefault, std::nullopt, /*with_gl=*/false);
+  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -132,7 +131,7 @@ TEST(RobotServerTest, CommandsOutsideTheLimitsNeverLeaveTheClient) {
 }
 
 TEST(RobotServerTest, GripperAndCameraWorkOverTheLink) {
-  ServedCell served(kDefault, std::nullopt, /*with_gl=*/true);
+  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/true);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
   GripperCommand close;
@@ -163,7 +162,7 @@ TEST(RobotServerTest, GripperAndCameraWorkOverTheLink) {
 
 // The cell goes silent: the client declares the link lost and sends STOP_MOTION within 100 ms.
 TEST(RobotServerTest, ALostLinkIsDetectedAndAStopCommandedWithin100Ms) {
-  auto served = std::make_unique<ServedCell>(kDefault, std::nullopt, /*with_gl=*/false);
+  auto served = std::make_unique<ServedCell>(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
   auto remote = Connect(*served);
   ASSERT_TRUE(remote);
   ASSERT_TRUE(remote->SendGripperCommand({}).ok());  // the cell's clock runs from a first command
@@ -174,7 +173,7 @@ TEST(RobotServerTest, ALostLinkIsDetectedAndAStopCommandedWithin100Ms) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   ASSERT_TRUE(remote->link_lost());
   const LinkStats s = remote->stats();
-  EXPECT_LT(s.loss_detected_wall_s - s.last_feedback_wall_s, kStopWithin_s);
+  EXPECT_LT(s.loss_detected_wall_s - s.last_feedback_wall_s, kCellStopWithin_s);
   const auto js = remote->ReadJointState();
   ASSERT_FALSE(js.ok());
   EXPECT_EQ(js.error().code, ErrorCode::kLinkLost);

@@ -18,29 +18,27 @@
 namespace restock {
 namespace {
 
-const std::string kAssets = restock::testing::SourceDir() + "/assets";
-const std::string kDefault = restock::testing::SourceDir() + "/scenes/default.yaml";
 
 Scenario Placed(const std::string& path, std::optional<uint64_t> seed = {}) {
-  Scenario s = LoadScenario(path, kAssets);
+  Scenario s = LoadScenario(path, testing::AssetsPath());
   if (seed) OverrideSeed(s, *seed);
   PlaceProducts(s, FixtureLayout{});
   return s;
 }
 
 TEST(ScenarioTest, SameFileAndSeedGiveTheSameWorld) {
-  const Scenario a = Placed(kDefault), b = Placed(kDefault);
+  const Scenario a = Placed(testing::DefaultScenePath()), b = Placed(testing::DefaultScenePath());
   ASSERT_EQ(a.tray.size(), b.tray.size());
   for (size_t i = 0; i < a.tray.size(); ++i)
     EXPECT_TRUE(a.tray[i].X_BO->isApprox(*b.tray[i].X_BO, 0.0)) << a.tray[i].instance;
-  const Scenario c = Placed(kDefault, 8);
+  const Scenario c = Placed(testing::DefaultScenePath(), 8);
   EXPECT_FALSE(a.tray[0].X_BO->isApprox(*c.tray[0].X_BO, 1e-6));
 }
 
 TEST(ScenarioTest, PlacementKeepsTheMinimumDistanceAndTheTray) {
   const FixtureLayout L;
   for (uint64_t seed = 0; seed < 20; ++seed) {
-    const Scenario s = Placed(kDefault, seed);
+    const Scenario s = Placed(testing::DefaultScenePath(), seed);
     for (size_t i = 0; i < s.tray.size(); ++i) {
       const Vec3 p = s.tray[i].X_BO->translation();
       EXPECT_LE(std::fabs(p.x() - L.tray_centre.x()), L.tray_length_x / 2);
@@ -141,8 +139,8 @@ TEST(ScenarioTest, PaperLikeScenesHoldTheWholeSetOnTheLargerDeckPartlyOccluded) 
 }
 
 TEST(ScenarioTest, SameSeedGivesBitwiseIdenticalPhysics) {
-  auto a = testing::BuildWorld(kDefault, 0.2);
-  auto b = testing::BuildWorld(kDefault, 0.2);
+  auto a = testing::BuildWorld(testing::DefaultScenePath(), 0.2);
+  auto b = testing::BuildWorld(testing::DefaultScenePath(), 0.2);
   for (int i = 0; i < a->model()->nq; ++i) EXPECT_EQ(a->data()->qpos[i], b->data()->qpos[i]);
 }
 
@@ -184,7 +182,7 @@ TEST_P(BadScenarioTest, ErrorNamesFileFieldAndValue) {
   const auto path = (std::filesystem::temp_directory_path() / ("restock_bad_" + c.name + ".yaml")).string();
   { std::ofstream(path) << c.yaml; }
   try {
-    Scenario s = LoadScenario(path, kAssets);
+    Scenario s = LoadScenario(path, testing::AssetsPath());
     PlaceProducts(s, FixtureLayout{});
     FAIL() << "no error for " << c.name;
   } catch (const RestockError& e) {
@@ -229,7 +227,7 @@ TEST(ScenarioTest, InitialJointsOutsideTheLimitsAreNamed) {
   const auto path = (std::filesystem::temp_directory_path() / "restock_bad_joints.yaml").string();
   { std::ofstream(path) << kHead << "tray: {products: [E]}\nrobot: {initial_joints_deg: [0, 120, 0, 0, 0, 0, 0]}\n"; }
   try {
-    World::Build(LoadScenario(path, kAssets), DefaultWorldPaths());
+    World::Build(LoadScenario(path, testing::AssetsPath()), DefaultWorldPaths());
     FAIL() << "no error for L at 120 deg";
   } catch (const RestockError& e) {
     EXPECT_NE(std::string(e.what()).find("robot.initial_joints_deg[1]"), std::string::npos) << e.what();
@@ -288,11 +286,11 @@ TEST(ScenarioTest, MissingMeshIsNamed) {
   const auto tmp = std::filesystem::temp_directory_path() / "restock_nomesh";
   std::filesystem::remove_all(tmp);
   std::filesystem::create_directories(tmp / "products");
-  std::filesystem::copy_file(kAssets + "/products/set2.yaml", tmp / "products" / "set2.yaml");
+  std::filesystem::copy_file(testing::AssetsPath() + "/products/set2.yaml", tmp / "products" / "set2.yaml");
   WorldPaths paths = DefaultWorldPaths();
   paths.assets_dir = tmp.string();
   try {
-    World::Build(LoadScenario(kDefault, paths.assets_dir), paths);
+    World::Build(LoadScenario(testing::DefaultScenePath(), paths.assets_dir), paths);
     FAIL() << "no error for a missing mesh";
   } catch (const RestockError& e) {
     EXPECT_EQ(e.error().code, ErrorCode::kNotFound);

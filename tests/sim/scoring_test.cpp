@@ -5,15 +5,15 @@
 #include <cmath>
 
 #include "tests/build_paths.h"
+#include "tests/sim/test_worlds.h"
 
 namespace restock {
 namespace {
 
-const std::string kAssets = restock::testing::SourceDir() + "/assets";
 constexpr double kTol = 1e-6;
 
 ProductSpec Spec(int set, const std::string& label) {
-  return *LoadCatalog(CatalogPath(kAssets, set)).value().Find(label);
+  return *LoadCatalog(CatalogPath(testing::AssetsPath(), set)).value().Find(label);
 }
 
 Pose Turn(const Pose& X, const Vec3& axis_O, double angle, const Vec3& about_O) {

@@ -11,13 +11,12 @@
 namespace restock {
 namespace {
 
-const std::string kDefault = restock::testing::SourceDir() + "/scenes/default.yaml";
 
 // Ten cycles of the default world at rest: MuJoCo counts every one of the 200 steps, its stages
 // nest (each part within its whole), and the products standing on the tray and the shelf are in
 // contact.
 TEST(StepProfileTest, TimesEveryStepInNestedStages) {
-  MujocoBackend backend(testing::BuildWorld(kDefault), nullptr);
+  MujocoBackend backend(testing::BuildWorld(testing::DefaultScenePath()), nullptr);
   StepProfile p;
   {
     StepProfiler profiler(backend.mutable_world());

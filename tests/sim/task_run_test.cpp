@@ -5,37 +5,50 @@
 #include <cmath>
 
 #include "sim/world.h"
+#include "tests/core/planning_budget.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
 namespace {
 
-// F from the default scene's tray through the whole task, twice: the same seed gives the same
-// record (every cause, measure and executed cycle), and the record's cause is the judge's for its
-// own facts.
-// Each planner call gets 60 s, not 5: the calls take about 0.2 s here but 20 times as long under
-// ASan, where a call cut short by its budget made the two runs differ (docs/reliability.md).
-TEST(TaskRunTest, TheSameSeedGivesTheSameRecord) {
+// F's two planner calls need about 10,000 queries between them; 4,000 each cuts them short.
+constexpr int64_t kBindingQueries = 4000;
+
+// F from the default scene's tray through the whole task, twice: the second time on a machine
+// slowed down by busy threads on every core. With the default budget, counted in collision
+// queries, the same seed gives the same record (every cause, measure, planner query and executed
+// cycle), and the record's cause is the judge's for its own facts.
+TEST(TaskRunTest, TheSameSeedGivesTheSameRecordOnASlowedMachine) {
   GlContext gl;
   TaskRunOptions o = testing::OneTarget("F");
-  o.planning_time_s = 60;
+  // A budget F's calls run into: cut short by it, the plan is what the budget allowed, so a budget
+  // of wall time would give the slowed run another plan.
+  o.planning_budget = {kBindingQueries, 0};
   int cycles = 0;
   TaskWatch watch;
   watch.cycle = [&](const World&, const TargetRecord&, const ExecutionSample&) { ++cycles; };
   const TaskRunResult a = RunShelfRefill(o, gl, watch);
-  const TaskRunResult b = RunShelfRefill(o, gl);
+  TaskRunResult b;
+  {
+    const testing::CpuHog hog;
+    b = RunShelfRefill(o, gl);
+  }
   ASSERT_EQ(a.targets.size(), 1u);
   ASSERT_EQ(b.targets.size(), 1u);
   const TargetRecord &x = a.targets[0], &y = b.targets[0];
   std::cout << "[measured] F: " << ToString(x.cause) << " (" << x.message << "), slip " << x.slip_mm << " mm "
             << x.slip_deg << " deg, place error " << 1000 * x.verdict.position_error_m << " mm, press "
-            << x.peak_press.force_n << " N\n";
+            << x.peak_press.force_n << " N, " << x.planning.queries << " queries in " << x.planning.calls << " calls\n";
   EXPECT_EQ(x.cause, y.cause);
   EXPECT_EQ(x.message, y.message);
   EXPECT_EQ(x.slip_mm, y.slip_mm);
   EXPECT_EQ(x.verdict.position_error_m, y.verdict.position_error_m);
   EXPECT_EQ(x.verdict.failed, y.verdict.failed);
   EXPECT_EQ(x.peak_press.force_n, y.peak_press.force_n);
+  EXPECT_GT(x.planning.queries, 0);
+  EXPECT_EQ(x.planning.calls, y.planning.calls);
+  EXPECT_EQ(x.planning.queries, y.planning.queries);
+  EXPECT_EQ(x.planning.iterations, y.planning.iterations);
   ASSERT_EQ(x.execution.log.size(), y.execution.log.size());
   for (size_t k = 0; k < x.execution.log.size(); ++k)
     ASSERT_EQ(x.execution.log[k].q_measured, y.execution.log[k].q_measured) << "cycle " << k;
@@ -64,6 +77,24 @@ TEST(TaskRunTest, TheSixAxisArmPicksAndPlacesThroughTheWholeTask) {
   EXPECT_TRUE(x.success()) << ToString(x.cause) << ": " << x.message;
 }
 
+// A turn whose judge missed a sync cannot be a success; a failure it had stands.
+TEST(TaskRunTest, AVerdictOnAStaleTwinIsNoSuccess) {
+  TargetRecord placed;
+  placed.stale_judge = "backend remote://x: no SIM_STATE within 1 s";
+  RefuseStaleVerdict(placed);
+  EXPECT_EQ(placed.cause, FailureCause::kLinkLost);
+  EXPECT_NE(placed.message.find("twin missed a sync (backend remote://x"), std::string::npos) << placed.message;
+  TargetRecord dropped;
+  dropped.cause = FailureCause::kDropped;
+  dropped.message = "dropped";
+  dropped.stale_judge = "late";
+  RefuseStaleVerdict(dropped);
+  EXPECT_EQ(dropped.cause, FailureCause::kDropped);
+  TargetRecord fresh;
+  RefuseStaleVerdict(fresh);
+  EXPECT_TRUE(fresh.success());
+}
+
 TEST(TaskRunTest, BadOptionsAreNamed) {
   GlContext gl;
   auto message = [&](TaskRunOptions o) {
@@ -81,11 +112,13 @@ TEST(TaskRunTest, BadOptionsAreNamed) {
   bad = testing::OneTarget("F");
   bad.planner = "RRTfast";
   EXPECT_NE(message(bad).find("RRTfast"), std::string::npos);
-  for (double t : {0.0, -1.0, std::nan("")}) {
+  for (double t : {-1.0, std::nan("")}) {
     bad = testing::OneTarget("F");
-    bad.planning_time_s = t;
-    EXPECT_NE(message(bad).find("planning time must be positive and finite"), std::string::npos) << t;
+    bad.planning_budget = {0, t};
+    EXPECT_NE(message(bad).find("planning budget: the wall time must be a finite number"), std::string::npos) << t;
   }
+  bad.planning_budget = {0, 0};
+  EXPECT_NE(message(bad).find("planning budget: give a number of collision queries"), std::string::npos);
 }
 
 }  // namespace
