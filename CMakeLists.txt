@@ -74,8 +74,11 @@ restock_precompile(restock_core)
 
 # GCC 12 at -O3 warns (-Warray-bounds) inside Eigen's Umeyama as PCL's SVD transform estimation
 # instantiates it for float: a known false positive in library code, silenced only where it fires.
-set_source_files_properties(core/perception/icp.cpp core/perception/opransac_paper.cpp
+set_source_files_properties(core/perception/icp.cpp core/perception/opransac_paper.cpp core/perception/opransac_fast.cpp
                             PROPERTIES COMPILE_OPTIONS -Wno-array-bounds)
+# Its Impl (declared in the header) holds types of the file's anonymous namespace: compiled on its
+# own, as GCC's -Wsubobject-linkage expects of such a file.
+set_source_files_properties(core/planning/collision_world.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
 file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
