@@ -184,7 +184,9 @@ gtest_discover_tests(cli_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL T
 # CI's short regression batch against the committed baseline (docs/batches.md).
 add_test(NAME RegressionBatch.AgainstCommittedBaseline
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/ci_regression.sh $<TARGET_FILE:restock> ${CMAKE_CURRENT_BINARY_DIR}/ci_regression)
-set_tests_properties(RegressionBatch.AgainstCommittedBaseline PROPERTIES TIMEOUT 1200)
+# COST: the longest test (about 2 min) starts first, so a cold ctest, without timings of its own
+# yet, does not end with it running alone.
+set_tests_properties(RegressionBatch.AgainstCommittedBaseline PROPERTIES TIMEOUT 1200 COST 1000)
 
 add_test(NAME CoreBoundary.NoSimulatorIncludes
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_core_boundary.cmake)

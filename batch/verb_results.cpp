@@ -44,6 +44,13 @@ void Put(json& metrics, const std::string& name, double v) {
   if (std::isfinite(v)) metrics[name] = v;
 }
 
+// The planning budget a result ran with (its `planning_budget`), so the store says which kind:
+// budget_queries > 0 counts work; budget_wall_limit_seconds > 0 is wall time (both: either).
+void PutBudget(json& metrics, const json& holder) {
+  Put(metrics, "budget_queries", Number(holder, "/planning_budget/queries"_json_pointer));
+  Put(metrics, "budget_wall_limit_seconds", Number(holder, "/planning_budget/wall_limit_seconds"_json_pointer));
+}
+
 }  // namespace
 
 std::vector<TrialRow> RunResultTrials(const json& r) {
@@ -67,6 +74,8 @@ std::vector<TrialRow> RunResultTrials(const json& r) {
     Put(metrics, "slip_mm", Number(t, "/slip_mm"_json_pointer));
     Put(metrics, "peak_press_n", Number(t, "/peak_press_n"_json_pointer));
     metrics["within_reach"] = t.at("within_reach").get<bool>();
+    Put(metrics, "planning_queries", Number(t, "/planning/queries"_json_pointer));
+    PutBudget(metrics, o);
     row.metrics = metrics.dump();
     trials.push_back(row);
   }
@@ -110,6 +119,7 @@ std::vector<TrialRow> PlanTrials(const json& r) {
   json metrics = json::object();
   Put(metrics, "plan_time_s", Number(r, "/plan_time_s"_json_pointer));
   Put(metrics, "motion_s", Number(r, "/duration_s"_json_pointer));
+  PutBudget(metrics, r);
   row.metrics = metrics.dump();
   return {row};
 }

@@ -135,7 +135,7 @@ Status CheckOptions(const JointPlannerOptions& o) {
 
 // One planning call's shared parts: its budget, the validity test, the problem's limits.
 struct Call {
-  Budget::Clock::time_point t0;
+  WallClock::time_point t0;  // for the record (solved_s), never for the budget
   Budget budget;
   StateTest valid;
   VecX start, goal, lower, upper;
@@ -143,7 +143,7 @@ struct Call {
 
 Expected<Call> StartCall(const CollisionWorld& w, const JointPlannerOptions& o, const VecX& start, const VecX& goal) {
   Call c;
-  c.t0 = Budget::Clock::now();
+  c.t0 = WallClock::now();
   c.budget = o.budget.Start();
   auto valid = MakeStateTest(w, o.validity, start, goal);
   if (!valid.ok()) return valid.error();
@@ -215,7 +215,7 @@ Expected<JointPlan> PlanOnSharedTerms(const CollisionWorld& w, const JointPlanne
 }
 
 // STOMP's own part: optimised from each starting path in turn, an equal share of the iterations
-// each, in rounds with fresh seeds until it has a path or the budget passes (ours).
+// each, in rounds with fresh seeds until it has a path or the budget runs out (ours).
 Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const JointPlannerOptions& o, const Call& c,
                                                const std::vector<MadeStartingPath>& made) {
   StompProblem p;
@@ -236,7 +236,7 @@ Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const Jo
     return MakeError(ErrorCode::kInternal, "STOMP: no starting path could be made");
   int iterations = 0;      // before the run that succeeds: each failed run counts its share
   int failed_runs = 0;
-  std::string last_error = "STOMP: out of time before its first iteration";
+  std::string last_error = "STOMP: its budget was used up before its first iteration";
   // Like the OMPL planners, STOMP keeps trying until it has a path or its budget is spent.
   for (size_t round = 0; !c.budget.Exhausted(); ++round)
     for (size_t k = 0; k < made.size() && !c.budget.Exhausted(); ++k) {

@@ -1,6 +1,7 @@
 // OMPL translation unit.
 #include "core/planning/ompl_planners.h"
 
+#include "core/common/wall_clock.h"
 #include "core/planning/joint_path.h"
 
 #include <ompl/base/ProjectionEvaluator.h>
@@ -191,7 +192,7 @@ void SeedOmpl(uint64_t seed) {
 }
 
 Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& p, const OmplOptions& o) {
-  const auto t0 = Budget::Clock::now();
+  const auto t0 = WallClock::now();
   if (!o.budget.limited()) return MakeError(ErrorCode::kInvalidArgument, "OMPL: the budget has no limit");
   const Budget& budget = o.budget;
   if (Status s = CheckProblem(p); !s.ok()) return s.error();
@@ -224,7 +225,7 @@ Expected<OmplResult> PlanOmpl(const std::string& name, const OmplProblem& p, con
     return MakeError(ErrorCode::kNotFound, "OMPL " + name + ": no solution within " + budget.Describe() + " (" +
                                                status.asString() + ")");
   og::PathGeometric& path = ss->getSolutionPath();
-  result.solved_s = std::chrono::duration<double>(Budget::Clock::now() - t0).count();
+  result.solved_s = SecondsSince(t0);
   result.path = Waypoints(path, n);
   return result;
 }

@@ -42,6 +42,11 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
   }
   EXPECT_GT(t["times"]["execute"]["sim_s"].get<double>(), 1.0);  // the five phases take seconds
   EXPECT_EQ(j["totals"]["targets"], 1);
+  // The default budget is counted in work, and recorded with the work the planner did.
+  EXPECT_EQ(j["options"]["planning_budget"]["kind"], "collision_queries");
+  EXPECT_EQ(j["options"]["planning_budget"]["queries"], 150000);
+  EXPECT_GT(t["planning"]["calls"].get<int>(), 0);
+  EXPECT_GT(t["planning"]["queries"].get<int64_t>(), 0);
   for (const char* f : {"workspace_before.png", "workspace_after.png", "grasp_forces_F.png", "proximity_F.png",
                         "joints_F.png", "run.mp4"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
@@ -49,6 +54,19 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
   const double executed_s = t["times"]["execute"]["sim_s"].get<double>();
   EXPECT_NEAR(j["video"]["frames"].get<int>(), 2 * executed_s, 2.0);
   EXPECT_GT(fs::file_size(dir / "run.mp4"), 1000u);
+}
+
+// --planning-time-s alone makes the budget wall time (the query budget goes), and says so.
+TEST(RunVerbTest, APlanningTimeAloneIsAWallTimeBudget) {
+  const fs::path dir = FreshTempDir("restock_run_verb_wall");
+  ASSERT_EQ(RunRestock("run --targets E --planning-time-s 0.05 --video-fps 0 --out " + dir.string(), dir.string() + ".log"), 0)
+      << Slurp(dir.string() + ".log");
+  const auto j = nlohmann::json::parse(Slurp(dir / "result.json"));
+  const auto& b = j["options"]["planning_budget"];
+  EXPECT_EQ(b["kind"], "wall_time");
+  EXPECT_EQ(b["queries"], 0);
+  EXPECT_DOUBLE_EQ(b["wall_limit_seconds"].get<double>(), 0.05);
+  EXPECT_NE(j["command"].get<std::string>().find("--planning-time-s 0.05"), std::string::npos);
 }
 
 TEST(RunVerbTest, AnUnknownTargetIsNamed) {
