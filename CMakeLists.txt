@@ -81,12 +81,12 @@ set_source_files_properties(core/perception/icp.cpp core/perception/opransac_pap
 set_source_files_properties(core/planning/collision_world.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
-file(GLOB SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
+file(GLOB_RECURSE SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
 add_library(restock_sim STATIC ${SIM_SOURCES})
 target_link_libraries(restock_sim PUBLIC restock_core mujoco::mujoco nlohmann_json::nlohmann_json ${OSMESA_LIBRARY} OpenMP::OpenMP_CXX)
 restock_precompile(restock_sim <mujoco/mujoco.h> <nlohmann/json.hpp>)
-# Only world_builder.cpp (RepositoryRoot) holds the checkout's path; ccache reuses the rest.
-set_source_files_properties(sim/world_builder.cpp PROPERTIES COMPILE_DEFINITIONS RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+# Only repository_root.cpp holds the checkout's path; ccache reuses the rest.
+set_source_files_properties(sim/scenario/repository_root.cpp PROPERTIES COMPILE_DEFINITIONS RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 
 # ---- batch: the harness around the verbs (jobs, store, statistics, reports); no MuJoCo ----
 file(GLOB BATCH_SOURCES CONFIGURE_DEPENDS batch/*.cpp)
@@ -133,7 +133,7 @@ target_compile_definitions(cli_test_paths PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CU
                                                   RESTOCK_BINARY="$<TARGET_FILE:restock>")
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS tests/core/*_test.cpp)
 # The tests that keep wall-clock time over loopback links go to link_tests, run alone (below).
-set(LINK_TESTS tests/core/remote_backend_test.cpp tests/sim/robot_server_test.cpp tests/sim/task_run_link_test.cpp)
+set(LINK_TESTS tests/core/remote_backend_test.cpp tests/sim/cell/robot_server_test.cpp tests/sim/task/task_run_link_test.cpp)
 list(TRANSFORM LINK_TESTS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 list(REMOVE_ITEM CORE_TESTS ${LINK_TESTS})
 add_executable(core_tests ${CORE_TESTS})
@@ -143,7 +143,7 @@ target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(core_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})  # grid_search_test compares with PCL
 gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
-file(GLOB SIM_TESTS CONFIGURE_DEPENDS tests/sim/*_test.cpp)
+file(GLOB_RECURSE SIM_TESTS CONFIGURE_DEPENDS tests/sim/*_test.cpp)
 list(REMOVE_ITEM SIM_TESTS ${LINK_TESTS})
 add_executable(sim_tests ${SIM_TESTS})
 restock_precompile(sim_tests <gtest/gtest.h>)
@@ -190,3 +190,5 @@ set_tests_properties(RegressionBatch.AgainstCommittedBaseline PROPERTIES TIMEOUT
 
 add_test(NAME CoreBoundary.NoSimulatorIncludes
          COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_core_boundary.cmake)
+add_test(NAME SimRooms.NoIncludeRunsBackUp
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/check_sim_rooms.cmake)

@@ -21,8 +21,9 @@
 #include <vector>
 
 #include "core/kinematics/inverse_kinematics.h"
-#include "sim/chain_from_mjcf.h"
-#include "sim/world.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/world/chain_from_mjcf.h"
+#include "sim/world/world.h"
 
 using namespace restock;
 using Clock = std::chrono::steady_clock;

@@ -10,8 +10,9 @@
 #include <string>
 #include <thread>
 
-#include "sim/mujoco_backend.h"
-#include "sim/step_profile.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/cell/mujoco_backend.h"
+#include "sim/world/step_profile.h"
 
 using namespace restock;
 using Clock = std::chrono::steady_clock;
@@ -137,7 +138,7 @@ int main(int argc, char** argv) {
     const double capture = Seconds(c0, Clock::now()) / frames;
     std::printf("| %dx%d | %.1f ms | %.1f ms | %.1f |\n", w, h, render * 1000, capture * 1000, 1.0 / capture);
   }
-  std::printf("\ntargets: real-time factor >= 10 at 1 kHz physics (issue 13: >= 20 for the physics alone); a "
+  std::printf("\ntargets: real-time factor >= 10 at 1 kHz physics (>= 20 for the physics alone); a "
               "1280x720 depth frame in <= 50 ms\n");
   return 0;
 }

@@ -4,7 +4,7 @@
 
 #include "cli/verbs.h"
 #include "core/catalog/product_assets.h"
-#include "sim/world.h"
+#include "sim/world/world.h"
 
 namespace restock {
 

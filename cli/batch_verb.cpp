@@ -17,7 +17,7 @@
 #include "batch/store_export.h"
 #include "batch/trial_groups.h"
 #include "cli/bench_context.h"
-#include "cli/task_records.h"
+#include "sim/task/task_records.h"
 #include "cli/verbs.h"
 #include "core/common/expected.h"
 

@@ -1,7 +1,7 @@
 // `restock bench grasp`: the reactive grasp controller (paper, section 4) against its baselines on
 // the same trials. Each trial grasps one product along a task planned from its true pose, lifts and
 // carries it along the planned path, then holds it under seeded force and torque pulses
-// (sim/grasp_trials.h). Four controllers run every trial: slipping control (static + dynamic),
+// (sim/trials/grasp_trials.h). Four controllers run every trial: slipping control (static + dynamic),
 // the static part alone, a constant weight / (2 mu) and the gripper's maximum.
 #include <algorithm>
 #include <chrono>
@@ -20,8 +20,9 @@
 #include "core/common/statistics.h"
 #include "core/viz/charts.h"
 #include "core/viz/execution_plots.h"
-#include "sim/grasp_trials.h"
-#include "sim/world.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/trials/grasp_trials.h"
+#include "sim/world/world.h"
 
 namespace restock {
 namespace {

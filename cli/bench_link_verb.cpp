@@ -1,5 +1,5 @@
-// `restock bench link`: the whole task over the remote link against added latency (issue 15).
-// Each seed runs in-process once, then over the links of a served cell (sim/robot_server.h) on
+// `restock bench link`: the whole task over the remote link against added latency (docs/backend.md).
+// Each seed runs in-process once, then over the links of a served cell (sim/cell/robot_server.h) on
 // loopback, directly and through LinkProxy with each added latency and its jitter. The table gives
 // task success per latency and how many targets ended as they did in-process.
 #include <cmath>
@@ -15,11 +15,12 @@
 
 #include "batch/result_json.h"
 #include "cli/bench_context.h"
-#include "cli/task_records.h"
+#include "sim/task/task_records.h"
 #include "cli/verbs.h"
 #include "core/backend/link_proxy.h"
-#include "sim/robot_server.h"
-#include "sim/task_run.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/cell/robot_server.h"
+#include "sim/task/task_run.h"
 
 namespace restock {
 namespace {

@@ -17,15 +17,16 @@
 #include <unistd.h>
 
 #include "batch/result_json.h"
-#include "cli/planning_setup.h"
+#include "sim/task/planning_setup.h"
 #include "cli/bench_context.h"
 #include "cli/bench_store.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
 #include "core/kinematics/inverse_kinematics.h"
 #include "core/viz/charts.h"
-#include "sim/ground_truth.h"
-#include "sim/planning_scene.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/sensors/ground_truth.h"
+#include "sim/task/planning_scene.h"
 
 namespace restock {
 namespace {

@@ -1,5 +1,5 @@
 // `restock bench reactive`: the proximity layer (paper, section 3.4) on and off on the same
-// placements beside stock the map does not contain (sim/reactive_trials.h): how often the gripper
+// placements beside stock the map does not contain (sim/trials/reactive_trials.h): how often the gripper
 // or the product touches the stock or the shelf, how close it comes, and where the product ends up.
 #include <chrono>
 #include <filesystem>
@@ -17,8 +17,9 @@
 #include "core/common/statistics.h"
 #include "core/viz/charts.h"
 #include "core/viz/execution_plots.h"
-#include "sim/reactive_trials.h"
-#include "sim/world.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/trials/reactive_trials.h"
+#include "sim/world/world.h"
 
 namespace restock {
 namespace {

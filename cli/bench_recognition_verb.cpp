@@ -23,9 +23,10 @@
 #include "core/perception/baselines.h"
 #include "core/perception/recognizer.h"
 #include "core/viz/picture.h"
-#include "sim/camera_calibration.h"
-#include "sim/scene_capture.h"
-#include "sim/scoring.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/task/camera_calibration.h"
+#include "sim/task/scene_capture.h"
+#include "sim/judge/scoring.h"
 #include "cli/bench_store.h"
 
 namespace restock {

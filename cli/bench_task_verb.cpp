@@ -1,4 +1,4 @@
-// `restock bench task`: the paper's Table 10. Seeded scenes of the whole task (sim/task_run.h),
+// `restock bench task`: the paper's Table 10. Seeded scenes of the whole task (sim/task/task_run.h),
 // every target's outcome and cause counted per product, wall time per placement.
 #include <filesystem>
 #include <fstream>
@@ -14,10 +14,11 @@
 #include "batch/result_json.h"
 #include "cli/bench_context.h"
 #include "cli/bench_store.h"
-#include "cli/task_records.h"
+#include "sim/task/task_records.h"
 #include "cli/verbs.h"
 #include "core/common/statistics.h"
-#include "sim/task_run.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/task/task_run.h"
 
 namespace restock {
 namespace {

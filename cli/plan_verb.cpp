@@ -11,12 +11,13 @@
 
 #include "batch/result_json.h"
 #include "cli/json_records.h"
-#include "cli/planning_setup.h"
+#include "sim/task/planning_setup.h"
 #include "cli/bench_context.h"
 #include "cli/verbs.h"
 #include "core/viz/charts.h"
-#include "sim/planning_scene.h"
-#include "sim/scene_decorations.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/task/planning_scene.h"
+#include "sim/sensors/scene_decorations.h"
 
 namespace restock {
 namespace {
@@ -176,7 +177,7 @@ void RunPlan(const PlanOptions& opt) {
   j["planning_budget"] = BudgetJson(opt.planning_budget);
   j["planned"] = true;
   j["backend"] = opt.backend;
-  if (setup.remote) j["twin_synced"] = setup.twin_synced;
+  if (setup.body->remote()) j["twin_synced"] = setup.body->twin_synced();
   j["perception"] = {{"method", opt.method}, {"fitness", setup.recognition.fitness},
                      {"T_base_object", RowMajorJson(setup.X_BO_perceived.matrix())},
                      {"octomap_points", setup.octomap_points}};

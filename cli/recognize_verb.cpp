@@ -15,9 +15,10 @@
 #include "core/perception/features.h"
 #include "core/perception/recognizer.h"
 #include "core/viz/cloud_view.h"
-#include "sim/camera_calibration.h"
-#include "sim/scene_capture.h"
-#include "sim/scoring.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/task/camera_calibration.h"
+#include "sim/task/scene_capture.h"
+#include "sim/judge/scoring.h"
 
 namespace restock {
 namespace {

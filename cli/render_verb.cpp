@@ -11,9 +11,10 @@
 #include "cli/verbs.h"
 #include "core/io/pcd_io.h"
 #include "core/viz/picture.h"
-#include "sim/ground_truth.h"
-#include "sim/mujoco_backend.h"
-#include "sim/scene_decorations.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/sensors/ground_truth.h"
+#include "sim/cell/mujoco_backend.h"
+#include "sim/sensors/scene_decorations.h"
 
 namespace restock {
 namespace {

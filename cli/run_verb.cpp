@@ -1,4 +1,4 @@
-// `restock run`: the whole shelf-refill task on a scenario (sim/task_run.h): every target taken
+// `restock run`: the whole shelf-refill task on a scenario (sim/task/task_run.h): every target taken
 // from the tray and placed on the shelf in closed loop, judged from ground truth; result.json and
 // pictures in --out.
 #include <chrono>
@@ -13,12 +13,13 @@
 
 #include "batch/result_json.h"
 #include "cli/bench_context.h"
-#include "cli/task_records.h"
+#include "sim/task/task_records.h"
 #include "cli/verbs.h"
 #include "core/viz/execution_plots.h"
 #include "core/viz/video_writer.h"
-#include "sim/mujoco_backend.h"
-#include "sim/task_run.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/cell/mujoco_backend.h"
+#include "sim/task/task_run.h"
 
 namespace restock {
 namespace {

@@ -1,4 +1,4 @@
-// `restock serve`: the simulated cell behind the links a real one provides (sim/robot_server.h),
+// `restock serve`: the simulated cell behind the links a real one provides (sim/cell/robot_server.h),
 // paced to wall time, until SIGINT or SIGTERM (or --duration-s wall seconds). `restock run --backend
 // remote://HOST:PORT` then runs the same task over the links.
 #include <chrono>
@@ -7,8 +7,9 @@
 #include <optional>
 
 #include "cli/verbs.h"
-#include "sim/gl_context.h"
-#include "sim/robot_server.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/sensors/gl_context.h"
+#include "sim/cell/robot_server.h"
 
 namespace restock {
 namespace {

@@ -1,4 +1,4 @@
-# The easy recognition scenes for object set 1 (before issue 12; scenes/bench_set1.yaml is the paper-like one): five of the seven objects,
+# The easy recognition scenes for object set 1 (the first benchmark's; scenes/bench_set1.yaml is the paper-like one): five of the seven objects,
 # drawn at random with the seed, 0.3 m apart and wholly in the tray camera's view.
 name: bench_set1_easy
 seed: 1

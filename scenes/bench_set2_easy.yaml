@@ -1,4 +1,4 @@
-# The easy recognition scenes for object set 2 (before issue 12; scenes/bench_set2.yaml is the paper-like one): five of the eleven items A-K,
+# The easy recognition scenes for object set 2 (the first benchmark's; scenes/bench_set2.yaml is the paper-like one): five of the eleven items A-K,
 # drawn at random with the seed, 0.3 m apart and wholly in the tray camera's view.
 name: bench_set2_easy
 seed: 1

@@ -87,12 +87,17 @@ configure_and_build() {
 #                                          fault cases, each a turn, run)
 #   TaskRunTest.TheSameSeed...      a whole turn twice beside busy threads: determinism, which ASan
 #                                   cannot change (the six-axis turn runs)
+#   FaultInjectionTest.ADead..., AStuck..., AProductPulled...: whole turns (about 150 s each); their
+#                                   hooks run directly in MujocoBackendTest.FaultHooksAct..., and
+#                                   the link-loss and depth-dropout turns run
 #   PlanningSceneTest.Unreachable... 640 s: ten task plans exhausting their IK (the IK and planner
 #                                   tests cover that code)
 # and the served cell's tests (a cell keeps wall-clock time, which physics under ASan cannot).
 sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
 sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|FaultInjectionTest.AKnockedCameraMeansNotLocalized"
 sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.TheSameSeedGivesTheSameRecordOnASlowedMachine"
+sanitize_skip+="|FaultInjectionTest.ADeadProximitySensorStopsTheArm|FaultInjectionTest.AStuckProximitySensorIsCaught"
+sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
   cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null

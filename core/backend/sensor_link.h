@@ -65,7 +65,7 @@ struct CaptureReply {
   DepthFrame frame;
 };
 
-/// A simulator's state at `stamp_s`, as bytes only the simulator interprets (sim/truth_snapshot.h):
+/// A simulator's state at `stamp_s`, as bytes only the simulator interprets (sim/cell/truth_snapshot.h):
 /// how a judge in the client sees the served world's ground truth. A real cell never sends it.
 struct SimState {
   double stamp_s = 0;

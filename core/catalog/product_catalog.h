@@ -35,7 +35,7 @@ struct ShapePart {
   double major_radius = 0, minor_radius = 0;  // handle: half torus protruding along +x [m]
 };
 
-/// How a product's surface returns a depth camera's near-infrared light (sim/depth_noise.h): the
+/// How a product's surface returns a depth camera's near-infrared light (sim/sensors/depth_noise.h): the
 /// diffuse reflectance, and the share of light reflected as by a mirror (metal, glass, glossy
 /// film). Defaults: matte printed cardboard (ours).
 struct SurfaceOptics {

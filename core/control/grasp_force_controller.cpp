@@ -117,4 +117,26 @@ Expected<GraspForceOutput> GraspForceController::Step(const GripperReading& read
   return out;
 }
 
+Expected<GraspForceConfig> NamedGraspController(const std::string& name, double mass_kg, double mu,
+                                                double max_force_n) {
+  GraspForceConfig c;
+  c.pad.mu = mu;
+  c.max_force_n = max_force_n;
+  if (name == "slipping") {
+    c.law = GraspForceLaw::kSlipping;
+  } else if (name == "static") {
+    c.law = GraspForceLaw::kStatic;
+  } else if (name == "constant_min") {
+    c.law = GraspForceLaw::kConstant;
+    c.constant_force_n = mass_kg * kGravity / (2 * mu);
+  } else if (name == "constant_max") {
+    c.law = GraspForceLaw::kConstant;
+    c.constant_force_n = max_force_n;
+  } else {
+    return MakeError(ErrorCode::kInvalidArgument, "grasp controller '" + name +
+                                                      "' is not one of: slipping, static, constant_min, constant_max");
+  }
+  return c;
+}
+
 }  // namespace restock

@@ -13,10 +13,14 @@
 #include <array>
 
 #include "core/backend/robot_backend.h"
+#include "core/common/expected.h"
 #include "core/control/limit_surface.h"
 #include "core/control/slip_observer.h"
 
 namespace restock {
+
+/// Standard gravity (m/s^2), as the world's MJCF sets it.
+constexpr double kGravity = 9.81;
 
 /// Which grasp-force law the controller applies.
 enum class GraspForceLaw {
@@ -86,5 +90,10 @@ class GraspForceController {
   double integrator_n_ = 0;  // state of G(s)
   double static_n_ = 0;      // the static part applied last period, for its release rate
 };
+
+/// The grasp-force configuration of a named controller for a product: "slipping", "static",
+/// "constant_min" (weight / (2 mu)) or "constant_max" (the gripper's maximum). Errors name the value.
+Expected<GraspForceConfig> NamedGraspController(const std::string& name, double mass_kg, double mu,
+                                                double max_force_n);
 
 }  // namespace restock

@@ -1,4 +1,4 @@
-// Our own checked readers of the OBJ and PLY mesh formats (issue 14): a hostile or broken file is
+// Our own checked readers of the OBJ and PLY mesh formats: a hostile or broken file is
 // an error naming the file, the line or element and what is wrong, never a crash. STL's reader is
 // in core/geometry/mesh.* beside the mesh it fills.
 #pragma once

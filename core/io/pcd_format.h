@@ -1,6 +1,6 @@
 // A checked reader of the PCD format (PCL's file format, version 0.7: ASCII, binary and
 // binary_compressed data, any field layout). Ours because PCL 1.13's reader trusts the header:
-// an empty file or random bytes named .pcd crash it (issue 14). Every size is checked against the
+// an empty file or random bytes named .pcd crash it. Every size is checked against the
 // file's real length, in 64-bit arithmetic, before anything is allocated or read.
 #pragma once
 

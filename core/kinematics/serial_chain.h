@@ -1,6 +1,6 @@
 // Kinematics of a serial arm (paper, sections 3.3 and 4): forward kinematics and geometric
 // Jacobians to any frame fixed on the chain (the flange, the TCP, each proximity sensor).
-// The chain is plain data; sim/chain_from_mjcf.* reads it from the same MJCF the simulator
+// The chain is plain data; sim/world/chain_from_mjcf.* reads it from the same MJCF the simulator
 // loads, so the planner's model and the simulated robot cannot drift apart. Nothing here is
 // specific to one arm.
 #pragma once

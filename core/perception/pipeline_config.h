@@ -75,7 +75,7 @@ struct OpransacConfig {
   uint64_t seed = 1;
   // `fast` only (ours): a (cluster, gamma) run stops after this many hypotheses without a better
   // one, and a hypothesis is first scored on this many model points (the full count only when
-  // that sample can still beat the run's best). 500 / 200 before issue 12; halved on the
+  // that sample can still beat the run's best). 500 / 200 at first; halved on the
   // paper-like set-2 tuning seeds 1-4 (docs/perception.md).
   int patience = 250;
   int bail_out_sample = 100;

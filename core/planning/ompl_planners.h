@@ -13,7 +13,7 @@
 
 namespace restock {
 
-/// The planners by the names this project uses (as in issue 4: "PRMstar", "RRTstar", ...).
+/// The planners by the names this project uses ("PRMstar", "RRTstar", ...).
 const std::vector<std::string>& OmplPlannerNames();
 
 /// A joint-space problem: limits, endpoints and a state validity test.

@@ -14,7 +14,7 @@ namespace restock {
 /// What makes a path valid (docs/planning.md).
 struct PathValidity {
   double margin_m = 0.005;     // clearance every state keeps, but near the ends (ours: the OMPL
-                               // planners' margin before issue 13; a path that grazes cannot be run)
+                               // planners' margin first, then everyone's; a path that grazes cannot be run)
   double step_rad = 0.005;     // motions are checked at steps of at most this per joint (ours)
   double end_zone_rad = 0.05;  // within this of the start or goal on every joint a state only has
                                // to be collision-free: the ends may lie closer than the margin

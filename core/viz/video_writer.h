@@ -1,5 +1,5 @@
 // An MP4 (H.264) of rendered frames, through Debian's libavcodec/libavformat: what a developer
-// watches to see why a run failed (issue 10). One owner of the encoder; not copyable.
+// watches to see why a run failed. One owner of the encoder; not copyable.
 #pragma once
 
 #include <memory>

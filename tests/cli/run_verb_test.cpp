@@ -66,7 +66,7 @@ TEST(RunVerbTest, APlanningTimeAloneIsAWallTimeBudget) {
   EXPECT_EQ(b["kind"], "wall_time");
   EXPECT_EQ(b["queries"], 0);
   EXPECT_DOUBLE_EQ(b["wall_limit_seconds"].get<double>(), 0.05);
-  EXPECT_NE(j["command"].get<std::string>().find("--planning-time-s 0.05"), std::string::npos);
+  EXPECT_NE(j["wall_time"]["command"].get<std::string>().find("--planning-time-s 0.05"), std::string::npos);
 }
 
 TEST(RunVerbTest, AnUnknownTargetIsNamed) {

@@ -129,7 +129,7 @@ TEST(PcdFormatTest, BadFilesAreRefusedWithWhatIsWrong) {
   }
 }
 
-// Issue 14's report: an empty file or random bytes named .pcd crashed PCL's reader (exit 139).
+// The hardening's first finding: an empty file or random bytes named .pcd crashed PCL's reader (exit 139).
 TEST(PcdFormatTest, EmptyAndRandomFilesAreErrorsNotCrashes) {
   const auto dir = std::filesystem::temp_directory_path();
   const std::string empty = (dir / "restock_empty_cloud.pcd").string();

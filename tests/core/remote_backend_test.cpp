@@ -13,7 +13,7 @@
 namespace restock {
 namespace {
 
-// A stop commanded within 100 ms of the last feedback (issue 15).
+// A stop commanded within 100 ms of the last feedback (the MotoROS watchdog, docs/backend.md).
 constexpr double kStopWithin_s = 0.1;
 
 RemoteOptions At(int port) {

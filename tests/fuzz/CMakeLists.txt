@@ -1,4 +1,4 @@
-# libFuzzer targets for the harness's parsers (issue 14; docs/reliability.md). A project of its
+# libFuzzer targets for the harness's parsers (docs/reliability.md). A project of its
 # own, built with clang by scripts/fuzz.sh: each target compiles only its parser's sources, with
 # AddressSanitizer and UndefinedBehaviorSanitizer, so the fuzz build stays small.
 cmake_minimum_required(VERSION 3.18)
@@ -34,5 +34,5 @@ restock_fuzz_target(yaml_fuzz core/common/yaml_fields.cpp core/common/file_bytes
 restock_fuzz_target(obj_fuzz core/io/mesh_formats.cpp core/geometry/mesh.cpp core/common/file_bytes.cpp core/common/expected.cpp)
 restock_fuzz_target(ply_fuzz core/io/mesh_formats.cpp core/geometry/mesh.cpp core/common/file_bytes.cpp core/common/expected.cpp)
 # MuJoCo (Debian's uninstrumented build) compiles the MJCF; our checks and readers of the model are fuzzed.
-restock_fuzz_target(mjcf_fuzz sim/chain_from_mjcf.cpp sim/model_checks.cpp core/kinematics/serial_chain.cpp
+restock_fuzz_target(mjcf_fuzz sim/world/chain_from_mjcf.cpp sim/world/model_checks.cpp core/kinematics/serial_chain.cpp
                     core/geometry/pose.cpp core/common/expected.cpp)

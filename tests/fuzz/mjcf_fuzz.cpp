@@ -10,8 +10,8 @@
 #include <memory>
 #include <string>
 
-#include "sim/chain_from_mjcf.h"
-#include "sim/model_checks.h"
+#include "sim/world/chain_from_mjcf.h"
+#include "sim/world/model_checks.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static std::unique_ptr<mjVFS> vfs = [] {

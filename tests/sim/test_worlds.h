@@ -10,9 +10,10 @@
 
 #include <gtest/gtest.h>
 
-#include "sim/mujoco_backend.h"
-#include "sim/task_run.h"
-#include "sim/world.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/cell/mujoco_backend.h"
+#include "sim/task/task_run.h"
+#include "sim/world/world.h"
 #include "tests/build_paths.h"
 
 namespace restock::testing {

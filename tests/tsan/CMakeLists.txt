@@ -1,4 +1,4 @@
-# ThreadSanitizer for our OpenMP loops (issue 14; docs/reliability.md, "Threads"). A project of
+# ThreadSanitizer for our OpenMP loops (docs/reliability.md, "Threads"). A project of
 # its own, built with clang by `scripts/setup.sh tsan`: clang's OpenMP runtime (LLVM's libomp)
 # reports its barriers to TSan through the Archer tool, which GCC's libgomp cannot. It compiles
 # the tests of the modules whose loops run in parallel without PCL (depth noise, depth filters),
@@ -23,7 +23,7 @@ endif()
 
 set(SOURCES
   tests/core/depth_filters_test.cpp core/geometry/depth_filters.cpp
-  tests/sim/depth_noise_test.cpp sim/depth_noise.cpp
+  tests/sim/sensors/depth_noise_test.cpp sim/sensors/depth_noise.cpp
   # the remote backend's monitor thread beside its control thread, against a fake cell and the proxy
   tests/core/remote_backend_test.cpp core/backend/remote_backend.cpp core/backend/robot_backend.cpp
   core/backend/simple_message.cpp core/backend/sensor_link.cpp core/backend/tcp_link.cpp core/backend/link_proxy.cpp

@@ -1,0 +1,109 @@
+// The planner's collision world for a simulated scene: the arm's chain and collision shapes and the
+// static fixtures, all read from the compiled model, so the planner sees the geometry the physics
+// uses. Products are not fixtures: the planner learns them from the workspace camera (OctoMap).
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <vector>
+
+#include "core/common/expected.h"
+#include "core/planning/camera_octomap.h"
+#include "core/planning/collision_world.h"
+#include "core/planning/task_planner.h"
+#include "sim/sensors/ground_truth.h"
+#include "sim/cell/mujoco_backend.h"
+#include "sim/world/world.h"
+
+namespace restock {
+
+constexpr double kTimeToFullSpeedS = 0.5;     // ours: accelerations reach full speed in 0.5 s
+constexpr double kPlaceSideClearance = 0.02;  // ours: a place keeps 2 cm from its neighbours
+constexpr double kPlaceDepth = 0.15;          // ours: places stand 15 cm behind the shelf front, as stocked ones
+
+/// The robot's chain from its base to its TCP with the flange and the proximity sensors (the
+/// frames the planner and the reactive controller use), as the robot description names them.
+Expected<SerialChain> ArmChain(const World& world);
+
+/// The arm's collision geometry (fingers as they are now) with the description's self-collision
+/// exclusion.
+Expected<RobotGeometry> ArmGeometry(const World& world, const SerialChain& chain);
+
+/// Every collision geom fixed to the world body (tray, shelf, pedestal) as a base-frame shape; the
+/// floor plane becomes a 10 cm slab under it. Errors name a geom of an unsupported type.
+Expected<std::vector<CollisionShape>> StaticFixtures(const World& world);
+
+/// The collision world of the scene: the arm (at its configuration in `world` for the fingers)
+/// and the static fixtures; no OctoMap yet.
+Expected<CollisionWorld> SceneCollisionWorld(const World& world);
+
+/// Every product `include` accepts, as a box fixture at its true pose: for benchmarks that plan or
+/// judge with what is there rather than what a camera makes of it.
+void AddTrueProductBoxes(CollisionWorld& collision, const World& world,
+                         const std::function<bool(const ProductTruth&)>& include);
+
+/// The stock the scenario marks `unmapped`, as boxes around its true poses grown by `padding_m`:
+/// what the workspace camera's map leaves out (the simulator's stand-in for stock it misses).
+std::vector<LeftOutBox> UnmappedStock(const World& world, double padding_m);
+
+constexpr double kLeftOutPadding = 0.04;      // ours: the target's box left out of the OctoMap, grown 4 cm (2.5 sigma of the depth noise)
+
+/// The scene's collision world (fixtures from the model) with the OctoMap of the scenario's
+/// `workspace` camera, the products in `left_out` and the scenario's unmapped stock cut out of it.
+/// Without a workspace camera the
+/// map stays empty and a note says so. Throws RestockError on a failed capture.
+CollisionWorld MappedCollisionWorld(MujocoBackend& backend, const std::vector<LeftOutBox>& left_out,
+                                    size_t* octomap_points = nullptr);
+/// The same from the cell's description `cell` (the fixtures and the unmapped stock) and any
+/// backend's camera and joints: what a run over a remote link maps with.
+CollisionWorld MappedCollisionWorld(const World& cell, RobotBackend& robot, const std::vector<LeftOutBox>& left_out,
+                                    size_t* octomap_points = nullptr);
+
+/// A task planned with seeded STOMP and timed at the controller's 50 Hz within the chain's limits
+/// (kTimeToFullSpeedS): what the trials of the grasp and reactive benchmarks execute. STOMP plans
+/// it collision-free with no margin and no shortcuts, as the task's plans were before their clearance margin (their fixture).
+struct TimedTask {
+  TaskPlan plan;
+  TimedTaskPlan timed;
+};
+Expected<TimedTask> PlanTimedTask(CollisionWorld& world, const TaskRequest& request, uint64_t seed);
+
+/// The arm's joint positions in the world now.
+VecX ArmJoints(const World& world);
+
+/// Puts the arm at q and recomputes every pose without stepping the physics (for pictures).
+/// Precondition (checked, throws RestockError): q has one finite value per arm joint.
+void ShowArmAt(World& world, const VecX& q);
+
+/// A free stretch of a shelf board along y, between stocked products or a product and a side.
+struct ShelfGap {
+  double y_min = 0, y_max = 0;
+  double width() const { return y_max - y_min; }
+};
+
+/// The free stretches of board `board`, from the stocked products' footprints (their bounding
+/// boxes as placed), `also_taken` (products placed since) and the board's ends. Errors: no such
+/// board.
+Expected<std::vector<ShelfGap>> FreeShelfGaps(const World& world, int board,
+                                              const std::vector<ShelfGap>& also_taken = {});
+
+/// Where a product of footprint radius `radius_m` goes on board `board`, `depth_m` behind the
+/// front: at `y` when given (an error if it overlaps a stocked product or a side, naming it), else
+/// in the middle of the widest gap (an error when none is wide enough).
+Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, std::optional<double> y,
+                               double depth_m = 0.15, const std::vector<ShelfGap>& also_taken = {});
+
+/// Ground truth for the task benchmark's report (never used by the robot): whether any grasp the
+/// planner would consider for the product at its true pose, and its pre-grasp `approach_m` back,
+/// has an IK solution at all (collisions ignored), from the arm's configuration now. A product for
+/// which this is false lies beyond the arm's reach, whatever the planning does.
+bool WithinArmReach(const World& world, const std::string& instance, double approach_m = 0.10);
+
+/// Where the next product goes when refilling a row: beside the one placed last (`also_taken`'s
+/// last) while there is room, else beside a stocked product in the widest gap that has one at an
+/// end (its lower end first), `radius_m` from its footprint; the middle of the widest gap when the
+/// board holds nothing. Errors as ShelfPlacePoint.
+Expected<Vec3> ShelfPlaceBesideStock(const World& world, int board, double radius_m, double depth_m,
+                                     const std::vector<ShelfGap>& also_taken = {});
+
+}  // namespace restock

@@ -1,0 +1,29 @@
+// The JSON of a task run's target records, shared by `restock run` (result.json) and
+// `restock bench task` (runs.jsonl).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "sim/task/task_run.h"
+
+namespace restock {
+
+/// Outcome, cause, message, fitness, stop, place point, slip, press, pose errors at the grasp and
+/// the place, and each stage's wall and simulated time.
+nlohmann::json TargetRecordJson(const TargetRecord& record);
+
+/// The run's randomisation draw, every value ({"applied": false} when nothing was randomised).
+nlohmann::json RandomizationJson(const RandomizationDraw& draw);
+
+/// The faults as they fired, and those that never did.
+nlohmann::json FaultsJson(const TaskRunResult& result);
+
+/// "E,F,I,K" as a list of tray labels (empty items dropped).
+std::vector<std::string> TargetList(const std::string& comma_separated);
+
+/// The wall time of a target's turn: its stages' sum [s].
+double TurnWallSeconds(const TargetRecord& record);
+
+}  // namespace restock

@@ -1,0 +1,169 @@
+#include "sim/task/task_run.h"
+
+#include <algorithm>
+#include <iomanip>
+#include <memory>
+#include <sstream>
+
+#include "core/common/wall_clock.h"
+#include "sim/cell/cell_body.h"
+#include "sim/sensors/renderer.h"
+#include "sim/task/camera_calibration.h"
+#include "sim/task/task_stages.h"
+
+namespace restock {
+namespace {
+
+int BodyOf(const World& w, const std::string& instance) {
+  for (const auto& p : w.ids().products)
+    if (p.instance == instance) return p.body;
+  ThrowInvalid("no product instance '" + instance + "' in the world");
+}
+
+std::vector<std::string> DefaultTargets(const Scenario& s) {
+  std::vector<std::string> out;
+  for (const auto& p : s.tray)
+    if (Graspable(SpecOf(p, s.catalogs))) out.push_back(p.label);
+  return out;
+}
+
+// The tray instance of `label` not yet taken.
+const ProductPlacement& TrayPlacement(const Scenario& s, const std::string& label, const std::vector<std::string>& taken) {
+  for (const auto& p : s.tray)
+    if (p.label == label && std::find(taken.begin(), taken.end(), p.instance) == taken.end()) return p;
+  ThrowInvalid("target '" + label + "' is not (or no longer) on the tray of scenario '" + s.file + "'");
+}
+
+// One target's turn on the shared world, stage by stage (sim/task/task_stages.h); fills `rec`.
+// Returns false when the run cannot go on.
+bool RunTurn(const TurnContext& t, TargetRecord& rec) {
+  SyncJudge(t, rec);
+  TargetFacts facts;
+  const TurnStart start = StartTurn(t, rec);
+  const ProductSpec& spec = *start.spec;
+  // The cause from the facts gathered; `safe` says whether the next target may be tried.
+  auto finish = [&](bool safe) {
+    rec.cause = AssignCause(facts);
+    return safe;
+  };
+  const Perceived seen = Perceive(t, start, rec, facts);
+  if (seen.end == StageEnd::kRunOver) return false;
+  if (seen.end == StageEnd::kTurnOver) return finish(true);
+  CollisionWorld collision = MapWorkspace(t, spec, seen.X_BO, rec);
+  const auto plan_t0 = WallClock::now();  // choosing the place is part of the plan's time
+  const Place place = ChoosePlace(t, spec, rec, facts);
+  const Planned planned = place.end == StageEnd::kNext ? PlanTurn(t, collision, spec, seen.X_BO, place, rec, facts)
+                                                       : Planned{place.end};
+  if (planned.end == StageEnd::kRunOver) return false;
+  rec.times.push_back({"plan", SecondsSince(plan_t0), 0});
+  if (planned.end == StageEnd::kTurnOver) return finish(true);
+  const int body = BodyOf(t.w, rec.instance);
+  const std::vector<ProductTruth> before = TrueProductPoses(t.w);  // what else moves is judged against it
+  Execute(t, collision, spec, planned, body, rec, facts);
+  Settle(t, rec);
+  Judge(t, body, place, before, rec, facts);
+  // Going on is safe after a clean stop with nothing gripped.
+  return finish(rec.execution.stop == ExecutionStop::kCompleted || rec.execution.stop == ExecutionStop::kNoContact);
+}
+
+}  // namespace
+
+void RefuseStaleVerdict(TargetRecord& rec) {
+  if (rec.stale_judge.empty() || !rec.success()) return;
+  rec.cause = FailureCause::kLinkLost;
+  rec.message = "not judged: the twin missed a sync (" + rec.stale_judge + ")";
+}
+
+namespace {
+
+// The run's options, checked before anything is built; errors name the option.
+void CheckTaskOptions(const TaskRunOptions& options) {
+  if (Status s = CheckPlannerName(options.planner); !s.ok()) ThrowInvalid("planner: " + s.error().message);
+  const std::vector<std::string> controllers = {"slipping", "static", "constant"};
+  if (std::find(controllers.begin(), controllers.end(), options.grasp_control) == controllers.end())
+    ThrowInvalid("grasp control '" + options.grasp_control + "' is not one of: slipping, static, constant");
+  if (std::string problem = options.planning_budget.Problem("planning budget"); !problem.empty()) ThrowInvalid(problem);
+  if (options.backend != "sim")
+    if (auto url = ParseRemoteUrl(options.backend); !url.ok()) ThrowInvalid(url.error().message);
+}
+
+// Each target's label and tray instance, in the order they are tried.
+std::vector<std::pair<std::string, std::string>> TargetOrder(const Scenario& s, const std::vector<std::string>& labels) {
+  std::vector<std::string> taken;
+  std::vector<std::pair<std::string, std::string>> order;
+  for (const auto& l : labels) {
+    const ProductPlacement& p = TrayPlacement(s, l, taken);
+    taken.push_back(p.instance);
+    order.push_back({l, p.instance});
+  }
+  return order;
+}
+
+// What the link did over the run, for result.json (nothing in-process).
+void RecordLink(const RemoteBackend* remote, TaskRunResult& result) {
+  if (!remote) return;
+  for (const LinkEvent& e : remote->events()) {
+    std::ostringstream line;
+    line << std::fixed << std::setprecision(3) << e.wall_s << " s: " << e.what;
+    result.link_events.push_back(line.str());
+  }
+  result.skipped_ticks = remote->stats().skipped_ticks;
+}
+
+}  // namespace
+
+TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch) {
+  CheckTaskOptions(options);
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario scenario = LoadScenario(options.scenario, paths.assets_dir);
+  if (options.seed) OverrideSeed(scenario, *options.seed);
+  const std::vector<std::string> labels = options.targets.empty() ? DefaultTargets(scenario) : options.targets;
+  const auto order = TargetOrder(scenario, labels);
+  TaskRunResult result;
+  result.scenario_file = scenario.file;
+  result.seed = scenario.seed;
+  result.robot_description = scenario.robot.file;
+  result.joint_names = scenario.robot.joints;
+  // Calibrate the tray camera once, as the robot would before its shift.
+  const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);
+  result.calibration_error_mm = calibration.trans_error_m * 1000;
+  result.calibration_error_deg = calibration.rot_error_deg;
+  const PipelineConfig config;
+  auto library = LibraryFromCatalog(scenario.catalogs.front(), config);
+  if (!library.ok()) throw RestockError(library.error());
+  auto aligner = MakeOpransac(options.method);
+  if (!aligner.ok()) throw RestockError(aligner.error());
+  // The body, and the world the judge reads: the served one, or its twin synced at every judged moment.
+  CellBody body(options.backend, World::Build(std::move(scenario), paths), gl, CellBody::WithoutTruth::kRefuse);
+  World& judged = body.world();
+  std::vector<ShelfGap> placed;
+  FaultInjector faults(judged.scenario().faults, judged.scenario().seed, labels.empty() ? "" : labels.front());
+  result.randomization = judged.scenario().drawn;
+  result.backend = options.backend;
+  const TurnContext turn{options, body.robot(), judged, body.sim(), body.sync(), calibration.X_BC, library.value(),
+                         *aligner.value(), placed, watch, faults};
+  if (watch.scene) watch.scene(judged, body.renderer(), "before");
+  for (const auto& [label, instance] : order) {
+    TargetRecord rec;
+    rec.label = label;
+    rec.instance = instance;
+    const bool go_on = RunTurn(turn, rec);
+    RefuseStaleVerdict(rec);
+    result.targets.push_back(std::move(rec));
+    if (!go_on) {
+      result.stopped_early = "after '" + label + "' (" + ToString(result.targets.back().cause) + "): " +
+                             result.targets.back().message;
+      break;
+    }
+  }
+  if (watch.scene) {
+    (void)body.sync()();  // the picture only: a stale one is still a picture
+    watch.scene(judged, body.renderer(), "after");
+  }
+  RecordLink(body.remote(), result);
+  result.faults_fired = faults.fired();
+  result.faults_unfired = faults.Unfired();
+  return result;
+}
+
+}  // namespace restock

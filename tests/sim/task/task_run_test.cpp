@@ -1,0 +1,126 @@
+#include "sim/task/task_run.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "sim/scenario/repository_root.h"
+#include "sim/world/world.h"
+#include "tests/core/planning_budget.h"
+#include "tests/sim/test_worlds.h"
+
+namespace restock {
+namespace {
+
+// F's two planner calls need about 10,000 queries between them; 4,000 each cuts them short.
+constexpr int64_t kBindingQueries = 4000;
+
+// F from the default scene's tray through the whole task, twice: the second time on a machine
+// slowed down by busy threads on every core. With the default budget, counted in collision
+// queries, the same seed gives the same record (every cause, measure, planner query and executed
+// cycle), and the record's cause is the judge's for its own facts.
+TEST(TaskRunTest, TheSameSeedGivesTheSameRecordOnASlowedMachine) {
+  GlContext gl;
+  TaskRunOptions o = testing::OneTarget("F");
+  // A budget F's calls run into: cut short by it, the plan is what the budget allowed, so a budget
+  // of wall time would give the slowed run another plan.
+  o.planning_budget = {kBindingQueries, 0};
+  int cycles = 0;
+  TaskWatch watch;
+  watch.cycle = [&](const World&, const TargetRecord&, const ExecutionSample&) { ++cycles; };
+  const TaskRunResult a = RunShelfRefill(o, gl, watch);
+  TaskRunResult b;
+  {
+    const testing::CpuHog hog;
+    b = RunShelfRefill(o, gl);
+  }
+  ASSERT_EQ(a.targets.size(), 1u);
+  ASSERT_EQ(b.targets.size(), 1u);
+  const TargetRecord &x = a.targets[0], &y = b.targets[0];
+  std::cout << "[measured] F: " << ToString(x.cause) << " (" << x.message << "), slip " << x.slip_mm << " mm "
+            << x.slip_deg << " deg, place error " << 1000 * x.verdict.position_error_m << " mm, press "
+            << x.peak_press.force_n << " N, " << x.planning.queries << " queries in " << x.planning.calls << " calls\n";
+  EXPECT_EQ(x.cause, y.cause);
+  EXPECT_EQ(x.message, y.message);
+  EXPECT_EQ(x.slip_mm, y.slip_mm);
+  EXPECT_EQ(x.verdict.position_error_m, y.verdict.position_error_m);
+  EXPECT_EQ(x.verdict.failed, y.verdict.failed);
+  EXPECT_EQ(x.peak_press.force_n, y.peak_press.force_n);
+  EXPECT_GT(x.planning.queries, 0);
+  EXPECT_EQ(x.planning.calls, y.planning.calls);
+  EXPECT_EQ(x.planning.queries, y.planning.queries);
+  EXPECT_EQ(x.planning.iterations, y.planning.iterations);
+  ASSERT_EQ(x.execution.log.size(), y.execution.log.size());
+  for (size_t k = 0; k < x.execution.log.size(); ++k)
+    ASSERT_EQ(x.execution.log[k].q_measured, y.execution.log[k].q_measured) << "cycle " << k;
+  // F is perceived and planned in the default scene, so it is executed and every cycle watched.
+  EXPECT_TRUE(x.perceived_error.has_value());
+  EXPECT_EQ(cycles, static_cast<int>(x.execution.log.size()));
+  EXPECT_GT(cycles, 0);
+  EXPECT_EQ(x.success(), x.execution.stop == ExecutionStop::kCompleted && x.verdict.success);
+}
+
+// The generic six-axis arm (scenes/six_axis.yaml: other joint, site and geom names, a 6-joint
+// chain, another self-collision exclusion) sees, plans, picks and places F through the same code.
+TEST(TaskRunTest, TheSixAxisArmPicksAndPlacesThroughTheWholeTask) {
+  GlContext gl;
+  TaskRunOptions o = testing::OneTarget("F");
+  o.scenario = RepositoryRoot() + "/scenes/six_axis.yaml";
+  const TaskRunResult r = RunShelfRefill(o, gl);
+  ASSERT_EQ(r.targets.size(), 1u);
+  const TargetRecord& x = r.targets[0];
+  std::cout << "[measured] six-axis F: " << ToString(x.cause) << " (" << x.message << "), place error "
+            << 1000 * x.verdict.position_error_m << " mm, slip " << x.slip_mm << " mm\n";
+  EXPECT_EQ(r.joint_names, (std::vector<std::string>{"j1", "j2", "j3", "j4", "j5", "j6"}));
+  ASSERT_FALSE(x.execution.log.empty());
+  EXPECT_EQ(x.execution.log.back().q_measured.size(), 6);
+  EXPECT_EQ(x.execution.stop, ExecutionStop::kCompleted) << x.execution.message;
+  EXPECT_TRUE(x.success()) << ToString(x.cause) << ": " << x.message;
+}
+
+// A turn whose judge missed a sync cannot be a success; a failure it had stands.
+TEST(TaskRunTest, AVerdictOnAStaleTwinIsNoSuccess) {
+  TargetRecord placed;
+  placed.stale_judge = "backend remote://x: no SIM_STATE within 1 s";
+  RefuseStaleVerdict(placed);
+  EXPECT_EQ(placed.cause, FailureCause::kLinkLost);
+  EXPECT_NE(placed.message.find("twin missed a sync (backend remote://x"), std::string::npos) << placed.message;
+  TargetRecord dropped;
+  dropped.cause = FailureCause::kDropped;
+  dropped.message = "dropped";
+  dropped.stale_judge = "late";
+  RefuseStaleVerdict(dropped);
+  EXPECT_EQ(dropped.cause, FailureCause::kDropped);
+  TargetRecord fresh;
+  RefuseStaleVerdict(fresh);
+  EXPECT_TRUE(fresh.success());
+}
+
+TEST(TaskRunTest, BadOptionsAreNamed) {
+  GlContext gl;
+  auto message = [&](TaskRunOptions o) {
+    try {
+      RunShelfRefill(o, gl);
+    } catch (const RestockError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  EXPECT_NE(message(testing::OneTarget("Q")).find("'Q'"), std::string::npos);
+  TaskRunOptions bad = testing::OneTarget("F");
+  bad.grasp_control = "firm";
+  EXPECT_NE(message(bad).find("'firm'"), std::string::npos);
+  bad = testing::OneTarget("F");
+  bad.planner = "RRTfast";
+  EXPECT_NE(message(bad).find("RRTfast"), std::string::npos);
+  for (double t : {-1.0, std::nan("")}) {
+    bad = testing::OneTarget("F");
+    bad.planning_budget = {0, t};
+    EXPECT_NE(message(bad).find("planning budget: the wall time must be a finite number"), std::string::npos) << t;
+  }
+  bad.planning_budget = {0, 0};
+  EXPECT_NE(message(bad).find("planning budget: give a number of collision queries"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace restock

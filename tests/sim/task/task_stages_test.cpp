@@ -1,0 +1,135 @@
+#include "sim/task/task_stages.h"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "sim/task/camera_calibration.h"
+#include "tests/sim/test_worlds.h"
+
+namespace restock {
+namespace {
+
+// The turn's fixed parts for the default scene in-process, as RunShelfRefill prepares them:
+// the calibrated tray camera, the catalog's models, the aligner and the settled world.
+class TaskStagesTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    gl_ = std::make_unique<GlContext>();
+    const WorldPaths paths = DefaultWorldPaths();
+    Scenario scenario = LoadScenario(options_.scenario, paths.assets_dir);
+    calibration_ = CalibrateScenarioCamera(scenario, 0, paths, *gl_);
+    library_ = std::make_unique<ModelLibrary>(LibraryFromCatalog(scenario.catalogs.front(), PipelineConfig{}).value());
+    aligner_ = std::move(MakeOpransac(options_.method)).value();
+    auto world = World::Build(std::move(scenario), paths);
+    world->Settle(kSceneSettleS);
+    sim_ = std::make_unique<MujocoBackend>(std::move(world), gl_.get());
+  }
+  static void TearDownTestSuite() {
+    sim_.reset();
+    aligner_.reset();
+    library_.reset();
+    gl_.reset();
+  }
+
+  TurnContext Context() {
+    return {options_, *sim_, sim_->mutable_world(), sim_.get(), sync_, calibration_.X_BC, *library_, *aligner_,
+            placed_, watch_, faults_};
+  }
+  static TargetRecord Record(const std::string& label, const std::string& instance) {
+    TargetRecord rec;
+    rec.label = label;
+    rec.instance = instance;
+    return rec;
+  }
+  static const ProductSpec& Spec(const std::string& label) {
+    return *sim_->world().scenario().catalogs.front().Find(label);
+  }
+  static int BodyOf(const std::string& instance) {
+    for (const auto& p : sim_->world().ids().products)
+      if (p.instance == instance) return p.body;
+    return -1;
+  }
+  // The tray instance of `label` in the default scene.
+  static std::string TrayInstance(const std::string& label) {
+    for (const auto& p : sim_->world().scenario().tray)
+      if (p.label == label) return p.instance;
+    return "";
+  }
+
+  static inline TaskRunOptions options_ = testing::OneTarget("F");
+  static inline std::unique_ptr<GlContext> gl_;  // the suite's GL context
+  static inline SceneCalibration calibration_;
+  static inline std::unique_ptr<ModelLibrary> library_;
+  static inline std::unique_ptr<Opransac> aligner_;
+  static inline std::unique_ptr<MujocoBackend> sim_;
+  const std::function<Status()> sync_ = [] { return Status::Ok(); };
+  std::vector<ShelfGap> placed_;
+  TaskWatch watch_;
+  FaultInjector faults_{{}, 7, "F"};
+};
+
+// The default scene's F is in plain view of the tray camera: perceived, it is the right cluster
+// and within the gripper's tolerance of its true pose (scored by the judge, never the robot).
+TEST_F(TaskStagesTest, PerceiveLocalizesAVisibleTargetWithinTheGrippersTolerance) {
+  const TurnContext t = Context();
+  TargetRecord rec = Record("F", TrayInstance("F"));
+  const TurnStart start = StartTurn(t, rec);
+  ASSERT_EQ(start.truths.size(), start.specs.size());
+  TargetFacts facts;
+  const Perceived seen = Perceive(t, start, rec, facts);
+  EXPECT_EQ(seen.end, StageEnd::kNext) << rec.message;
+  EXPECT_TRUE(facts.recognized);
+  EXPECT_TRUE(facts.right_cluster);
+  EXPECT_TRUE(facts.localized);
+  ASSERT_TRUE(rec.perceived_error.has_value());
+  ASSERT_EQ(rec.times.size(), 1u);
+  EXPECT_EQ(rec.times[0].stage, "perceive");
+}
+
+// A place keeps its footprint free of the row's: the second place of a row is at least two
+// footprints from the first; a row with no room left is no plan.
+TEST_F(TaskStagesTest, ChoosePlaceKeepsTheRowsFootprintsApartAndSaysWhenTheRowIsFull) {
+  const TurnContext t = Context();
+  const ProductSpec& spec = Spec("F");
+  TargetRecord rec = Record("F", TrayInstance("F"));
+  TargetFacts facts;
+  const Place first = ChoosePlace(t, spec, rec, facts);
+  ASSERT_EQ(first.end, StageEnd::kNext) << rec.message;
+  EXPECT_GT(first.radius_m, 0.5 * spec.FootprintRadius());
+  EXPECT_EQ(rec.place_point_B, first.point_B);
+  placed_.push_back({first.point_B.y() - first.radius_m, first.point_B.y() + first.radius_m});
+  const Place second = ChoosePlace(t, spec, rec, facts);
+  ASSERT_EQ(second.end, StageEnd::kNext) << rec.message;
+  EXPECT_GE(std::abs(second.point_B.y() - first.point_B.y()), 2 * first.radius_m - 1e-9);
+  EXPECT_NEAR(second.point_B.x(), first.point_B.x(), 1e-9);  // the same row, as deep
+  placed_.push_back({-10, 10});                               // the whole board taken
+  const Place none = ChoosePlace(t, spec, rec, facts);
+  EXPECT_EQ(none.end, StageEnd::kTurnOver);
+  EXPECT_EQ(facts.plan_failure, TargetFacts::PlanFailure::kNoPlan);
+  EXPECT_FALSE(rec.message.empty());
+}
+
+// The judge reads the world as it is: a product still on the tray does not rest on the target
+// board, and the row grows only when the motion completed.
+TEST_F(TaskStagesTest, JudgeFailsAProductThatNeverLeftTheTray) {
+  const TurnContext t = Context();
+  const std::string instance = TrayInstance("F");
+  TargetRecord rec = Record("F", instance);
+  TargetFacts facts;
+  const Place place = ChoosePlace(t, Spec("F"), rec, facts);
+  ASSERT_EQ(place.end, StageEnd::kNext);
+  rec.execution.stop = ExecutionStop::kNoContact;
+  Judge(t, BodyOf(instance), place, TrueProductPoses(sim_->world()), rec, facts);
+  EXPECT_FALSE(rec.verdict.success);
+  EXPECT_EQ(rec.verdict.failed, "rest");  // nothing pressed or moved: the first check that fails
+  EXPECT_GT(rec.verdict.position_error_m, 0.1);
+  EXPECT_FALSE(rec.message.empty());
+  EXPECT_TRUE(placed_.empty());
+  rec.execution.stop = ExecutionStop::kCompleted;
+  Judge(t, BodyOf(instance), place, TrueProductPoses(sim_->world()), rec, facts);
+  EXPECT_EQ(placed_.size(), 1u);
+}
+
+}  // namespace
+}  // namespace restock
