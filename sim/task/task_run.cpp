@@ -53,7 +53,7 @@ bool RunTurn(const TurnContext& t, TargetRecord& rec) {
   const auto plan_t0 = WallClock::now();  // choosing the place is part of the plan's time
   const Place place = ChoosePlace(t, spec, rec, facts);
   const Planned planned = place.end == StageEnd::kNext ? PlanTurn(t, collision, spec, seen.X_BO, place, rec, facts)
-                                                       : Planned{place.end};
+                                                       : EndedAt<Planned>(place.end);
   if (planned.end == StageEnd::kRunOver) return false;
   rec.times.push_back({"plan", SecondsSince(plan_t0), 0});
   if (planned.end == StageEnd::kTurnOver) return finish(true);

@@ -35,7 +35,7 @@ Perceived Perceive(const TurnContext& t, const TurnStart& start, TargetRecord& r
   if (!frame.ok()) {
     rec.message = frame.error().message;
     rec.cause = FailureCause::kLinkLost;
-    return {StageEnd::kRunOver};
+    return EndedAt<Perceived>(StageEnd::kRunOver);
   }
   Perceived seen;
   auto scene = SegmentScene(frame.value().image, t.X_BC, config);
@@ -126,7 +126,7 @@ Planned PlanTurn(const TurnContext& t, CollisionWorld& collision, const ProductS
   if (!joints.ok()) {
     rec.message = joints.error().message;
     rec.cause = FailureCause::kLinkLost;
-    return {StageEnd::kRunOver};
+    return EndedAt<Planned>(StageEnd::kRunOver);
   }
   // Every planner call's work, for the record.
   const JointPlanner counted = [&](const VecX& a, const VecX& b) {
@@ -153,7 +153,7 @@ Planned PlanTurn(const TurnContext& t, CollisionWorld& collision, const ProductS
     // No grasp: the grasp planner found none that the task can use; any other failure is the plan's.
     facts.plan_failure = e.message.find("grasp planner:") != std::string::npos ? TargetFacts::PlanFailure::kNoGrasp
                                                                                : TargetFacts::PlanFailure::kNoPlan;
-    return {StageEnd::kTurnOver};
+    return EndedAt<Planned>(StageEnd::kTurnOver);
   }
   Planned planned{StageEnd::kNext, std::move(plan).value(), std::move(timed).value()};
   TellFaultsThePhases(t, rec.label, planned);

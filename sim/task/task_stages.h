@@ -40,6 +40,14 @@ struct TurnContext {
 /// or the run is over (the link was lost: nothing more can be asked of the body).
 enum class StageEnd { kNext, kTurnOver, kRunOver };
 
+/// A stage's output that ends the turn or the run where it stands.
+template <typename Output>
+Output EndedAt(StageEnd end) {
+  Output out;
+  out.end = end;
+  return out;
+}
+
 /// Syncs the judge's world; a sync that fails leaves it on old state, which the record keeps
 /// (the first reason only), so that the turn cannot be a success.
 void SyncJudge(const TurnContext& t, TargetRecord& rec);
