@@ -181,12 +181,6 @@ target_include_directories(cli_link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 add_dependencies(cli_link_tests restock)
 gtest_discover_tests(cli_link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
 
-# The tests' own code at -O1: the code they test keeps the build type's flags in its libraries,
-# and the test batches compile faster (docs/reliability.md, "Build time").
-foreach(t test_paths cli_test_paths core_tests sim_tests link_tests batch_tests cli_tests cli_link_tests)
-  target_compile_options(${t} PRIVATE -O1)
-endforeach()
-
 # CI's short regression batch against the committed baseline (docs/batches.md).
 add_test(NAME RegressionBatch.AgainstCommittedBaseline
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bench/ci_regression.sh $<TARGET_FILE:restock> ${CMAKE_CURRENT_BINARY_DIR}/ci_regression)

@@ -98,6 +98,9 @@ sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|Fault
 sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.TheSameSeedGivesTheSameRecordOnASlowedMachine"
 sanitize_skip+="|FaultInjectionTest.ADeadProximitySensorStopsTheArm|FaultInjectionTest.AStuckProximitySensorIsCaught"
 sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped"
+# Wall-time budgets: how far past its budget a planner stops is the machine's timing, which ASan
+# slows unevenly (a TRRT call ended 35 ms past, over the test's 15 ms slack); the plain job runs them.
+sanitize_skip+="|StopsWithinOneCheckOfItsBudget|StompTest.StopsWithinOneCheckOfItsDeadline"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
   cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null
