@@ -36,6 +36,14 @@ pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavuti
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# GNU gold links an executable against PCL's and VTK's shared libraries in about 1.5 s where the
+# default ld takes 12 s (measured on core_tests); a dozen executables per tree, two trees in CI.
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=gold RESTOCK_HAVE_GOLD)
+if(RESTOCK_HAVE_GOLD)
+  add_link_options(-fuse-ld=gold)
+endif()
+
 # A cold build on CI's two cores (docs/reliability.md, "Build time"): each target's sources in
 # unity batches, so the headers they share (Eigen, PCL, nlohmann/json, CLI11, GoogleTest) are
 # parsed and their templates instantiated once per batch, not once per file; and precompiled
@@ -79,6 +87,9 @@ set_source_files_properties(core/perception/icp.cpp core/perception/opransac_pap
 # Its Impl (declared in the header) holds types of the file's anonymous namespace: compiled on its
 # own, as GCC's -Wsubobject-linkage expects of such a file.
 set_source_files_properties(core/planning/collision_world.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
+# The perception baselines compile in 37 s alone, but their batch took 128 s against 52 s without
+# them (GCC's optimiser on one unit holding PCL's SHOT, VFH and geometric-consistency templates).
+set_source_files_properties(core/perception/baselines.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # ---- sim: the MuJoCo world, the OSMesa renderer and the sensor models ----
 file(GLOB_RECURSE SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)

@@ -21,7 +21,7 @@ export CCACHE_SLOPPINESS=pch_defines,time_macros,include_file_mtime,include_file
 
 # Debian packages the project builds and runs against (nothing else is ever downloaded).
 packages=(
-  cmake g++ make pkg-config ccache
+  cmake g++ make ninja-build pkg-config ccache
   libmujoco-dev libosmesa6-dev
   libeigen3-dev libpcl-dev mpi-default-dev libompl-dev libfcl-dev liboctomap-dev
   libnlopt-cxx-dev liborocos-kdl-dev
@@ -43,12 +43,18 @@ fuzz_packages=(clang libclang-rt-dev)
 # 4 threads and Archer, so that TSan sees libomp's barriers.
 run_thread_sanitized_tests() {
   local tsan_build="${RESTOCK_TSAN_BUILD_DIR:-$repo/build-tsan}"
-  cmake -S "$repo/tests/tsan" -B "$tsan_build" -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
+  cmake -S "$repo/tests/tsan" -B "$tsan_build" $(generator "$tsan_build") -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
   cmake --build "$tsan_build" -j "$(nproc)"
   cd "$repo"
   OMP_TOOL_LIBRARIES=/usr/lib/llvm-14/lib/libarcher.so OMP_NUM_THREADS=4 \
   TSAN_OPTIONS="halt_on_error=1:suppressions=$repo/tests/sanitizers/tsan.supp" \
     "$tsan_build/omp_tsan" "$@"
+}
+
+# Ninja for a new build folder: it keeps both cores busy across targets where make waits at each
+# library, about 35 s off a cold build. A folder configured before keeps its generator.
+generator() {
+  [ -f "$1/CMakeCache.txt" ] || echo "-GNinja"
 }
 
 install_missing() {
@@ -72,7 +78,7 @@ configure_and_build() {
   local targets=()
   case "$job" in run|render) targets=(--target restock) ;; esac
   local t0=$SECONDS
-  cmake -S "$repo" -B "$build" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  cmake -S "$repo" -B "$build" $(generator "$build") -DCMAKE_BUILD_TYPE=Release >/dev/null
   cmake --build "$build" -j "$(nproc)" "${targets[@]}"
   echo "setup: built ${targets[*]:-everything} in $((SECONDS - t0)) s" >&2
 }
@@ -103,7 +109,7 @@ sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped"
 sanitize_skip+="|StopsWithinOneCheckOfItsBudget|StompTest.StopsWithinOneCheckOfItsDeadline"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
-  cmake -S "$repo" -B "$asan_build" -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null
+  cmake -S "$repo" -B "$asan_build" $(generator "$asan_build") -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null
   cmake --build "$asan_build" -j "$(nproc)" --target core_tests sim_tests batch_tests link_tests
   cd "$asan_build"
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0" \

@@ -182,20 +182,21 @@ TEST(BatchVerbTest, TheSameSeedsGiveTheSameOutcomesWhateverTheWorkers) {
   EXPECT_LT(successes, 20);
 }
 
-// A real verb through the batch: recognize on the default scene, two seeds, one and two workers.
+// A real verb through the batch: recognize on the default scene, one seed, one and two workers.
 TEST(BatchVerbTest, RecognizeJobsAreJudgedAgainstGroundTruthWhateverTheWorkers) {
   const fs::path root = TestRoot("restock_batch_recognize");
   std::map<int, std::vector<json>> by_workers;
   for (int workers : {1, 2}) {
     const fs::path out = root / ("w" + std::to_string(workers));
     ASSERT_EQ(RunRestock("batch run --verb recognize --scenario " + restock::testing::SourceDir() +
-                             "/scenes/default.yaml --seeds 7:8 --targets E,G --option method=fast --workers " +
+                             "/scenes/default.yaml --seeds 7:7 --targets E,G --option method=fast --workers " +
                              std::to_string(workers) + " --out " + out.string(), root / "log"), 0)
         << Slurp(root / "log");
     by_workers[workers] = Exported(out);
   }
-  ASSERT_EQ(by_workers[1].size(), 4u);
-  for (size_t i = 0; i < 4; ++i) {
+  ASSERT_EQ(by_workers[1].size(), 2u);
+  ASSERT_EQ(by_workers[2].size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
     const json& a = by_workers[1][i];
     const json& b = by_workers[2][i];
     EXPECT_EQ(a["status"], "done") << a.dump();

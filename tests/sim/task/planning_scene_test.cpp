@@ -253,8 +253,11 @@ TEST(PlanningSceneTest, UnreachablePlaceIsAnErrorNamingThePhase) {
   auto world = SceneCollisionWorld(*w);
   ASSERT_TRUE(world.ok());
   const auto truths = TrueProductPoses(*w);
+  // Products whose grasp is out of reach fail at an earlier phase; the first that reaches its
+  // pre-place pose's IK is enough.
   std::string messages;
-  for (size_t i = 0; i < w->scenario().tray.size(); ++i) {
+  for (size_t i = 0; i < w->scenario().tray.size() && messages.find("release (pre-place pose): IK") == std::string::npos;
+       ++i) {
     TaskRequest req;
     req.q_start = ArmJoints(*w);
     req.product = SpecOf(w->scenario().tray[i], w->scenario().catalogs);
