@@ -104,29 +104,36 @@ file(GLOB BATCH_SOURCES CONFIGURE_DEPENDS batch/*.cpp)
 add_library(restock_batch STATIC ${BATCH_SOURCES})
 target_link_libraries(restock_batch PUBLIC restock_core nlohmann_json::nlohmann_json SQLite::SQLite3)
 restock_precompile(restock_batch <nlohmann/json.hpp>)
-
-# ---- the restock CLI ----
-file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
-add_executable(restock ${CLI_SOURCES})
-target_link_libraries(restock PRIVATE restock_sim restock_batch nlohmann_json::nlohmann_json CLI11::CLI11)
-restock_precompile(restock <CLI/CLI.hpp> <nlohmann/json.hpp> <mujoco/mujoco.h>)
-# The version benchmarks print beside their tables: git describe at every build (a header that
-# only changes when the version does, so nothing rebuilds needlessly).
+# The version results record (batch/build_info.cpp): git describe at every build, in a header that
+# only changes when the version does, so only that file, compiled on its own, rebuilds.
 add_custom_target(restock_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/restock_version.h
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/version_header.cmake
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/batch/version_header.cmake
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/restock_version.h)
-add_dependencies(restock restock_version)
-target_include_directories(restock PRIVATE ${CMAKE_CURRENT_BINARY_DIR})
+add_dependencies(restock_batch restock_version)
+set_source_files_properties(batch/build_info.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
+                            INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR})
 
-# ---- benchmarks (print measured tables) ----
-add_executable(bench_world bench/bench_world.cpp)
-target_link_libraries(bench_world PRIVATE restock_sim)
-add_executable(bench_ik bench/bench_ik.cpp)
-target_link_libraries(bench_ik PRIVATE restock_sim ${orocos_kdl_LIBRARIES})
+# ---- bench: the benchmarks behind `restock bench` and their shared printing and records ----
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp bench/common/*.cpp)
+add_library(restock_bench STATIC ${BENCH_SOURCES})
+target_link_libraries(restock_bench PUBLIC restock_sim restock_batch)
+restock_precompile(restock_bench <mujoco/mujoco.h> <nlohmann/json.hpp>)
+
+# ---- the restock CLI: argument parsing and dispatch ----
+file(GLOB CLI_SOURCES CONFIGURE_DEPENDS cli/*.cpp)
+add_executable(restock ${CLI_SOURCES})
+target_link_libraries(restock PRIVATE restock_bench nlohmann_json::nlohmann_json CLI11::CLI11)
+restock_precompile(restock <CLI/CLI.hpp> <nlohmann/json.hpp> <mujoco/mujoco.h>)
+
+# ---- benchmark programs of their own (print measured tables) ----
+add_executable(bench_world bench/programs/bench_world.cpp)
+target_link_libraries(bench_world PRIVATE restock_bench)
+add_executable(bench_ik bench/programs/bench_ik.cpp)
+target_link_libraries(bench_ik PRIVATE restock_bench ${orocos_kdl_LIBRARIES})
 target_include_directories(bench_ik SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-add_executable(bench_batch bench/bench_batch.cpp)
-target_link_libraries(bench_batch PRIVATE restock_batch)
+add_executable(bench_batch bench/programs/bench_batch.cpp)
+target_link_libraries(bench_batch PRIVATE restock_bench)
 target_compile_definitions(bench_batch PRIVATE RESTOCK_BINARY="$<TARGET_FILE:restock>")
 add_dependencies(bench_batch restock)
 
@@ -142,40 +149,41 @@ add_library(cli_test_paths STATIC tests/build_paths.cpp)
 target_include_directories(cli_test_paths PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(cli_test_paths PRIVATE RESTOCK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                   RESTOCK_BINARY="$<TARGET_FILE:restock>")
+# One test executable of a folder's tests: GoogleTest's, its PCH, the library under test; SERIAL
+# runs each of its tests with nothing beside it.
+function(restock_tests name)
+  cmake_parse_arguments(ARG "SERIAL" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  restock_precompile(${name} <gtest/gtest.h>)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} test_paths GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  if(ARG_SERIAL)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
+endfunction()
 file(GLOB CORE_TESTS CONFIGURE_DEPENDS tests/core/*_test.cpp)
 # The tests that keep wall-clock time over loopback links go to link_tests, run alone (below).
 set(LINK_TESTS tests/core/remote_backend_test.cpp tests/sim/cell/robot_server_test.cpp tests/sim/task/task_run_link_test.cpp)
 list(TRANSFORM LINK_TESTS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 list(REMOVE_ITEM CORE_TESTS ${LINK_TESTS})
-add_executable(core_tests ${CORE_TESTS})
-restock_precompile(core_tests <gtest/gtest.h>)
-target_link_libraries(core_tests PRIVATE restock_core test_paths GTest::gtest_main ${PCL_LIBRARIES} PkgConfig::LIBAV)
-target_include_directories(core_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+restock_tests(core_tests SOURCES ${CORE_TESTS} LIBS restock_core ${PCL_LIBRARIES} PkgConfig::LIBAV)
 target_include_directories(core_tests SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})  # grid_search_test compares with PCL
-gtest_discover_tests(core_tests DISCOVERY_TIMEOUT 60)
 
 file(GLOB_RECURSE SIM_TESTS CONFIGURE_DEPENDS tests/sim/*_test.cpp)
 list(REMOVE_ITEM SIM_TESTS ${LINK_TESTS})
-add_executable(sim_tests ${SIM_TESTS})
-restock_precompile(sim_tests <gtest/gtest.h>)
-target_link_libraries(sim_tests PRIVATE restock_sim test_paths GTest::gtest_main)
-target_include_directories(sim_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(sim_tests DISCOVERY_TIMEOUT 60)
+restock_tests(sim_tests SOURCES ${SIM_TESTS} LIBS restock_sim)
 
 # A served cell, its client and the proxy share the machine's cores in real time: ctest runs these
 # with nothing beside them, so another test's load does not make a link late.
-add_executable(link_tests ${LINK_TESTS})
-restock_precompile(link_tests <gtest/gtest.h>)
-target_link_libraries(link_tests PRIVATE restock_sim test_paths GTest::gtest_main)
-target_include_directories(link_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(link_tests DISCOVERY_TIMEOUT 60 PROPERTIES RUN_SERIAL TRUE)
+restock_tests(link_tests SOURCES ${LINK_TESTS} LIBS restock_sim SERIAL)
 
 file(GLOB BATCH_TESTS CONFIGURE_DEPENDS tests/batch/*_test.cpp)
-add_executable(batch_tests ${BATCH_TESTS})
-restock_precompile(batch_tests <gtest/gtest.h>)
-target_link_libraries(batch_tests PRIVATE restock_batch test_paths GTest::gtest_main)
-target_include_directories(batch_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-gtest_discover_tests(batch_tests DISCOVERY_TIMEOUT 60)
+restock_tests(batch_tests SOURCES ${BATCH_TESTS} LIBS restock_batch)
+
+file(GLOB_RECURSE BENCH_TESTS CONFIGURE_DEPENDS tests/bench/*_test.cpp)
+restock_tests(bench_tests SOURCES ${BENCH_TESTS} LIBS restock_bench)
 
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
 list(REMOVE_ITEM CLI_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/plan_link_test.cpp)

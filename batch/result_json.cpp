@@ -91,4 +91,8 @@ void WriteResultJson(const std::filesystem::path& path, const json& doc) {
   if (!(f << text)) ThrowInvalid("cannot write the result file '" + path.string() + "'");
 }
 
+nlohmann::json BudgetJson(const BudgetSpec& budget) {
+  return {{"kind", budget.Kind()}, {"queries", budget.queries}, {"wall_limit_seconds", budget.wall_s}};
+}
+
 }  // namespace restock

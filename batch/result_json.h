@@ -4,9 +4,13 @@
 // determinism tests (tests/cli/determinism_test.cpp) hold every verb to that, byte for byte.
 #pragma once
 
+#include <Eigen/Core>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
+
+#include "core/common/budget.h"
 
 namespace restock {
 
@@ -22,6 +26,19 @@ nlohmann::json SeparateWallTime(nlohmann::json doc);
 
 /// The inverse: puts the `wall_time` section's values back where SeparateWallTime took them from.
 nlohmann::json MergeWallTime(nlohmann::json doc);
+
+/// A 4 x 4 transform as 16 numbers, row after row.
+template <typename Scalar>
+nlohmann::json RowMajorJson(const Eigen::Matrix<Scalar, 4, 4>& M) {
+  std::vector<double> v;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) v.push_back(static_cast<double>(M(r, c)));
+  return v;
+}
+
+/// {"kind": ..., "queries": N, "wall_limit_seconds": S}: what result files and stores record of a
+/// budget (not "wall_s": results move measured wall times, named so, to their wall_time section).
+nlohmann::json BudgetJson(const BudgetSpec& budget);
 
 /// Writes SeparateWallTime(doc) to `path`, indented; throws RestockError naming `path` when it cannot.
 void WriteResultJson(const std::filesystem::path& path, const nlohmann::json& doc);

@@ -16,7 +16,7 @@
 #include "batch/slurm_array.h"
 #include "batch/store_export.h"
 #include "batch/trial_groups.h"
-#include "cli/bench_context.h"
+#include "batch/build_info.h"
 #include "sim/task/task_records.h"
 #include "cli/verbs.h"
 #include "core/common/expected.h"

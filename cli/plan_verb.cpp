@@ -10,9 +10,8 @@
 #include <nlohmann/json.hpp>
 
 #include "batch/result_json.h"
-#include "cli/json_records.h"
 #include "sim/task/planning_setup.h"
-#include "cli/bench_context.h"
+#include "cli/common_options.h"
 #include "cli/verbs.h"
 #include "core/viz/charts.h"
 #include "sim/scenario/repository_root.h"

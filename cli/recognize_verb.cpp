@@ -7,8 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "batch/result_json.h"
-#include "cli/json_records.h"
-#include "cli/bench_context.h"
+#include "cli/common_options.h"
 #include "cli/verbs.h"
 #include "core/io/model_files.h"
 #include "core/io/pcd_io.h"

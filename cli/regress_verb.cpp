@@ -9,7 +9,7 @@
 #include "batch/outcome_gate.h"
 #include "batch/regression.h"
 #include "batch/result_store.h"
-#include "cli/bench_context.h"
+#include "batch/build_info.h"
 #include "cli/verbs.h"
 #include "core/common/expected.h"
 

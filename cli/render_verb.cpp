@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "batch/result_json.h"
-#include "cli/bench_context.h"
+#include "cli/common_options.h"
 #include "cli/verbs.h"
 #include "core/io/pcd_io.h"
 #include "core/viz/picture.h"

@@ -8,7 +8,7 @@
 #include "batch/html_report.h"
 #include "batch/regression.h"
 #include "batch/result_store.h"
-#include "cli/bench_context.h"
+#include "batch/build_info.h"
 #include "cli/verbs.h"
 #include "core/common/expected.h"
 

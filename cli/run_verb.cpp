@@ -12,7 +12,9 @@
 #include <sstream>
 
 #include "batch/result_json.h"
-#include "cli/bench_context.h"
+#include "batch/build_info.h"
+#include "bench/common/bench_output.h"
+#include "cli/common_options.h"
 #include "sim/task/task_records.h"
 #include "cli/verbs.h"
 #include "core/viz/execution_plots.h"

@@ -17,12 +17,4 @@ void AddRegressVerb(CLI::App& app);
 void AddReportVerb(CLI::App& app);
 void AddServeVerb(CLI::App& app);
 
-// The benchmarks under `restock bench`.
-void AddBenchRecognitionVerb(CLI::App* bench);
-void AddBenchPlanningVerb(CLI::App* bench);
-void AddBenchGraspVerb(CLI::App* bench);
-void AddBenchReactiveVerb(CLI::App* bench);
-void AddBenchTaskVerb(CLI::App* bench);
-void AddBenchLinkVerb(CLI::App* bench);
-
 }  // namespace restock

@@ -98,19 +98,21 @@ configure_and_build() {
 #                                   the link-loss and depth-dropout turns run
 #   PlanningSceneTest.Unreachable... 640 s: ten task plans exhausting their IK (the IK and planner
 #                                   tests cover that code)
+#   TaskRunTest.TheSixAxisArm...    79 s: a whole task on the six-axis arm (its chain and IK tests
+#                                   run; the fault turns run the task's code)
 # and the served cell's tests (a cell keeps wall-clock time, which physics under ASan cannot).
 sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
 sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|FaultInjectionTest.AKnockedCameraMeansNotLocalized"
 sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.TheSameSeedGivesTheSameRecordOnASlowedMachine"
 sanitize_skip+="|FaultInjectionTest.ADeadProximitySensorStopsTheArm|FaultInjectionTest.AStuckProximitySensorIsCaught"
-sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped"
+sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped|TaskRunTest.TheSixAxisArmPicksAndPlacesThroughTheWholeTask"
 # Wall-time budgets: how far past its budget a planner stops is the machine's timing, which ASan
 # slows unevenly (a TRRT call ended 35 ms past, over the test's 15 ms slack); the plain job runs them.
 sanitize_skip+="|StopsWithinOneCheckOfItsBudget|StompTest.StopsWithinOneCheckOfItsDeadline"
 run_sanitized_tests() {
   local asan_build="${RESTOCK_SANITIZE_BUILD_DIR:-$repo/build-asan}"
   cmake -S "$repo" -B "$asan_build" $(generator "$asan_build") -DCMAKE_BUILD_TYPE=Release -DRESTOCK_SANITIZE=ON >/dev/null
-  cmake --build "$asan_build" -j "$(nproc)" --target core_tests sim_tests batch_tests link_tests
+  cmake --build "$asan_build" -j "$(nproc)" --target core_tests sim_tests batch_tests link_tests bench_tests
   cd "$asan_build"
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1:detect_stack_use_after_return=0" \
   LSAN_OPTIONS="suppressions=$repo/tests/sanitizers/lsan.supp:print_suppressions=0" \

@@ -1,16 +1,28 @@
 # ctest: core/ must never include MuJoCo, OSMesa or anything from sim/ (the brain sees the world only
 # through the backend interface), and batch/ neither (the harness runs verbs as processes and reads
-# what they write). Fails naming every offending line.
-file(GLOB_RECURSE files "${ROOT}/core/*.h" "${ROOT}/core/*.cpp" "${ROOT}/batch/*.h" "${ROOT}/batch/*.cpp")
+# what they write); sim/ needs neither the harness nor the benchmarks nor the CLI; bench/ and cli/
+# reach the simulator only through sim/'s headers, and bench/ never includes the CLI (the CLI
+# parses arguments and calls bench/). Fails naming every offending
+# line.
 set(bad "")
-foreach(f ${files})
-  file(STRINGS "${f}" lines REGEX "#include[ \t]*[<\"](mujoco/|GL/|sim/|cli/)")
-  foreach(l ${lines})
-    string(APPEND bad "\n  ${f}: ${l}")
+function(check_includes pattern regex)
+  file(GLOB_RECURSE files ${pattern})
+  foreach(f ${files})
+    file(STRINGS "${f}" lines REGEX "#include[ \t]*[<\"](${regex})")
+    foreach(l ${lines})
+      set(bad "${bad}\n  ${f}: ${l}" PARENT_SCOPE)
+      string(APPEND bad "\n  ${f}: ${l}")
+    endforeach()
   endforeach()
+  list(LENGTH files n)
+  message(STATUS "${pattern}: ${n} files checked")
+endfunction()
+foreach(folder core batch)
+  check_includes("${ROOT}/${folder}/*.[hc]*" "mujoco/|GL/|sim/|cli/|bench/")
 endforeach()
+check_includes("${ROOT}/sim/*.[hc]*" "batch/|bench/|cli/")
+check_includes("${ROOT}/bench/*.[hc]*" "mujoco/|GL/|cli/")
+check_includes("${ROOT}/cli/*.[hc]*" "mujoco/|GL/")
 if(bad)
-  message(FATAL_ERROR "core/ or batch/ includes simulator or CLI headers:${bad}")
+  message(FATAL_ERROR "an include crosses a folder's boundary (docs/architecture.md, Layout):${bad}")
 endif()
-list(LENGTH files n)
-message(STATUS "core and batch boundary: ${n} files, no simulator includes")

@@ -99,7 +99,12 @@ TEST(RemoteBackendTest, ACellOfAnotherMajorVersionIsRefused) {
 TEST(RemoteBackendTest, NoCommandOutsideTheLimitsEverLeavesTheClient) {
   constexpr int kCommands = 100000;
   testing::FakeCell cell;
-  auto connected = RemoteBackend::Connect(At(cell.port()));
+  // What leaves the client is checked here, not the link's timeout (the tests below): a second's
+  // patience, so that the fake cell's feedback thread, slowed under ThreadSanitizer on 2 cores
+  // (60.2 ms late once in CI's cold run), is not a lost link.
+  RemoteOptions options = At(cell.port());
+  options.link_timeout_s = 1.0;
+  auto connected = RemoteBackend::Connect(options);
   ASSERT_TRUE(connected.ok()) << connected.error().message;
   RemoteBackend& b = *connected.value();
   const BackendInfo& info = b.Info();

@@ -1,28 +1,10 @@
-#include "cli/bench_context.h"
+#include "cli/common_options.h"
 
 #include <omp.h>
-#include <unistd.h>
 
-#include <sstream>
-#include <thread>
-
-#include "restock_version.h"  // generated at build time (CMakeLists.txt)
+#include <string>
 
 namespace restock {
-
-std::string RestockVersion() { return RESTOCK_VERSION; }
-
-std::string HostName() {
-  char host[256] = {0};
-  gethostname(host, sizeof(host) - 1);
-  return host;
-}
-
-std::string MachineLine() {
-  const char* version = RESTOCK_VERSION;
-  return "host " + HostName() + ", " + std::to_string(std::thread::hardware_concurrency()) + " hardware threads, " +
-         std::to_string(omp_get_max_threads()) + " OpenMP threads, restock " + version;
-}
 
 void AddThreadsOption(CLI::App* verb, int* threads) {
   verb->add_option_function<int>(
@@ -48,17 +30,6 @@ void AddPlanningBudgetOptions(CLI::App* verb, BudgetSpec* budget) {
   verb->parse_complete_callback([budget, queries, wall] {
     if (wall->count() > 0 && queries->count() == 0) budget->queries = 0;
   });
-}
-
-std::string PlanningBudgetArguments(const BudgetSpec& budget) {
-  std::ostringstream args;
-  if (budget.queries > 0) args << " --planning-queries " << budget.queries;
-  if (budget.wall_s > 0) args << " --planning-time-s " << budget.wall_s;
-  return args.str();
-}
-
-nlohmann::json BudgetJson(const BudgetSpec& budget) {
-  return {{"kind", budget.Kind()}, {"queries", budget.queries}, {"wall_limit_seconds", budget.wall_s}};
 }
 
 }  // namespace restock

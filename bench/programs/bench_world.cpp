@@ -6,10 +6,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iostream>
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
+#include "bench/common/bench_output.h"
+#include "bench/common/markdown_table.h"
 #include "sim/scenario/repository_root.h"
 #include "sim/cell/mujoco_backend.h"
 #include "sim/world/step_profile.h"
@@ -65,13 +70,36 @@ std::optional<PhysicsRun> Sweep(bool sleep_products, double timestep_s, double s
 void PrintProfile(const StepProfile& p, double wall_s, double steps, const char* label) {
   const double per_step_us = 1e6 * wall_s / steps;
   std::printf("profile, %s (--profile: MuJoCo's timers on, which cost a little): %d steps, %.1f contacts, %.1f "
-              "constraint rows, %.1f solver iterations per step (sampled each 20 ms)\n\n| stage | us per step | "
-              "share of the wall time |\n|---|---|---|\n",
+              "constraint rows, %.1f solver iterations per step (sampled each 20 ms)\n\n",
               label, p.steps, p.contacts, p.constraint_rows, p.solver_iterations);
+  MarkdownTable table{{"stage", "us per step", "share of the wall time"}, {}};
   for (const StepStage& s : p.stages)
-    std::printf("| %s | %.1f | %.0f%% |\n", s.name.c_str(), s.us_per_step, 100 * s.us_per_step / per_step_us);
-  std::printf("| outside mj_step (ours) | %.1f | %.0f%% |\n\n", per_step_us - p.stages[0].us_per_step,
-              100 * (1 - p.stages[0].us_per_step / per_step_us));
+    table.rows.push_back({s.name, Fixed(s.us_per_step, 1), Percent(s.us_per_step / per_step_us, 0)});
+  table.rows.push_back({"outside mj_step (ours)", Fixed(per_step_us - p.stages[0].us_per_step, 1),
+                        Percent(1 - p.stages[0].us_per_step / per_step_us, 0)});
+  PrintTable(std::cout, table);
+  std::cout << "\n" << std::flush;
+}
+
+// The renderer alone, and the whole capture (render + camera noise model), at two sizes.
+bool PrintDepthTable(int frames) {
+  GlContext gl;
+  MarkdownTable table{{"depth frame", "render only", "render + noise", "frames/s (capture)"}, {}};
+  for (auto [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
+    MujocoBackend cam(DefaultWorld(w, h), &gl);
+    cam.CaptureDepth("tray");  // warm-up: shader compilation, buffer allocation
+    const auto r0 = Clock::now();
+    for (int f = 0; f < frames; ++f) cam.renderer()->RenderDepth(0);
+    const double render = Seconds(r0, Clock::now()) / frames;
+    const auto c0 = Clock::now();
+    for (int f = 0; f < frames; ++f)
+      if (!cam.CaptureDepth("tray").ok()) return false;
+    const double capture = Seconds(c0, Clock::now()) / frames;
+    table.rows.push_back({std::to_string(w) + "x" + std::to_string(h), Fixed(render * 1000, 1) + " ms",
+                          Fixed(capture * 1000, 1) + " ms", Fixed(1.0 / capture, 1)});
+  }
+  PrintTable(std::cout, table);
+  return true;
 }
 
 }  // namespace
@@ -93,52 +121,32 @@ int main(int argc, char** argv) {
   }
   std::string command = "bench_world";
   for (int i = 1; i < argc; ++i) command += std::string(" ") + argv[i];
-  std::printf("# %s\n", command.c_str());
   const char* lp = std::getenv("LP_NUM_THREADS");
-  std::printf("# bench_world: default scenario, %u hardware threads, LP_NUM_THREADS=%s\n\n",
-              std::thread::hardware_concurrency(), lp ? lp : "(unset: llvmpipe uses all cores)");
+  PrintBenchHeader(std::cout, command, std::string("default scenario, LP_NUM_THREADS=") +
+                                           (lp ? lp : "(unset: llvmpipe uses all cores)"));
+  std::cout << "\n";
 
   // Physics: the same sweep with products sleeping at rest (the default) and all awake.
-  const double dt = timestep_s;
-  const double steps = sim_seconds / dt;
-  std::printf("| physics, arm sweeping | timestep | simulated | products asleep (mean) | wall | steps/s | real-time factor |\n");
-  std::printf("|---|---|---|---|---|---|---|\n");
-  std::optional<StepProfile> profile_of_default;
-  double wall_of_default = 0;
+  const double steps = sim_seconds / timestep_s;
+  MarkdownTable physics{{"physics, arm sweeping", "timestep", "simulated", "products asleep (mean)", "wall", "steps/s",
+                         "real-time factor"},
+                        {}};
+  std::vector<std::pair<PhysicsRun, const char*>> runs;
   for (bool sleep : {true, false}) {
     const auto run = Sweep(sleep, timestep_s, sim_seconds, profile);
     if (!run) return 1;
-    std::printf("| %s | %.0f ms | %.1f s | %.1f | %.2f s | %.0f | %.1f |\n",
-                sleep ? "products sleep at rest (default)" : "every product awake", dt * 1000, sim_seconds,
-                run->sleeping, run->wall_s, steps / run->wall_s, sim_seconds / run->wall_s);
-    if (sleep) {
-      profile_of_default = run->profile;
-      wall_of_default = run->wall_s;
-    } else if (profile) {
-      std::printf("\n");
-      PrintProfile(*run->profile, run->wall_s, steps, "every product awake");
-      PrintProfile(*profile_of_default, wall_of_default, steps, "products sleeping at rest");
-    }
+    const char* label = sleep ? "products sleep at rest (default)" : "every product awake";
+    physics.rows.push_back({label, Fixed(timestep_s * 1000, 0) + " ms", Fixed(sim_seconds, 1) + " s",
+                            Fixed(run->sleeping, 1), Fixed(run->wall_s, 2) + " s", Fixed(steps / run->wall_s, 0),
+                            Fixed(sim_seconds / run->wall_s, 1)});
+    runs.push_back({*run, sleep ? "products sleeping at rest" : "every product awake"});
   }
-  std::printf("\n");
-
-  // Depth: the renderer alone, and the whole capture (render + camera noise model).
-  GlContext gl;
-  std::printf("| depth frame | render only | render + noise | frames/s (capture) |\n");
-  std::printf("|---|---|---|---|\n");
-  for (auto [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
-    MujocoBackend cam(DefaultWorld(w, h), &gl);
-    cam.CaptureDepth("tray");  // warm-up: shader compilation, buffer allocation
-    const auto r0 = Clock::now();
-    for (int f = 0; f < frames; ++f) cam.renderer()->RenderDepth(0);
-    const double render = Seconds(r0, Clock::now()) / frames;
-    const auto c0 = Clock::now();
-    for (int f = 0; f < frames; ++f)
-      if (!cam.CaptureDepth("tray").ok()) return 1;
-    const double capture = Seconds(c0, Clock::now()) / frames;
-    std::printf("| %dx%d | %.1f ms | %.1f ms | %.1f |\n", w, h, render * 1000, capture * 1000, 1.0 / capture);
-  }
-  std::printf("\ntargets: real-time factor >= 10 at 1 kHz physics (>= 20 for the physics alone); a "
-              "1280x720 depth frame in <= 50 ms\n");
+  PrintTable(std::cout, physics);
+  std::cout << "\n";
+  if (profile)
+    for (auto it = runs.rbegin(); it != runs.rend(); ++it) PrintProfile(*it->first.profile, it->first.wall_s, steps, it->second);
+  if (!PrintDepthTable(frames)) return 1;
+  std::cout << "\ntargets: real-time factor >= 10 at 1 kHz physics (>= 20 for the physics alone); a "
+               "1280x720 depth frame in <= 50 ms\n";
   return 0;
 }

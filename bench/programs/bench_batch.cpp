@@ -3,16 +3,18 @@
 //   batch:  a whole `restock batch run` of `restock probe` jobs, which do nothing: process start,
 //           scheduling, result reading and the commit, per job.
 // Usage: bench_batch [--workers W] [--max-jobs N]   (defaults 2 and 1000)
-#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <iostream>
+#include <sstream>
 #include <string>
-#include <thread>
 
 #include "batch/result_store.h"
+#include "bench/common/bench_output.h"
+#include "bench/common/markdown_table.h"
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
@@ -64,6 +66,7 @@ double ProcessStartSeconds(int n) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  using namespace restock;
   int workers = 2, max_jobs = 1000;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -74,20 +77,22 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  char host[256] = {0};
-  gethostname(host, sizeof host - 1);
   const fs::path tmp = fs::temp_directory_path() / "restock_bench_batch";
   fs::create_directories(tmp);
-  std::printf("# bench_batch --workers %d --max-jobs %d\n# host %s, %u hardware threads; store in %s\n", workers,
-              max_jobs, host, std::thread::hardware_concurrency(), tmp.c_str());
-  std::printf("# a bare `restock probe --help` process: %.1f ms (the floor of every job)\n\n",
-              1000 * ProcessStartSeconds(10));
-  std::printf("| jobs | store commit per job [ms] | whole batch [s] | batch per job [ms] | jobs/s |\n|---|---|---|---|---|\n");
+  std::ostringstream note;
+  note << "a bare `restock probe --help` process: " << Fixed(1000 * ProcessStartSeconds(10), 1)
+       << " ms (the floor of every job)";
+  PrintBenchHeader(std::cout, "bench_batch --workers " + std::to_string(workers) + " --max-jobs " + std::to_string(max_jobs),
+                   "store in " + tmp.string(), {note.str()});
+  std::cout << "\n";
+  MarkdownTable table{{"jobs", "store commit per job [ms]", "whole batch [s]", "batch per job [ms]", "jobs/s"}, {}};
   for (int n = 10; n <= max_jobs; n *= 10) {
     const double store_s = StoreSeconds(n, tmp / "store");
     const double batch_s = BatchSeconds(n, workers, tmp / "batch");
-    std::printf("| %d | %.2f | %.1f | %.1f | %.1f |\n", n, 1000 * store_s / n, batch_s, 1000 * batch_s / n, n / batch_s);
-    std::fflush(stdout);
+    table.rows.push_back({std::to_string(n), Fixed(1000 * store_s / n, 2), Fixed(batch_s, 1), Fixed(1000 * batch_s / n, 1),
+                          Fixed(n / batch_s, 1)});
+    std::cerr << "bench_batch: " << n << " jobs done\n";
   }
+  PrintTable(std::cout, table);
   return 0;
 }

@@ -1,10 +1,10 @@
-#include "cli/bench_store.h"
+#include "bench/common/bench_store.h"
 
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
-#include "cli/bench_context.h"
+#include "batch/build_info.h"
 #include "core/common/expected.h"
 
 namespace restock {

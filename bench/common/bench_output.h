@@ -1,0 +1,28 @@
+// What every benchmark prints and records beside its table, so that it can be reproduced: the
+// command as it would be typed, the machine with its thread counts, and the code's version.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "core/common/budget.h"
+
+namespace restock {
+
+/// Prints "# COMMAND", a "# NOTE" line per note, then "# MACHINE; SETTING" (batch/build_info.h).
+void PrintBenchHeader(std::ostream& out, const std::string& command, const std::string& setting,
+                      const std::vector<std::string>& notes = {});
+
+/// {"command": COMMAND, "machine": MACHINE}: where a benchmark's JSON summary starts.
+nlohmann::json BenchSummary(const std::string& command);
+
+/// The budget's options as they would be typed (" --planning-queries N" and/or " --planning-time-s S").
+std::string PlanningBudgetArguments(const BudgetSpec& budget);
+
+/// "a,b,c": a list option's values as typed.
+template <typename T>
+std::string CommaList(const std::vector<T>& values);
+
+}  // namespace restock
