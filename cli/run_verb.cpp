@@ -63,9 +63,9 @@ void RunTask(RunVerbOptions opt) {
   // Every executed cycle whose time crosses a frame's: the video plays at the simulation's pace.
   double next_frame_s = 0, video_wall_s = 0;
   watch.cycle = [&](const World& world, const TargetRecord&, const ExecutionSample&) {
-    if (!video || world.data()->time < next_frame_s) return;
+    if (!video || world.sim_time_s() < next_frame_s) return;
     const auto t0 = std::chrono::steady_clock::now();
-    next_frame_s = world.data()->time + 1.0 / opt.video_fps - 1e-9;
+    next_frame_s = world.sim_time_s() + 1.0 / opt.video_fps - 1e-9;
     ThrowIfError(video->Add(renderer->RenderColour(workspace)));
     video_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };

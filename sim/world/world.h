@@ -48,6 +48,8 @@ class World {
   const mjModel* model() const { return model_.get(); }
   mjData* data() { return data_.get(); }
   const mjData* data() const { return data_.get(); }
+  /// The simulated time [s] (what code outside sim/ reads instead of mjData).
+  double sim_time_s() const { return data_->time; }
   const Scenario& scenario() const { return scenario_; }
   const FixtureLayout& layout() const { return layout_; }
   const WorldIds& ids() const { return ids_; }
