@@ -114,10 +114,14 @@ add_dependencies(restock_batch restock_version)
 set_source_files_properties(batch/build_info.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
                             INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR})
 
-# ---- bench: the benchmarks behind `restock bench` and their shared printing and records ----
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp bench/common/*.cpp)
+# ---- bench: the benchmarks behind `restock bench`, over their shared printing and records ----
+# (bench/common needs no simulator, so its tests build small, under ASan too)
+file(GLOB BENCH_COMMON_SOURCES CONFIGURE_DEPENDS bench/common/*.cpp)
+add_library(restock_bench_common STATIC ${BENCH_COMMON_SOURCES})
+target_link_libraries(restock_bench_common PUBLIC restock_batch)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
 add_library(restock_bench STATIC ${BENCH_SOURCES})
-target_link_libraries(restock_bench PUBLIC restock_sim restock_batch)
+target_link_libraries(restock_bench PUBLIC restock_sim restock_bench_common)
 restock_precompile(restock_bench <mujoco/mujoco.h> <nlohmann/json.hpp>)
 
 # ---- the restock CLI: argument parsing and dispatch ----
@@ -128,12 +132,12 @@ restock_precompile(restock <CLI/CLI.hpp> <nlohmann/json.hpp> <mujoco/mujoco.h>)
 
 # ---- benchmark programs of their own (print measured tables) ----
 add_executable(bench_world bench/programs/bench_world.cpp)
-target_link_libraries(bench_world PRIVATE restock_bench)
+target_link_libraries(bench_world PRIVATE restock_sim restock_bench_common)
 add_executable(bench_ik bench/programs/bench_ik.cpp)
-target_link_libraries(bench_ik PRIVATE restock_bench ${orocos_kdl_LIBRARIES})
+target_link_libraries(bench_ik PRIVATE restock_sim restock_bench_common ${orocos_kdl_LIBRARIES})
 target_include_directories(bench_ik SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 add_executable(bench_batch bench/programs/bench_batch.cpp)
-target_link_libraries(bench_batch PRIVATE restock_bench)
+target_link_libraries(bench_batch PRIVATE restock_bench_common)
 target_compile_definitions(bench_batch PRIVATE RESTOCK_BINARY="$<TARGET_FILE:restock>")
 add_dependencies(bench_batch restock)
 
@@ -183,7 +187,7 @@ file(GLOB BATCH_TESTS CONFIGURE_DEPENDS tests/batch/*_test.cpp)
 restock_tests(batch_tests SOURCES ${BATCH_TESTS} LIBS restock_batch)
 
 file(GLOB_RECURSE BENCH_TESTS CONFIGURE_DEPENDS tests/bench/*_test.cpp)
-restock_tests(bench_tests SOURCES ${BENCH_TESTS} LIBS restock_bench)
+restock_tests(bench_tests SOURCES ${BENCH_TESTS} LIBS restock_bench_common)
 
 file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
 list(REMOVE_ITEM CLI_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/plan_link_test.cpp)

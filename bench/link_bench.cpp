@@ -103,12 +103,6 @@ void CompareWithInProcess(const TaskRunResult& remote, const TaskRunResult& loca
   }
 }
 
-// " F none": each target's outcome, for the progress lines.
-std::string Outcomes(const TaskRunResult& run) {
-  std::string line;
-  for (const TargetRecord& r : run.targets) line += " " + r.label + " " + ToString(r.cause);
-  return line;
-}
 
 // One latency's row of the table, its JSON entry appended to `out`.
 std::vector<std::string> LatencyTableRow(double latency, const LatencyRow& row, const LinkBenchOptions& opt,
@@ -150,11 +144,11 @@ void RunLinkBench(LinkBenchOptions opt) {
     o.planning_budget = opt.planning_budget;
     const TaskRunResult local = RunShelfRefill(o, gl);
     for (const TargetRecord& r : local.targets) in_process.successes += r.success(), ++in_process.targets;
-    std::cerr << "seed " << *o.seed << " in-process:" << Outcomes(local) << "\n";
+    std::cerr << "seed " << *o.seed << " in-process:" << OutcomeLine(local) << "\n";
     for (double latency_ms : opt.latencies_ms) {
       const TaskRunResult remote = RunOverLink(o, latency_ms, opt, gl, rows[latency_ms]);
       CompareWithInProcess(remote, local, latency_ms, opt, rows[latency_ms], log);
-      std::cerr << "seed " << *o.seed << " over " << latency_ms << " ms:" << Outcomes(remote) << "\n";
+      std::cerr << "seed " << *o.seed << " over " << latency_ms << " ms:" << OutcomeLine(remote) << "\n";
     }
   }
   const double in_process_rate = in_process.targets ? double(in_process.successes) / in_process.targets : 0.0;

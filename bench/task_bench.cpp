@@ -70,13 +70,7 @@ void CountScene(const TaskRunResult& result, const std::vector<std::string>& tar
   for (size_t i = result.targets.size(); i < targets.size(); ++i) ++counts.not_tried[targets[i]];
 }
 
-// " E none F slipped": each target's outcome in one scene, for the progress lines.
-std::string Outcomes(const TaskRunResult& result) {
-  std::string line;
-  for (const TargetRecord& r : result.targets) line += " " + r.label + " " + ToString(r.cause);
-  if (!result.stopped_early.empty()) line += "; stopped early " + result.stopped_early.substr(0, 100);
-  return line;
-}
+
 
 // Table 10: each target's rate of every cause over the times it was tried; the rates go to `out`.
 void PrintTable10(const std::vector<std::string>& targets, TaskCounts& counts, nlohmann::json& out) {
@@ -137,7 +131,8 @@ void RunTaskBench(TaskBenchOptions opt) {
     const TaskRunResult result = RunShelfRefill(o, gl);
     store.Record(opt.scenario, result.seed, {{"targets", opt.targets}}, SceneTrials(o, result));
     CountScene(result, targets, counts, log);
-    std::cerr << "scene " << k + 1 << "/" << opt.scenes << " (seed " << result.seed << "):" << Outcomes(result) << "\n";
+    std::cerr << "scene " << k + 1 << "/" << opt.scenes << " (seed " << result.seed << "):" << OutcomeLine(result)
+              << (result.stopped_early.empty() ? "" : "; stopped early " + result.stopped_early.substr(0, 100)) << "\n";
   }
   nlohmann::json out = BenchSummary(command);
   out["threads"] = omp_get_max_threads();

@@ -22,6 +22,7 @@ foreach(folder core batch)
 endforeach()
 check_includes("${ROOT}/sim/*.[hc]*" "batch/|bench/|cli/")
 check_includes("${ROOT}/bench/*.[hc]*" "mujoco/|GL/|cli/")
+check_includes("${ROOT}/bench/common/*.[hc]*" "sim/")  # the shared parts need no simulator
 check_includes("${ROOT}/cli/*.[hc]*" "mujoco/|GL/")
 # Nor does the CLI touch MuJoCo's types or calls through those headers.
 foreach(folder cli)

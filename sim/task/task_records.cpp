@@ -63,4 +63,10 @@ double TurnWallSeconds(const TargetRecord& r) {
   return wall;
 }
 
+std::string OutcomeLine(const TaskRunResult& result) {
+  std::string line;
+  for (const TargetRecord& r : result.targets) line += " " + r.label + " " + ToString(r.cause);
+  return line;
+}
+
 }  // namespace restock

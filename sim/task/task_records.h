@@ -26,4 +26,7 @@ std::vector<std::string> TargetList(const std::string& comma_separated);
 /// The wall time of a target's turn: its stages' sum [s].
 double TurnWallSeconds(const TargetRecord& record);
 
+/// " E none F slipped": each tried target's label and cause, for progress lines.
+std::string OutcomeLine(const TaskRunResult& result);
+
 }  // namespace restock
