@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "core/common/number_text.h"
 #include "batch/comparison_statistics.h"
 #include "batch/trial_groups.h"
 #include "core/common/statistics.h"
@@ -40,13 +41,6 @@ const char* CauseColour(size_t i) {
   return palette[i % (sizeof palette / sizeof *palette)];
 }
 
-std::string Fixed(double v, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << v;
-  return s.str();
-}
-
-std::string Pct(double v) { return Fixed(100 * v, 1) + "%"; }
 
 // A time with three significant figures in a unit that suits it.
 std::string TimeText(double s) {
@@ -77,13 +71,13 @@ std::string RateChart(const std::vector<GroupCounts>& groups) {
       << EscapeHtml(GroupLabel(g.key)) << "</text>"
       << "<rect class=\"bar\" x=\"" << kLabelWidth << "\" y=\"" << y << "\" width=\"" << plot * rate << "\" height=\""
       << kRowHeight - 6 << "\" fill=\"#4C78A8\"><title>" << g.successes << " of " << g.trials << ", 95% CI "
-      << Pct(ci.lo) << "-" << Pct(ci.hi) << "</title></rect>"
+      << Percent(ci.lo) << "-" << Percent(ci.hi) << "</title></rect>"
       << "<line x1=\"" << x_lo << "\" y1=\"" << mid << "\" x2=\"" << x_hi << "\" y2=\"" << mid
       << "\" stroke=\"#1d2330\" stroke-width=\"1.5\"/>";
     for (double x : {x_lo, x_hi})
       s << "<line x1=\"" << x << "\" y1=\"" << mid - 5 << "\" x2=\"" << x << "\" y2=\"" << mid + 5
         << "\" stroke=\"#1d2330\" stroke-width=\"1.5\"/>";
-    s << "<text x=\"" << kLabelWidth + plot + 8 << "\" y=\"" << mid + 4 << "\">" << Pct(rate) << "</text>";
+    s << "<text x=\"" << kLabelWidth + plot + 8 << "\" y=\"" << mid + 4 << "\">" << Percent(rate) << "</text>";
   }
   s << "</svg>";
   return s.str();
@@ -196,8 +190,8 @@ std::string RegressionTable(const RegressionReport& r, const std::string& baseli
     if (row.new_trials) s << row.new_successes << "/" << row.new_trials;
     s << "</td><td>";
     if (compared)
-      s << Pct(1.0 * row.new_successes / row.new_trials - 1.0 * row.base_successes / row.base_trials) << " ["
-        << Pct(row.difference.lo) << ", " << Pct(row.difference.hi) << "]";
+      s << Percent(1.0 * row.new_successes / row.new_trials - 1.0 * row.base_successes / row.base_trials) << " ["
+        << Percent(row.difference.lo) << ", " << Percent(row.difference.hi) << "]";
     s << "</td><td>" << (compared ? Fixed(row.p_lower, 4) : "") << "</td><td>"
       << (compared ? Fixed(row.p_higher, 4) : "") << "</td><td>"
       << (compared && row.base_median_s > 0 ? Fixed(row.new_median_s / row.base_median_s, 2) +
@@ -290,8 +284,8 @@ std::string HtmlReport(const ReportInput& in) {
     << EscapeHtml(in.batch_dir) << "</title><style>" << kStyle << "</style></head><body>";
   h << "<h1>restock batch report</h1><p class=\"muted\"><code>" << EscapeHtml(in.command) << "</code></p>";
   const Interval all = WilsonInterval(successes, trials);
-  h << "<p class=\"summary\"><span class=\"big\" id=\"overall-rate\">" << (trials ? Pct(1.0 * successes / trials) : "-")
-    << "</span> of " << trials << " trials succeeded (95% CI " << Pct(all.lo) << "-" << Pct(all.hi) << "); "
+  h << "<p class=\"summary\"><span class=\"big\" id=\"overall-rate\">" << (trials ? Percent(1.0 * successes / trials) : "-")
+    << "</span> of " << trials << " trials succeeded (95% CI " << Percent(all.lo) << "-" << Percent(all.hi) << "); "
     << in.jobs.size() << " of " << in.jobs_in_batch << " jobs finished";
   for (const auto& [s, n] : by_status) h << ", " << n << " " << s;
   h << ".</p>";
@@ -313,8 +307,8 @@ std::string HtmlReport(const ReportInput& in) {
     for (const GroupCounts& g : groups) {
       const Interval ci = WilsonInterval(g.successes, g.trials);
       h << "<tr><td class=\"l\">" << EscapeHtml(GroupLabel(g.key)) << "</td><td>" << g.trials << "</td><td>"
-        << g.successes << "</td><td>" << Pct(1.0 * g.successes / g.trials) << "</td><td>" << Pct(ci.lo) << "-"
-        << Pct(ci.hi) << "</td></tr>";
+        << g.successes << "</td><td>" << Percent(1.0 * g.successes / g.trials) << "</td><td>" << Percent(ci.lo) << "-"
+        << Percent(ci.hi) << "</td></tr>";
     }
     h << "</table>";
     h << "<h2 id=\"causes\">Failure causes</h2>" << CauseChart(groups, causes);

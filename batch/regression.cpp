@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/common/expected.h"
+#include "core/common/number_text.h"
 #include "core/common/statistics.h"
 
 namespace restock {
@@ -22,11 +23,8 @@ json KeyJson(const GroupKey& k) {
           {"controller", k.controller}, {"method", k.method}};
 }
 
-std::string Percent(double v) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(1) << 100 * v;
-  return s.str();
-}
+// A difference of rates in percentage points, without the % sign ("-12.5").
+std::string Points(double v) { return Fixed(100 * v, 1); }
 
 }  // namespace
 
@@ -166,18 +164,18 @@ void PrintRegression(const RegressionReport& r, std::ostream& out) {
       << std::setw(16) << "flags a drop of" << "  verdict\n";
   for (const RegressionRow& row : r.rows) {
     std::ostringstream base, now, diff;
-    if (row.base_trials) base << row.base_successes << "/" << row.base_trials << " " << Percent(1.0 * row.base_successes / row.base_trials) << "%";
-    if (row.new_trials) now << row.new_successes << "/" << row.new_trials << " " << Percent(1.0 * row.new_successes / row.new_trials) << "%";
+    if (row.base_trials) base << row.base_successes << "/" << row.base_trials << " " << Percent(1.0 * row.base_successes / row.base_trials);
+    if (row.new_trials) now << row.new_successes << "/" << row.new_trials << " " << Percent(1.0 * row.new_successes / row.new_trials);
     const bool compared = row.base_trials && row.new_trials;
     if (compared)
-      diff << Percent(1.0 * row.new_successes / row.new_trials - 1.0 * row.base_successes / row.base_trials) << " ["
-           << Percent(row.difference.lo) << ", " << Percent(row.difference.hi) << "]";
+      diff << Points(1.0 * row.new_successes / row.new_trials - 1.0 * row.base_successes / row.base_trials) << " ["
+           << Points(row.difference.lo) << ", " << Points(row.difference.hi) << "]";
     out << std::left << std::setw(width) << GroupLabel(row.key) << std::right << std::setw(14) << base.str()
         << std::setw(14) << now.str() << std::setw(24) << diff.str() << std::fixed << std::setprecision(4);
     if (compared) out << std::setw(10) << row.p_lower << std::setw(10) << row.p_higher;
     else out << std::setw(10) << "" << std::setw(10) << "";
     std::string flags;
-    if (compared) flags = std::isnan(row.smallest_flagged_drop) ? "none" : ">= " + Percent(row.smallest_flagged_drop) + "%";
+    if (compared) flags = std::isnan(row.smallest_flagged_drop) ? "none" : ">= " + Percent(row.smallest_flagged_drop);
     out << std::setw(16) << flags << "  " << ToString(row.verdict)
         << (compared && std::isnan(row.smallest_flagged_drop) ? " (too few trials to flag any drop)" : "") << "\n";
   }

@@ -1,8 +1,5 @@
 #include "bench/common/markdown_table.h"
 
-#include <iomanip>
-#include <sstream>
-
 #include "core/common/expected.h"
 
 namespace restock {
@@ -24,13 +21,5 @@ void PrintTable(std::ostream& out, const MarkdownTable& table) {
   out << "\n";
   for (const auto& row : table.rows) line(row);
 }
-
-std::string Fixed(double value, int digits) {
-  std::ostringstream s;
-  s << std::fixed << std::setprecision(digits) << value;
-  return s.str();
-}
-
-std::string Percent(double rate, int digits) { return Fixed(100 * rate, digits) + "%"; }
 
 }  // namespace restock
