@@ -114,12 +114,13 @@ add_dependencies(restock_batch restock_version)
 set_source_files_properties(batch/build_info.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON
                             INCLUDE_DIRECTORIES ${CMAKE_CURRENT_BINARY_DIR})
 
-# ---- bench: the benchmarks behind `restock bench`, over their shared printing and records ----
+# ---- bench: the benchmarks behind `restock bench` and the single-scenario jobs behind `restock
+# render|recognize|plan|run|probe`, over their shared printing and records ----
 # (bench/common needs no simulator, so its tests build small, under ASan too)
 file(GLOB BENCH_COMMON_SOURCES CONFIGURE_DEPENDS bench/common/*.cpp)
 add_library(restock_bench_common STATIC ${BENCH_COMMON_SOURCES})
 target_link_libraries(restock_bench_common PUBLIC restock_batch)
-file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS bench/*.cpp bench/jobs/*.cpp)
 add_library(restock_bench STATIC ${BENCH_SOURCES})
 target_link_libraries(restock_bench PUBLIC restock_sim restock_bench_common)
 restock_precompile(restock_bench <mujoco/mujoco.h> <nlohmann/json.hpp>)
@@ -186,10 +187,12 @@ restock_tests(link_tests SOURCES ${LINK_TESTS} LIBS restock_sim SERIAL)
 file(GLOB BATCH_TESTS CONFIGURE_DEPENDS tests/batch/*_test.cpp)
 restock_tests(batch_tests SOURCES ${BATCH_TESTS} LIBS restock_batch)
 
-file(GLOB_RECURSE BENCH_TESTS CONFIGURE_DEPENDS tests/bench/*_test.cpp)
+file(GLOB BENCH_TESTS CONFIGURE_DEPENDS tests/bench/common/*_test.cpp)
 restock_tests(bench_tests SOURCES ${BENCH_TESTS} LIBS restock_bench_common)
 
-file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp)
+# The verbs run as the user runs them: the CLI's tests and those of the jobs behind its verbs
+# (tests/bench/jobs) start the restock binary.
+file(GLOB CLI_TESTS CONFIGURE_DEPENDS tests/cli/*_test.cpp tests/bench/jobs/*_test.cpp)
 list(REMOVE_ITEM CLI_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/cli/plan_link_test.cpp)
 add_executable(cli_tests ${CLI_TESTS})
 target_precompile_headers(cli_tests PRIVATE <gtest/gtest.h> <nlohmann/json.hpp> <filesystem> <string> <vector>)

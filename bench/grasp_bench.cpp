@@ -12,6 +12,7 @@
 #include "bench/common/bench_store.h"
 #include "bench/common/json_lines.h"
 #include "bench/common/markdown_table.h"
+#include "core/common/number_text.h"
 #include "core/common/statistics.h"
 #include "core/control/grasp_force_controller.h"
 #include "core/viz/charts.h"

@@ -15,6 +15,7 @@
 #include "bench/common/json_lines.h"
 #include "bench/common/markdown_table.h"
 #include "core/backend/link_proxy.h"
+#include "core/common/number_text.h"
 #include "sim/cell/robot_server.h"
 #include "sim/scenario/repository_root.h"
 #include "sim/task/task_records.h"
@@ -128,7 +129,7 @@ void RunLinkBench(LinkBenchOptions opt) {
   if (opt.seeds < 1) ThrowInvalid("--seeds must be at least 1");
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/default.yaml";
   if (opt.latencies_ms.empty()) ThrowInvalid("--latency-ms names no latency");
-  const std::vector<std::string> targets = TargetList(opt.targets);
+  const std::vector<std::string> targets = SplitCommaList(opt.targets);
   const std::string command = LinkCommand(opt);
   PrintBenchHeader(std::cout, command, "client, served cell and proxy share it, perception on " +
                                            std::to_string(omp_get_max_threads()) + " threads");

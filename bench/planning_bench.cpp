@@ -20,6 +20,7 @@
 #include "bench/common/json_lines.h"
 #include "bench/common/markdown_table.h"
 #include "bench/planning_problems.h"
+#include "core/common/number_text.h"
 #include "core/common/statistics.h"
 #include "core/viz/charts.h"
 #include "sim/scenario/repository_root.h"

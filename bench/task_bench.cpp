@@ -14,6 +14,7 @@
 #include "bench/common/bench_store.h"
 #include "bench/common/json_lines.h"
 #include "bench/common/markdown_table.h"
+#include "core/common/number_text.h"
 #include "core/common/statistics.h"
 #include "sim/scenario/repository_root.h"
 #include "sim/task/task_records.h"
@@ -111,7 +112,7 @@ void RunTaskBench(TaskBenchOptions opt) {
     ThrowInvalid("--backend " + opt.backend + ": a served cell serves one scene, so --scenes must be 1 (its seed: --seed); "
                  "restock bench link serves each seed itself");
   if (opt.scenario.empty()) opt.scenario = RepositoryRoot() + "/scenes/bench_task.yaml";
-  const std::vector<std::string> targets = TargetList(opt.targets);
+  const std::vector<std::string> targets = SplitCommaList(opt.targets);
   if (targets.empty()) ThrowInvalid("--targets names no product");
   const std::string command = TaskCommand(opt);
   PrintBenchHeader(std::cout, command,

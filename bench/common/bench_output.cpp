@@ -27,13 +27,4 @@ std::string PlanningBudgetArguments(const BudgetSpec& budget) {
   return args.str();
 }
 
-template <typename T>
-std::string CommaList(const std::vector<T>& values) {
-  std::ostringstream s;
-  for (size_t i = 0; i < values.size(); ++i) s << (i ? "," : "") << values[i];
-  return s.str();
-}
-template std::string CommaList(const std::vector<std::string>&);
-template std::string CommaList(const std::vector<double>&);
-
 }  // namespace restock

@@ -21,8 +21,4 @@ nlohmann::json BenchSummary(const std::string& command);
 /// The budget's options as they would be typed (" --planning-queries N" and/or " --planning-time-s S").
 std::string PlanningBudgetArguments(const BudgetSpec& budget);
 
-/// "a,b,c": a list option's values as typed.
-template <typename T>
-std::string CommaList(const std::vector<T>& values);
-
 }  // namespace restock

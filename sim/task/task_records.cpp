@@ -49,14 +49,6 @@ nlohmann::json FaultsJson(const TaskRunResult& r) {
   return {{"fired", fired}, {"never_fired", r.faults_unfired}};
 }
 
-std::vector<std::string> TargetList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 double TurnWallSeconds(const TargetRecord& r) {
   double wall = 0;
   for (const StageTime& t : r.times) wall += t.wall_s;

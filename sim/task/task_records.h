@@ -20,9 +20,6 @@ nlohmann::json RandomizationJson(const RandomizationDraw& draw);
 /// The faults as they fired, and those that never did.
 nlohmann::json FaultsJson(const TaskRunResult& result);
 
-/// "E,F,I,K" as a list of tray labels (empty items dropped).
-std::vector<std::string> TargetList(const std::string& comma_separated);
-
 /// The wall time of a target's turn: its stages' sum [s].
 double TurnWallSeconds(const TargetRecord& record);
 

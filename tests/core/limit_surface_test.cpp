@@ -8,7 +8,7 @@
 namespace restock {
 namespace {
 
-constexpr double kPublishedXiNu = 0.3177;   // k = 4 (the issue, from ref. [2])
+constexpr double kPublishedXiNu = 0.3177;   // k = 4 (from ref. [2])
 constexpr double kXiNuTol = 1e-4;           // the published value's last digit
 constexpr double kTableTol = 2e-3;          // table + interpolation vs a finer quadrature
 constexpr double kForceTol = 5e-3;          // relative, least force recovered from a known LS load

@@ -18,7 +18,7 @@
 namespace restock {
 namespace {
 
-constexpr double kTransTol_m = 0.002;  // issue: a moved, cropped PC-model recovered within 2 mm
+constexpr double kTransTol_m = 0.002;  // required: a moved, cropped PC-model recovered within 2 mm
 constexpr double kRotTol_deg = 1.0;    // and 1 degree
 
 const std::string kAssets = restock::testing::SourceDir() + "/assets";

@@ -20,8 +20,6 @@ TEST(BenchOutputTest, TheHeaderGivesTheCommandTheNotesAndTheMachine) {
 }
 
 TEST(BenchOutputTest, OptionsAreWrittenAsTheyWouldBeTyped) {
-  EXPECT_EQ(CommaList(std::vector<std::string>{"E", "F"}), "E,F");
-  EXPECT_EQ(CommaList(std::vector<double>{0.1, 5}), "0.1,5");
   EXPECT_EQ(PlanningBudgetArguments({150000, 0}), " --planning-queries 150000");
   EXPECT_EQ(PlanningBudgetArguments({0, 2.5}), " --planning-time-s 2.5");
   EXPECT_EQ(PlanningBudgetArguments({10, 1}), " --planning-queries 10 --planning-time-s 1");

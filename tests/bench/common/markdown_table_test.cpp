@@ -28,13 +28,5 @@ TEST(MarkdownTableTest, ARowOfAnotherWidthIsRefusedWithBothCounts) {
   EXPECT_TRUE(out.str().empty());  // nothing half-printed
 }
 
-TEST(MarkdownTableTest, NumbersHaveTheirDecimals) {
-  EXPECT_EQ(Fixed(2.0 / 3, 3), "0.667");
-  EXPECT_EQ(Fixed(12.5, 0), "12");  // round half to even, as printf
-  EXPECT_EQ(Fixed(-0.04, 1), "-0.0");
-  EXPECT_EQ(Percent(0.125), "12.5%");
-  EXPECT_EQ(Percent(1, 0), "100%");
-}
-
 }  // namespace
 }  // namespace restock

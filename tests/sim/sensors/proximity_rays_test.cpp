@@ -9,7 +9,7 @@
 namespace restock {
 namespace {
 
-constexpr double kRayTol = 0.001;  // issue: a known distance within 1 mm, noise off
+constexpr double kRayTol = 0.001;  // required: a known distance within 1 mm, noise off
 
 TEST(ProximityRaysTest, RayToTheTrayDeckReadsTheGeometricDistance) {
   // At the zero pose the tool points along +x over the empty middle of the tray and one sensor

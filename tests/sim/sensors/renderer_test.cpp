@@ -11,8 +11,8 @@
 namespace restock {
 namespace {
 
-constexpr double kPlaneTol = 0.001;   // issue: metric depth of a plane within 1 mm
-constexpr double kCornerTol = 0.002;  // issue: deprojected box corners within 2 mm
+constexpr double kPlaneTol = 0.001;   // required: metric depth of a plane within 1 mm
+constexpr double kCornerTol = 0.002;  // required: deprojected box corners within 2 mm
 
 TEST(RendererTest, PlaneAtKnownDistanceRendersToMetricDepth) {
   auto world = testing::BuildWorld(testing::DataFile("depth_plane.yaml"));

@@ -11,7 +11,7 @@ namespace restock {
 namespace {
 
 constexpr double kMaxForceN = 40;       // the gripper's
-constexpr double kSlipDegLimit = 2.0;   // the target for slipping control
+constexpr double kSlipDegLimit = 2.0;   // the aim for slipping control (docs/control.md)
 // A held product creeps along the pads while the arm turns whatever the grip (constant_max shows
 // it; docs/control.md); slipping control may add at most this much to that floor.
 constexpr double kSlipOverFloorMm = 1.0;

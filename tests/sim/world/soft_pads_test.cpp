@@ -15,7 +15,7 @@
 namespace restock {
 namespace {
 
-constexpr double kWeightTol = 0.05;   // issue: tangential forces sum to the weight within 5%
+constexpr double kWeightTol = 0.05;   // required: tangential forces sum to the weight within 5%
 constexpr double kHeldDrift_m = 0.001;   // a firm grasp lets the product creep less than 1 mm
 constexpr double kSlipMin_m = 0.01;      // a weak one lets it slide measurably: over 10 mm
 constexpr double kSlipTol = 0.10;        // and as far as Coulomb friction predicts, within 10%
@@ -155,7 +155,7 @@ TEST(SoftPadsTest, TaxelsAddUpToTheNormalForce) {
 namespace restock {
 namespace {
 
-constexpr double kComOffset_m = 0.04;    // the issue: gripped 4 cm from the centre of mass
+constexpr double kComOffset_m = 0.04;    // gripped 4 cm from the centre of mass
 constexpr double kHeldTurn_deg = 2.0;    // holding: turns less than this in 1 s
 constexpr double kTurned_deg = 10.0;     // slipping: turns more than this in 1 s
 

@@ -16,7 +16,7 @@ using restock::testing::RunRestock;
 using restock::testing::Slurp;
 
 // F through the whole task on the default scene: result.json holds the target's record with a
-// cause from the issue's list, its pose errors, slip, press and per-stage times, the totals and
+// cause from the judge's list, its pose errors, slip, press and per-stage times, the totals and
 // what reruns it; the pictures are written.
 TEST(RunVerbTest, WritesTheRecordAndPictures) {
   const fs::path dir = FreshTempDir("restock_run_verb_test");
@@ -79,7 +79,7 @@ TEST(RunVerbTest, AnUnknownTargetIsNamed) {
 
 namespace {
 
-// `restock bench task` on one scene with one target: the JSON the issue asks for, and the record
+// `restock bench task` on one scene with one target: its JSON summary, and the record
 // in runs.jsonl as soon as the target's turn ended.
 TEST(BenchTaskVerbTest, PrintsTable10AndWritesTheRecords) {
   const fs::path dir = FreshTempDir("restock_bench_task_test");

@@ -1,0 +1,169 @@
+#include "bench/jobs/run_job.h"
+
+#include <chrono>
+#include <filesystem>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+#include <sstream>
+
+#include "batch/build_info.h"
+#include "batch/result_json.h"
+#include "bench/common/bench_output.h"
+#include "core/common/number_text.h"
+#include "core/viz/execution_plots.h"
+#include "core/viz/video_writer.h"
+#include "sim/cell/mujoco_backend.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/task/task_records.h"
+
+namespace restock {
+namespace {
+
+// The workspace camera's pictures at the run's moments and its video of every executed motion.
+class WorkspaceRecorder {
+ public:
+  WorkspaceRecorder(std::filesystem::path out, int video_fps) : out_(std::move(out)), video_fps_(video_fps) {}
+
+  TaskWatch Watch() {
+    TaskWatch watch;
+    watch.scene = [this](World& world, Renderer* renderer, const std::string& moment) { OnScene(world, renderer, moment); };
+    watch.cycle = [this](const World& world, const TargetRecord&, const ExecutionSample&) { OnCycle(world); };
+    return watch;
+  }
+
+  void Close() {
+    if (video_) ThrowIfError(video_->Close());
+  }
+
+  // What result.json records of the video; its render time is inside the execute stages' wall times.
+  nlohmann::json VideoJson() const {
+    return {{"file", video_ ? "run.mp4" : ""}, {"fps", video_fps_}, {"frames", video_ ? video_->frames() : 0},
+            {"render_wall_s", video_wall_s_}};
+  }
+
+ private:
+  void OnScene(World& world, Renderer* renderer, const std::string& moment) {
+    renderer_ = renderer;
+    if (!renderer_) return;
+    const auto& cams = world.scenario().cameras;
+    for (size_t c = 0; c < cams.size(); ++c)
+      if (cams[c].name == "workspace") workspace_ = static_cast<int>(c);
+    if (workspace_ < 0) return;
+    ThrowIfError(WritePng(renderer_->RenderColour(workspace_), (out_ / ("workspace_" + moment + ".png")).string()));
+    if (moment == "before" && video_fps_ > 0) {
+      const CameraConfig& cam = cams[workspace_];
+      auto v = VideoWriter::Open((out_ / "run.mp4").string(), cam.width, cam.height, video_fps_);
+      if (!v.ok()) throw RestockError(v.error());
+      video_ = std::move(v).value();
+    }
+  }
+
+  // Every executed cycle whose time crosses a frame's: the video plays at the simulation's pace.
+  void OnCycle(const World& world) {
+    if (!video_ || world.sim_time_s() < next_frame_s_) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    next_frame_s_ = world.sim_time_s() + 1.0 / video_fps_ - 1e-9;
+    ThrowIfError(video_->Add(renderer_->RenderColour(workspace_)));
+    video_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+
+  std::filesystem::path out_;
+  int video_fps_;
+  Renderer* renderer_ = nullptr;  // the run's, once it has begun
+  int workspace_ = -1;
+  std::unique_ptr<VideoWriter> video_;
+  double next_frame_s_ = 0, video_wall_s_ = 0;
+};
+
+// The command that reruns this job, as typed.
+std::string RunCommand(const RunJobOptions& opt, uint64_t seed) {
+  std::ostringstream command;
+  command << "restock run --scenario " << opt.task.scenario << " --seed " << seed << " --planner "
+          << opt.task.planner << PlanningBudgetArguments(opt.task.planning_budget) << " --grasp-control "
+          << opt.task.grasp_control << (opt.no_reactive ? " --no-reactive" : "")
+          << (opt.targets.empty() ? "" : " --targets " + opt.targets)
+          << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "")
+          << (opt.task.backend != "sim" ? " --backend " + opt.task.backend : "") << " --out " << opt.out;
+  return command.str();
+}
+
+// result.json: the run's setting, draws and faults, then one record per target.
+nlohmann::json RunJson(const RunJobOptions& opt, const TaskRunResult& result, const WorkspaceRecorder& recorder) {
+  nlohmann::json j;
+  j["command"] = RunCommand(opt, result.seed);
+  j["machine"] = MachineLine();
+  j["threads"] = omp_get_max_threads();
+  j["scenario"] = result.scenario_file;
+  j["seed"] = result.seed;
+  j["robot"] = std::filesystem::relative(result.robot_description, RepositoryRoot()).string();
+  j["options"] = {{"planner", opt.task.planner}, {"reactive", opt.task.reactive},
+                  {"grasp_control", opt.task.grasp_control}, {"method", opt.task.method}, {"board", opt.task.board},
+                  {"planning_budget", BudgetJson(opt.task.planning_budget)}, {"settle_s", opt.task.settle_s},
+                  {"turn_budget_s", opt.task.turn_budget_s}};
+  j["version"] = RestockVersion();
+  j["randomization"] = RandomizationJson(result.randomization);
+  j["faults"] = FaultsJson(result);
+  j["calibration_error"] = {{"trans_mm", result.calibration_error_mm}, {"rot_deg", result.calibration_error_deg}};
+  int successes = 0;
+  nlohmann::json targets = nlohmann::json::array();
+  for (const TargetRecord& r : result.targets) {
+    targets.push_back(TargetRecordJson(r));
+    successes += r.success();
+  }
+  j["targets"] = targets;
+  j["stopped_early"] = result.stopped_early;
+  if (result.backend != "sim")
+    j["link"] = {{"backend", result.backend}, {"skipped_ticks", result.skipped_ticks}, {"events", result.link_events}};
+  j["video"] = recorder.VideoJson();
+  j["totals"] = {{"targets", result.targets.size()}, {"successes", successes}};
+  return j;
+}
+
+// Per executed target: grip force (Figures 20-21), proximity and joint tracking over time.
+void WritePlots(const std::filesystem::path& out, const TaskRunResult& result) {
+  for (const TargetRecord& r : result.targets) {
+    if (r.execution.log.empty()) continue;
+    ThrowIfError(WritePng(GraspForcePlot(r.execution, "grasp force, " + r.label + " (Figures 20-21)", 2, 4),
+                          (out / ("grasp_forces_" + r.label + ".png")).string()));
+    ThrowIfError(WritePng(ProximityPlot(r.execution, ReactiveMotionConfig{}, 0),
+                          (out / ("proximity_" + r.label + ".png")).string()));
+    ThrowIfError(WritePng(TrackingPlot(r.execution, 0, result.joint_names),
+                          (out / ("joints_" + r.label + ".png")).string()));
+  }
+}
+
+void PrintOutcomes(const nlohmann::json& j, const TaskRunResult& result, const std::filesystem::path& out) {
+  std::cout << "# " << j["command"].get<std::string>() << "\n# " << MachineLine() << "\n";
+  for (const TargetRecord& r : result.targets) {
+    std::cout << std::left << std::setw(4) << r.label << std::right << (r.success() ? "success" : "failure");
+    if (!r.success()) std::cout << " (" << ToString(r.cause) << ": " << r.message.substr(0, 160) << ")";
+    std::cout << std::fixed << std::setprecision(1);
+    if (!r.execution.log.empty()) std::cout << ", place error " << 1000 * r.verdict.position_error_m << " mm";
+    std::cout << ", " << TurnWallSeconds(r) << " s\n";
+  }
+  if (!result.stopped_early.empty()) std::cout << "stopped early " << result.stopped_early << "\n";
+  std::cout << j["totals"]["successes"].get<int>() << " of " << result.targets.size() << " placed; wrote "
+            << out.string() << "/result.json\n";
+}
+
+}  // namespace
+
+void RunTaskJob(RunJobOptions opt) {
+  opt.task.targets = SplitCommaList(opt.targets);
+  opt.task.reactive = !opt.no_reactive;
+  const std::filesystem::path out(opt.out);
+  std::filesystem::create_directories(out);
+  GlContext gl;
+  WorkspaceRecorder recorder(out, opt.video_fps);
+  const TaskRunResult result = RunShelfRefill(opt.task, gl, recorder.Watch());
+  recorder.Close();
+  const nlohmann::json j = RunJson(opt, result, recorder);
+  WriteResultJson(out / "result.json", j);
+  WritePlots(out, result);
+  PrintOutcomes(j, result, out);
+}
+
+}  // namespace restock
