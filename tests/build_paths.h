@@ -10,6 +10,9 @@ namespace restock::testing {
 /// The repository root the tests were built from.
 std::string SourceDir();
 
+/// Its assets/ folder: product catalogs, meshes and PC-models.
+inline std::string AssetsDir() { return SourceDir() + "/assets"; }
+
 /// The restock binary the CLI tests run (cli_tests only).
 std::string RestockBinary();
 

@@ -20,7 +20,7 @@ namespace restock::testing {
 
 /// This checkout's scenes/default.yaml and assets/.
 inline std::string DefaultScenePath() { return restock::testing::SourceDir() + "/scenes/default.yaml"; }
-inline std::string AssetsPath() { return restock::testing::SourceDir() + "/assets"; }
+inline std::string AssetsPath() { return restock::testing::AssetsDir(); }
 
 inline std::string DataFile(const std::string& name) {
   return restock::testing::SourceDir() + "/tests/data/" + name;

@@ -22,10 +22,10 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 
 set(SOURCES
-  tests/core/depth_filters_test.cpp core/geometry/depth_filters.cpp
+  tests/core/geometry/depth_filters_test.cpp core/geometry/depth_filters.cpp
   tests/sim/sensors/depth_noise_test.cpp sim/sensors/depth_noise.cpp
   # the remote backend's monitor thread beside its control thread, against a fake cell and the proxy
-  tests/core/remote_backend_test.cpp core/backend/remote_backend.cpp core/backend/robot_backend.cpp
+  tests/core/backend/remote_backend_test.cpp core/backend/remote_backend.cpp core/backend/robot_backend.cpp
   core/backend/simple_message.cpp core/backend/sensor_link.cpp core/backend/tcp_link.cpp core/backend/link_proxy.cpp
   # what those two use
   core/geometry/camera.cpp core/geometry/mesh.cpp core/geometry/pose.cpp core/common/expected.cpp

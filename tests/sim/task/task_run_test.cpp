@@ -6,7 +6,7 @@
 
 #include "sim/scenario/repository_root.h"
 #include "sim/world/world.h"
-#include "tests/core/planning_budget.h"
+#include "tests/core/planning/planning_budget.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "tests/core/planning_worlds.h"
+#include "tests/core/planning/planning_worlds.h"
 
 namespace restock {
 namespace {

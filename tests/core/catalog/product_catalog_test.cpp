@@ -14,11 +14,10 @@
 namespace restock {
 namespace {
 
-const std::string kAssets = restock::testing::SourceDir() + "/assets";
 constexpr double kGripperOpening = 0.055;  // paper, section 5
 
 ProductCatalog Load(int set) {
-  auto c = LoadCatalog(CatalogPath(kAssets, set));
+  auto c = LoadCatalog(CatalogPath(restock::testing::AssetsDir(), set));
   EXPECT_TRUE(c.ok()) << (c.ok() ? "" : c.error().message);
   return c.value();
 }
@@ -68,7 +67,7 @@ TEST(ProductCatalogTest, CommittedAssetsAreWhatTheGeneratorWrites) {
   const auto tmp = std::filesystem::temp_directory_path() / "restock_assets_test";
   std::filesystem::remove_all(tmp);
   std::filesystem::create_directories(tmp / "products");
-  std::filesystem::copy_file(CatalogPath(kAssets, 2), tmp / "products" / "set2.yaml");
+  std::filesystem::copy_file(CatalogPath(restock::testing::AssetsDir(), 2), tmp / "products" / "set2.yaml");
   auto scratch = LoadCatalog((tmp / "products" / "set2.yaml").string());
   ASSERT_TRUE(scratch.ok());
   ASSERT_TRUE(WriteProductAssets(scratch.value()).ok());

@@ -4,8 +4,8 @@
 
 #include <chrono>
 
-#include "tests/core/planning_budget.h"
-#include "tests/core/planning_worlds.h"
+#include "tests/core/planning/planning_budget.h"
+#include "tests/core/planning/planning_worlds.h"
 
 namespace restock {
 namespace {

@@ -8,7 +8,7 @@
 #include <random>
 
 #include "core/backend/link_proxy.h"
-#include "tests/core/fake_cell.h"
+#include "tests/core/backend/fake_cell.h"
 
 namespace restock {
 namespace {

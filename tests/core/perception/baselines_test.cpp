@@ -12,10 +12,9 @@
 namespace restock {
 namespace {
 
-const std::string kAssets = restock::testing::SourceDir() + "/assets";
 
 OrientedCloud Model(const std::string& label) {
-  auto catalog = LoadCatalog(CatalogPath(kAssets, 1));
+  auto catalog = LoadCatalog(CatalogPath(restock::testing::AssetsDir(), 1));
   auto m = ReadPcModel(catalog.value().Find(label)->pc_model_path);
   EXPECT_TRUE(m.ok());
   return m.value();

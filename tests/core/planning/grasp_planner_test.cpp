@@ -7,10 +7,9 @@
 namespace restock {
 namespace {
 
-const std::string kAssets = restock::testing::SourceDir() + "/assets";
 
 ProductSpec Spec(int set, const std::string& label) {
-  return *LoadCatalog(CatalogPath(kAssets, set)).value().Find(label);
+  return *LoadCatalog(CatalogPath(restock::testing::AssetsDir(), set)).value().Find(label);
 }
 
 // Catalog extents come from float mesh vertices: 1 um is far below any grasp tolerance.

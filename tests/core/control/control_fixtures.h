@@ -8,6 +8,9 @@
 
 namespace restock::testing {
 
+/// The backend's 50 Hz control cycle (BackendInfo::command_period_s), as the control tests run it.
+inline constexpr double kControlPeriod_s = 0.02;
+
 // A planar 3R arm in the x-y plane (links 0.4, 0.3, 0.1 m) with four sensor frames on its last
 // link, looking along +-x and +-y of that link (z of each frame is its viewing direction).
 inline SerialChain PlanarArm() {

@@ -5,8 +5,8 @@
 #include <chrono>
 
 #include "core/planning/stomp.h"
-#include "tests/core/planning_budget.h"
-#include "tests/core/planning_worlds.h"
+#include "tests/core/planning/planning_budget.h"
+#include "tests/core/planning/planning_worlds.h"
 
 namespace restock {
 namespace {

@@ -5,14 +5,13 @@
 #include <Eigen/Geometry>
 #include <cmath>
 
-#include "tests/core/control_fixtures.h"
+#include "tests/core/control/control_fixtures.h"
 
 namespace restock {
 namespace {
 
 using testing::PlanarArm;
 
-constexpr double kPeriod = 0.02;
 constexpr double kFdStep = 1e-6;   // central differences for the independent Jacobian
 constexpr double kFdTol = 1e-7;    // rad
 
@@ -32,7 +31,7 @@ ProximityReading Sensor(int i, double d) {
 
 TEST(ReactiveMotionTest, TheTriggerSwitchesOnBelowDmAndOffAboveDM) {
   const SerialChain arm = PlanarArm();
-  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, kPeriod);
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, testing::kControlPeriod_s);
   const VecX q = Eigen::Vector3d(0.3, 0.5, -0.4);
   // Sensor 1: d_m = 50 mm, d_M = 100 mm.
   const std::pair<double, bool> steps[] = {{0.20, false}, {0.06, false}, {0.049, true}, {0.08, true},
@@ -48,7 +47,7 @@ TEST(ReactiveMotionTest, TheTriggerSwitchesOnBelowDmAndOffAboveDM) {
 TEST(ReactiveMotionTest, EquationFiveWithAnIndependentJacobian) {
   const SerialChain arm = PlanarArm();
   ReactiveMotionConfig cfg;
-  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, cfg, kPeriod);
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, cfg, testing::kControlPeriod_s);
   const VecX q = Eigen::Vector3d(0.3, 0.5, -0.4);
   const double d = 0.04;
   const ReactiveMotionOutput out = ctl.Step(q, Sensor(1, d)).value();
@@ -83,16 +82,16 @@ TEST(ReactiveMotionTest, EquationFiveWithAnIndependentJacobian) {
 TEST(ReactiveMotionTest, TheLowPassHasItsNamedCutOff) {
   const SerialChain arm = PlanarArm();
   ReactiveMotionConfig cfg;
-  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, cfg, kPeriod);
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, cfg, testing::kControlPeriod_s);
   const VecX q = Eigen::Vector3d(0.3, 0.5, -0.4);
   // A held trigger is a step in delta_q; a first-order filter of cut-off f_c reaches 1 - 1/e of
   // it after one time constant 1 / (2 pi f_c) (80 ms at 2 Hz: four periods).
   const double tau = 1 / (2 * M_PI * cfg.cutoff_hz);
-  const int n = static_cast<int>(std::round(tau / kPeriod));
+  const int n = static_cast<int>(std::round(tau / testing::kControlPeriod_s));
   ReactiveMotionOutput out;
   for (int k = 0; k < n; ++k) out = ctl.Step(q, Sensor(0, 0.04)).value();
   const double ratio = out.delta_q.norm() / out.raw_delta_q.norm();
-  EXPECT_NEAR(ratio, 1 - std::exp(-n * kPeriod / tau), 1e-9);
+  EXPECT_NEAR(ratio, 1 - std::exp(-n * testing::kControlPeriod_s / tau), 1e-9);
   EXPECT_NEAR(ratio, 1 - std::exp(-1), 0.03);
   // Released, it decays back to zero: the arm returns to its plan.
   for (int k = 0; k < 100; ++k) out = ctl.Step(q, Far()).value();
@@ -102,7 +101,7 @@ TEST(ReactiveMotionTest, TheLowPassHasItsNamedCutOff) {
 
 TEST(ReactiveMotionTest, BadInputsAreErrorsAndBadSettingsThrow) {
   const SerialChain arm = PlanarArm();
-  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, kPeriod);
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, testing::kControlPeriod_s);
   EXPECT_FALSE(ctl.Step(Eigen::Vector2d(0, 0), Far()).ok());
   EXPECT_FALSE(ctl.Step(Eigen::Vector3d(0, std::nan(""), 0), Far()).ok());
   auto nan = ctl.Step(Eigen::Vector3d(0, 0, 0), Sensor(2, std::nan("")));
@@ -110,14 +109,14 @@ TEST(ReactiveMotionTest, BadInputsAreErrorsAndBadSettingsThrow) {
   EXPECT_NE(nan.error().message.find("sensor 3"), std::string::npos);
   ReactiveMotionConfig inverted;
   inverted.triggers[1] = {0.2, 0.1};
-  EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 3}, inverted, kPeriod), RestockError);
-  EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 9}, {}, kPeriod), RestockError);
+  EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 3}, inverted, testing::kControlPeriod_s), RestockError);
+  EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 9}, {}, testing::kControlPeriod_s), RestockError);
 }
 
 // A dead sensor (no value) is an error whatever its range flag says.
 TEST(ReactiveMotionTest, ASensorThatReadsNothingIsAnError) {
   const SerialChain arm = PlanarArm();
-  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, kPeriod);
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, {}, testing::kControlPeriod_s);
   ProximityReading dead = Far();
   dead.distance_m[3] = std::nan("");
   auto r = ctl.Step(Eigen::Vector3d(0, 0, 0), dead);
@@ -132,7 +131,7 @@ TEST(ReactiveMotionTest, ASensorReadingOneValueWhileItMovesIsStuck) {
   const SerialChain arm = PlanarArm();
   const ReactiveMotionConfig config;
   auto run = [&](auto reading, auto q, int periods) -> int {  // the period that failed, or -1
-    ReactiveMotionController ctl(arm, {0, 1, 2, 3}, config, kPeriod);
+    ReactiveMotionController ctl(arm, {0, 1, 2, 3}, config, testing::kControlPeriod_s);
     for (int k = 0; k < periods; ++k)
       if (!ctl.Step(q(k), reading(k)).ok()) return k;
     return -1;
@@ -144,7 +143,7 @@ TEST(ReactiveMotionTest, ASensorReadingOneValueWhileItMovesIsStuck) {
   EXPECT_EQ(run(stuck, still, 100), -1);
   EXPECT_EQ(run([](int k) { return Sensor(0, 0.08 + 1e-4 * (k % 2)); }, moving, 100), -1);
   EXPECT_EQ(run([](int) { return Far(); }, moving, 100), -1);
-  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, config, kPeriod);
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, config, testing::kControlPeriod_s);
   std::string message;
   for (int k = 0; k < 100 && message.empty(); ++k)
     if (auto r = ctl.Step(moving(k), Sensor(2, 0.2)); !r.ok()) message = r.error().message;

@@ -7,8 +7,8 @@
 #include <random>
 #include <tuple>
 
-#include "tests/core/planning_budget.h"
-#include "tests/core/planning_worlds.h"
+#include "tests/core/planning/planning_budget.h"
+#include "tests/core/planning/planning_worlds.h"
 
 namespace restock {
 namespace {

@@ -5,14 +5,13 @@
 #include <cmath>
 #include <deque>
 
-#include "tests/core/control_fixtures.h"
+#include "tests/core/control/control_fixtures.h"
 
 namespace restock {
 namespace {
 
 using testing::PlanarArm;
 
-constexpr double kPeriod = 0.02;
 
 // A backend with an ideal arm (each set point reached within the cycle unless a joint is stuck, or
 // `lag_cycles` later, as over a link), a gripper holding a product of `width` when squeezed,
@@ -21,7 +20,7 @@ class FakeBackend final : public RobotBackend {
  public:
   explicit FakeBackend(const SerialChain& chain) {
     for (const auto& j : chain.joints) info_.joints.push_back({j.name, j.lower, j.upper, j.max_velocity});
-    info_.command_period_s = kPeriod;
+    info_.command_period_s = testing::kControlPeriod_s;
     info_.gripper_max_force_n = 40;
     for (int k = 1; k <= 4; ++k) {
       ProximityInfo p;
@@ -33,9 +32,9 @@ class FakeBackend final : public RobotBackend {
   }
   const BackendInfo& Info() const override { return info_; }
   BackendInfo& mutable_info() { return info_; }
-  double Now() const override { return cycle * kPeriod; }
+  double Now() const override { return cycle * testing::kControlPeriod_s; }
   double CommandDelayS() const override {
-    return claimed_delay_cycles >= 0 ? claimed_delay_cycles * kPeriod : (lag_cycles + 1) * kPeriod;
+    return claimed_delay_cycles >= 0 ? claimed_delay_cycles * testing::kControlPeriod_s : (lag_cycles + 1) * testing::kControlPeriod_s;
   }
   Expected<JointState> ReadJointState() override {
     if (lost()) return MakeError(ErrorCode::kLinkLost, "fake link lost");
@@ -147,7 +146,7 @@ struct PlanFixture {
     MotionLimits limits;
     limits.max_velocity = VecX::Constant(3, 1.0);
     limits.max_acceleration = VecX::Constant(3, 2.0);
-    timed = TimeTaskPlan(plan, limits, kPeriod).value();
+    timed = TimeTaskPlan(plan, limits, testing::kControlPeriod_s).value();
   }
 };
 
@@ -180,7 +179,7 @@ TEST(ExecutorTest, StreamsEverySetPointAndDrivesTheGripperByPhase) {
     if (s.phase == 4 && s.action == "move") open_in_retreat &= s.grip_command_n == 0;
   }
   EXPECT_GT(closes, 0);
-  EXPECT_EQ(releases, static_cast<int>(std::ceil(NoReactive().release_wait_s / kPeriod)));
+  EXPECT_EQ(releases, static_cast<int>(std::ceil(NoReactive().release_wait_s / testing::kControlPeriod_s)));
   EXPECT_TRUE(forced_in_carry);
   EXPECT_TRUE(open_in_retreat);
   EXPECT_EQ(b.gripper.mode, GripperCommand::Mode::kOpening);
@@ -319,7 +318,7 @@ TEST(ExecutorTest, TheReactiveLayerBendsThePlanWithinTheLimitsAndReturns) {
     max_dev = std::max(max_dev, (s.q_command - s.q_planned).norm());
     if (k > 0) {
       const VecX step = (s.q_command - r.log[k - 1].q_command).cwiseAbs();
-      for (int j = 0; j < 3; ++j) EXPECT_LE(step[j], c.speed_fraction * 2.0 * kPeriod + 1e-12);
+      for (int j = 0; j < 3; ++j) EXPECT_LE(step[j], c.speed_fraction * 2.0 * testing::kControlPeriod_s + 1e-12);
     }
     if (static_cast<int>(k) >= 20 && static_cast<int>(k) < 40) {
       EXPECT_TRUE(s.trigger[1]);

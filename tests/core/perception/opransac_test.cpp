@@ -21,10 +21,9 @@ namespace {
 constexpr double kTransTol_m = 0.002;  // required: a moved, cropped PC-model recovered within 2 mm
 constexpr double kRotTol_deg = 1.0;    // and 1 degree
 
-const std::string kAssets = restock::testing::SourceDir() + "/assets";
 
 OrientedCloud Model(int set, const std::string& label) {
-  auto catalog = LoadCatalog(CatalogPath(kAssets, set));
+  auto catalog = LoadCatalog(CatalogPath(restock::testing::AssetsDir(), set));
   auto m = ReadPcModel(catalog.value().Find(label)->pc_model_path);
   EXPECT_TRUE(m.ok());
   return m.value();
