@@ -99,11 +99,14 @@ TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
   EXPECT_NEAR(js.position_rad[0], q[0], kTrackingTol_rad);
   EXPECT_LT(std::fabs(js.velocity_rad_s[0]), 0.01);
   EXPECT_NE(served.log().find("watchdog: no set point for"), std::string::npos) << served.log();
-  // A command after the stop starts a new trajectory at the held set point.
+  // A command after the stop starts a new trajectory at the held set point. (A loaded machine
+  // may stall the stream above for longer than the watchdog allows, which starts one more: a
+  // real cell does the same, so only the new one is counted.)
+  const int before = remote->stats().trajectories;
   q[0] -= step;
   ASSERT_TRUE(remote->SendJointCommand({q}).ok());
   ASSERT_TRUE(remote->WaitForNextCycle().ok());
-  EXPECT_EQ(remote->stats().trajectories, 2);
+  EXPECT_EQ(remote->stats().trajectories, before + 1);
   remote.reset();
   served.Stop();
   EXPECT_GE(served.stats().watchdog_stops, 1);
