@@ -134,6 +134,8 @@ restock_precompile(restock <CLI/CLI.hpp> <nlohmann/json.hpp> <mujoco/mujoco.h>)
 # ---- benchmark programs of their own (print measured tables) ----
 add_executable(bench_world bench/programs/bench_world.cpp)
 target_link_libraries(bench_world PRIVATE restock_sim restock_bench_common)
+add_executable(bench_reach bench/programs/bench_reach.cpp)
+target_link_libraries(bench_reach PRIVATE restock_sim restock_bench_common)
 add_executable(bench_ik bench/programs/bench_ik.cpp)
 target_link_libraries(bench_ik PRIVATE restock_sim restock_bench_common ${orocos_kdl_LIBRARIES})
 target_include_directories(bench_ik SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})

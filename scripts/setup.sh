@@ -100,8 +100,10 @@ configure_and_build() {
 #                                   tests cover that code)
 #   TaskRunTest.TheSixAxisArm...    79 s: a whole task on the six-axis arm (its chain and IK tests
 #                                   run; the fault turns run the task's code)
+#   ReachMapTest.AProductBeyond...  16 s plain: every grasp of a product out of reach exhausts its
+#                                   IK (the map's other tests run the same code)
 # and the served cell's tests (a cell keeps wall-clock time, which physics under ASan cannot).
-sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
+sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|ReachMapTest.AProductBeyondReachIsRefusedWithTheReason|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
 sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|FaultInjectionTest.AKnockedCameraMeansNotLocalized"
 sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.TheSameSeedGivesTheSameRecordOnASlowedMachine"
 sanitize_skip+="|FaultInjectionTest.ADeadProximitySensorStopsTheArm|FaultInjectionTest.AStuckProximitySensorIsCaught"

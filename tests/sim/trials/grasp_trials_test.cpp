@@ -15,14 +15,14 @@ constexpr double kSlipDegLimit = 2.0;   // the aim for slipping control (docs/co
 // A held product creeps along the pads while the arm turns whatever the grip (constant_max shows
 // it; docs/control.md); slipping control may add at most this much to that floor.
 constexpr double kSlipOverFloorMm = 1.0;
-constexpr uint64_t kSeed = 5;           // product E lies within reach for this placement
+constexpr uint64_t kReachableSeed = 5;           // product E lies within reach for this placement
 constexpr double kRestingShare = 0.25;  // grip at rest on the tray / the lift's largest static part
 
 GraspTrialPlan PlanE(int pulses) {
   GraspTrialOptions o;
   o.scenario = RepositoryRoot() + "/scenes/bench_grasp.yaml";
   o.product = "E";
-  o.seed = kSeed;
+  o.seed = kReachableSeed;
   o.pulses = pulses;
   auto plan = PlanGraspTrial(o);
   EXPECT_TRUE(plan.ok()) << plan.error().message;

@@ -10,7 +10,7 @@
 namespace restock {
 namespace {
 
-constexpr uint64_t kSeed = 5;  // a 12 mm gap to the unmapped stock, entering 9 deg towards it
+constexpr uint64_t kStockGapSeed = 5;  // a 12 mm gap to the unmapped stock, entering 9 deg towards it
 constexpr double kMoreClearance_m = 0.003;  // the layer keeps the gripper at least this much farther off
 
 // Figures 22-23: placing beside stock the map does not contain, the planned path brushes it: the
@@ -19,7 +19,7 @@ constexpr double kMoreClearance_m = 0.003;  // the layer keeps the gripper at le
 TEST(ReactiveTrialsTest, TheProximityLayerKeepsTheGripperOffStockTheMapMisses) {
   ReactiveTrialOptions o;
   o.scenario = RepositoryRoot() + "/scenes/bench_reactive.yaml";
-  o.seed = kSeed;
+  o.seed = kStockGapSeed;
   auto plan = PlanReactiveTrial(o);
   ASSERT_TRUE(plan.ok()) << plan.error().message;
   const ReactiveTrialResult off = RunReactiveTrial(plan.value(), false);

@@ -1,0 +1,127 @@
+// Prints where the arm can take each target from the tray deck and where it can put it on the
+// shelf, from ground truth (sim/task/reach_map.h): the measure a workcell's layout is chosen by
+// (docs/world.md, "Reach"). Deck maps: one digit per spot, how many of the yaws tried plan; shelf
+// rows: '#' where a place plans from a spot on the tray that every yaw reaches.
+//   bench_reach [--scenario FILE] [--products E,F,I,K] [--step-m 0.1] [--yaws 4] [--shelf-step-m 0.05]
+#include <omp.h>
+
+#include <cstdlib>
+#include <cstring>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "bench/common/bench_output.h"
+#include "bench/common/markdown_table.h"
+#include "core/common/number_text.h"
+#include "sim/scenario/repository_root.h"
+#include "sim/task/planning_scene.h"
+#include "sim/task/reach_map.h"
+
+using namespace restock;
+
+namespace {
+
+struct ReachOptions {
+  std::string scenario = RepositoryRoot() + "/scenes/bench_task.yaml";
+  std::string products = "E,F,I,K";
+  double step_m = 0.1, shelf_step_m = 0.05;
+  int yaws = 4;
+};
+
+// The deck map as text, the far edge first (the view from the robot's side, y to the right).
+void PrintDeckMap(const std::vector<DeckReach>& map, int yaws, const std::string& label) {
+  std::vector<double> xs, ys;
+  for (const DeckReach& c : map) {
+    if (xs.empty() || c.x != xs.back()) xs.push_back(c.x);
+    if (xs.size() == 1) ys.push_back(c.y);
+  }
+  std::cout << "\n" << label << ": yaws of " << yaws << " that plan; columns y = " << Fixed(ys.front(), 2)
+            << " .. " << Fixed(ys.back(), 2) << " m\n";
+  int spots = 0, some = 0, every = 0;
+  for (size_t i = xs.size(); i-- > 0;) {
+    std::string row;
+    for (size_t j = 0; j < ys.size(); ++j) {
+      const int n = map[i * ys.size() + j].yaws_ok;
+      row += n < 0 ? ' ' : static_cast<char>('0' + std::min(n, 9));
+      spots += n >= 0;
+      some += n > 0;
+      every += n == yaws;
+    }
+    std::cout << "  x = " << Fixed(xs[i], 2) << " |" << row << "|\n";
+  }
+  std::cout << "  " << spots << " spots on the deck, " << some << " reachable at some yaw, " << every << " at every yaw\n";
+}
+
+// The first spot nearest the deck's centre that every yaw reaches: where the shelf rows take from.
+std::optional<Pose> EveryYawSpot(const std::vector<DeckReach>& map, int yaws, const FixtureLayout& L) {
+  std::optional<Pose> best;
+  double best_d = 1e9;
+  for (const DeckReach& c : map) {
+    const double d = std::hypot(c.x - L.tray_centre.x(), c.y - L.tray_centre.y());
+    if (c.yaws_ok == yaws && d < best_d) {
+      best_d = d;
+      best = PoseFromXyzYaw(Vec3(c.x, c.y, L.tray_top_z()), 0);
+    }
+  }
+  return best;
+}
+
+void PrintShelfRows(const World& world, const ProductSpec& spec, const Pose& X_BO, double step_m) {
+  const FixtureLayout& L = world.layout();
+  const std::vector<double> ys = ShelfRowYs(world, step_m);
+  std::cout << "  shelf places from (" << Fixed(X_BO.translation().x(), 2) << ", " << Fixed(X_BO.translation().y(), 2)
+            << "), y = " << Fixed(ys.front(), 3) << " .. " << Fixed(ys.back(), 3) << " m every " << step_m << " m:\n";
+  for (int b = static_cast<int>(L.shelf_board_z.size()); b-- > 0;) {
+    std::string row;
+    for (bool ok : ShelfReachRow(world, spec, X_BO, b, step_m)) row += ok ? '#' : '.';
+    std::cout << "  board " << b << " (z " << Fixed(L.shelf_board_z[b], 2) << ") |" << row << "|\n";
+  }
+}
+
+ReachOptions ParseOptions(int argc, char** argv) {
+  ReachOptions o;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    const std::string key = argv[i], value = argv[i + 1];
+    if (key == "--scenario") o.scenario = value;
+    else if (key == "--products") o.products = value;
+    else if (key == "--step-m") o.step_m = std::atof(value.c_str());
+    else if (key == "--shelf-step-m") o.shelf_step_m = std::atof(value.c_str());
+    else if (key == "--yaws") o.yaws = std::atoi(value.c_str());
+    else ThrowInvalid("bench_reach: unknown option '" + key + "'");
+  }
+  if (argc % 2 == 0) ThrowInvalid(std::string("bench_reach: option '") + argv[argc - 1] + "' has no value");
+  return o;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) try {
+  const ReachOptions o = ParseOptions(argc, argv);
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario scenario = LoadScenario(o.scenario, paths.assets_dir);
+  const std::unique_ptr<World> world = World::Build(std::move(scenario), paths);
+  const FixtureLayout& L = world->layout();
+  std::ostringstream command;
+  command << "bench_reach --scenario " << o.scenario << " --products " << o.products << " --step-m " << o.step_m
+          << " --yaws " << o.yaws << " --shelf-step-m " << o.shelf_step_m;
+  PrintBenchHeader(std::cout, command.str(), std::to_string(omp_get_max_threads()) + " threads; results do not depend on them",
+                   {"deck " + Fixed(L.tray_length_x, 2) + " x " + Fixed(L.tray_width_y, 2) + " m centred at (" +
+                    Fixed(L.tray_centre.x(), 2) + ", " + Fixed(L.tray_centre.y(), 2) + "), robot " + world->robot().file});
+  const ProductCatalog& catalog = world->scenario().catalogs.front();
+  for (const std::string& label : SplitCommaList(o.products)) {
+    const ProductSpec* spec = catalog.Find(label);
+    if (!spec) ThrowInvalid("bench_reach: --products: no product '" + label + "' in set " + std::to_string(catalog.set_id));
+    auto place = ShelfPlacePoint(*world, 1, spec->FootprintRadius() + kPlaceSideClearance, std::nullopt, kPlaceDepth);
+    if (!place.ok()) throw RestockError(place.error());
+    const std::vector<DeckReach> map = DeckReachMap(*world, *spec, place.value(), o.step_m, o.yaws);
+    PrintDeckMap(map, o.yaws, label + " (placed at board 1, y " + Fixed(place.value().y(), 2) + ")");
+    if (const auto from = EveryYawSpot(map, o.yaws, L)) PrintShelfRows(*world, *spec, *from, o.shelf_step_m);
+    else std::cout << "  no spot of the deck reaches every yaw: no shelf rows\n";
+  }
+  return 0;
+} catch (const std::exception& e) {
+  std::cerr << "bench_reach: " << e.what() << "\n";
+  return 2;
+}
