@@ -3,8 +3,6 @@
 // (docs/world.md, "Reach"). Deck maps: one digit per spot, how many of the yaws tried plan; shelf
 // rows: '#' where a place plans from a spot on the tray that every yaw reaches.
 //   bench_reach [--scenario FILE] [--products E,F,I,K] [--step-m 0.1] [--yaws 4] [--shelf-step-m 0.05]
-#include <omp.h>
-
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -106,7 +104,7 @@ int main(int argc, char** argv) try {
   std::ostringstream command;
   command << "bench_reach --scenario " << o.scenario << " --products " << o.products << " --step-m " << o.step_m
           << " --yaws " << o.yaws << " --shelf-step-m " << o.shelf_step_m;
-  PrintBenchHeader(std::cout, command.str(), std::to_string(omp_get_max_threads()) + " threads; results do not depend on them",
+  PrintBenchHeader(std::cout, command.str(), "the maps do not depend on the thread count",
                    {"deck " + Fixed(L.tray_length_x, 2) + " x " + Fixed(L.tray_width_y, 2) + " m centred at (" +
                     Fixed(L.tray_centre.x(), 2) + ", " + Fixed(L.tray_centre.y(), 2) + "), robot " + world->robot().file});
   const ProductCatalog& catalog = world->scenario().catalogs.front();
