@@ -2,7 +2,10 @@
 // shelf, from ground truth (sim/task/reach_map.h): the measure a workcell's layout is chosen by
 // (docs/world.md, "Reach"). Deck maps: one digit per spot, how many of the yaws tried plan; shelf
 // rows: '#' where a place plans from a spot on the tray that every yaw reaches.
+// A layout to try instead of the scenario's: --deck-x-m NEAR,FAR (the deck's edges along x),
+// --deck-width-m W, --deck-top-z-m Z (base frame).
 //   bench_reach [--scenario FILE] [--products E,F,I,K] [--step-m 0.1] [--yaws 4] [--shelf-step-m 0.05]
+//               [--deck-x-m NEAR,FAR] [--deck-width-m W] [--deck-top-z-m Z]
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
@@ -26,7 +29,19 @@ struct ReachOptions {
   std::string products = "E,F,I,K";
   double step_m = 0.1, shelf_step_m = 0.05;
   int yaws = 4;
+  FixtureLayout layout;  // the scenario's deck size still applies unless --deck-x-m is given
+  std::string layout_arguments;  // as typed, for the printed command
 };
+
+// "NEAR,FAR" as the deck's extent along x.
+void SetDeckX(FixtureLayout& L, const std::string& text) {
+  const std::vector<std::string> parts = SplitCommaList(text);
+  if (parts.size() != 2) ThrowInvalid("bench_reach: --deck-x-m '" + text + "' is not NEAR,FAR");
+  const double near_x = std::atof(parts[0].c_str()), far_x = std::atof(parts[1].c_str());
+  if (!(far_x > near_x)) ThrowInvalid("bench_reach: --deck-x-m '" + text + "': FAR must exceed NEAR");
+  L.tray_length_x = far_x - near_x;
+  L.tray_centre.x() = (near_x + far_x) / 2;
+}
 
 // The deck map as text, the far edge first (the view from the robot's side, y to the right).
 void PrintDeckMap(const std::vector<DeckReach>& map, int yaws, const std::string& label) {
@@ -87,7 +102,11 @@ ReachOptions ParseOptions(int argc, char** argv) {
     else if (key == "--step-m") o.step_m = std::atof(value.c_str());
     else if (key == "--shelf-step-m") o.shelf_step_m = std::atof(value.c_str());
     else if (key == "--yaws") o.yaws = std::atoi(value.c_str());
+    else if (key == "--deck-x-m") SetDeckX(o.layout, value);
+    else if (key == "--deck-width-m") o.layout.tray_width_y = std::atof(value.c_str());
+    else if (key == "--deck-top-z-m") o.layout.tray_centre.z() = std::atof(value.c_str());
     else ThrowInvalid("bench_reach: unknown option '" + key + "'");
+    if (key.rfind("--deck", 0) == 0) o.layout_arguments += " " + key + " " + value;
   }
   if (argc % 2 == 0) ThrowInvalid(std::string("bench_reach: option '") + argv[argc - 1] + "' has no value");
   return o;
@@ -99,14 +118,17 @@ int main(int argc, char** argv) try {
   const ReachOptions o = ParseOptions(argc, argv);
   const WorldPaths paths = DefaultWorldPaths();
   Scenario scenario = LoadScenario(o.scenario, paths.assets_dir);
-  const std::unique_ptr<World> world = World::Build(std::move(scenario), paths);
+  if (o.layout_arguments.find("--deck-x-m") != std::string::npos)
+    scenario.deck_size_m.reset();  // the layout given replaces the scenario's deck size
+  const std::unique_ptr<World> world = World::Build(std::move(scenario), paths, o.layout);
   const FixtureLayout& L = world->layout();
   std::ostringstream command;
   command << "bench_reach --scenario " << o.scenario << " --products " << o.products << " --step-m " << o.step_m
-          << " --yaws " << o.yaws << " --shelf-step-m " << o.shelf_step_m;
+          << " --yaws " << o.yaws << " --shelf-step-m " << o.shelf_step_m << o.layout_arguments;
   PrintBenchHeader(std::cout, command.str(), "the maps do not depend on the thread count",
                    {"deck " + Fixed(L.tray_length_x, 2) + " x " + Fixed(L.tray_width_y, 2) + " m centred at (" +
-                    Fixed(L.tray_centre.x(), 2) + ", " + Fixed(L.tray_centre.y(), 2) + "), robot " + world->robot().file});
+                    Fixed(L.tray_centre.x(), 2) + ", " + Fixed(L.tray_centre.y(), 2) + "), top at z " +
+                    Fixed(L.tray_top_z(), 2) + " m; robot " + world->robot().file});
   const ProductCatalog& catalog = world->scenario().catalogs.front();
   for (const std::string& label : SplitCommaList(o.products)) {
     const ProductSpec* spec = catalog.Find(label);
