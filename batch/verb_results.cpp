@@ -3,10 +3,10 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 
 #include "batch/result_json.h"
 #include "core/common/expected.h"
+#include "core/common/number_text.h"
 
 namespace restock {
 namespace {
@@ -159,11 +159,8 @@ std::optional<std::vector<TrialRow>> ReadVerbTrials(const Job& job, const std::s
 std::vector<TrialRow> FailedTrials(const Job& job, JobStatus status, double wall_s) {
   std::vector<std::string> targets;
   if (job.options.count("target")) targets.push_back(job.options.at("target"));
-  if (job.options.count("targets")) {
-    std::stringstream in(job.options.at("targets"));
-    for (std::string t; std::getline(in, t, ',');)
-      if (!t.empty()) targets.push_back(t);
-  }
+  if (job.options.count("targets"))
+    for (const std::string& t : SplitCommaList(job.options.at("targets"))) targets.push_back(t);
   if (targets.empty()) targets.push_back("");
   std::vector<TrialRow> trials;
   for (const std::string& t : targets) {

@@ -6,15 +6,16 @@
 // --deck-width-m W, --deck-top-z-m Z (base frame).
 //   bench_reach [--scenario FILE] [--products E,F,I,K] [--step-m 0.1] [--yaws 4] [--shelf-step-m 0.05]
 //               [--deck-x-m NEAR,FAR] [--deck-width-m W] [--deck-top-z-m Z]
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "bench/common/bench_output.h"
-#include "bench/common/markdown_table.h"
 #include "core/common/number_text.h"
 #include "sim/scenario/repository_root.h"
 #include "sim/task/planning_scene.h"

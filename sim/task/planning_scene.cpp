@@ -148,6 +148,19 @@ VecX ArmJoints(const World& world) {
   return q;
 }
 
+TaskRequest ShelfTaskRequest(const World& world, const SerialChain& chain, const ProductSpec& spec, const Pose& X_BO,
+                             const Vec3& place_B, const VecX& q_start) {
+  TaskRequest request;
+  request.q_start = q_start;
+  request.product = spec;
+  request.X_BO_product = X_BO;
+  request.place_point_B = place_B;
+  request.place_approach_B = -Vec3::UnitX();
+  request.tcp_frame = chain.FrameIndex(world.robot().tcp_site).value();
+  request.ik_seed = world.scenario().seed;
+  return request;
+}
+
 void ShowArmAt(World& world, const VecX& q) {
   const auto& adr = world.ids().arm_qpos;
   if (q.size() != static_cast<long>(adr.size()) || !q.allFinite())

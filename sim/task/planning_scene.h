@@ -71,6 +71,13 @@ Expected<TimedTask> PlanTimedTask(CollisionWorld& world, const TaskRequest& requ
 /// The arm's joint positions in the world now.
 VecX ArmJoints(const World& world);
 
+/// What the run asks the task planner for one target: take the product of `spec` from X_BO to
+/// `place_B` on the shelf, approached along -x (into the shelf, which opens towards the robot),
+/// from q_start with the robot description's TCP, the IK seeded by the scenario's seed. The reach
+/// check asks the same, so that what it calls reachable is what the run plans.
+TaskRequest ShelfTaskRequest(const World& world, const SerialChain& chain, const ProductSpec& spec, const Pose& X_BO,
+                             const Vec3& place_B, const VecX& q_start);
+
 /// Puts the arm at q and recomputes every pose without stepping the physics (for pictures).
 /// Precondition (checked, throws RestockError): q has one finite value per arm joint.
 void ShowArmAt(World& world, const VecX& q);

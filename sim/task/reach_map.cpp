@@ -19,15 +19,7 @@ CollisionWorld FixturesOnly(const World& world) {
 
 Status CanTakeAndPlace(CollisionWorld& collision, const World& world, const ProductSpec& spec, const Pose& X_BO,
                        const Vec3& place_B) {
-  TaskRequest request;
-  request.q_start = ArmJoints(world);
-  request.product = spec;
-  request.X_BO_product = X_BO;
-  request.place_point_B = place_B;
-  request.place_approach_B = -Vec3::UnitX();  // into the shelf, which opens towards the robot
-  request.tcp_frame = collision.chain().FrameIndex(world.robot().tcp_site).value();
-  request.ik_seed = world.scenario().seed;
-  auto keyframes = PlanTaskKeyframes(collision, request);
+  auto keyframes = PlanTaskKeyframes(collision, ShelfTaskRequest(world, collision.chain(), spec, X_BO, place_B, ArmJoints(world)));
   if (!keyframes.ok()) return keyframes.error();
   return Status::Ok();
 }

@@ -88,20 +88,6 @@ Place ChoosePlace(const TurnContext& t, const ProductSpec& spec, TargetRecord& r
 
 namespace {
 
-// The grasp-to-place request from the arm's state, the perceived pose and the chosen place.
-TaskRequest MakeRequest(const TurnContext& t, const CollisionWorld& collision, const ProductSpec& spec,
-                        const Pose& X_BO, const Vec3& place_B, const JointState& joints) {
-  TaskRequest request;
-  request.q_start = Eigen::Map<const VecX>(joints.position_rad.data(), static_cast<Eigen::Index>(joints.position_rad.size()));
-  request.product = spec;
-  request.X_BO_product = X_BO;
-  request.place_point_B = place_B;
-  request.place_approach_B = -Vec3::UnitX();  // into the shelf, which opens towards the robot
-  request.tcp_frame = collision.chain().FrameIndex(t.w.robot().tcp_site).value();
-  request.ik_seed = t.w.scenario().seed;
-  return request;
-}
-
 // Tells the faults each executed phase's planned duration, for their random times.
 void TellFaultsThePhases(const TurnContext& t, const std::string& label, const Planned& planned) {
   std::vector<std::string> names;
@@ -140,7 +126,9 @@ Planned PlanTurn(const TurnContext& t, CollisionWorld& collision, const ProductS
     }
     return r;
   };
-  auto plan = PlanTask(collision, MakeRequest(t, collision, spec, X_BO, place.point_B, joints.value()), counted);
+  const VecX q_start = Eigen::Map<const VecX>(joints.value().position_rad.data(),
+                                              static_cast<Eigen::Index>(joints.value().position_rad.size()));
+  auto plan = PlanTask(collision, ShelfTaskRequest(t.w, collision.chain(), spec, X_BO, place.point_B, q_start), counted);
   Expected<TimedTaskPlan> timed = MakeError(ErrorCode::kNotFound, "no plan");
   if (plan.ok()) {
     auto limits = ChainMotionLimits(collision.chain(), kTimeToFullSpeedS);
