@@ -203,6 +203,7 @@ void RunGraspBench(GraspBenchOptions opt) {
   std::vector<GraspRun> runs;
   nlohmann::json skipped = nlohmann::json::object();
   uint64_t last_seed = opt.seed;
+  int rejected_draws = 0;  // tray draws the reach check rejected (sim/task/scene_draw.h)
   for (const std::string& product : opt.products) {
     int done = 0;
     // Seeds whose placement leaves no feasible task are skipped and replaced (up to 5 N seeds).
@@ -220,6 +221,7 @@ void RunGraspBench(GraspBenchOptions opt) {
         continue;
       }
       last_seed = std::max(last_seed, seed);
+      rejected_draws += trial.value().rejected_draws;
       store.Start();
       std::vector<GraspRun> trial_runs = RunControllers(trial.value(), product, seed);
       std::vector<TrialRow> rows;
@@ -237,8 +239,10 @@ void RunGraspBench(GraspBenchOptions opt) {
   nlohmann::json out = BenchSummary(command);
   out["seeds"] = {opt.seed, last_seed};
   out["seeds_skipped"] = skipped;
+  out["rejected_draws"] = rejected_draws;
   PrintGraspTable(runs, out);
-  std::cout << "\n" << runs.size() << " runs in " << Fixed(total_s, 0) << " s\n";
+  std::cout << "\n" << runs.size() << " runs in " << Fixed(total_s, 0) << " s; tray draws rejected by the reach check: "
+            << rejected_draws << "\n";
   if (!opt.out.empty()) WriteGraspPictures(runs, opt.out);
   if (!opt.json.empty()) WriteResultJson(opt.json, out);
 }

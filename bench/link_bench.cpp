@@ -20,6 +20,7 @@
 #include "sim/scenario/repository_root.h"
 #include "sim/task/task_records.h"
 #include "sim/task/task_run.h"
+#include "sim/task/scene_draw.h"
 
 namespace restock {
 namespace {
@@ -54,7 +55,7 @@ std::string LinkCommand(const LinkBenchOptions& opt) {
 // without loss); the cell's counters go to `row`.
 TaskRunResult RunOverLink(const TaskRunOptions& o, double latency_ms, const LinkBenchOptions& opt, GlContext& gl,
                           LatencyRow& row) {
-  ServedCell cell(opt.scenario, o.seed.value(), /*with_gl=*/true);
+  ServedCell cell(LoadReachableScenario(opt.scenario, o.seed.value(), DefaultWorldPaths()), /*with_gl=*/true);
   if (cell.port() < 0) ThrowInvalid("bench link: the served cell did not start: " + cell.error());
   std::unique_ptr<LinkProxy> proxy;
   if (latency_ms > 0 || opt.loss > 0) {

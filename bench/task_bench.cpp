@@ -34,6 +34,7 @@ struct TaskCounts {
   std::map<std::string, std::map<FailureCause, int>> causes;
   std::map<std::string, int> tried, not_tried, beyond_reach;
   std::vector<double> turn_wall_s;
+  int rejected_draws = 0;  // tray draws the reach check rejected, over every scene
 };
 
 std::string TaskCommand(const TaskBenchOptions& opt) {
@@ -64,11 +65,13 @@ void CountScene(const TaskRunResult& result, const std::vector<std::string>& tar
     counts.turn_wall_s.push_back(TurnWallSeconds(r));
     nlohmann::json j = TargetRecordJson(r);
     j["scene_seed"] = result.seed;
+    j["tray_draw"] = result.layout_draw;
     if (result.randomization.applied) j["randomization"] = RandomizationJson(result.randomization);
     if (!result.faults_fired.empty() || !result.faults_unfired.empty()) j["faults"] = FaultsJson(result);
     log.Append(j);
   }
   for (size_t i = result.targets.size(); i < targets.size(); ++i) ++counts.not_tried[targets[i]];
+  counts.rejected_draws += static_cast<int>(result.rejected_draws.size());
 }
 
 
@@ -143,6 +146,9 @@ void RunTaskBench(TaskBenchOptions opt) {
             << " (Table 10; rates over the targets tried; beyond reach: tried targets\n"
             << "no grasp of which has an IK solution at all from their true pose, a ground-truth count)\n\n";
   PrintTable10(targets, counts, out);
+  out["rejected_draws"] = counts.rejected_draws;
+  std::cout << "tray draws rejected by the reach check (sim/task/scene_draw.h): " << counts.rejected_draws << " over "
+            << opt.scenes << " scenes\n";
   if (!opt.json.empty()) WriteResultJson(opt.json, out);
 }
 

@@ -10,6 +10,7 @@
 #include "sim/scenario/repository_root.h"
 #include "sim/sensors/gl_context.h"
 #include "sim/cell/robot_server.h"
+#include "sim/task/scene_draw.h"
 
 namespace restock {
 namespace {
@@ -26,8 +27,8 @@ struct ServeVerbOptions {
 };
 
 void Serve(const ServeVerbOptions& opt) {
-  auto world = BuildServedWorld(opt.scenario.empty() ? RepositoryRoot() + "/scenes/default.yaml" : opt.scenario, opt.seed);
-  const std::string file = world->scenario().file;
+  const std::string file = opt.scenario.empty() ? RepositoryRoot() + "/scenes/default.yaml" : opt.scenario;
+  auto world = BuildServedWorld(LoadReachableScenario(file, opt.seed, DefaultWorldPaths()));
   const uint64_t seed = world->scenario().seed;
   GlContext gl;
   MujocoBackend backend(std::move(world), &gl);

@@ -6,7 +6,7 @@ seed: 1
 object_set: 2
 tray:
   products: [E]
-  margin_m: 0.08         # away from the rim, so every approach direction stays open
+  margin_m: 0.05         # away from the rim, so every approach direction stays open (F, 0.17 m long, fits the 0.32 m deep deck)
   yaw_deg: random
   require_visible: false
 shelf:

@@ -8,6 +8,8 @@ name: bench_set1
 seed: 1
 object_set: 1
 tray:
+  deck_near_x_m: 0.22       # the recognition deck, 8 cm further in than the task cell's (docs/world.md)
+  reach_check: false        # recognition only: nothing is taken from this deck
   products: random
   count: 7
   min_distance_m: 0.30

@@ -5,7 +5,7 @@ seed: 7
 object_set: 2
 tray:
   products: [E, F, I, K, C]
-  min_distance_m: 0.30   # paper, section 2.3.4
+  min_distance_m: 0.20   # paper 0.3 (2.3.4); five do not fit 0.3 m apart on the reachable deck
   margin_m: 0.02
   yaw_deg: random
   require_visible: true  # every tray product wholly inside the tray camera's image

@@ -102,8 +102,10 @@ configure_and_build() {
 #                                   run; the fault turns run the task's code)
 #   ReachMapTest.AProductBeyond...  16 s plain: every grasp of a product out of reach exhausts its
 #                                   IK (the map's other tests run the same code)
+#   SceneDrawTest.ADrawTheArm...    9 s plain: two reach checks whose rejected draw exhausts every
+#                                   grasp's IK (the other scene-draw tests run the same code)
 # and the served cell's tests (a cell keeps wall-clock time, which physics under ASan cannot).
-sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|ReachMapTest.AProductBeyondReachIsRefusedWithTheReason|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
+sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|ReachMapTest.AProductBeyondReachIsRefusedWithTheReason|SceneDrawTest.ADrawTheArmCannotWorkIsDrawnAgain|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
 sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|FaultInjectionTest.AKnockedCameraMeansNotLocalized"
 sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.TheSameSeedGivesTheSameRecordOnASlowedMachine"
 sanitize_skip+="|FaultInjectionTest.ADeadProximitySensorStopsTheArm|FaultInjectionTest.AStuckProximitySensorIsCaught"

@@ -15,6 +15,7 @@
 #include "sim/judge/scoring.h"
 #include "sim/task/camera_calibration.h"
 #include "sim/task/scene_capture.h"
+#include "sim/task/scene_draw.h"
 
 namespace restock {
 namespace {
@@ -150,8 +151,7 @@ void RunRecognizeJob(const RecognizeJobOptions& opt) {
   auto method = MakeOpransac(opt.method);
   if (!method.ok()) throw RestockError(method.error());
   const WorldPaths paths = DefaultWorldPaths();
-  Scenario scenario = LoadScenario(opt.scenario, paths.assets_dir);
-  if (opt.seed) OverrideSeed(scenario, *opt.seed);
+  Scenario scenario = LoadReachableScenario(opt.scenario, opt.seed, paths);
   GlContext gl;
   // Calibrate the tray camera first (section 2.1); the pipeline uses the estimate.
   const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);

@@ -11,13 +11,13 @@
 #include "sim/cell/mujoco_backend.h"
 #include "sim/cell/sensor_pictures.h"
 #include "sim/sensors/ground_truth.h"
+#include "sim/task/scene_draw.h"
 
 namespace restock {
 
 void RunRenderJob(const RenderJobOptions& opt) {
   const WorldPaths paths = DefaultWorldPaths();
-  Scenario scenario = LoadScenario(opt.scenario, paths.assets_dir);
-  if (opt.seed) OverrideSeed(scenario, *opt.seed);
+  Scenario scenario = LoadReachableScenario(opt.scenario, opt.seed, paths);
   std::unique_ptr<World> world = World::Build(std::move(scenario), paths);
   world->Settle(opt.settle_s);
   GlContext gl;

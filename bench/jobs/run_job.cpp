@@ -105,6 +105,7 @@ nlohmann::json RunJson(const RunJobOptions& opt, const TaskRunResult& result, co
                   {"turn_budget_s", opt.task.turn_budget_s}};
   j["version"] = RestockVersion();
   j["randomization"] = RandomizationJson(result.randomization);
+  j["tray_draw"] = {{"draw", result.layout_draw}, {"rejected", result.rejected_draws}};
   j["faults"] = FaultsJson(result);
   j["calibration_error"] = {{"trans_mm", result.calibration_error_mm}, {"rot_deg", result.calibration_error_deg}};
   int successes = 0;

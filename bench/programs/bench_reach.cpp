@@ -3,9 +3,10 @@
 // (docs/world.md, "Reach"). Deck maps: one digit per spot, how many of the yaws tried plan; shelf
 // rows: '#' where a place plans from a spot on the tray that every yaw reaches.
 // A layout to try instead of the scenario's: --deck-x-m NEAR,FAR (the deck's edges along x),
-// --deck-width-m W, --deck-top-z-m Z (base frame).
+// --deck-width-m W, --deck-top-z-m Z (base frame). --draw-seeds FIRST,COUNT instead prints, for
+// each seed, how many of the scenario's tray draws the reach check rejects (sim/task/scene_draw.h).
 //   bench_reach [--scenario FILE] [--products E,F,I,K] [--step-m 0.1] [--yaws 4] [--shelf-step-m 0.05]
-//               [--deck-x-m NEAR,FAR] [--deck-width-m W] [--deck-top-z-m Z]
+//               [--deck-x-m NEAR,FAR] [--deck-width-m W] [--deck-top-z-m Z] [--draw-seeds FIRST,COUNT]
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -16,10 +17,14 @@
 #include <vector>
 
 #include "bench/common/bench_output.h"
+#include "bench/common/markdown_table.h"
+#include "core/common/statistics.h"
+#include "core/common/wall_clock.h"
 #include "core/common/number_text.h"
 #include "sim/scenario/repository_root.h"
 #include "sim/task/planning_scene.h"
 #include "sim/task/reach_map.h"
+#include "sim/task/scene_draw.h"
 
 using namespace restock;
 
@@ -31,6 +36,8 @@ struct ReachOptions {
   double step_m = 0.1, shelf_step_m = 0.05;
   int yaws = 4;
   FixtureLayout layout;  // the scenario's deck size still applies unless --deck-x-m is given
+  uint64_t first_seed = 0;
+  int draw_seeds = 0;    // > 0: the draw report instead of the maps
   std::string layout_arguments;  // as typed, for the printed command
 };
 
@@ -42,6 +49,39 @@ void SetDeckX(FixtureLayout& L, const std::string& text) {
   if (!(far_x > near_x)) ThrowInvalid("bench_reach: --deck-x-m '" + text + "': FAR must exceed NEAR");
   L.tray_length_x = far_x - near_x;
   L.tray_centre.x() = (near_x + far_x) / 2;
+}
+
+// "FIRST,COUNT" as the seeds of the draw report.
+void SetDrawSeeds(ReachOptions& o, const std::string& text) {
+  const std::vector<std::string> parts = SplitCommaList(text);
+  if (parts.size() != 2 || std::atoi(parts[1].c_str()) < 1)
+    ThrowInvalid("bench_reach: --draw-seeds '" + text + "' is not FIRST,COUNT with COUNT >= 1");
+  o.first_seed = std::strtoull(parts[0].c_str(), nullptr, 10);
+  o.draw_seeds = std::atoi(parts[1].c_str());
+}
+
+// Per seed, the draws the reach check rejected and why; then the totals.
+void PrintDrawReport(const ReachOptions& o, const WorldPaths& paths) {
+  std::ostringstream command;
+  command << "bench_reach --scenario " << o.scenario << " --draw-seeds " << o.first_seed << "," << o.draw_seeds;
+  PrintBenchHeader(std::cout, command.str(), "the draws do not depend on the thread count", {});
+  MarkdownTable table{{"seed", "draw used", "rejected", "check [s]", "first rejection"}, {}};
+  int rejected = 0, seeds_with_rejections = 0;
+  std::vector<double> seconds;
+  for (int k = 0; k < o.draw_seeds; ++k) {
+    const auto t0 = WallClock::now();
+    const Scenario s = LoadReachableScenario(o.scenario, o.first_seed + k, paths);
+    seconds.push_back(SecondsSince(t0));
+    rejected += static_cast<int>(s.rejected_draws.size());
+    seeds_with_rejections += !s.rejected_draws.empty();
+    table.rows.push_back({std::to_string(s.seed), std::to_string(s.layout_draw), std::to_string(s.rejected_draws.size()),
+                          Fixed(seconds.back(), 1), s.rejected_draws.empty() ? "" : s.rejected_draws.front().substr(0, 110)});
+  }
+  PrintTable(std::cout, table);
+  const Summary time = Summarize(seconds);
+  std::cout << "\n" << rejected << " draws rejected over " << o.draw_seeds << " seeds (" << seeds_with_rejections
+            << " seeds had one or more); check time per seed median " << Fixed(time.median, 1) << " s, p95 "
+            << Fixed(time.p95, 1) << " s\n";
 }
 
 // The deck map as text, the far edge first (the view from the robot's side, y to the right).
@@ -106,6 +146,7 @@ ReachOptions ParseOptions(int argc, char** argv) {
     else if (key == "--deck-x-m") SetDeckX(o.layout, value);
     else if (key == "--deck-width-m") o.layout.tray_width_y = std::atof(value.c_str());
     else if (key == "--deck-top-z-m") o.layout.tray_centre.z() = std::atof(value.c_str());
+    else if (key == "--draw-seeds") SetDrawSeeds(o, value);
     else ThrowInvalid("bench_reach: unknown option '" + key + "'");
     if (key.rfind("--deck", 0) == 0) o.layout_arguments += " " + key + " " + value;
   }
@@ -118,6 +159,10 @@ ReachOptions ParseOptions(int argc, char** argv) {
 int main(int argc, char** argv) try {
   const ReachOptions o = ParseOptions(argc, argv);
   const WorldPaths paths = DefaultWorldPaths();
+  if (o.draw_seeds > 0) {
+    PrintDrawReport(o, paths);
+    return 0;
+  }
   Scenario scenario = LoadScenario(o.scenario, paths.assets_dir);
   if (o.layout_arguments.find("--deck-x-m") != std::string::npos)
     scenario.deck_size_m.reset();  // the layout given replaces the scenario's deck size

@@ -13,8 +13,8 @@ namespace restock {
 /// a fine voxel grid ("a series of PCL filters", 2.3.3) so the later stages' cost is bounded.
 struct PassThroughConfig {
   // ours: inside the tray's rim in the robot base frame, up to 0.45 m above the deck
-  Eigen::Vector3d min{0.235, -0.485, -0.20};
-  Eigen::Vector3d max{0.805, 0.485, 0.30};
+  Eigen::Vector3d min{0.315, -0.435, -0.20};
+  Eigen::Vector3d max{0.605, 0.435, 0.30};
   double prefilter_leaf_m = 0.003;  // ours: 0 keeps every point
   // Before deprojection, on the organized frame: regions of at most this many pixels whose
   // neighbours join within the jump are flying pixels and veils (ours; 0 keeps them).

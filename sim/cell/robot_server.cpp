@@ -33,10 +33,8 @@ sm::MotionReply Answer(int32_t sequence, int32_t command, int32_t result, int32_
 
 }  // namespace
 
-std::unique_ptr<World> BuildServedWorld(const std::string& scenario_file, std::optional<uint64_t> seed) {
+std::unique_ptr<World> BuildServedWorld(Scenario scenario) {
   const WorldPaths paths = DefaultWorldPaths();
-  Scenario scenario = LoadScenario(scenario_file, paths.assets_dir);
-  if (seed) OverrideSeed(scenario, *seed);
   if (!scenario.faults.empty())
     ThrowInvalid("scenario '" + scenario.file + "': faults are injected by an in-process `restock run`; a served cell "
                  "takes faults on its link (docs/backend.md)");
@@ -367,16 +365,16 @@ Status RobotServer::Run(const std::function<bool()>& keep_going, const std::func
 
 // ---- a served cell on its own thread ----
 
-ServedCell::ServedCell(const std::string& scenario_file, std::optional<uint64_t> seed, bool with_gl, ServeOptions options) {
+ServedCell::ServedCell(Scenario scenario, bool with_gl, ServeOptions options) {
   std::promise<int> bound;
   auto port = bound.get_future();
   options.motion_port = 0;
-  thread_ = std::thread([this, scenario_file, seed, with_gl, options, &bound] {
+  thread_ = std::thread([this, scenario = std::move(scenario), with_gl, options, &bound]() mutable {
     std::unique_ptr<GlContext> gl;
     std::unique_ptr<MujocoBackend> backend;
     try {
       gl = with_gl ? std::make_unique<GlContext>() : nullptr;
-      backend = std::make_unique<MujocoBackend>(BuildServedWorld(scenario_file, seed), gl.get());
+      backend = std::make_unique<MujocoBackend>(BuildServedWorld(std::move(scenario)), gl.get());
     } catch (const RestockError& e) {
       error_ = e.what();
       bound.set_value(-1);

@@ -52,10 +52,11 @@ struct ServeStats {
   int connections = 0;
 };
 
-/// The world `restock serve` serves: the scenario (its seed overridden when given), settled as an
-/// in-process run settles it before its first capture. Throws RestockError for a bad scenario, and
-/// for one with faults (those are injected by an in-process run; a served cell takes them on its link).
-std::unique_ptr<World> BuildServedWorld(const std::string& scenario_file, std::optional<uint64_t> seed);
+/// The world `restock serve` serves: the scenario, loaded with its seed and tray draw resolved
+/// (sim/task/scene_draw.h: the draw the client's twin resolves too), settled as an in-process run
+/// settles it before its first capture. Throws RestockError for one with faults (those are injected
+/// by an in-process run; a served cell takes them on its link).
+std::unique_ptr<World> BuildServedWorld(Scenario scenario);
 
 class RobotServer {
  public:
@@ -109,7 +110,8 @@ class RobotServer {
 class ServedCell {
  public:
   /// Blocks until the ports are bound; port() is -1 (and error() says why) when that failed.
-  ServedCell(const std::string& scenario_file, std::optional<uint64_t> seed, bool with_gl, ServeOptions options = {});
+  /// `scenario` as BuildServedWorld takes it.
+  ServedCell(Scenario scenario, bool with_gl, ServeOptions options = {});
   ~ServedCell();
   ServedCell(const ServedCell&) = delete;
   ServedCell& operator=(const ServedCell&) = delete;

@@ -151,13 +151,16 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
 
   const Field tray = root["tray"];
   tray.RequireKeysIn({"products", "count", "distractors", "duplicates", "min_distance_m", "margin_m",
-                      "yaw_deg", "occlusion", "require_visible", "max_hidden_fraction", "deck_size_m"});
+                      "yaw_deg", "occlusion", "require_visible", "max_hidden_fraction", "deck_size_m",
+                      "deck_near_x_m", "reach_check"});
   if (tray.Has("deck_size_m")) {
     const Field deck = tray["deck_size_m"];
     if (!deck.IsSequence() || deck.Size() != 2) deck.Fail("expected [length_x, width_y] in metres");
     s.deck_size_m = Eigen::Vector2d(CheckRange(deck.At(0), deck.At(0).AsDouble(), 0.3, 2.0),
                                     CheckRange(deck.At(1), deck.At(1).AsDouble(), 0.3, 2.0));
   }
+  if (tray.Has("deck_near_x_m")) s.deck_near_x_m = GetInRange(tray, "deck_near_x_m", 0.3, 0.0, 2.0);
+  s.reach_check = tray.Get("reach_check", s.reach_check);
   s.require_visible = tray.Get("require_visible", s.require_visible);
   s.max_hidden_fraction = GetInRange(tray, "max_hidden_fraction", s.max_hidden_fraction, 0.0, 1.0);
   std::set<std::string> names;
@@ -388,10 +391,13 @@ double HiddenFraction(const Vec3& camera, size_t i, const std::vector<size_t>& o
 }  // namespace
 
 FixtureLayout LayoutFor(const Scenario& s, FixtureLayout layout) {
-  if (!s.deck_size_m) return layout;
-  const double near_x = layout.tray_centre.x() - layout.tray_length_x / 2;  // the edge by the robot stays
-  layout.tray_length_x = s.deck_size_m->x();
-  layout.tray_width_y = s.deck_size_m->y();
+  if (!s.deck_size_m && !s.deck_near_x_m) return layout;
+  // The edge by the robot stays unless the scenario moves it.
+  const double near_x = s.deck_near_x_m ? *s.deck_near_x_m : layout.tray_centre.x() - layout.tray_length_x / 2;
+  if (s.deck_size_m) {
+    layout.tray_length_x = s.deck_size_m->x();
+    layout.tray_width_y = s.deck_size_m->y();
+  }
   layout.tray_centre.x() = near_x + layout.tray_length_x / 2;
   return layout;
 }
@@ -413,7 +419,8 @@ void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
     s.tray.insert(s.tray.begin(), drawn.begin(), drawn.end());
     s.random_product_count = 0;
   }
-  std::mt19937_64 rng(s.seed);
+  // A redraw (layout_draw > 0) moves the products, not the labels drawn above.
+  std::mt19937_64 rng(s.layout_draw > 0 ? s.seed ^ (0x9e3779b97f4a7c15ull * static_cast<uint64_t>(s.layout_draw)) : s.seed);
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * UnitFromBits(rng()); };
   const double half_x = layout.tray_length_x / 2, half_y = layout.tray_width_y / 2;
   const Vec3 c = layout.tray_centre;

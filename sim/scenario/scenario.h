@@ -179,7 +179,11 @@ struct Scenario {
   std::optional<double> fixed_yaw_deg;     // otherwise uniform yaw
   bool require_visible = true;             // tray products wholly inside the tray camera's image
   double max_hidden_fraction = 0;          // of a product's camera-facing side others may hide
-  std::optional<Eigen::Vector2d> deck_size_m;  // a larger trolley deck [x, y]; its robot-side edge stays
+  std::optional<Eigen::Vector2d> deck_size_m;  // another trolley deck [x, y]; its robot-side edge stays
+  std::optional<double> deck_near_x_m;     // the deck's robot-side edge moved [m, base frame]
+  bool reach_check = true;                 // every draw checked against the arm's reach (sim/task/scene_draw.h)
+  int layout_draw = 0;                     // which draw of the tray the seed gives (0: the first)
+  std::vector<std::string> rejected_draws; // why each draw before it was rejected (sim/task/scene_draw.h)
   std::optional<std::pair<std::string, std::string>> occlusion;  // (occluder, target) instances
   std::vector<CameraConfig> cameras;
   ProximityConfig proximity;
@@ -204,8 +208,10 @@ void OverrideSeed(Scenario& scenario, uint64_t seed);
 struct FixtureLayout {
   double floor_z = -0.60;
   // Tray (a trolley deck): axis-aligned, top surface at tray_top_z.
-  Vec3 tray_centre{0.52, 0.0, -0.15};
-  double tray_length_x = 0.60, tray_width_y = 1.00, tray_rim_height = 0.03;
+  // 0.32 x 0.90 m from x = 0.30 m: every spot within the arm's reach at some yaw, 10 cm clear of
+  // the pedestal (docs/world.md, "Reach").
+  Vec3 tray_centre{0.46, 0.0, -0.15};
+  double tray_length_x = 0.32, tray_width_y = 0.90, tray_rim_height = 0.03;
   // Shelving unit behind the robot, open towards +x.
   double shelf_front_x = -0.45, shelf_depth = 0.40, shelf_width = 1.00;
   std::vector<double> shelf_board_z{-0.45, -0.05, 0.35, 0.75};  // board top surfaces

@@ -68,7 +68,8 @@ nlohmann::json SceneRecord(const World& world, const std::vector<CameraIntrinsic
   const Scenario& s = world.scenario();
   nlohmann::json j;
   j["scenario"] = {{"file", s.file}, {"name", s.name}, {"seed", s.seed}, {"object_set", s.object_set},
-                   {"min_distance_m", s.min_distance_m}};
+                   {"min_distance_m", s.min_distance_m}, {"tray_draw", s.layout_draw},
+                   {"rejected_draws", s.rejected_draws}, {"reach_checked", s.reach_check}};
   j["frames"] = "all poses are X_B*: in the robot base frame B (x forward, z up, floor at z = " +
                 std::to_string(world.layout().floor_z) + " m)";
   const mjData* d = world.data();

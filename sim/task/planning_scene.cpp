@@ -65,7 +65,7 @@ Expected<CollisionWorld> SceneCollisionWorld(const World& world) {
 }
 
 void AddTrueProductBoxes(CollisionWorld& collision, const World& world,
-                         const std::function<bool(const ProductTruth&)>& include) {
+                         const std::function<bool(const ProductTruth&)>& include, double padding_m) {
   for (const ProductTruth& t : TrueProductPoses(world)) {
     if (!include(t)) continue;
     const ProductSpec* spec = nullptr;
@@ -74,7 +74,7 @@ void AddTrueProductBoxes(CollisionWorld& collision, const World& world,
     if (!spec) continue;
     CollisionShape box;
     box.type = CollisionShape::Type::kBox;
-    box.size = spec->bounds.sizes();
+    box.size = spec->bounds.sizes() + Vec3::Constant(2 * padding_m);
     box.X_FS = t.X_BO * Eigen::Translation3d(spec->bounds.center());
     box.name = t.instance;
     collision.AddFixture(box);

@@ -37,10 +37,10 @@ Expected<std::vector<CollisionShape>> StaticFixtures(const World& world);
 /// and the static fixtures; no OctoMap yet.
 Expected<CollisionWorld> SceneCollisionWorld(const World& world);
 
-/// Every product `include` accepts, as a box fixture at its true pose: for benchmarks that plan or
-/// judge with what is there rather than what a camera makes of it.
+/// Every product `include` accepts, as a box fixture at its true pose grown by `padding_m` on every
+/// side: for benchmarks that plan or judge with what is there rather than what a camera makes of it.
 void AddTrueProductBoxes(CollisionWorld& collision, const World& world,
-                         const std::function<bool(const ProductTruth&)>& include);
+                         const std::function<bool(const ProductTruth&)>& include, double padding_m = 0);
 
 /// The stock the scenario marks `unmapped`, as boxes around its true poses grown by `padding_m`:
 /// what the workspace camera's map leaves out (the simulator's stand-in for stock it misses).

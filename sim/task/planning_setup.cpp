@@ -2,6 +2,7 @@
 
 #include "sim/task/camera_calibration.h"
 #include "sim/task/planning_scene.h"
+#include "sim/task/scene_draw.h"
 
 namespace restock {
 
@@ -9,8 +10,7 @@ PlanningSetup PreparePlanning(const PlanningSetupOptions& options, const std::st
   const WorldPaths paths = DefaultWorldPaths();
   if (options.backend != "sim")
     if (auto url = ParseRemoteUrl(options.backend); !url.ok()) ThrowInvalid(url.error().message);
-  Scenario scenario = LoadScenario(options.scenario, paths.assets_dir);
-  if (options.seed) OverrideSeed(scenario, *options.seed);
+  Scenario scenario = LoadReachableScenario(options.scenario, options.seed, paths);
   PlanningSetup s;
   s.seed = scenario.seed;
   s.gl = std::make_unique<GlContext>();

@@ -15,7 +15,7 @@ SceneCapture CaptureScene(Scenario scenario, const WorldPaths& paths, GlContext&
 }
 
 PipelineConfig PipelineConfigForWorld(PipelineConfig config, const World& world) {
-  if (!world.scenario().deck_size_m) return config;
+  if (!world.scenario().deck_size_m && !world.scenario().deck_near_x_m) return config;
   const FixtureLayout& L = world.layout();
   constexpr double kInside = 0.015;
   const double hx = L.tray_length_x / 2 - kInside, hy = L.tray_width_y / 2 - kInside;

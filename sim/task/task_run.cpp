@@ -9,6 +9,7 @@
 #include "sim/cell/cell_body.h"
 #include "sim/sensors/renderer.h"
 #include "sim/task/camera_calibration.h"
+#include "sim/task/scene_draw.h"
 #include "sim/task/task_stages.h"
 
 namespace restock {
@@ -18,13 +19,6 @@ int BodyOf(const World& w, const std::string& instance) {
   for (const auto& p : w.ids().products)
     if (p.instance == instance) return p.body;
   ThrowInvalid("no product instance '" + instance + "' in the world");
-}
-
-std::vector<std::string> DefaultTargets(const Scenario& s) {
-  std::vector<std::string> out;
-  for (const auto& p : s.tray)
-    if (Graspable(SpecOf(p, s.catalogs))) out.push_back(p.label);
-  return out;
 }
 
 // The tray instance of `label` not yet taken.
@@ -115,8 +109,7 @@ void RecordLink(const RemoteBackend* remote, TaskRunResult& result) {
 TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch) {
   CheckTaskOptions(options);
   const WorldPaths paths = DefaultWorldPaths();
-  Scenario scenario = LoadScenario(options.scenario, paths.assets_dir);
-  if (options.seed) OverrideSeed(scenario, *options.seed);
+  Scenario scenario = LoadReachableScenario(options.scenario, options.seed, paths);
   const std::vector<std::string> labels = options.targets.empty() ? DefaultTargets(scenario) : options.targets;
   const auto order = TargetOrder(scenario, labels);
   TaskRunResult result;
@@ -139,6 +132,8 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
   std::vector<ShelfGap> placed;
   FaultInjector faults(judged.scenario().faults, judged.scenario().seed, labels.empty() ? "" : labels.front());
   result.randomization = judged.scenario().drawn;
+  result.layout_draw = judged.scenario().layout_draw;
+  result.rejected_draws = judged.scenario().rejected_draws;
   result.backend = options.backend;
   const TurnContext turn{options, body.robot(), judged, body.sim(), body.sync(), calibration.X_BC, library.value(),
                          *aligner.value(), placed, watch, faults};

@@ -79,6 +79,8 @@ struct TaskRunResult {
   std::string robot_description;         // the robot's description file
   std::vector<std::string> joint_names;  // its arm joints, base to tip
   RandomizationDraw randomization;       // what the seed drew (applied: false when nothing is randomised)
+  int layout_draw = 0;                   // the tray draw run (sim/task/scene_draw.h)
+  std::vector<std::string> rejected_draws;  // and why each before it was rejected
   std::vector<FiredFault> faults_fired;  // the scenario's faults as they fired
   std::vector<std::string> faults_unfired;  // and those whose turn or phase never came
   double calibration_error_mm = 0, calibration_error_deg = 0;

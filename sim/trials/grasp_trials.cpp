@@ -9,6 +9,7 @@
 #include "sim/cell/mujoco_backend.h"
 #include "sim/judge/placement_judge.h"
 #include "sim/task/planning_scene.h"
+#include "sim/task/scene_draw.h"
 #include "sim/world/soft_pads.h"
 
 namespace restock {
@@ -33,8 +34,11 @@ Scenario TrialScenario(const GraspTrialOptions& o) {
   return s;
 }
 
-std::unique_ptr<World> SettledWorld(const GraspTrialOptions& o) {
-  auto w = World::Build(TrialScenario(o), DefaultWorldPaths());
+// The trial's world at the tray draw `layout_draw` (the plan's, resolved against the arm's reach).
+std::unique_ptr<World> SettledWorld(const GraspTrialOptions& o, int layout_draw) {
+  Scenario s = TrialScenario(o);
+  s.layout_draw = layout_draw;
+  auto w = World::Build(std::move(s), DefaultWorldPaths());
   w->Settle(kTrialSettleS);
   return w;
 }
@@ -110,7 +114,11 @@ double HalfSine(double t, double duration) { return t >= 0 && t <= duration ? st
 Expected<GraspTrialPlan> PlanGraspTrial(const GraspTrialOptions& options) {
   GraspTrialPlan trial;
   trial.options = options;
-  const std::unique_ptr<World> w = SettledWorld(options);
+  // A draw the arm cannot take the product from is drawn again, as for every task scene.
+  const Scenario drawn = ResolveReachableDraw(TrialScenario(options), DefaultWorldPaths());
+  trial.layout_draw = drawn.layout_draw;
+  trial.rejected_draws = static_cast<int>(drawn.rejected_draws.size());
+  const std::unique_ptr<World> w = SettledWorld(options, trial.layout_draw);
   const ProductSpec& spec = *w->scenario().catalogs.front().Find(options.product);
   trial.product_mass_kg = spec.mass_kg;
   trial.product_mu = spec.friction;
@@ -142,7 +150,7 @@ Expected<GraspTrialPlan> PlanGraspTrial(const GraspTrialOptions& options) {
 }
 
 GraspTrialResult RunGraspTrial(const GraspTrialPlan& trial, const GraspForceConfig& config) {
-  MujocoBackend backend(SettledWorld(trial.options), nullptr);
+  MujocoBackend backend(SettledWorld(trial.options, trial.layout_draw), nullptr);
   World& w = backend.mutable_world();
   const SerialChain chain = ArmChain(w).value();
   int body = -1;

@@ -38,6 +38,8 @@ struct GraspTrialPlan {
   TimedTaskPlan timed;
   std::vector<DisturbancePulse> pulses;
   double product_mass_kg = 0, product_mu = 0;
+  int layout_draw = 0;      // the tray draw used (sim/task/scene_draw.h)
+  int rejected_draws = 0;   // and how many before it the reach check rejected
 };
 
 /// Plans a trial. Errors name why none exists (no feasible grasp, no plan); placement errors throw

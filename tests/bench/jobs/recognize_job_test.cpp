@@ -25,8 +25,11 @@ TEST(RecognizeVerbTest, SimulatedAndRecordedRunsFindTheSameProduct) {
   const fs::path dir = FreshTempDir("restock_recognize_verb_test");
   // The simulated scene, its pictures and result.json. E, 0.57 m away: a recorded capture has no
   // extrinsics, so its PassThrough box is wide (0.1-2.5 m ahead), and the products 0.3 m from
-  // the camera (K, I) are then lost (docs/perception.md, known limits).
-  ASSERT_EQ(RunRestock("recognize --target E --method fast --out " + (dir / "sim").string(), dir.string() + "_sim.log"), 0)
+  // the camera (K, I) are then lost (docs/perception.md, known limits). The scene is the default
+  // one on the earlier, larger deck, where that path was checked; on today's default scene the
+  // wide box loses E and F too (the same known limit).
+  const std::string scene = " --scenario " + kRoot + "/tests/data/default_earlier_deck.yaml";
+  ASSERT_EQ(RunRestock("recognize" + scene + " --target E --method fast --out " + (dir / "sim").string(), dir.string() + "_sim.log"), 0)
       << Slurp(dir.string() + "_sim.log");
   for (const char* f : {"result.json", "stage1_scene.png", "stage2_pass_through.png", "stage3_plane_removed.png",
                         "stage4_clusters.png", "model_sampled.png", "model_prepared.png", "alignment_opransac.png",
@@ -36,7 +39,7 @@ TEST(RecognizeVerbTest, SimulatedAndRecordedRunsFindTheSameProduct) {
   EXPECT_TRUE(sim["recognized"].get<bool>());
   EXPECT_EQ(sim["T_base_object"].size(), 16u);
   // The same scene's camera-frame cloud, as a recorded capture, against the set's model folder.
-  ASSERT_EQ(RunRestock("render --out " + (dir / "render").string(), dir.string() + "_render.log"), 0);
+  ASSERT_EQ(RunRestock("render" + scene + " --out " + (dir / "render").string(), dir.string() + "_render.log"), 0);
   ASSERT_EQ(RunRestock("recognize --cloud " + (dir / "render" / "cloud_tray_camera.pcd").string() + " --models " +
                            kRoot + "/assets/products/set2 --target E --method fast --out " + (dir / "rec").string(),
                        dir.string() + "_rec.log"),

@@ -10,6 +10,7 @@
 
 #include "core/backend/remote_backend.h"
 #include "tests/build_paths.h"
+#include "sim/task/scene_draw.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -22,6 +23,9 @@ constexpr double kTrackingTol_rad = 0.002;
 // A stop commanded within 100 ms of the last feedback (the MotoROS watchdog, docs/backend.md).
 constexpr double kCellStopWithin_s = 0.1;
 
+// The default scene with its tray draw, as `restock serve` serves it.
+Scenario DefaultScene() { return LoadReachableScenario(testing::DefaultScenePath(), std::nullopt, DefaultWorldPaths()); }
+
 std::unique_ptr<RemoteBackend> Connect(const ServedCell& cell) {
   RemoteOptions o;
   o.motion_port = cell.port();
@@ -31,7 +35,7 @@ std::unique_ptr<RemoteBackend> Connect(const ServedCell& cell) {
 }
 
 TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
-  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
+  ServedCell served(DefaultScene(), /*with_gl=*/false);
   ASSERT_GT(served.port(), 0);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
@@ -55,7 +59,7 @@ TEST(RobotServerTest, TheCellDescribesTheSameArmAsTheSimulator) {
 }
 
 TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
-  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
+  ServedCell served(DefaultScene(), /*with_gl=*/false);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -83,7 +87,7 @@ TEST(RobotServerTest, StreamedSetPointsAreTrackedOverTheLink) {
 
 // Set points stop: the server's watchdog stops the arm, which holds where the stream left it.
 TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
-  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
+  ServedCell served(DefaultScene(), /*with_gl=*/false);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -113,7 +117,7 @@ TEST(RobotServerTest, TheWatchdogStopsTheArmWhenSetPointsStop) {
 }
 
 TEST(RobotServerTest, CommandsOutsideTheLimitsNeverLeaveTheClient) {
-  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
+  ServedCell served(DefaultScene(), /*with_gl=*/false);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
   std::vector<double> q = remote->ReadJointState().value().position_rad;
@@ -134,7 +138,7 @@ TEST(RobotServerTest, CommandsOutsideTheLimitsNeverLeaveTheClient) {
 }
 
 TEST(RobotServerTest, GripperAndCameraWorkOverTheLink) {
-  ServedCell served(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/true);
+  ServedCell served(DefaultScene(), /*with_gl=*/true);
   auto remote = Connect(served);
   ASSERT_TRUE(remote);
   GripperCommand close;
@@ -165,7 +169,7 @@ TEST(RobotServerTest, GripperAndCameraWorkOverTheLink) {
 
 // The cell goes silent: the client declares the link lost and sends STOP_MOTION within 100 ms.
 TEST(RobotServerTest, ALostLinkIsDetectedAndAStopCommandedWithin100Ms) {
-  auto served = std::make_unique<ServedCell>(testing::DefaultScenePath(), std::nullopt, /*with_gl=*/false);
+  auto served = std::make_unique<ServedCell>(DefaultScene(), /*with_gl=*/false);
   auto remote = Connect(*served);
   ASSERT_TRUE(remote);
   ASSERT_TRUE(remote->SendGripperCommand({}).ok());  // the cell's clock runs from a first command

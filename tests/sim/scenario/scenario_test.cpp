@@ -22,7 +22,7 @@ namespace {
 Scenario Placed(const std::string& path, std::optional<uint64_t> seed = {}) {
   Scenario s = LoadScenario(path, testing::AssetsPath());
   if (seed) OverrideSeed(s, *seed);
-  PlaceProducts(s, FixtureLayout{});
+  PlaceProducts(s, LayoutFor(s));
   return s;
 }
 
@@ -94,6 +94,7 @@ TEST(ScenarioTest, RequireVisibleLeavesNoProductHiddenBehindAnother) {
   const auto path = (std::filesystem::temp_directory_path() / "restock_hidden.yaml").string();
   std::ofstream(path) << "name: hidden\nseed: 1\nobject_set: 2\n"
                          "tray:\n  products: [{label: G, xy: [0.35, 0.0]}, {label: C, xy: [0.62, 0.0], yaw_deg: 90}]\n"
+                         "  deck_size_m: [0.6, 1.0]\n  deck_near_x_m: 0.22\n"
                          "  require_visible: false\n"
                          "cameras:\n  tray: {position: [1.05, 0.0, 0.30], look_at: [0.45, 0.0, -0.15]}\n";
   const WorldPaths paths = DefaultWorldPaths();
@@ -113,7 +114,7 @@ TEST(ScenarioTest, PaperLikeScenesHoldTheWholeSetOnTheLargerDeckPartlyOccluded) 
       const FixtureLayout& L = w->layout();
       EXPECT_DOUBLE_EQ(L.tray_length_x, 0.9);
       EXPECT_DOUBLE_EQ(L.tray_width_y, 1.3);
-      EXPECT_NEAR(L.tray_centre.x() - L.tray_length_x / 2, FixtureLayout{}.tray_centre.x() - 0.3, 1e-12);
+      EXPECT_NEAR(L.tray_centre.x() - L.tray_length_x / 2, 0.22, 1e-12);  // its deck_near_x_m
       const Scenario& s = w->scenario();
       ASSERT_EQ(s.tray.size(), count) << file;
       for (size_t i = 0; i < s.tray.size(); ++i) {
@@ -150,6 +151,7 @@ TEST(ScenarioTest, RobustnessCasesPlaceOccluderDistractorAndDuplicate) {
     std::ofstream(path) << "name: robust\nseed: 3\nobject_set: 2\n"
                            "tray:\n  products: [F, A]\n  duplicates: [{label: F, count: 1}]\n"
                            "  distractors: [{set: 1, label: glass}]\n  min_distance_m: 0.2\n"
+                           "  deck_size_m: [0.6, 1.0]\n  deck_near_x_m: 0.22\n"
                            "  occlusion: {occluder: A, target: F}\n";
   }
   const Scenario s = Placed(path);
@@ -183,7 +185,7 @@ TEST_P(BadScenarioTest, ErrorNamesFileFieldAndValue) {
   { std::ofstream(path) << c.yaml; }
   try {
     Scenario s = LoadScenario(path, testing::AssetsPath());
-    PlaceProducts(s, FixtureLayout{});
+    PlaceProducts(s, LayoutFor(s));
     FAIL() << "no error for " << c.name;
   } catch (const RestockError& e) {
     const std::string m = e.what();

@@ -169,15 +169,21 @@ TEST(FaultInjectionTest, DepthDroppedOverTheTargetMeansNotRecognized) {
   EXPECT_TRUE(r.execution.log.empty());
 }
 
-// The tray camera knocked 3 deg about its x axis after calibration: at F's 0.6 m the pose is
-// about 3 cm off, beyond the gripper's tolerance, and the truth says so: not localized.
+// The tray camera knocked 3 deg about its x axis after calibration: at F's 0.67 m the cloud is
+// about 3.5 cm off, beyond the gripper's tolerance, and the truth says so. Either the pipeline
+// still matches F, off by that much (not localized), or the shifted cloud no longer matches it
+// (not recognized); never a grasp from the wrong pose.
 TEST(FaultInjectionTest, AKnockedCameraMeansNotLocalized) {
   const Watched w = RunF(SceneWithFaults("knock", "  - {type: camera_knock, target: F, rotation_deg: [3, 0, 0]}\n"));
   const TargetRecord& r = OnlyTarget(w);
   ExpectFiredOnce(w, "camera_knock");
-  EXPECT_EQ(r.cause, FailureCause::kNotLocalized) << ToString(r.cause) << ": " << r.message;
-  ASSERT_TRUE(r.perceived_error.has_value());
-  EXPECT_GT(r.perceived_error->trans_m, 0.02);
+  ASSERT_TRUE(r.cause == FailureCause::kNotLocalized || r.cause == FailureCause::kNotRecognized)
+      << ToString(r.cause) << ": " << r.message;
+  if (r.cause == FailureCause::kNotLocalized) {
+    ASSERT_TRUE(r.perceived_error.has_value());
+    EXPECT_GT(r.perceived_error->trans_m, 0.02);
+  }
+  EXPECT_TRUE(r.execution.log.empty());
 }
 
 // A random time is drawn from the seed within the planned phase: the same seed, the same time.

@@ -25,7 +25,7 @@ Vec3 MiddleOfBoard1(const World& w) {
 TEST(ReachMapTest, TheDeckIsMappedOnItsGridAndItsMiddleIsReached) {
   auto w = testing::BuildWorld(testing::DefaultScenePath());
   const FixtureLayout& L = w->layout();
-  const double step = 0.3, r = Can(*w).FootprintRadius() + 0.02;
+  const double step = 0.15, r = Can(*w).FootprintRadius() + 0.02;
   const std::vector<DeckReach> map = DeckReachMap(*w, Can(*w), MiddleOfBoard1(*w), step, 1);
   const int nx = static_cast<int>(std::floor(L.tray_length_x / step + 1e-9)) + 1;
   const int ny = static_cast<int>(std::floor(L.tray_width_y / step + 1e-9)) + 1;

@@ -6,6 +6,7 @@
 
 #include "sim/sensors/gl_context.h"
 #include "sim/cell/robot_server.h"
+#include "sim/task/scene_draw.h"
 #include "sim/world/world.h"
 #include "tests/sim/test_worlds.h"
 
@@ -23,7 +24,7 @@ namespace {
 TEST(TaskRunTest, TheWholeTaskRunsOverTheLink) {
   constexpr double kFloat32Rad = 1e-6;  // float32's resolution near 3 rad is 2.4e-7 rad; planning amplifies it a little
   const TaskRunOptions local = testing::OneTarget("F");
-  ServedCell served(local.scenario, std::nullopt, /*with_gl=*/true);
+  ServedCell served(LoadReachableScenario(local.scenario, std::nullopt, DefaultWorldPaths()), /*with_gl=*/true);
   ASSERT_GT(served.port(), 0);
   GlContext gl;  // the client's: its camera calibration and the twin's pictures
   TaskRunOptions o = local;

@@ -77,14 +77,20 @@ TEST(ProductSleepTest, TheRobotNearAProductWakesItBeforeItCanTouchIt) {
   auto w = testing::BuildWorld(testing::DefaultScenePath(), 1.0);
   ProductSleep sleep(*w);
   StepFor(*w, &sleep, 0.5);
-  // Every tray product sleeps with the arm at its ready pose; put the TCP 3 cm above the first.
-  const int target = w->ids().products.front().body;
-  ASSERT_TRUE(sleep.IsAsleep(target));
+  // Tray products beyond the wake distance of the arm at its ready pose sleep; put the TCP 3 cm
+  // above the first of them the arm reaches with its ready orientation.
   const SerialChain chain = ArmChain(*w).value();
-  Pose X = ForwardKinematics(chain, ArmJoints(*w), 0);
-  const ProductSpec& spec = SpecOf(w->scenario().tray.front(), w->scenario().catalogs);
-  X.translation() = Position(*w, target) + Vec3(0, 0, spec.bounds.max().z() + 0.03);
-  auto ik = SolveIk(chain, 0, X, ArmJoints(*w));
+  int target = -1;
+  Expected<IkSolution> ik = MakeError(ErrorCode::kNotFound, "no tray product sleeps");
+  for (size_t i = 0; i < w->scenario().tray.size() && target < 0; ++i) {
+    const int body = w->ids().products[i].body;
+    if (!sleep.IsAsleep(body)) continue;
+    Pose X = ForwardKinematics(chain, ArmJoints(*w), 0);
+    const ProductSpec& spec = SpecOf(w->scenario().tray[i], w->scenario().catalogs);
+    X.translation() = Position(*w, body) + Vec3(0, 0, spec.bounds.max().z() + 0.03);
+    ik = SolveIk(chain, 0, X, ArmJoints(*w));
+    if (ik.ok()) target = body;
+  }
   ASSERT_TRUE(ik.ok()) << ik.error().message;
   ShowArmAt(*w, ik.value().q);
   sleep.BeforeStep();
