@@ -106,7 +106,7 @@ configure_and_build() {
 #                                   grasp's IK (the other scene-draw tests run the same code)
 # and the served cell's tests (a cell keeps wall-clock time, which physics under ASan cannot).
 sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|ReachMapTest.AProductBeyondReachIsRefusedWithTheReason|SceneDrawTest.ADrawTheArmCannotWorkIsDrawnAgain|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
-sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|FaultInjectionTest.AKnockedCameraMeansNotLocalized"
+sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|FaultInjectionTest.AKnockedCameraMeansNotLocalizedOrNotRecognized"
 sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.TheSameSeedGivesTheSameRecordOnASlowedMachine"
 sanitize_skip+="|FaultInjectionTest.ADeadProximitySensorStopsTheArm|FaultInjectionTest.AStuckProximitySensorIsCaught"
 sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped|TaskRunTest.TheSixAxisArmPicksAndPlacesThroughTheWholeTask"

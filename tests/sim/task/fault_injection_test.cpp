@@ -173,7 +173,7 @@ TEST(FaultInjectionTest, DepthDroppedOverTheTargetMeansNotRecognized) {
 // about 3.5 cm off, beyond the gripper's tolerance, and the truth says so. Either the pipeline
 // still matches F, off by that much (not localized), or the shifted cloud no longer matches it
 // (not recognized); never a grasp from the wrong pose.
-TEST(FaultInjectionTest, AKnockedCameraMeansNotLocalized) {
+TEST(FaultInjectionTest, AKnockedCameraMeansNotLocalizedOrNotRecognized) {
   const Watched w = RunF(SceneWithFaults("knock", "  - {type: camera_knock, target: F, rotation_deg: [3, 0, 0]}\n"));
   const TargetRecord& r = OnlyTarget(w);
   ExpectFiredOnce(w, "camera_knock");

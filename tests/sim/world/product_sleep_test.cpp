@@ -77,14 +77,15 @@ TEST(ProductSleepTest, TheRobotNearAProductWakesItBeforeItCanTouchIt) {
   auto w = testing::BuildWorld(testing::DefaultScenePath(), 1.0);
   ProductSleep sleep(*w);
   StepFor(*w, &sleep, 0.5);
-  // Tray products beyond the wake distance of the arm at its ready pose sleep; put the TCP 3 cm
-  // above the first of them the arm reaches with its ready orientation.
+  // Every tray product sleeps with the arm at its ready pose; put the TCP 3 cm above the first
+  // of them the arm reaches with its ready orientation.
+  for (size_t i = 0; i < w->scenario().tray.size(); ++i)
+    ASSERT_TRUE(sleep.IsAsleep(w->ids().products[i].body)) << w->scenario().tray[i].instance;
   const SerialChain chain = ArmChain(*w).value();
   int target = -1;
-  Expected<IkSolution> ik = MakeError(ErrorCode::kNotFound, "no tray product sleeps");
+  Expected<IkSolution> ik = MakeError(ErrorCode::kNotFound, "the ready orientation reaches no tray product");
   for (size_t i = 0; i < w->scenario().tray.size() && target < 0; ++i) {
     const int body = w->ids().products[i].body;
-    if (!sleep.IsAsleep(body)) continue;
     Pose X = ForwardKinematics(chain, ArmJoints(*w), 0);
     const ProductSpec& spec = SpecOf(w->scenario().tray[i], w->scenario().catalogs);
     X.translation() = Position(*w, body) + Vec3(0, 0, spec.bounds.max().z() + 0.03);
