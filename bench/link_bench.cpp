@@ -100,7 +100,7 @@ void CompareWithInProcess(const TaskRunResult& remote, const TaskRunResult& loca
     j["scene_seed"] = remote.seed;
     j["latency_ms"] = latency_ms;
     j["jitter_ms"] = latency_ms > 0 ? opt.jitter_ms : 0;
-    j["in_process_cause"] = i < local.targets.size() ? ToString(local.targets[i].cause) : "not tried";
+    j["in_process_cause"] = i < local.targets.size() ? ToString(local.targets[i].cause) : "not_tried";
     log.Append(j);
   }
 }

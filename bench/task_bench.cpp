@@ -8,6 +8,7 @@
 #include <sstream>
 #include <vector>
 
+#include "batch/comparison_statistics.h"
 #include "batch/result_json.h"
 #include "batch/verb_results.h"
 #include "bench/common/bench_output.h"
@@ -27,12 +28,12 @@ namespace {
 const std::vector<FailureCause> kCauses = {
     FailureCause::kNone,      FailureCause::kNotRecognized, FailureCause::kNotLocalized, FailureCause::kNoGrasp,
     FailureCause::kNoPlan,    FailureCause::kCollision,     FailureCause::kSlipped,      FailureCause::kDropped,
-    FailureCause::kMisplaced, FailureCause::kTimeout,       FailureCause::kLinkLost};
+    FailureCause::kMisplaced, FailureCause::kTimeout,       FailureCause::kLinkLost,  FailureCause::kNotTried};
 
 // What the table counts, target by target, over the scenes.
 struct TaskCounts {
   std::map<std::string, std::map<FailureCause, int>> causes;
-  std::map<std::string, int> tried, not_tried, beyond_reach;
+  std::map<std::string, int> owed, beyond_reach;  // owed: every scene's target, tried or not
   std::vector<double> turn_wall_s;
   int rejected_draws = 0;  // tray draws the reach check rejected, over every scene
 };
@@ -58,11 +59,14 @@ std::vector<TrialRow> SceneTrials(const TaskRunOptions& o, const TaskRunResult& 
 // Counts one scene's targets and logs each record with the scene's seed, randomisation and faults.
 void CountScene(const TaskRunResult& result, const std::vector<std::string>& targets, TaskCounts& counts,
                 JsonLines& log) {
+  if (result.targets.size() != targets.size())
+    ThrowInvalid("bench task: scene " + std::to_string(result.seed) + " recorded " +
+                 std::to_string(result.targets.size()) + " of its " + std::to_string(targets.size()) + " targets");
   for (const TargetRecord& r : result.targets) {
     ++counts.causes[r.label][r.cause];
-    ++counts.tried[r.label];
+    ++counts.owed[r.label];
     counts.beyond_reach[r.label] += !r.within_reach;
-    counts.turn_wall_s.push_back(TurnWallSeconds(r));
+    if (r.cause != FailureCause::kNotTried) counts.turn_wall_s.push_back(TurnWallSeconds(r));
     nlohmann::json j = TargetRecordJson(r);
     j["scene_seed"] = result.seed;
     j["tray_draw"] = result.layout_draw;
@@ -70,41 +74,52 @@ void CountScene(const TaskRunResult& result, const std::vector<std::string>& tar
     if (!result.faults_fired.empty() || !result.faults_unfired.empty()) j["faults"] = FaultsJson(result);
     log.Append(j);
   }
-  for (size_t i = result.targets.size(); i < targets.size(); ++i) ++counts.not_tried[targets[i]];
   counts.rejected_draws += static_cast<int>(result.rejected_draws.size());
 }
 
 
 
-// Table 10: each target's rate of every cause over the times it was tried; the rates go to `out`.
+// "53% [41, 65]": a rate and its Wilson 95% interval, in percent.
+std::string RateWithInterval(int successes, int n) {
+  const Interval ci = WilsonInterval(successes, n);
+  return Percent(n ? double(successes) / n : 0, 0) + " [" + Fixed(100 * ci.lo, 0) + ", " + Fixed(100 * ci.hi, 0) + "]";
+}
+
+// Table 10: each target's rate of every cause over every scene's target, tried or not (a target
+// an earlier turn kept from being tried is the run's failure, not_tried); the rates go to `out`.
 void PrintTable10(const std::vector<std::string>& targets, TaskCounts& counts, nlohmann::json& out) {
-  MarkdownTable table{{"target", "tried", "not tried", "beyond reach"}, {}};
-  for (FailureCause c : kCauses) table.columns.push_back(c == FailureCause::kNone ? "success" : ToString(c));
-  int all_tried = 0, all_success = 0;
+  MarkdownTable table{{"target", "targets", "beyond reach", "success [95% CI]"}, {}};
+  for (FailureCause c : kCauses)
+    if (c != FailureCause::kNone) table.columns.push_back(ToString(c));
+  int all_owed = 0, all_success = 0;
   for (const std::string& t : targets) {
-    const int n = counts.tried[t];
-    std::vector<std::string> row = {t, std::to_string(n), std::to_string(counts.not_tried[t]),
-                                    std::to_string(counts.beyond_reach[t])};
+    const int n = counts.owed[t], successes = counts.causes[t][FailureCause::kNone];
+    std::vector<std::string> row = {t, std::to_string(n), std::to_string(counts.beyond_reach[t]),
+                                    RateWithInterval(successes, n)};
     nlohmann::json causes;
     for (FailureCause c : kCauses) {
       const double rate = n ? double(counts.causes[t][c]) / n : 0;
-      row.push_back(Percent(rate, 0));
+      if (c != FailureCause::kNone) row.push_back(Percent(rate, 0));
       causes[ToString(c)] = rate;
     }
     table.rows.push_back(row);
-    all_tried += n;
-    all_success += counts.causes[t][FailureCause::kNone];
-    out["targets"][t] = {{"tried", n}, {"not_tried", counts.not_tried[t]}, {"beyond_reach", counts.beyond_reach[t]},
-                         {"success_rate", causes["none"]}, {"not_recognized_rate", causes["not_recognized"]},
+    all_owed += n;
+    all_success += successes;
+    const Interval ci = WilsonInterval(successes, n);
+    out["targets"][t] = {{"targets", n}, {"not_tried", counts.causes[t][FailureCause::kNotTried]},
+                         {"beyond_reach", counts.beyond_reach[t]}, {"success_rate", causes["none"]},
+                         {"success_ci95", {ci.lo, ci.hi}}, {"not_recognized_rate", causes["not_recognized"]},
                          {"not_localized_rate", causes["not_localized"]}, {"cause_rates", causes}};
   }
   PrintTable(std::cout, table);
   const Summary time = Summarize(counts.turn_wall_s);
-  out["success_rate"] = all_tried ? double(all_success) / all_tried : 0;
+  const Interval ci = WilsonInterval(all_success, all_owed);
+  out["success_rate"] = all_owed ? double(all_success) / all_owed : 0;
+  out["success_ci95"] = {ci.lo, ci.hi};
   out["time_s"]["placement"] = {{"median", time.median}, {"p95", time.p95}, {"count", time.count}};
-  std::cout << "\nsuccess " << Percent(out["success_rate"].get<double>()) << " (" << all_success << "/" << all_tried
-            << "); wall time per target's turn: median " << Fixed(time.median, 1) << " s, p95 " << Fixed(time.p95, 1)
-            << " s\n";
+  std::cout << "\nsuccess " << RateWithInterval(all_success, all_owed) << " (" << all_success << "/" << all_owed
+            << "); wall time per tried target's turn: median " << Fixed(time.median, 1) << " s, p95 "
+            << Fixed(time.p95, 1) << " s\n";
 }
 
 }  // namespace
@@ -143,8 +158,9 @@ void RunTaskBench(TaskBenchOptions opt) {
   out["seeds"] = {opt.seed, opt.seed + opt.scenes - 1};
   out["planning_budget"] = BudgetJson(opt.planning_budget);
   std::cout << "\n" << opt.scenes << " scenes, seeds " << opt.seed << ".." << opt.seed + opt.scenes - 1
-            << " (Table 10; rates over the targets tried; beyond reach: tried targets\n"
-            << "no grasp of which has an IK solution at all from their true pose, a ground-truth count)\n\n";
+            << " (Table 10; rates over every scene's targets, a target not tried counting as a failure; success\n"
+            << "with its Wilson 95% interval; beyond reach: targets no grasp of which has an IK solution at all\n"
+            << "from their true pose, a ground-truth count)\n\n";
   PrintTable10(targets, counts, out);
   out["rejected_draws"] = counts.rejected_draws;
   std::cout << "tray draws rejected by the reach check (sim/task/scene_draw.h): " << counts.rejected_draws << " over "

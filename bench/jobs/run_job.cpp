@@ -2,8 +2,10 @@
 
 #include <chrono>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <omp.h>
@@ -30,8 +32,18 @@ class WorkspaceRecorder {
   TaskWatch Watch() {
     TaskWatch watch;
     watch.scene = [this](World& world, Renderer* renderer, const std::string& moment) { OnScene(world, renderer, moment); };
-    watch.cycle = [this](const World& world, const TargetRecord&, const ExecutionSample&) { OnCycle(world); };
+    watch.cycle = [this](const World& world, const TargetRecord& rec, const ExecutionSample&) {
+      OnCycle(world);
+      slip_[rec.label].push_back({rec.slip_mm, rec.slip_deg});
+    };
     return watch;
+  }
+
+  /// The running maximum of the product's slip in the hand (mm, deg) after each executed cycle of `label`.
+  const std::vector<std::pair<double, double>>& Slip(const std::string& label) const {
+    static const std::vector<std::pair<double, double>> none;
+    auto it = slip_.find(label);
+    return it == slip_.end() ? none : it->second;
   }
 
   void Close() {
@@ -76,6 +88,7 @@ class WorkspaceRecorder {
   int workspace_ = -1;
   std::unique_ptr<VideoWriter> video_;
   double next_frame_s_ = 0, video_wall_s_ = 0;
+  std::map<std::string, std::vector<std::pair<double, double>>> slip_;
 };
 
 // The command that reruns this job, as typed.
@@ -123,10 +136,32 @@ nlohmann::json RunJson(const RunJobOptions& opt, const TaskRunResult& result, co
   return j;
 }
 
-// Per executed target: grip force (Figures 20-21), proximity and joint tracking over time.
-void WritePlots(const std::filesystem::path& out, const TaskRunResult& result) {
+// Every executed cycle of a target as a table, to find the moment a grasp went wrong: the phase,
+// the gripper and its pads' readings, the slip in the hand so far, and the reactive layer's
+// largest joint displacement and which sensors triggered it.
+void WriteCyclesCsv(const std::filesystem::path& file, const ExecutionResult& e,
+                    const std::vector<std::pair<double, double>>& slip) {
+  std::ofstream csv(file);
+  csv << "t_s,phase,action,opening_mm,grip_command_n,normal_n_0,normal_n_1,tangential_n_0,tangential_n_1,"
+         "torsion_nm_0,torsion_nm_1,slip_velocity_rad_s,slip_max_mm,slip_max_deg,reactive_rad,triggers\n";
+  for (size_t k = 0; k < e.log.size(); ++k) {
+    const ExecutionSample& s = e.log[k];
+    const auto [mm, deg] = k < slip.size() ? slip[k] : std::pair<double, double>{0, 0};
+    csv << s.t_s << "," << s.phase << "," << s.action << "," << 1000 * s.opening_m << "," << s.grip_command_n << ","
+        << s.normal_n[0] << "," << s.normal_n[1] << "," << s.tangential_n[0] << "," << s.tangential_n[1] << ","
+        << s.torsion_nm[0] << "," << s.torsion_nm[1] << "," << s.slip_velocity_rad_s << "," << mm << "," << deg << ","
+        << (s.delta_q.size() ? s.delta_q.cwiseAbs().maxCoeff() : 0.0) << "," << s.trigger[0] << s.trigger[1] << s.trigger[2]
+        << s.trigger[3] << "\n";
+  }
+  if (!csv) ThrowInvalid("cannot write '" + file.string() + "'");
+}
+
+// Per executed target: grip force (Figures 20-21), proximity and joint tracking over time, and
+// every cycle as a table.
+void WritePlots(const std::filesystem::path& out, const TaskRunResult& result, const WorkspaceRecorder& recorder) {
   for (const TargetRecord& r : result.targets) {
     if (r.execution.log.empty()) continue;
+    WriteCyclesCsv(out / ("cycles_" + r.label + ".csv"), r.execution, recorder.Slip(r.label));
     ThrowIfError(WritePng(GraspForcePlot(r.execution, "grasp force, " + r.label + " (Figures 20-21)", 2, 4),
                           (out / ("grasp_forces_" + r.label + ".png")).string()));
     ThrowIfError(WritePng(ProximityPlot(r.execution, ReactiveMotionConfig{}, 0),
@@ -163,7 +198,7 @@ void RunTaskJob(RunJobOptions opt) {
   recorder.Close();
   const nlohmann::json j = RunJson(opt, result, recorder);
   WriteResultJson(out / "result.json", j);
-  WritePlots(out, result);
+  WritePlots(out, result, recorder);
   PrintOutcomes(j, result, out);
 }
 

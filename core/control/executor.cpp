@@ -72,6 +72,8 @@ class Execution {
   const CycleHook& hook_;
   const double period_;
   std::optional<ReactiveMotionController> reactive_;
+  bool repel_ = true;  // the reactive layer may push the arm (not while it closes in on the product)
+  GripperReading last_gripper_;  // the last cycle's reading
   std::unique_ptr<GraspForceController> grasp_;
   std::unique_ptr<const GraspForceController> grasp_prototype_;  // built before the first cycle
   Gripper gripper_ = Gripper::kOpen;
@@ -125,7 +127,7 @@ bool Execution::ArmCommand(const VecX& q_planned, const VecX& q_measured, Execut
   if (reactive_) {
     auto prox = backend_.ReadProximity();
     if (!prox.ok()) return Stop(ExecutionStop::kLinkLost, prox.error().message);
-    auto out = reactive_->Step(q_measured, prox.value());
+    auto out = reactive_->Step(q_measured, prox.value(), repel_);
     if (!out.ok()) return Stop(ExecutionStop::kBadReading, out.error().message);
     s.delta_q = out.value().delta_q;
     s.proximity_m = prox.value().distance_m;
@@ -249,6 +251,7 @@ bool Execution::Cycle(const VecX& q_planned, int phase, const char* action) {
   auto g = backend_.ReadGripper();
   if (!g.ok()) return Stop(ExecutionStop::kLinkLost, g.error().message);
   s.opening_m = g.value().opening_m;
+  last_gripper_ = g.value();
   for (int k = 0; k < 2; ++k) {
     s.normal_n[k] = g.value().pads[k].normal_force_n;
     s.tangential_n[k] = g.value().pads[k].tangential_force_n.norm();
@@ -293,6 +296,34 @@ bool Execution::CloseOnProduct(const VecX& q_hold, int phase) {
   return Hold(q_hold, phase, "settle", config_.grasp_settle_s);
 }
 
+// Guarded placing: the load the pads carry along the direction each carried it as the placing
+// move began (the weight, at rest there). It falls when the support takes the product and turns
+// negative when the support pushes it up; a sideways drag leaves it.
+class TouchdownWatch {
+ public:
+  // Whether the support has held the product off the pads for the last few cycles.
+  bool Touched(const GripperReading& g, const ExecutorConfig& c) {
+    if (cycles_ < kReferenceCycles) {
+      for (int k = 0; k < 2; ++k) reference_[k] += g.pads[k].tangential_force_n / kReferenceCycles;
+      ++cycles_;
+      return false;
+    }
+    const double carried = reference_[0].norm() + reference_[1].norm();
+    double along = 0;
+    for (int k = 0; k < 2; ++k)
+      if (reference_[k].norm() > 0) along += g.pads[k].tangential_force_n.dot(reference_[k].normalized());
+    const bool off = carried - along > std::max(c.touchdown_min_n, c.touchdown_fraction * carried);
+    held_off_ = off ? held_off_ + 1 : 0;
+    return held_off_ >= kPersistCycles;
+  }
+
+ private:
+  static constexpr int kReferenceCycles = 5;  // 0.1 s at rest at the pre-place pose (ours)
+  static constexpr int kPersistCycles = 3;    // a change held 60 ms, not a jolt (ours)
+  std::array<Eigen::Vector2d, 2> reference_{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+  int cycles_ = 0, held_off_ = 0;
+};
+
 ExecutionResult Execution::Run(const TaskPlan& plan, const TimedTaskPlan& timed) {
   const SampledTrajectory& s = timed.samples;
   // The controller never asks for more than this gripper can squeeze.
@@ -300,17 +331,29 @@ ExecutionResult Execution::Run(const TaskPlan& plan, const TimedTaskPlan& timed)
   grasp.max_force_n = std::min(grasp.max_force_n, backend_.Info().gripper_max_force_n);
   grasp_prototype_ = std::make_unique<const GraspForceController>(grasp, period_);
   if (s.q.empty() || !Start(s.q.front())) return result_;
-  bool carrying = false;
+  bool carrying = false, released = false;
+  TouchdownWatch touchdown;
   for (size_t k = 0; k < s.q.size(); ++k) {
     const int phase = timed.phase_of_sample[k];
     const bool carry = plan.phases[phase].carrying;
+    // From the approach to the end of the squeeze the hand must reach the grasp pose: the
+    // proximity layer, which sees the product's faces there by design, stands aside.
+    repel_ = !plan.phases[phase].reaches_product && !(carry && !carrying);
     if (carry && !carrying && !CloseOnProduct(s.q[k], phase)) break;
-    if (!carry && carrying) {
+    repel_ = !plan.phases[phase].reaches_product;
+    if (!carry && carrying && !released) {
       gripper_ = Gripper::kOpen;
       if (!Hold(s.q[k], phase, "release", config_.release_wait_s)) break;
     }
     carrying = carry;
     if (!Cycle(s.q[k], phase, "move")) break;
+    if (carry && !released && plan.phases[phase].sets_down && touchdown.Touched(last_gripper_, config_)) {
+      // The support has it: open here; the rest of the move goes on with the hand open.
+      result_.touchdown_s = result_.log.back().t_s;
+      gripper_ = Gripper::kOpen;
+      released = true;
+      if (!Hold(s.q[k], phase, "release", config_.release_wait_s)) break;
+    }
   }
   if (result_.stop == ExecutionStop::kCompleted) {
     // The last set point's tracking, checked like every other.

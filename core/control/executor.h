@@ -35,6 +35,12 @@ struct ExecutorConfig {
   double grasp_settle_s = 0.3;           // force control before the lift starts (ours)
   double release_wait_s = 0.4;           // opening at the place before the retreat (ours)
   double grasp_lost_closing_m = 0.005;   // fingers closing this far past the contact opening: lost (ours)
+  // Guarded placing (ours): in the phase that sets the product down (TaskPhase::sets_down), the
+  // load the pads carry along its direction at the phase's start (the weight, averaged over 0.1 s)
+  // falling by more than this share of it (and at least touchdown_min_n) for 60 ms means the
+  // support has the product: the gripper opens there instead of pressing it on down.
+  double touchdown_fraction = 0.2;
+  double touchdown_min_n = 0.5;
 };
 
 /// Why an execution ended.
@@ -70,6 +76,7 @@ struct ExecutionResult {
   int last_phase = 0;             // the phase it was in when it ended
   VecX max_tracking_error_rad;    // per joint, over the whole run
   double duration_s = 0;          // backend time from start to end
+  double touchdown_s = -1;        // when the placing move met the support and opened early (-1: it did not)
   std::vector<ExecutionSample> log;
 };
 

@@ -54,7 +54,8 @@ Status ReactiveMotionController::CheckNotStuck(int i, const VecX& q, const Proxi
   return Status::Ok();
 }
 
-Expected<ReactiveMotionOutput> ReactiveMotionController::Step(const VecX& q, const ProximityReading& reading) {
+Expected<ReactiveMotionOutput> ReactiveMotionController::Step(const VecX& q, const ProximityReading& reading,
+                                                             bool repel) {
   if (q.size() != chain_.dof() || !q.allFinite())
     return MakeError(ErrorCode::kInvalidArgument, "reactive control: joint state has " + std::to_string(q.size()) +
                                                       " entries or a non-finite one (the chain has " +
@@ -72,7 +73,7 @@ Expected<ReactiveMotionOutput> ReactiveMotionController::Step(const VecX& q, con
     else if (active_[i] && d > config_.triggers[i].off_m) active_[i] = false;
     out.active[i] = active_[i];
     out.force_B[i] = Vec3::Zero();
-    if (!active_[i]) continue;
+    if (!active_[i] || !repel) continue;
     // Eq. 4 in the sensor frame, rotated into the base frame; eq. 5 through the linear Jacobian.
     const Vec3 f_S(0, 0, -config_.alpha_nm / std::max(d, config_.min_distance_m));
     const Pose X_BS = ForwardKinematics(chain_, q, frames_[i]);

@@ -52,9 +52,12 @@ class ReactiveMotionController {
 
   /// Clears the triggers and the filter (delta_q back to zero).
   void Reset();
-  /// One period. Errors (kInvalidArgument): q of the wrong size or not finite, a sensor that reads
-  /// nothing (NaN), a sensor stuck (see ReactiveMotionConfig::stuck_periods); each names the sensor.
-  Expected<ReactiveMotionOutput> Step(const VecX& q, const ProximityReading& reading);
+  /// One period. With `repel` false (the hand closing in on the product it is to grasp, whose
+  /// faces the sensors see by design) the readings are still checked and the triggers still
+  /// switch, but no force acts, so delta_q decays through the filter to zero. Errors
+  /// (kInvalidArgument): q of the wrong size or not finite, a sensor that reads nothing (NaN), a
+  /// sensor stuck (see ReactiveMotionConfig::stuck_periods); each names the sensor.
+  Expected<ReactiveMotionOutput> Step(const VecX& q, const ProximityReading& reading, bool repel = true);
 
  private:
   Status CheckNotStuck(int sensor, const VecX& q, const ProximityReading& reading);

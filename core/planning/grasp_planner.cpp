@@ -6,10 +6,13 @@
 namespace restock {
 namespace {
 
-// Height of the grasp point above the product's base: as high as the pad allows.
+// Height of the grasp point above the product's base: level with the centre of mass when asked
+// (the weight and the carry's accelerations then have no lever about the pads' axis), else as
+// high as the pad allows; always with the whole pad on the product.
 double GraspHeight(const ProductSpec& p, const GraspPlannerConfig& c) {
-  const double h = p.bounds.max().z();
-  return std::max(c.pad_half_height_m, h - c.top_margin_m - c.pad_half_height_m);
+  const double highest = std::max(c.pad_half_height_m, p.bounds.max().z() - c.top_margin_m - c.pad_half_height_m);
+  if (!c.level_with_centre_of_mass) return highest;
+  return std::clamp(p.bounds.center().z(), std::min(c.pad_half_height_m, highest), highest);
 }
 
 std::vector<GraspCandidate> BoxCandidates(const ProductSpec& p, const Pose& X_BO, const GraspPlannerConfig& c) {
@@ -74,14 +77,18 @@ std::vector<GraspCandidate> AxisymmetricCandidates(const ProductSpec& p, const P
   return out;
 }
 
-// The candidate pitched down by `deg` about its closing axis y, turning about the grasp point on
-// the surface (depth_m behind G along x), so the pads still land on the same faces.
-GraspCandidate Pitched(const GraspCandidate& g, double deg) {
+// The candidate pitched down by `deg` about its closing axis y. A box's turns about the TCP: the
+// pads close on the same two faces at the same point, the centre of mass stays under them, and
+// the palm rises clear of the top (turned about the grasp point on the face, the palm cut 11 mm
+// into E's top edge at 50 deg and pressed it at 20 N). An axisymmetric product's TCP stays on the
+// axis, as low as a turn about the surface point would put it (depth sin(pitch) lower), so the
+// pads close on a diameter (on the chord that turn gave, 9 mm short of K's axis at 50 deg, the
+// squeeze pushed K out of the hand) and the wrist reaches as low as before.
+GraspCandidate Pitched(const GraspCandidate& g, double deg, Symmetry symmetry) {
   GraspCandidate out = g;
   if (deg == 0) return out;
-  const Vec3 surface_B = g.X_BG.translation() - g.depth_m * g.X_BG.linear().col(0);
   out.X_BG.linear() = g.X_BG.linear() * Eigen::AngleAxisd(deg * M_PI / 180, Vec3::UnitY()).toRotationMatrix();
-  out.X_BG.translation() = surface_B + g.depth_m * out.X_BG.linear().col(0);
+  if (symmetry == Symmetry::kAxisymmetric) out.X_BG.translation().z() -= g.depth_m * std::sin(deg * M_PI / 180);
   out.pitch_deg = deg;
   out.rule += ", pitch " + std::to_string(static_cast<int>(deg)) + " deg";
   return out;
@@ -130,7 +137,7 @@ Expected<std::vector<GraspCandidate>> GraspCandidates(const ProductSpec& p, cons
       out.push_back(g);
       continue;
     }
-    for (double deg : c.pitches_deg) out.push_back(Pitched(g, deg));
+    for (double deg : c.pitches_deg) out.push_back(Pitched(g, deg, p.symmetry));
   }
   return out;
 }

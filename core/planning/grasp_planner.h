@@ -22,14 +22,17 @@ struct GraspPlannerConfig {
   double clearance_m = 0.003;        // the product must be this much narrower than the opening (ours: 1.5 mm a side)
   double pad_half_height_m = 0.0125; // half the 25 mm pad: the grasp point stays this far inside the product
   double top_margin_m = 0.01;        // grasp points this far below the product's top (ours)
+  bool level_with_centre_of_mass = false;  // grasp points at the height of the centre of mass (ours;
+                                          // false: as high as the pad allows, the paper's "highest")
   double grasp_depth_m = 0.045;      // boxes: G this far inside the face, at most half the product's
                                      // depth (ours: as deep as the 55 mm fingers reach with the palm
                                      // 10 mm off the face, so the weight's lever about the pads is
                                      // short); axisymmetric products: on the axis
   double near_base_m = 0.45;         // axisymmetric products closer than this (horizontally) get inclined grasps first (ours)
   std::vector<double> inclinations_deg = {0, 15, -15, 30, -30, 45, -45, 60, -60};  // ours
-  // Each grasp also pitched down about its closing axis by these (ours): the pads still press the
-  // same two faces, but the wrist stands higher and nearer the base, which keeps the arm off the
+  // Each grasp also pitched down about its closing axis through the TCP by these (ours): the pads
+  // still press the same two faces at the same point, but the wrist stands higher and nearer the
+  // base, which keeps the arm off the
   // pedestal for products near the base and reaches further ones. The paper's grasps are level (0).
   std::vector<double> pitches_deg = {0, 30, 50};
 };
@@ -41,7 +44,7 @@ Pose ApproachFrame(const Vec3& p_B, const Vec3& approach_B);
 /// One candidate grasp with why it was ordered there.
 struct GraspCandidate {
   Pose X_BG = Pose::Identity();  // where the TCP goes
-  double depth_m = 0;      // how far G lies behind the grasp point on the surface, along x
+  double depth_m = 0;      // how far G lies inside the face it is approached through, horizontally
   double across_m = 0;     // the product's extent along the fingers' closing axis
   std::string rule;        // "box face", "axisymmetric, inclination 15 deg", "fixed grasp frame",
                            // with ", pitch 30 deg" when pitched

@@ -5,6 +5,7 @@
 #include "core/planning/stomp.h"
 
 #include <cmath>
+#include <optional>
 #include <cstdio>
 #include <random>
 
@@ -46,6 +47,27 @@ CollisionShape TargetObstacle(const TaskRequest& r) {
   box.name = "target " + r.product.label;
   return box;
 }
+
+namespace {
+
+// The product's own shape where perception put it, `inset_m` inside its surface: what the open
+// hand must not enter on its way in (a box, or a cylinder for an axisymmetric product; none for a
+// product without symmetry, whose bounding box is no hull).
+std::optional<CollisionShape> TargetHull(const TaskRequest& r, double inset_m) {
+  if (r.product.symmetry == Symmetry::kNone) return std::nullopt;
+  CollisionShape hull = TargetObstacle(r);
+  const Vec3 size = (r.product.bounds.sizes() - Vec3::Constant(2 * inset_m)).cwiseMax(0.001);
+  hull.name = "grasped " + r.product.label;
+  if (r.product.symmetry == Symmetry::kAxisymmetric) {
+    hull.type = CollisionShape::Type::kCylinder;
+    hull.size = Vec3(0.5 * size.x(), size.z(), 0);
+  } else {
+    hull.size = size;
+  }
+  return hull;
+}
+
+}  // namespace
 
 Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskRequest& request,
                                           const GraspPlannerConfig& grasp_config, int first_candidate) {
@@ -196,7 +218,11 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
     auto pre = solve(Shifted(X_BG, -r.approach_m * X_BG.linear().col(0)), r.q_start);
     if (r.avoid_target) world.RemoveFixture(target.name);  // the approach goes in around it
     if (!pre.ok()) return fail("pre-grasp pose: " + pre.error().message);
+    // The approach with the product itself in place: the open hand straddles it, palm clear.
+    const std::optional<CollisionShape> hull = TargetHull(r, r.grasp_inset_m);
+    if (hull) world.AddFixture(*hull);
     auto in = cartesian("grasp", pre.value(), X_BG);
+    if (hull) world.RemoveFixture(hull->name);
     if (!in.ok()) return fail(in.error().message);
     keys.approach = in.value();
     if (Status rest = after_grasp(keys); !rest.ok()) return fail(rest.error().message);
@@ -209,6 +235,24 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
   keys.candidate = candidate;
   return keys;
 }
+
+namespace {
+
+// The carried box grown by `clearance_m` on every side, so the free carry keeps that far from the
+// shelf and the tray: a product hangs a few mm off its planned place in the hand, and a carry
+// planned to graze the target board turned E 11 deg in the grasp (bench task seed 106). Where the
+// grown box would collide at either end of the carry (a lift between tall neighbours), the
+// keyframes' own box.
+CollisionShape CarriedWithClearance(CollisionWorld& world, const TaskKeyframes& k, double clearance_m) {
+  CollisionShape grown = k.carried;
+  grown.size += Vec3::Constant(2 * clearance_m);
+  world.Attach(grown, k.carried_frame);
+  const bool ends_free = !world.Check(k.lift.back()).colliding && !world.Check(k.release.front()).colliding;
+  world.Detach();
+  return ends_free ? grown : k.carried;
+}
+
+}  // namespace
 
 Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const JointPlanner& planner,
                             const GraspPlannerConfig& grasp_config) {
@@ -230,7 +274,7 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const J
     auto to_pre = plan_free("pre-grasp", r.q_start, k.approach.front());
     if (r.avoid_target) world.RemoveFixture(target.name);
     if (!to_pre.ok()) return to_pre.error();
-    world.Attach(k.carried, k.carried_frame);
+    world.Attach(CarriedWithClearance(world, k, r.carry_clearance_m), k.carried_frame);
     auto carry = plan_free("manipulation", k.lift.back(), k.release.front());
     world.Detach();
     if (!carry.ok()) return carry.error();
@@ -241,9 +285,9 @@ Expected<TaskPlan> PlanTask(CollisionWorld& world, const TaskRequest& r, const J
     std::vector<VecX> manipulation = k.lift;
     manipulation.insert(manipulation.end(), carry.value().begin() + 1, carry.value().end());
     plan.phases = {{"pre-grasp", to_pre.value(), false},
-                   {"grasp", k.approach, false},
+                   {"grasp", k.approach, false, true},
                    {"manipulation", manipulation, true},
-                   {"release", k.release, true},
+                   {"release", k.release, true, false, true},
                    {"retreat", k.retreat, false}};
     return plan;
   };

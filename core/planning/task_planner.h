@@ -33,6 +33,12 @@ struct TaskRequest {
   double cartesian_step_m = 0.01;        // straight TCP moves solved every centimetre (ours)
   double max_joint_step_rad = 0.25;      // a larger joint change per step is a singularity (ours)
   double held_margin_m = 0.003;          // the carried box is this much smaller on every side (ours)
+  double grasp_inset_m = 0.003;          // the straight approach checked against the product's own
+                                         // shape this far inside its surface (ours: the perceived
+                                         // pose's error, 1-2 mm; the open fingers clear K by 2.5 mm)
+  double carry_clearance_m = 0.01;       // for the free carry the box is this much larger on every
+                                         // side, where its ends allow (ours: a grasped product sits a
+                                         // few mm off its planned place in the hand)
   uint64_t ik_seed = 1;                  // the scattered IK seeds' random stream
   int free_motion_grasp_retries = 2;     // further grasps tried when a free motion fails (ours)
   bool avoid_target = true;              // the product's box (at X_BO_product) is an obstacle for the
@@ -47,6 +53,10 @@ struct TaskPhase {
   std::string name;             // "pre-grasp", "grasp", "manipulation", "release", "retreat"
   std::vector<VecX> waypoints;  // joint positions, from the previous phase's end
   bool carrying = false;        // the product is held (manipulation, release)
+  bool reaches_product = false; // the hand closes in on the product to grasp it (grasp): the
+                                // reactive layer does not push it off the grasp pose
+  bool sets_down = false;       // the held product is lowered onto its support (release): the
+                                // executor opens where the support takes it
 };
 
 struct TaskPlan {

@@ -51,6 +51,7 @@ const char* ToString(FailureCause cause) {
     case FailureCause::kMisplaced: return "misplaced";
     case FailureCause::kTimeout: return "timeout";
     case FailureCause::kLinkLost: return "link_lost";
+    case FailureCause::kNotTried: return "not_tried";
   }
   return "unknown";
 }

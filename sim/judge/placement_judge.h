@@ -66,6 +66,7 @@ enum class FailureCause {
   kMisplaced,      // any other failed placement
   kTimeout,        // the turn ran past its time budget
   kLinkLost,       // the backend stopped answering or read garbage
+  kNotTried,       // never tried: an earlier turn stopped the run (a failure of the run)
 };
 const char* ToString(FailureCause cause);
 

@@ -8,8 +8,9 @@ nlohmann::json TargetRecordJson(const TargetRecord& r) {
   nlohmann::json j = {{"label", r.label}, {"instance", r.instance}, {"outcome", r.success() ? "success" : "failure"},
                       {"cause", ToString(r.cause)}, {"message", r.message}, {"fitness", r.fitness},
                       {"within_reach", r.within_reach},
-                      {"stop", ToString(r.execution.stop)},
+                      {"stop", ToString(r.execution.stop)}, {"touchdown_s", r.execution.touchdown_s},
                       {"place_point_base", {r.place_point_B.x(), r.place_point_B.y(), r.place_point_B.z()}},
+                      {"grasp_rule", r.grasp_rule},
                       {"slip_mm", r.slip_mm}, {"slip_deg", r.slip_deg},
                       {"peak_press_n", r.peak_press.force_n}, {"peak_press_pair", r.peak_press.pair}};
   if (r.perceived_error)

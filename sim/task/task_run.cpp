@@ -142,14 +142,20 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
     TargetRecord rec;
     rec.label = label;
     rec.instance = instance;
+    if (!result.stopped_early.empty()) {
+      // Every target the run owed is in the record, so no rate is taken over a shrunk denominator.
+      rec.cause = FailureCause::kNotTried;
+      rec.message = "not tried: the run stopped " + result.stopped_early;
+      rec.within_reach = WithinArmReach(judged, instance);
+      result.targets.push_back(std::move(rec));
+      continue;
+    }
     const bool go_on = RunTurn(turn, rec);
     RefuseStaleVerdict(rec);
     result.targets.push_back(std::move(rec));
-    if (!go_on) {
+    if (!go_on)
       result.stopped_early = "after '" + label + "' (" + ToString(result.targets.back().cause) + "): " +
                              result.targets.back().message;
-      break;
-    }
   }
   if (watch.scene) {
     (void)body.sync()();  // the picture only: a stale one is still a picture

@@ -63,6 +63,7 @@ struct TargetRecord {
   std::optional<PoseError> perceived_error;  // the perceived pose against the truth (right cluster)
   PlacementVerdict verdict;                  // when the executor completed
   Vec3 place_point_B = Vec3::Zero();
+  std::string grasp_rule;                    // the planned grasp's rule (core/planning/grasp_planner.h)
   double slip_mm = 0, slip_deg = 0;          // in the grasp, from the lift to the release
   Press peak_press;                          // the hardest press of the turn
   std::vector<StageTime> times;
@@ -108,8 +109,8 @@ void RefuseStaleVerdict(TargetRecord& rec);
 /// Runs the task. Throws RestockError for bad options (an unknown target, planner or controller,
 /// a bad scenario, a backend that cannot be reached or serves another scenario); a target that fails is recorded with its cause and the run goes on with the
 /// next one where that is safe: after a clean stop with nothing in the hand. Otherwise (the link
-/// lost, the arm blocked or a product still gripped) the rest are not tried and `stopped_early`
-/// says why.
+/// lost, the arm blocked or a product still gripped) the rest are not tried: each is recorded
+/// with cause not_tried, and `stopped_early` says why.
 TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch = {});
 
 }  // namespace restock

@@ -144,6 +144,7 @@ Planned PlanTurn(const TurnContext& t, CollisionWorld& collision, const ProductS
     return EndedAt<Planned>(StageEnd::kTurnOver);
   }
   Planned planned{StageEnd::kNext, std::move(plan).value(), std::move(timed).value()};
+  rec.grasp_rule = planned.plan.grasp.rule;
   TellFaultsThePhases(t, rec.label, planned);
   return planned;
 }

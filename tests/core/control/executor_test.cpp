@@ -56,7 +56,7 @@ class FakeBackend final : public RobotBackend {
     ProximityReading r;
     r.distance_m = {0.3, 0.3, 0.3, 0.3};
     if (obstacle_from >= 0 && cycle >= obstacle_from && cycle < obstacle_to) {
-      r.distance_m[1] = 0.04;
+      r.distance_m[1] = 0.04 + 1e-4 * (cycle % 3);  // a live sensor's reading is never bit-still
       r.in_range[1] = true;
     }
     return r;
@@ -78,7 +78,8 @@ class FakeBackend final : public RobotBackend {
     }
     for (auto& p : g.pads) {
       p.normal_force_n = fn;
-      p.tangential_force_n = Eigen::Vector2d(0, fn > 0 ? load_n : 0.0);
+      const bool supported = touchdown_at >= 0 && cycle >= touchdown_at;  // the shelf carries the weight
+      p.tangential_force_n = fn > 0 ? (supported ? load_at_touchdown : Eigen::Vector2d(0, load_n)) : Eigen::Vector2d::Zero();
       p.torsional_moment_nm = nan_torsion ? std::nan("") : 0.0;
     }
     return g;
@@ -107,6 +108,8 @@ class FakeBackend final : public RobotBackend {
   }
 
   int cycle = 0;
+  int touchdown_at = -1;  // from this cycle on the pads carry load_at_touchdown (resting on its support: none)
+  Eigen::Vector2d load_at_touchdown = Eigen::Vector2d::Zero();
   int lose_at = -1, reject_at = -1, stuck_joint = -1, stuck_from = 0, drop_at = -1;
   int obstacle_from = -1, obstacle_to = -1;
   int lag_cycles = 0;             // a set point shows this many cycles late
@@ -138,6 +141,8 @@ struct PlanFixture {
       TaskPhase ph;
       ph.name = names[p];
       ph.carrying = carrying[p];
+      ph.reaches_product = p == 1;  // as the task planner marks the grasp
+      ph.sets_down = p == 3;        // and the release
       ph.waypoints.push_back(q);
       q += Eigen::Vector3d(0.3, -0.2, 0.1) * (p % 2 ? -1 : 1);
       ph.waypoints.push_back(q);
@@ -183,6 +188,7 @@ TEST(ExecutorTest, StreamsEverySetPointAndDrivesTheGripperByPhase) {
   EXPECT_TRUE(forced_in_carry);
   EXPECT_TRUE(open_in_retreat);
   EXPECT_EQ(b.gripper.mode, GripperCommand::Mode::kOpening);
+  EXPECT_EQ(r.touchdown_s, -1);  // the load never left the pads before the place
   // The grasp force follows the static law on the fake's 0.8 N load: 1.1 x 0.8 / mu.
   size_t k3 = 0;
   while (!(r.log[k3].action == "move" && r.log[k3].phase == 3)) ++k3;
@@ -276,6 +282,50 @@ TEST(ExecutorTest, AProductLostWhileCarriedIsAGraspLost) {
   EXPECT_NE(r.message.find("grasp lost"), std::string::npos);
 }
 
+// Guarded placing: the product meets its support halfway down the placing move (the pads' load
+// drops from 0.8 N to 0): the gripper opens there, once, and the rest of the move and the retreat
+// go on with the hand open.
+TEST(ExecutorTest, ThePlacingMoveOpensWhereTheSupportTakesTheProduct) {
+  PlanFixture f;
+  FakeBackend b(f.chain);
+  const ExecutionResult full = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, NoReactive());
+  std::vector<int> placing;  // the cycles of the placing move
+  for (size_t k = 0; k < full.log.size(); ++k)
+    if (full.log[k].action == "move" && full.log[k].phase == 3) placing.push_back(static_cast<int>(k));
+  ASSERT_GT(placing.size(), 10u);
+  FakeBackend touch(f.chain);
+  touch.touchdown_at = placing[placing.size() / 2];
+  const ExecutionResult r = ExecuteTaskPlan(touch, f.chain, f.plan, f.timed, NoReactive());
+  ASSERT_EQ(r.stop, ExecutionStop::kCompleted) << r.message;
+  EXPECT_GT(r.touchdown_s, 0);
+  int releases = 0, moves = 0, forced_after = 0, first_release = -1;
+  for (size_t k = 0; k < r.log.size(); ++k) {
+    const ExecutionSample& s = r.log[k];
+    if (s.action == "release") {
+      ++releases;
+      if (first_release < 0) first_release = static_cast<int>(k);
+    }
+    moves += s.action == "move";
+    if (first_release >= 0 && s.action == "move") forced_after += s.grip_command_n > 0;
+  }
+  EXPECT_EQ(r.log[first_release].phase, 3);  // opened in the placing move, not after it
+  EXPECT_NEAR(r.log[first_release].t_s, r.touchdown_s + testing::kControlPeriod_s, 1e-9);
+  EXPECT_LE(r.touchdown_s - r.log[touch.touchdown_at].t_s, 4 * testing::kControlPeriod_s);  // within 80 ms
+  EXPECT_EQ(releases, static_cast<int>(std::ceil(NoReactive().release_wait_s / testing::kControlPeriod_s)));
+  EXPECT_EQ(moves, static_cast<int>(f.timed.samples.q.size()));  // every set point still streamed
+  EXPECT_EQ(forced_after, 0);
+  // The support pushing the product up turns the load against its direction: the same.
+  FakeBackend pushed(f.chain);
+  pushed.touchdown_at = touch.touchdown_at;
+  pushed.load_at_touchdown = Eigen::Vector2d(0, -1.5);
+  EXPECT_NEAR(ExecuteTaskPlan(pushed, f.chain, f.plan, f.timed, NoReactive()).touchdown_s, r.touchdown_s, 1e-9);
+  // A sideways drag of the same size leaves the weight on the pads: no early release.
+  FakeBackend dragged(f.chain);
+  dragged.touchdown_at = touch.touchdown_at;
+  dragged.load_at_touchdown = Eigen::Vector2d(0.8, 0.8);
+  EXPECT_EQ(ExecuteTaskPlan(dragged, f.chain, f.plan, f.timed, NoReactive()).touchdown_s, -1);
+}
+
 TEST(ExecutorTest, ANonFiniteReadingIsABadReading) {
   PlanFixture f;
   FakeBackend b(f.chain);
@@ -330,6 +380,35 @@ TEST(ExecutorTest, TheReactiveLayerBendsThePlanWithinTheLimitsAndReturns) {
 
 // A finger pushed open by the product reads past the gripper's range: the close starts from the
 // range's end, so no command is refused and the grasp goes on.
+// Closing in on the product (the grasp approach, the squeeze), the sensors see it by design: the
+// triggers still switch, but the arm goes where the plan puts it, so the pads close on the
+// planned grasp (pushed off, K's pads closed 17 mm off its axis and the squeeze pushed it out).
+TEST(ExecutorTest, TheReactiveLayerStandsAsideWhileTheHandClosesInOnTheProduct) {
+  PlanFixture f;
+  FakeBackend plain(f.chain);
+  const ExecutionResult full = ExecuteTaskPlan(plain, f.chain, f.plan, f.timed, NoReactive());
+  int first = -1, last = -1;  // the grasp phase's cycles through the squeeze
+  for (size_t k = 0; k < full.log.size(); ++k) {
+    const ExecutionSample& s = full.log[k];
+    if (s.phase == 1 && first < 0) first = static_cast<int>(k);
+    if (s.phase == 1 || s.action == "close" || s.action == "settle") last = static_cast<int>(k);
+  }
+  ASSERT_GT(first, 0);
+  FakeBackend b(f.chain);
+  b.obstacle_from = first;
+  b.obstacle_to = last + 1;
+  const ExecutionResult r = ExecuteTaskPlan(b, f.chain, f.plan, f.timed, ExecutorConfig{});
+  ASSERT_EQ(r.stop, ExecutionStop::kCompleted) << r.message;
+  int triggered = 0;
+  for (int k = first + 1; k <= last; ++k) {
+    const ExecutionSample& s = r.log[k];
+    triggered += s.trigger[1];
+    EXPECT_LT(s.delta_q.norm(), 1e-12) << "cycle " << k << ", " << s.action;
+    EXPECT_LT((s.q_command - s.q_planned).norm(), 1e-12) << "cycle " << k;
+  }
+  EXPECT_GT(triggered, 0);  // the sensor saw it all along
+}
+
 TEST(ExecutorTest, AFingerPushedOpenPastTheRangeDoesNotStopTheGrasp) {
   PlanFixture f;
   FakeBackend b(f.chain);

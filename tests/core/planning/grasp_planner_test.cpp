@@ -39,10 +39,10 @@ TEST(GraspPlannerTest, BoxIsTakenAtTheNearestFaceThatFitsApproachingInwards) {
   EXPECT_EQ(c.value()[3].pitch_deg, 0);
 }
 
-// A pitched grasp turns about the closing axis through the grasp point on the face: the fingers
-// close along the same horizontal y, the approach dips by the pitch, and the TCP lies the grasp
-// depth along it from the same surface point.
-TEST(GraspPlannerTest, PitchedGraspsTurnAboutTheClosingAxisThroughTheFacePoint) {
+// A pitched grasp turns about the closing axis through the TCP: the fingers close along the same
+// horizontal y at the same point (the centre of mass stays under the pads), and the approach dips
+// by the pitch, so the palm, 55 mm behind the TCP, rises above the product's top.
+TEST(GraspPlannerTest, PitchedGraspsTurnAboutTheClosingAxisThroughTheTcp) {
   const ProductSpec e = Spec(2, "E");
   const auto c = GraspCandidates(e, PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0));
   ASSERT_TRUE(c.ok());
@@ -52,8 +52,13 @@ TEST(GraspPlannerTest, PitchedGraspsTurnAboutTheClosingAxisThroughTheFacePoint) 
   EXPECT_LT((pitched.X_BG.linear().col(1) - level.X_BG.linear().col(1)).norm(), kExtentTol);
   EXPECT_NEAR(pitched.X_BG.linear().col(0).z(), -std::sin(30 * M_PI / 180), kExtentTol);
   EXPECT_NEAR(pitched.X_BG.linear().determinant(), 1.0, kExtentTol);
-  const Vec3 face_point = level.X_BG.translation() - level.depth_m * level.X_BG.linear().col(0);
-  EXPECT_LT((pitched.X_BG.translation() - pitched.depth_m * pitched.X_BG.linear().col(0) - face_point).norm(), kExtentTol);
+  EXPECT_LT((pitched.X_BG.translation() - level.X_BG.translation()).norm(), kExtentTol);
+  // The palm's front face (55 mm behind the TCP, 50 mm tall along the grasp's z) at 50 deg: its
+  // lower edge stays above E's top, which a turn about the face point cut 11 mm into.
+  const GraspCandidate& steep = c.value()[2];
+  ASSERT_EQ(steep.pitch_deg, 50);
+  const Vec3 palm_low = steep.X_BG * Vec3(-0.055, 0, -0.025);
+  EXPECT_GT(palm_low.z(), -0.15 + 0.19);
   GraspPlannerConfig level_only;
   level_only.pitches_deg = {0};
   EXPECT_EQ(GraspCandidates(e, PoseFromXyzYaw(Vec3(0.5, 0.0, -0.15), 0.0), level_only).value().size(), 2u);
@@ -106,6 +111,25 @@ TEST(GraspPlannerTest, CylinderFrontallyWhenFarInclinedWhenNear) {
   const Vec3 frontal_near = Vec3(0.3, 0.1, 0).normalized();
   const double first_angle = std::acos(std::clamp(near.value()[0].X_BG.linear().col(0).dot(frontal_near), -1.0, 1.0));
   EXPECT_NEAR(first_angle * 180 / M_PI, 60, 1e-6);  // the widest inclination first
+}
+
+// Pitched grasps of a cylinder keep the TCP on its axis, so the pads close on a diameter (a chord
+// would let the squeeze push it out).
+TEST(GraspPlannerTest, PitchedCylinderGraspsKeepTheTcpOnTheAxis) {
+  const ProductSpec k = Spec(2, "K");  // 50 mm across, 160 mm high
+  const Vec3 axis(0.45, -0.1, -0.15);
+  const auto c = GraspCandidates(k, PoseFromXyzYaw(axis, 0.4));
+  ASSERT_TRUE(c.ok());
+  int pitched = 0;
+  for (const auto& g : c.value()) {
+    pitched += g.pitch_deg > 0;
+    const Vec3 p = g.X_BG.translation();
+    EXPECT_LT(Vec3(p.x() - axis.x(), p.y() - axis.y(), 0).norm(), kExtentTol) << g.rule;
+    // As low as a turn about the surface point would put it: the radius times the pitch's sine.
+    EXPECT_NEAR(p.z(), -0.15 + 0.16 - 0.01 - 0.0125 - 0.025 * std::sin(g.pitch_deg * M_PI / 180), kExtentTol) << g.rule;
+    EXPECT_NEAR(g.X_BG.linear().col(1).z(), 0, kExtentTol) << g.rule;  // the fingers close level
+  }
+  EXPECT_GT(pitched, 0);
 }
 
 TEST(GraspPlannerTest, FixedFrameTooWideAndFeasibilityFilter) {

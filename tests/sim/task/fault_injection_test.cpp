@@ -20,20 +20,23 @@ std::string SceneWithFaults(const std::string& name, const std::string& faults_y
   return testing::DefaultSceneWith("faults_" + name, "faults:\n" + faults_yaml);
 }
 
-// One turn of F (the default scene's target that reaches execution), watched: the backend time
+// One turn of F (the default scene's target that reaches execution), then any `more` targets, watched: the backend time
 // of every executed cycle, the arm after the run.
 struct Watched {
   TaskRunResult result;
   std::vector<double> cycle_times_s;
   VecX q_command_last, q_after, qd_after;
+  size_t owed = 0;  // targets asked for
 };
 
-Watched RunF(const std::string& scenario) {
+Watched RunF(const std::string& scenario, const std::vector<std::string>& more = {}) {
   GlContext gl;
   TaskRunOptions o;
   o.scenario = scenario;
   o.targets = {"F"};
+  o.targets.insert(o.targets.end(), more.begin(), more.end());
   Watched w;
+  w.owed = o.targets.size();
   TaskWatch watch;
   watch.cycle = [&](const World& world, const TargetRecord&, const ExecutionSample& s) {
     w.cycle_times_s.push_back(world.data()->time);
@@ -53,8 +56,10 @@ Watched RunF(const std::string& scenario) {
   return w;
 }
 
-const TargetRecord& OnlyTarget(const Watched& w) {
-  EXPECT_EQ(w.result.targets.size(), 1u);
+// F's record; every target owed is recorded, tried or not.
+const TargetRecord& TurnOfF(const Watched& w) {
+  EXPECT_EQ(w.result.targets.size(), w.owed);
+  EXPECT_EQ(w.result.targets.at(0).label, "F");
   return w.result.targets.at(0);
 }
 
@@ -67,7 +72,7 @@ void ExpectFiredOnce(const Watched& w, const std::string& kind) {
 // The one fault of `kind` fired, and the turn ended with `cause` after the executor's `stop`.
 const TargetRecord& ExpectOutcome(const Watched& w, const std::string& kind, FailureCause cause, ExecutionStop stop) {
   ExpectFiredOnce(w, kind);
-  const TargetRecord& r = OnlyTarget(w);
+  const TargetRecord& r = TurnOfF(w);
   EXPECT_EQ(r.cause, cause) << ToString(r.cause) << ": " << r.message;
   EXPECT_EQ(r.execution.stop, stop) << ToString(r.execution.stop);
   return r;
@@ -92,9 +97,17 @@ TEST(FaultInjectionTest, BadFaultsAreNamed) {
 
 // Link lost mid-carry: the executor stops in that cycle; the robot's controller holds the last set
 // point, so one second later the arm stands at it (servo error under gravity compensation: none
-// beyond the physics' own, 1 mrad) and still.
+// beyond the physics' own, 1 mrad) and still. The run stops there, and K, owed after F, is
+// recorded as the run's failure (not_tried), not left out of the record.
 TEST(FaultInjectionTest, LinkLostMidMotionStopsWithinOneCycleWithTheArmStill) {
-  const Watched w = RunF(SceneWithFaults("link", "  - {type: link_lost, target: F, phase: manipulation, after_s: 1.0}\n"));
+  const Watched w = RunF(SceneWithFaults("link", "  - {type: link_lost, target: F, phase: manipulation, after_s: 1.0}\n"), {"K"});
+  ASSERT_EQ(w.result.targets.size(), 2u);
+  const TargetRecord& k = w.result.targets[1];
+  EXPECT_EQ(k.label, "K");
+  EXPECT_EQ(k.cause, FailureCause::kNotTried) << ToString(k.cause);
+  EXPECT_FALSE(k.success());
+  EXPECT_NE(k.message.find("not tried: the run stopped after 'F' (link_lost)"), std::string::npos) << k.message;
+  EXPECT_TRUE(k.times.empty());  // nothing of its turn ran
   ExpectOutcome(w, "link_lost", FailureCause::kLinkLost, ExecutionStop::kLinkLost);
   ExpectStoppedWithinOneCycle(w);
   ASSERT_EQ(w.q_after.size(), 7);  // the SIA5F
@@ -163,7 +176,7 @@ TEST(FaultInjectionTest, DepthDroppedOverTheTargetMeansNotRecognized) {
   yaml << "  - {type: depth_dropout, target: F, region_px: [" << int(u0 - 10) << ", " << int(v0 - 10) << ", "
        << int(u1 + 10) << ", " << int(v1 + 10) << "]}\n";
   const Watched w = RunF(SceneWithFaults("dropout", yaml.str()));
-  const TargetRecord& r = OnlyTarget(w);
+  const TargetRecord& r = TurnOfF(w);
   ExpectFiredOnce(w, "depth_dropout");
   EXPECT_EQ(r.cause, FailureCause::kNotRecognized) << r.message;
   EXPECT_TRUE(r.execution.log.empty());
@@ -175,7 +188,7 @@ TEST(FaultInjectionTest, DepthDroppedOverTheTargetMeansNotRecognized) {
 // (not recognized); never a grasp from the wrong pose.
 TEST(FaultInjectionTest, AKnockedCameraMeansNotLocalizedOrNotRecognized) {
   const Watched w = RunF(SceneWithFaults("knock", "  - {type: camera_knock, target: F, rotation_deg: [3, 0, 0]}\n"));
-  const TargetRecord& r = OnlyTarget(w);
+  const TargetRecord& r = TurnOfF(w);
   ExpectFiredOnce(w, "camera_knock");
   ASSERT_TRUE(r.cause == FailureCause::kNotLocalized || r.cause == FailureCause::kNotRecognized)
       << ToString(r.cause) << ": " << r.message;
@@ -194,7 +207,7 @@ TEST(FaultInjectionTest, ARandomTimeIsDrawnFromTheSeed) {
   ExpectFiredOnce(b, "link_lost");
   ASSERT_FALSE(a.result.faults_fired.empty() || b.result.faults_fired.empty());
   EXPECT_EQ(a.result.faults_fired[0].at_s, b.result.faults_fired[0].at_s);
-  EXPECT_EQ(OnlyTarget(a).cause, FailureCause::kLinkLost);
+  EXPECT_EQ(TurnOfF(a).cause, FailureCause::kLinkLost);
 }
 
 }  // namespace

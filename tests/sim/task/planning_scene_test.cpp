@@ -206,6 +206,8 @@ TEST(PlanningSceneTest, FivePhasesFromTheTrayToTheShelf) {
   for (size_t k = 0; k < 5; ++k) {
     EXPECT_EQ(plan->phases[k].name, names[k]);
     EXPECT_EQ(plan->phases[k].carrying, k == 2 || k == 3) << names[k];
+    EXPECT_EQ(plan->phases[k].reaches_product, k == 1) << names[k];  // the grasp: the reactive layer stands aside
+    EXPECT_EQ(plan->phases[k].sets_down, k == 3) << names[k];        // the release: guarded placing
     ASSERT_GE(plan->phases[k].waypoints.size(), 2u);
     if (k > 0) {
       EXPECT_LT((plan->phases[k].waypoints.front() - plan->phases[k - 1].waypoints.back()).norm(), 1e-12) << names[k];
