@@ -282,6 +282,7 @@ bool Execution::CloseOnProduct(const VecX& q_hold, int phase) {
   // tens of milliseconds, which a real-time loop cannot spend mid-motion.
   grasp_ = std::make_unique<GraspForceController>(*grasp_prototype_);
   gripper_ = Gripper::kClosing;
+  repel_ = false;  // the squeeze is part of the grasp: the pads must close where the plan put them
   // From where the fingers are, but never beyond the gripper's range (a finger pushed open by the
   // product reads past it, and the backend refuses such a command).
   closing_target_m_ = std::clamp(g.value().opening_m, 0.0, backend_.Info().gripper_max_opening_m);
@@ -336,10 +337,9 @@ ExecutionResult Execution::Run(const TaskPlan& plan, const TimedTaskPlan& timed)
   for (size_t k = 0; k < s.q.size(); ++k) {
     const int phase = timed.phase_of_sample[k];
     const bool carry = plan.phases[phase].carrying;
-    // From the approach to the end of the squeeze the hand must reach the grasp pose: the
-    // proximity layer, which sees the product's faces there by design, stands aside.
-    repel_ = !plan.phases[phase].reaches_product && !(carry && !carrying);
     if (carry && !carrying && !CloseOnProduct(s.q[k], phase)) break;
+    // Closing in on the product the hand must reach the grasp pose: the proximity layer, which
+    // sees the product's faces there by design, stands aside (CloseOnProduct: the squeeze too).
     repel_ = !plan.phases[phase].reaches_product;
     if (!carry && carrying && !released) {
       gripper_ = Gripper::kOpen;

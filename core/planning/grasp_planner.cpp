@@ -6,13 +6,10 @@
 namespace restock {
 namespace {
 
-// Height of the grasp point above the product's base: level with the centre of mass when asked
-// (the weight and the carry's accelerations then have no lever about the pads' axis), else as
-// high as the pad allows; always with the whole pad on the product.
+// Height of the grasp point above the product's base: as high as the pad allows.
 double GraspHeight(const ProductSpec& p, const GraspPlannerConfig& c) {
-  const double highest = std::max(c.pad_half_height_m, p.bounds.max().z() - c.top_margin_m - c.pad_half_height_m);
-  if (!c.level_with_centre_of_mass) return highest;
-  return std::clamp(p.bounds.center().z(), std::min(c.pad_half_height_m, highest), highest);
+  const double h = p.bounds.max().z();
+  return std::max(c.pad_half_height_m, h - c.top_margin_m - c.pad_half_height_m);
 }
 
 std::vector<GraspCandidate> BoxCandidates(const ProductSpec& p, const Pose& X_BO, const GraspPlannerConfig& c) {

@@ -22,8 +22,6 @@ struct GraspPlannerConfig {
   double clearance_m = 0.003;        // the product must be this much narrower than the opening (ours: 1.5 mm a side)
   double pad_half_height_m = 0.0125; // half the 25 mm pad: the grasp point stays this far inside the product
   double top_margin_m = 0.01;        // grasp points this far below the product's top (ours)
-  bool level_with_centre_of_mass = false;  // grasp points at the height of the centre of mass (ours;
-                                          // false: as high as the pad allows, the paper's "highest")
   double grasp_depth_m = 0.045;      // boxes: G this far inside the face, at most half the product's
                                      // depth (ours: as deep as the 55 mm fingers reach with the palm
                                      // 10 mm off the face, so the weight's lever about the pads is

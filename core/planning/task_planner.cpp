@@ -5,8 +5,8 @@
 #include "core/planning/stomp.h"
 
 #include <cmath>
-#include <optional>
 #include <cstdio>
+#include <optional>
 #include <random>
 
 namespace restock {
