@@ -25,6 +25,9 @@ void AddRunVerb(CLI::App& app) {
   verb->add_option("--method", opt->task.method, "OPRANSAC implementation: fast (default) | paper")
       ->check(CLI::IsMember({"fast", "paper"}));
   verb->add_option("--board", opt->task.board, "Shelf board to place on (default 1)");
+  verb->add_option("--retries", opt->task.retries, "Rounds that try again, after the others, each target whose turn "
+                                                   "ended before anything moved (default 1; 0: none)")
+      ->check(CLI::Range(0, 5));
   AddPlanningBudgetOptions(verb, &opt->task.planning_budget);
   AddThreadsOption(verb, &opt->threads);
   verb->add_option("--video-fps", opt->video_fps, "Frames per simulated second of run.mp4, the workspace camera's "

@@ -41,6 +41,12 @@ nlohmann::json JudgeRecognition(const World& world, const SceneSegmentation& seg
                            ? ClusterInstance(seg.clusters[r.cluster], truths, specs) : -1;
   nlohmann::json j = {{"present", present}, {"cluster_is", instance >= 0 ? truths[instance].label : ""}};
   j["right_cluster"] = r.recognized && instance >= 0 && truths[instance].label == r.target;
+  nlohmann::json clusters_are = nlohmann::json::array();  // which product each cluster is, per_cluster's order
+  for (const auto& c : seg.clusters) {
+    const int k = ClusterInstance(c, truths, specs);
+    clusters_are.push_back(k >= 0 ? truths[k].label : "");
+  }
+  j["clusters_are"] = clusters_are;
   j["localized"] = false;
   if (j["right_cluster"].get<bool>() && spec) {
     Pose X = Pose::Identity();

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <memory>
 #include <iostream>
 
 #include "core/catalog/product_symmetry.h"
@@ -48,7 +49,16 @@ Expected<std::vector<CollisionShape>> StaticFixtures(const World& world) {
 }
 
 Expected<RobotGeometry> ArmGeometry(const World& world, const SerialChain& chain) {
-  auto geometry = RobotGeometryFromModel(world.model(), world.data(), chain, ArmJoints(world));
+  // The hand as every plan begins, open (the executor opens it first), whatever it holds now:
+  // after a grasp lost the fingers stand closed, and a closed hand's fingers lie inside the
+  // product's hull on the straight approach (I and K no_grasp after a drop, tuning seeds 101, 114).
+  const mjModel* m = world.model();
+  std::unique_ptr<mjData, void (*)(mjData*)> open(mj_copyData(nullptr, m, world.data()), mj_deleteData);
+  if (!open) return MakeError(ErrorCode::kInternal, "arm geometry: cannot copy the simulation state");
+  for (int k = 0; k < 2; ++k)
+    open->qpos[world.ids().finger_qpos[k]] = m->jnt_range[2 * world.ids().finger_joint[k] + 1];
+  mj_kinematics(m, open.get());
+  auto geometry = RobotGeometryFromModel(m, open.get(), chain, ArmJoints(world));
   if (geometry.ok()) geometry.value().self_exclusion = world.robot().self_collision_exclusion;
   return geometry;
 }

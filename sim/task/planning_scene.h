@@ -25,8 +25,8 @@ constexpr double kPlaceDepth = 0.15;          // ours: places stand 15 cm behind
 /// frames the planner and the reactive controller use), as the robot description names them.
 Expected<SerialChain> ArmChain(const World& world);
 
-/// The arm's collision geometry (fingers as they are now) with the description's self-collision
-/// exclusion.
+/// The arm's collision geometry with the fingers open (as every plan begins, whatever they hold
+/// now) and the description's self-collision exclusion.
 Expected<RobotGeometry> ArmGeometry(const World& world, const SerialChain& chain);
 
 /// Every collision geom fixed to the world body (tray, shelf, pedestal) as a base-frame shape; the

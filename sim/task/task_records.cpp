@@ -22,6 +22,11 @@ nlohmann::json TargetRecordJson(const TargetRecord& r) {
                               {"failed_check", v.failed}, {"max_other_moved_mm", 1000 * v.max_other_moved_m},
                               {"most_moved", v.most_moved}};
   if (!r.stale_judge.empty()) j["stale_judge"] = r.stale_judge;
+  if (!r.earlier_attempts.empty()) {
+    nlohmann::json earlier = nlohmann::json::array();
+    for (const EarlierAttempt& a : r.earlier_attempts) earlier.push_back({{"cause", ToString(a.cause)}, {"message", a.message}});
+    j["earlier_attempts"] = earlier;
+  }
   j["planning"] = {{"calls", r.planning.calls}, {"failed", r.planning.failed}, {"queries", r.planning.queries},
                    {"iterations", r.planning.iterations}};
   nlohmann::json times = nlohmann::json::object();

@@ -28,29 +28,35 @@ const ProductPlacement& TrayPlacement(const Scenario& s, const std::string& labe
   ThrowInvalid("target '" + label + "' is not (or no longer) on the tray of scenario '" + s.file + "'");
 }
 
+// How a turn ended, for what the run does next.
+enum class TurnEnd {
+  kBeforeMotion,  // not recognised, no grasp, no plan: nothing moved, so it may be tried again later
+  kSafe,          // executed and stopped cleanly with nothing gripped: the next target may go
+  kRunOver,       // the link lost, the arm blocked or a product still gripped
+};
+
 // One target's turn on the shared world, stage by stage (sim/task/task_stages.h); fills `rec`.
-// Returns false when the run cannot go on.
-bool RunTurn(const TurnContext& t, TargetRecord& rec) {
+TurnEnd RunTurn(const TurnContext& t, TargetRecord& rec) {
   SyncJudge(t, rec);
   TargetFacts facts;
   const TurnStart start = StartTurn(t, rec);
   const ProductSpec& spec = *start.spec;
-  // The cause from the facts gathered; `safe` says whether the next target may be tried.
-  auto finish = [&](bool safe) {
+  // The cause from the facts gathered.
+  auto finish = [&](TurnEnd end) {
     rec.cause = AssignCause(facts);
-    return safe;
+    return end;
   };
   const Perceived seen = Perceive(t, start, rec, facts);
-  if (seen.end == StageEnd::kRunOver) return false;
-  if (seen.end == StageEnd::kTurnOver) return finish(true);
+  if (seen.end == StageEnd::kRunOver) return TurnEnd::kRunOver;
+  if (seen.end == StageEnd::kTurnOver) return finish(TurnEnd::kBeforeMotion);
   CollisionWorld collision = MapWorkspace(t, spec, seen.X_BO, rec);
   const auto plan_t0 = WallClock::now();  // choosing the place is part of the plan's time
   const Place place = ChoosePlace(t, spec, rec, facts);
   const Planned planned = place.end == StageEnd::kNext ? PlanTurn(t, collision, spec, seen.X_BO, place, rec, facts)
                                                        : EndedAt<Planned>(place.end);
-  if (planned.end == StageEnd::kRunOver) return false;
+  if (planned.end == StageEnd::kRunOver) return TurnEnd::kRunOver;
   rec.times.push_back({"plan", SecondsSince(plan_t0), 0});
-  if (planned.end == StageEnd::kTurnOver) return finish(true);
+  if (planned.end == StageEnd::kTurnOver) return finish(TurnEnd::kBeforeMotion);
   const int body = BodyOf(t.w, rec.instance);
   const std::vector<ProductTruth> before = TrueProductPoses(t.w);  // what else moves is judged against it
   Execute(t, collision, spec, planned, body, rec, facts);
@@ -59,7 +65,29 @@ bool RunTurn(const TurnContext& t, TargetRecord& rec) {
   // Going on is safe after a clean stop with nothing gripped: a grasp lost has left the hand
   // empty, and the next turn perceives and maps the cell afresh wherever the product fell.
   const ExecutionStop stop = rec.execution.stop;
-  return finish(stop == ExecutionStop::kCompleted || stop == ExecutionStop::kNoContact || stop == ExecutionStop::kGraspLost);
+  const bool safe = stop == ExecutionStop::kCompleted || stop == ExecutionStop::kNoContact ||
+                    stop == ExecutionStop::kGraspLost;
+  return finish(safe ? TurnEnd::kSafe : TurnEnd::kRunOver);
+}
+
+// A later attempt's record keeps what the earlier ones cost: their stage times and planning work
+// add to its own (a robot waited for them), and their outcomes are listed.
+void KeepEarlierAttempt(const TargetRecord& earlier, TargetRecord& rec) {
+  rec.earlier_attempts = earlier.earlier_attempts;
+  rec.earlier_attempts.push_back({earlier.cause, earlier.message});
+  for (const StageTime& e : earlier.times) {
+    auto same = std::find_if(rec.times.begin(), rec.times.end(), [&](const StageTime& t) { return t.stage == e.stage; });
+    if (same == rec.times.end()) {
+      rec.times.push_back(e);
+    } else {
+      same->wall_s += e.wall_s;
+      same->sim_s += e.sim_s;
+    }
+  }
+  rec.planning.calls += earlier.planning.calls;
+  rec.planning.failed += earlier.planning.failed;
+  rec.planning.queries += earlier.planning.queries;
+  rec.planning.iterations += earlier.planning.iterations;
 }
 
 }  // namespace
@@ -140,24 +168,41 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
   const TurnContext turn{options, body.robot(), judged, body.sim(), body.sync(), calibration.X_BC, library.value(),
                          *aligner.value(), placed, watch, faults};
   if (watch.scene) watch.scene(judged, body.renderer(), "before");
+  // Records in the order tried; a target whose turn ended before anything moved waits for a
+  // later round, when the products tried since may no longer hide it or crowd its grasp.
+  std::vector<size_t> waiting;
   for (const auto& [label, instance] : order) {
     TargetRecord rec;
     rec.label = label;
     rec.instance = instance;
-    if (!result.stopped_early.empty()) {
-      // Every target the run owed is in the record, so no rate is taken over a shrunk denominator.
-      rec.cause = FailureCause::kNotTried;
-      rec.message = "not tried: the run stopped " + result.stopped_early;
-      rec.within_reach = WithinArmReach(judged, instance);
-      result.targets.push_back(std::move(rec));
-      continue;
-    }
-    const bool go_on = RunTurn(turn, rec);
-    RefuseStaleVerdict(rec);
     result.targets.push_back(std::move(rec));
-    if (!go_on)
-      result.stopped_early = "after '" + label + "' (" + ToString(result.targets.back().cause) + "): " +
-                             result.targets.back().message;
+    waiting.push_back(result.targets.size() - 1);
+  }
+  for (int round = 0; round <= options.retries && !waiting.empty(); ++round) {
+    std::vector<size_t> again;
+    for (size_t k : waiting) {
+      if (round > 0 && !result.stopped_early.empty()) continue;  // its own failure stands
+      TargetRecord rec;
+      rec.label = result.targets[k].label;
+      rec.instance = result.targets[k].instance;
+      if (!result.stopped_early.empty()) {
+        // Every target the run owed is in the record, so no rate is taken over a shrunk denominator.
+        rec.cause = FailureCause::kNotTried;
+        rec.message = "not tried: the run stopped " + result.stopped_early;
+        rec.within_reach = WithinArmReach(judged, rec.instance);
+        result.targets[k] = std::move(rec);
+        continue;
+      }
+      const TurnEnd end = RunTurn(turn, rec);
+      RefuseStaleVerdict(rec);
+      if (round > 0) KeepEarlierAttempt(result.targets[k], rec);
+      result.targets[k] = std::move(rec);
+      const TargetRecord& done = result.targets[k];
+      if (end == TurnEnd::kBeforeMotion) again.push_back(k);
+      if (end == TurnEnd::kRunOver)
+        result.stopped_early = "after '" + done.label + "' (" + ToString(done.cause) + "): " + done.message;
+    }
+    waiting = std::move(again);
   }
   if (watch.scene) {
     (void)body.sync()();  // the picture only: a stale one is still a picture

@@ -38,6 +38,8 @@ struct TaskRunOptions {
                                          // by default; a wall time makes the result depend on the machine
   std::string backend = "sim";           // or remote://HOST:PORT: the same task over the links of
                                          // `restock serve` (core/backend/remote_backend.h)
+  int retries = 1;                       // rounds that try again, after the others, each target whose
+                                         // turn ended before anything moved (ours; docs/task.md)
 };
 
 /// Wall and simulated time of one stage of a target's turn.
@@ -53,7 +55,14 @@ struct PlanningWork {
   int iterations = 0;         // STOMP's iterations in those calls
 };
 
-/// One target's turn, as result.json records it.
+/// How an earlier turn of the same target ended (not recognised, no grasp, no plan).
+struct EarlierAttempt {
+  FailureCause cause = FailureCause::kNone;
+  std::string message;
+};
+
+/// One target's turn, as result.json records it; after a retry, its last turn, with the earlier
+/// turns' times and planning work added in.
 struct TargetRecord {
   std::string label, instance;
   FailureCause cause = FailureCause::kNone;  // kNone: success
@@ -71,6 +80,7 @@ struct TargetRecord {
   std::string stale_judge;                   // over a link: why the judge's twin missed a sync (the
                                              // judge saw old state; such a turn is never a success)
   ExecutionResult execution;                 // every cycle, for the plots
+  std::vector<EarlierAttempt> earlier_attempts;  // turns of this target that ended before anything moved
   bool success() const { return cause == FailureCause::kNone; }
 };
 
@@ -107,10 +117,12 @@ struct TaskWatch {
 void RefuseStaleVerdict(TargetRecord& rec);
 
 /// Runs the task. Throws RestockError for bad options (an unknown target, planner or controller,
-/// a bad scenario, a backend that cannot be reached or serves another scenario); a target that fails is recorded with its cause and the run goes on with the
-/// next one where that is safe: after a clean stop with nothing in the hand. Otherwise (the link
-/// lost, the arm blocked or a product still gripped) the rest are not tried: each is recorded
-/// with cause not_tried, and `stopped_early` says why.
+/// a bad scenario, a backend that cannot be reached or serves another scenario); a target that
+/// fails is recorded with its cause and the run goes on with the next one where that is safe:
+/// after a clean stop with nothing in the hand. Otherwise (the link lost, the arm blocked or a
+/// product still gripped) the rest are not tried: each is recorded with cause not_tried, and
+/// `stopped_early` says why. A target whose turn ended before anything moved is tried again
+/// after the others, `options.retries` times at most; its record is its last turn's.
 TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const TaskWatch& watch = {});
 
 }  // namespace restock

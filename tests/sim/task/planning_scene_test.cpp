@@ -300,6 +300,20 @@ TEST(PlanningSceneTest, AProductPerceivedAFewMillimetresLowIsStillLifted) {
   EXPECT_EQ(low.failures.find("lift"), std::string::npos) << low.failures;
 }
 
+// A hand left closed (a grasp lost stops the executor with the fingers shut) plans the next grasp
+// as an open one: the plan starts by opening it, so the planner's fingers are open too. With the
+// fingers as they stand, the closed fingers lie inside the product's hull on the approach.
+TEST(PlanningSceneTest, AHandLeftClosedStillPlansTheNextGraspOpen) {
+  GlContext gl;
+  MujocoBackend backend(testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml", 0.3), &gl);
+  World& w = backend.mutable_world();
+  for (int k = 0; k < 2; ++k) w.data()->qpos[w.ids().finger_qpos[k]] = w.model()->jnt_range[2 * w.ids().finger_joint[k]];
+  mj_forward(w.model(), w.data());
+  const TrayPlan closed = PlanFirstTrayProduct(backend);
+  ASSERT_TRUE(closed.plan) << closed.failures;
+  EXPECT_EQ(closed.failures.find("with grasped"), std::string::npos) << closed.failures;
+}
+
 // A place the arm cannot reach is an error naming the phase, not a crash or a bad plan.
 TEST(PlanningSceneTest, UnreachablePlaceIsAnErrorNamingThePhase) {
   auto w = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml", 0.3);

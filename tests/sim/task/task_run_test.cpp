@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sim/scenario/repository_root.h"
@@ -78,6 +79,33 @@ TEST(TaskRunTest, TheSixAxisArmPicksAndPlacesThroughTheWholeTask) {
   EXPECT_EQ(x.execution.log.back().q_measured.size(), 6);
   EXPECT_EQ(x.execution.stop, ExecutionStop::kCompleted) << x.execution.message;
   EXPECT_TRUE(x.success()) << ToString(x.cause) << ": " << x.message;
+}
+
+// I stands behind F's broad side from the tray camera (tests/data/hidden_target.yaml): its first
+// turn cannot recognise it and moves nothing, so it waits; once F is placed, the second round sees
+// I and places it. Its record keeps the first turn's cause, its times both turns'.
+TEST(TaskRunTest, ATargetHiddenBehindAnotherIsTriedAgainAfterIt) {
+  GlContext gl;
+  TaskRunOptions o;
+  o.scenario = RepositoryRoot() + "/tests/data/hidden_target.yaml";
+  o.targets = {"I", "F"};
+  const TaskRunResult r = RunShelfRefill(o, gl);
+  ASSERT_EQ(r.targets.size(), 2u);
+  const TargetRecord &i = r.targets[0], &f = r.targets[1];
+  std::cout << "[measured] I: " << ToString(i.cause) << " (" << i.message << "), F: " << ToString(f.cause) << "\n";
+  EXPECT_EQ(i.label, "I");  // the record keeps the order asked for
+  EXPECT_TRUE(f.success()) << ToString(f.cause) << ": " << f.message;
+  ASSERT_EQ(i.earlier_attempts.size(), 1u);
+  EXPECT_EQ(i.earlier_attempts[0].cause, FailureCause::kNotRecognized) << i.earlier_attempts[0].message;
+  EXPECT_TRUE(i.success()) << ToString(i.cause) << ": " << i.message;
+  const auto perceives = std::count_if(i.times.begin(), i.times.end(), [](const StageTime& t) { return t.stage == "perceive"; });
+  EXPECT_EQ(perceives, 1);  // both turns' perception in one entry, as result.json keys it
+  // Without the second round, I stays where its first turn left it.
+  o.retries = 0;
+  const TaskRunResult once = RunShelfRefill(o, gl);
+  ASSERT_EQ(once.targets.size(), 2u);
+  EXPECT_EQ(once.targets[0].cause, FailureCause::kNotRecognized);
+  EXPECT_TRUE(once.targets[0].earlier_attempts.empty());
 }
 
 // A turn whose judge missed a sync cannot be a success; a failure it had stands.
