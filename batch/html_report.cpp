@@ -202,7 +202,9 @@ std::string RegressionTable(const RegressionReport& r, const std::string& baseli
   return s.str();
 }
 
-// A failed trial's card: its job's thumbnail (inlined) linked to the full picture and folder.
+// A failed trial's card: the picture of the moment its turn went wrong (a run's
+// failure_<target>.png) or else its job's thumbnail, inlined and linked to the full picture and
+// the job's folder.
 std::string FailureCard(const ReportInput& in, const JobRow& j, const TrialRow& t, bool with_picture) {
   std::ostringstream s;
   s << "<div class=\"card\"><b>" << EscapeHtml(j.id) << "</b><br>" << EscapeHtml(t.target.empty() ? "-" : t.target)
@@ -210,11 +212,20 @@ std::string FailureCard(const ReportInput& in, const JobRow& j, const TrialRow& 
   if (j.signal) s << ", signal " << j.signal;
   else if (j.exit_code) s << ", exit " << j.exit_code;
   s << ")<br>";
-  if (with_picture && !j.thumbnail.empty()) {
-    const auto img = ReadPng((fs::path(in.batch_dir) / j.thumbnail).string());
+  std::string picture = j.thumbnail, caption;
+  if (!t.target.empty()) {
+    const std::string moment = j.out_dir + "/failure_" + t.target + ".png";
+    if (fs::exists(fs::path(in.batch_dir) / moment)) {
+      picture = moment;
+      caption = "the moment it went wrong<br>";
+    }
+  }
+  if (with_picture && !picture.empty()) {
+    const auto img = ReadPng((fs::path(in.batch_dir) / picture).string());
     if (img.ok())
-      s << "<a href=\"" << EscapeHtml(j.thumbnail) << "\"><img alt=\"" << EscapeHtml(j.id)
-        << "\" src=\"data:image/png;base64," << Base64(EncodePng(Downscaled(img.value(), 234))) << "\"></a><br>";
+      s << "<a href=\"" << EscapeHtml(picture) << "\"><img alt=\"" << EscapeHtml(j.id)
+        << "\" src=\"data:image/png;base64," << Base64(EncodePng(Downscaled(img.value(), 234))) << "\"></a><br>"
+        << caption;
   }
   s << "<a href=\"" << EscapeHtml(j.out_dir) << "/\">pictures and logs</a>";
   if (!j.stderr_tail.empty()) {

@@ -35,6 +35,7 @@ class WorkspaceRecorder {
     watch.scene = [this](World& world, Renderer* renderer, const std::string& moment) { OnScene(world, renderer, moment); };
     watch.cycle = [this](const World& world, const TargetRecord& rec, const ExecutionSample&) {
       OnCycle(world);
+      OnFailureMoment(world, rec);
       slip_[rec.label].push_back({rec.slip_mm, rec.slip_deg});
     };
     return watch;
@@ -50,6 +51,9 @@ class WorkspaceRecorder {
   void Close() {
     if (video_) ThrowIfError(video_->Close());
   }
+
+  /// Per target, the picture of the moment its turn first went wrong: result.json's failure_moments.
+  nlohmann::json MomentsJson() const { return moments_; }
 
   // What result.json records of the video; its render time is inside the execute stages' wall times.
   nlohmann::json VideoJson() const {
@@ -83,6 +87,24 @@ class WorkspaceRecorder {
     video_wall_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   }
 
+  // The workspace camera's picture of the first cycle at which the judge has something against the
+  // turn (a press it counts, the product slipped past its bound in the hand), once per target:
+  // what went wrong can be seen where it happened, not only in the picture after the run.
+  void OnFailureMoment(const World& world, const TargetRecord& rec) {
+    if (!renderer_ || workspace_ < 0 || moments_.contains(rec.label)) return;
+    const SlipCriteria slip;
+    std::ostringstream what;
+    if (rec.peak_press.force_n > kPressThresholdN)
+      what << "press " << Fixed(rec.peak_press.force_n, 1) << " N, " << rec.peak_press.pair;
+    else if (rec.slip_mm > 1000 * slip.slip_m || rec.slip_deg > slip.slip_deg)
+      what << "slipped " << Fixed(rec.slip_mm, 1) << " mm / " << Fixed(rec.slip_deg, 1) << " deg in the grasp";
+    else
+      return;
+    const std::string file = "failure_" + rec.label + ".png";
+    ThrowIfError(WritePng(renderer_->RenderColour(workspace_), (out_ / file).string()));
+    moments_[rec.label] = {{"file", file}, {"sim_t_s", world.sim_time_s()}, {"what", what.str()}};
+  }
+
   std::filesystem::path out_;
   int video_fps_;
   Renderer* renderer_ = nullptr;  // the run's, once it has begun
@@ -90,6 +112,7 @@ class WorkspaceRecorder {
   std::unique_ptr<VideoWriter> video_;
   double next_frame_s_ = 0, video_wall_s_ = 0;
   std::map<std::string, std::vector<std::pair<double, double>>> slip_;
+  nlohmann::json moments_ = nlohmann::json::object();
 };
 
 // The command that reruns this job, as typed.
@@ -125,6 +148,7 @@ nlohmann::json RunJson(const RunJobOptions& opt, const TaskRunResult& result, co
   if (result.backend != "sim")
     j["link"] = {{"backend", result.backend}, {"skipped_ticks", result.skipped_ticks}, {"events", result.link_events}};
   j["video"] = recorder.VideoJson();
+  j["failure_moments"] = recorder.MomentsJson();  // per target: failure_<label>.png, when and what
   j["totals"] = {{"targets", result.targets.size()}, {"successes", successes}};
   return j;
 }

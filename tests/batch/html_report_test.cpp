@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
+#include "core/viz/picture.h"
+
 namespace restock {
 namespace {
 
@@ -42,6 +46,36 @@ TEST(HtmlReportTest, ThePageHoldsEveryGroupAndFailure) {
   EXPECT_NE(html.find("&lt;script&gt;"), std::string::npos);
   EXPECT_NE(html.find("2 of 3 jobs finished"), std::string::npos);
   EXPECT_NE(html.find("50.0%"), std::string::npos);
+}
+
+// A run's failed target with a picture of the moment its turn went wrong (failure_<target>.png
+// in the job's folder) shows that picture on its card; a target without one, the job's thumbnail.
+TEST(HtmlReportTest, AFailureCardShowsTheMomentItWentWrong) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "restock_report_moment";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "jobs/00000-run-default-s7");
+  ASSERT_TRUE(WritePng(Image(40, 30, {200, 30, 30}), (dir / "jobs/00000-run-default-s7/workspace_after.png").string()).ok());
+  ASSERT_TRUE(WritePng(Image(40, 30, {30, 30, 200}), (dir / "jobs/00000-run-default-s7/failure_F.png").string()).ok());
+  ReportInput in;
+  in.batch_dir = dir.string();
+  in.jobs_in_batch = 1;
+  JobRow run;
+  run.job = {"run", "", 7, {}};
+  run.id = "00000-run-default-s7";
+  run.out_dir = "jobs/00000-run-default-s7";
+  run.thumbnail = "jobs/00000-run-default-s7/workspace_after.png";
+  run.trials = {{"E", "", "", "", false, "not_recognized", 1, "{}"}, {"F", "", "", "", false, "slipped", 1, "{}"}};
+  in.jobs = {run};
+  const std::string html = HtmlReport(in);
+  const size_t e = html.find("E: <b>not_recognized"), f = html.find("F: <b>slipped");
+  ASSERT_NE(e, std::string::npos);
+  ASSERT_NE(f, std::string::npos);
+  const std::string e_card = html.substr(e, html.find("</div>", e) - e), f_card = html.substr(f, html.find("</div>", f) - f);
+  EXPECT_NE(e_card.find("workspace_after.png\"><img"), std::string::npos) << e_card;
+  EXPECT_EQ(e_card.find("failure_"), std::string::npos);
+  EXPECT_NE(f_card.find("failure_F.png\"><img"), std::string::npos) << f_card;
+  EXPECT_NE(f_card.find("the moment it went wrong"), std::string::npos);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

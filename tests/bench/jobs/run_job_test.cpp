@@ -56,6 +56,36 @@ TEST(RunVerbTest, WritesTheRecordAndPictures) {
   EXPECT_GT(fs::file_size(dir / "run.mp4"), 1000u);
 }
 
+// F pulled down 120 N mid-carry (three times what the pads hold): the run keeps the workspace
+// picture of the first cycle the judge holds against the turn (failure_F.png, the product then
+// still near the hand, so not the picture after the run), and result.json says when and what.
+TEST(RunVerbTest, AFailedTurnKeepsThePictureOfTheMomentItWentWrong) {
+  const fs::path dir = FreshTempDir("restock_run_verb_moment");
+  const fs::path scene = dir.string() + "_scene.yaml";
+  {
+    std::ifstream in(restock::testing::SourceDir() + "/scenes/default.yaml");
+    std::ofstream out(scene);
+    out << in.rdbuf() << "\nfaults:\n"
+        << "  - {type: pull, target: F, phase: manipulation, after_s: 1.0, force_n: [0, 0, -120], duration_s: 0.5}\n";
+  }
+  ASSERT_EQ(RunRestock("run --scenario " + scene.string() + " --targets F --video-fps 0 --out " + dir.string(),
+                       dir.string() + ".log"), 0)
+      << Slurp(dir.string() + ".log");
+  const auto j = nlohmann::json::parse(Slurp(dir / "result.json"));
+  ASSERT_EQ(j["targets"].size(), 1u);
+  EXPECT_NE(j["targets"][0]["cause"], "none");
+  ASSERT_TRUE(j["failure_moments"].contains("F")) << j["failure_moments"].dump();
+  const auto& m = j["failure_moments"]["F"];
+  EXPECT_EQ(m["file"], "failure_F.png");
+  EXPECT_TRUE(m["what"].get<std::string>().rfind("slipped", 0) == 0 || m["what"].get<std::string>().rfind("press", 0) == 0)
+      << m["what"];
+  // After the pull began (1 s into the manipulation phase), and before the run's end.
+  ASSERT_EQ(j["faults"]["fired"].size(), 1u);
+  EXPECT_GE(m["sim_t_s"].get<double>(), j["faults"]["fired"][0]["at_s"].get<double>());
+  ASSERT_TRUE(fs::exists(dir / "failure_F.png"));
+  EXPECT_NE(Slurp(dir / "failure_F.png"), Slurp(dir / "workspace_after.png"));
+}
+
 // --planning-time-s alone makes the budget wall time (the query budget goes), and says so.
 TEST(RunVerbTest, APlanningTimeAloneIsAWallTimeBudget) {
   const fs::path dir = FreshTempDir("restock_run_verb_wall");
