@@ -98,6 +98,8 @@ configure_and_build() {
 #                                   the link-loss and depth-dropout turns run
 #   PlanningSceneTest.Unreachable... 640 s: ten task plans exhausting their IK (the IK and planner
 #                                   tests cover that code)
+#   TaskRunTest.ATargetHidden...    two whole runs of two targets (20 s plain); the retry loop runs
+#                                   in the depth-dropout turn, whose target is tried again
 #   TaskRunTest.TheSixAxisArm...    79 s: a whole task on the six-axis arm (its chain and IK tests
 #                                   run; the fault turns run the task's code)
 #   ReachMapTest.AProductBeyond...  16 s plain: every grasp of a product out of reach exhausts its
@@ -110,6 +112,7 @@ sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|Fault
 sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.TheSameSeedGivesTheSameRecordOnASlowedMachine"
 sanitize_skip+="|FaultInjectionTest.ADeadProximitySensorStopsTheArm|FaultInjectionTest.AStuckProximitySensorIsCaught"
 sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped|TaskRunTest.TheSixAxisArmPicksAndPlacesThroughTheWholeTask"
+sanitize_skip+="|TaskRunTest.ATargetHiddenBehindAnotherIsTriedAgainAfterIt"
 # Wall-time budgets: how far past its budget a planner stops is the machine's timing, which ASan
 # slows unevenly (a TRRT call ended 35 ms past, over the test's 15 ms slack); the plain job runs them.
 sanitize_skip+="|StopsWithinOneCheckOfItsBudget|StompTest.StopsWithinOneCheckOfItsDeadline"
