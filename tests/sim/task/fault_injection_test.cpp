@@ -203,14 +203,13 @@ TEST(FaultInjectionTest, AKnockedCameraMeansNotLocalizedOrNotRecognized) {
     ASSERT_TRUE(r.perceived_error.has_value());
     EXPECT_GT(r.perceived_error->trans_m, 0.02);
   }
-  // The first turn moves nothing; the try after the others may act on what the knocked camera
-  // shows (a closing on nothing, here), and the judge still names perception.
-  if (!r.execution.log.empty()) {
-    ASSERT_EQ(r.earlier_attempts.size(), 1u);
-    EXPECT_TRUE(r.earlier_attempts[0].cause == FailureCause::kNotLocalized ||
-                r.earlier_attempts[0].cause == FailureCause::kNotRecognized)
-        << ToString(r.earlier_attempts[0].cause);
-  }
+  // The first turn moves nothing (it is an earlier attempt, which only a turn that ended before
+  // motion becomes), for perception's reason; the try after the others may act on what the
+  // knocked camera shows, and the judge still names perception.
+  ASSERT_EQ(r.earlier_attempts.size(), 1u);
+  EXPECT_TRUE(r.earlier_attempts[0].cause == FailureCause::kNotLocalized ||
+              r.earlier_attempts[0].cause == FailureCause::kNotRecognized)
+      << ToString(r.earlier_attempts[0].cause) << ": " << r.earlier_attempts[0].message;
 }
 
 // A random time is drawn from the seed within the planned phase: the same seed, the same time.
