@@ -24,6 +24,9 @@ class ServedScene {
  public:
   ServedScene(int port, const fs::path& log) : log_(log) {
     const fs::path pid = log.string() + ".pid";
+    // A log left by an earlier run would read as ready before the shell truncates it.
+    fs::remove(log);
+    fs::remove(pid);
     const std::string cmd = RestockBinary() + " serve --port " + std::to_string(port) + " --duration-s 900 > " +
                             log.string() + " 2>&1 & echo $! > " + pid.string();
     EXPECT_EQ(std::system(cmd.c_str()), 0);
