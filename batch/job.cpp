@@ -78,7 +78,7 @@ void RejectDuplicates(const std::vector<Job>& jobs, const std::string& where) {
 const std::map<std::string, std::vector<std::string>>& BatchVerbOptions() {
   static const std::map<std::string, std::vector<std::string>> options = {
       {"run", {"targets", "planner", "grasp-control", "no-reactive", "method", "board", "video-fps", "threads",
-               "retries", "planning-queries", "planning-time-s"}},
+               "retries", "carry-tilt-deg", "planning-queries", "planning-time-s"}},
       {"recognize", {"target", "method", "config"}},
       {"plan", {"target", "planner", "method", "board", "place-y", "planning-queries", "planning-time-s"}},
       {"probe", {"behaviour", "sleep-s", "success-rate", "target", "memory-mb"}},

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "core/planning/joint_planners.h"
+#include "sim/task/planning_scene.h"
 
 namespace restock {
 
@@ -19,6 +20,7 @@ struct TaskBenchOptions {
   uint64_t seed = 1;  // the first scene's
   int threads = 0;    // as given to --threads (0: every hardware thread); only for the printed command
   BudgetSpec planning_budget = JointPlannerOptions{}.budget;
+  double carry_tilt_deg = kCarriedTiltDeg;  // the planned carry's bound off upright (180: none)
   std::string backend = "sim";  // or remote://HOST:PORT, a served cell of one scene
   std::string json;  // the summary as one JSON object
   std::string out;   // runs.jsonl and store.sqlite

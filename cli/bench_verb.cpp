@@ -97,6 +97,7 @@ void AddTask(CLI::App* bench) {
   verb->add_option("--seed", opt->seed, "First scene's seed (default 1)");
   AddThreadsOption(verb, &opt->threads);
   AddPlanningBudgetOptions(verb, &opt->planning_budget);
+  AddCarryTiltOption(verb, &opt->carry_tilt_deg);
   verb->add_option("--backend", opt->backend, "sim (default) or remote://HOST:PORT: a served cell (restock serve --seed S) with --scenes 1 --seed S");
   verb->add_option("--json", opt->json, "Write the summary as JSON");
   verb->add_option("--out", opt->out, "Folder for runs.jsonl (every target's record as it finishes) and store.sqlite (the batch store's "

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <sstream>
 #include <string>
 
 namespace restock {
@@ -30,6 +31,13 @@ void AddPlanningBudgetOptions(CLI::App* verb, BudgetSpec* budget) {
   verb->parse_complete_callback([budget, queries, wall] {
     if (wall->count() > 0 && queries->count() == 0) budget->queries = 0;
   });
+}
+
+void AddCarryTiltOption(CLI::App* verb, double* carry_tilt_deg) {
+  std::ostringstream text;
+  text << "How far the planned carry may lean the product off upright, in degrees (default " << *carry_tilt_deg
+       << "; 180: no bound)";
+  verb->add_option("--carry-tilt-deg", *carry_tilt_deg, text.str())->check(CLI::Range(0.0, 180.0));
 }
 
 }  // namespace restock

@@ -17,4 +17,8 @@ void AddThreadsOption(CLI::App* verb, int* threads = nullptr);
 /// together, both limits apply, whichever runs out first.
 void AddPlanningBudgetOptions(CLI::App* verb, BudgetSpec* budget);
 
+/// Adds `--carry-tilt-deg D` to a verb that runs the whole task: how far the planned carry may
+/// lean the product off upright (default: the task's own bound; 180: none).
+void AddCarryTiltOption(CLI::App* verb, double* carry_tilt_deg);
+
 }  // namespace restock

@@ -28,6 +28,7 @@ void AddRunVerb(CLI::App& app) {
   verb->add_option("--retries", opt->task.retries, "Rounds that try again, after the others, each target whose turn "
                                                    "ended before anything moved (default 1; 0: none)")
       ->check(CLI::Range(0, 5));
+  AddCarryTiltOption(verb, &opt->task.carry_tilt_deg);
   AddPlanningBudgetOptions(verb, &opt->task.planning_budget);
   AddThreadsOption(verb, &opt->threads);
   verb->add_option("--video-fps", opt->video_fps, "Frames per simulated second of run.mp4, the workspace camera's "

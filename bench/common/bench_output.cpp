@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include "batch/build_info.h"
+#include "sim/task/planning_scene.h"
 
 namespace restock {
 
@@ -24,6 +25,13 @@ std::string PlanningBudgetArguments(const BudgetSpec& budget) {
   std::ostringstream args;
   if (budget.queries > 0) args << " --planning-queries " << budget.queries;
   if (budget.wall_s > 0) args << " --planning-time-s " << budget.wall_s;
+  return args.str();
+}
+
+std::string CarryTiltArgument(double carry_tilt_deg) {
+  if (carry_tilt_deg == kCarriedTiltDeg) return "";
+  std::ostringstream args;
+  args << " --carry-tilt-deg " << carry_tilt_deg;
   return args.str();
 }
 

@@ -21,4 +21,7 @@ nlohmann::json BenchSummary(const std::string& command);
 /// The budget's options as they would be typed (" --planning-queries N" and/or " --planning-time-s S").
 std::string PlanningBudgetArguments(const BudgetSpec& budget);
 
+/// " --carry-tilt-deg D" when D is not the task's default bound (kCarriedTiltDeg), else "".
+std::string CarryTiltArgument(double carry_tilt_deg);
+
 }  // namespace restock

@@ -119,10 +119,7 @@ PlannedTask PlanRecognizedTarget(const PlanJobOptions& opt, PlanningSetup& setup
                                opt.place_y, kPlaceDepth);
   if (!place.ok()) throw RestockError(place.error());
 
-  JointPlannerOptions po;
-  po.seed = setup.seed;
-  po.budget = opt.planning_budget;
-  auto planner = MakeJointPlanner(opt.planner, setup.collision(), po);
+  auto planner = MakeJointPlanner(opt.planner, setup.collision(), TaskPlannerOptions(setup.seed, opt.planning_budget));
   if (!planner.ok()) throw RestockError(planner.error());
   // The run's request and timing (sim/task/planning_scene.h): `plan` shows what `run` executes.
   const TaskRequest request =

@@ -124,6 +124,7 @@ std::string RunCommand(const RunJobOptions& opt, uint64_t seed) {
           << (opt.targets.empty() ? "" : " --targets " + opt.targets)
           << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "")
           << (opt.task.retries != TaskRunOptions{}.retries ? " --retries " + std::to_string(opt.task.retries) : "")
+          << CarryTiltArgument(opt.task.carry_tilt_deg)
           << (opt.task.backend != "sim" ? " --backend " + opt.task.backend : "") << " --out " << opt.out;
   return command.str();
 }
@@ -139,7 +140,8 @@ nlohmann::json RunJson(const RunJobOptions& opt, const TaskRunResult& result, co
   j["options"] = {{"planner", opt.task.planner}, {"reactive", opt.task.reactive},
                   {"grasp_control", opt.task.grasp_control}, {"method", opt.task.method}, {"board", opt.task.board},
                   {"planning_budget", BudgetJson(opt.task.planning_budget)}, {"settle_s", opt.task.settle_s},
-                  {"turn_budget_s", opt.task.turn_budget_s}, {"retries", opt.task.retries}};
+                  {"turn_budget_s", opt.task.turn_budget_s}, {"retries", opt.task.retries},
+                  {"carry_tilt_deg", opt.task.carry_tilt_deg}};
   j["version"] = RestockVersion();
   j["calibration_error"] = {{"trans_mm", result.calibration_error_mm}, {"rot_deg", result.calibration_error_deg}};
   const auto successes = std::count_if(result.targets.begin(), result.targets.end(),

@@ -245,6 +245,12 @@ void CollisionWorld::Attach(const CollisionShape& shape_in_frame, int frame) {
 
 void CollisionWorld::Detach() { impl_->attached.reset(); }
 
+std::optional<Pose> CollisionWorld::CarriedPose(const VecX& q) const {
+  if (!impl_->attached) return std::nullopt;
+  const Part& p = *impl_->attached;
+  return impl_->PoseOf(p, JointPoses(impl_->chain, q));
+}
+
 namespace {
 
 void CheckConfiguration(const SerialChain& chain, const VecX& q) {

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -68,6 +69,8 @@ class CollisionWorld {
   /// against the links it touches: the last `self_exclusion` links); Detach removes it.
   void Attach(const CollisionShape& shape_in_frame, int frame);
   void Detach();
+  /// The attached object's pose X_BS at q, or none when nothing is attached.
+  std::optional<Pose> CarriedPose(const VecX& q) const;
 
   /// Whether the arm at q collides with a fixture, the OctoMap, the carried object's surroundings,
   /// or itself (links more than self_exclusion apart). Precondition: q of chain().dof() values.

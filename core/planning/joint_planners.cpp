@@ -226,6 +226,10 @@ Expected<JointPlan> PlanStompFromStartingPaths(const CollisionWorld& w, const Jo
   // Pairs farther apart than twice the margin cost nothing: skip their distance queries.
   const double cap = 2 * o.stomp.clearance_margin_m;
   p.clearance = [&w, cap](const VecX& q) { return w.Clearance(q, cap).clearance_m; };
+  if (o.validity.carried_tilt_rad < M_PI)
+    p.tilt_excess = [&w, bound = o.validity.carried_tilt_rad](const VecX& q) {
+      return std::max(0.0, CarriedTilt(w, q) - bound);
+    };
   p.valid = c.valid;
   p.budget = c.budget;
   const int starts = static_cast<int>(std::max<size_t>(1, o.starting_paths ? o.via_rises_m.size() + 2 : 1));

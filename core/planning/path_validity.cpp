@@ -1,10 +1,17 @@
 #include "core/planning/path_validity.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/planning/joint_path.h"
 
 namespace restock {
+
+double CarriedTilt(const CollisionWorld& world, const VecX& q) {
+  const std::optional<Pose> X_BS = world.CarriedPose(q);
+  if (!X_BS) return 0;
+  return std::acos(std::clamp(X_BS->linear()(2, 2), -1.0, 1.0));
+}
 
 Expected<StateTest> MakeStateTest(const CollisionWorld& world, const PathValidity& v, const VecX& start,
                                   const VecX& goal) {
@@ -15,6 +22,9 @@ Expected<StateTest> MakeStateTest(const CollisionWorld& world, const PathValidit
   if (!(v.end_zone_rad >= 0) || !std::isfinite(v.end_zone_rad))
     return MakeError(ErrorCode::kInvalidArgument,
                      "path validity: end_zone_rad must be >= 0, not " + std::to_string(v.end_zone_rad));
+  if (!(v.carried_tilt_rad >= 0) || !std::isfinite(v.carried_tilt_rad))
+    return MakeError(ErrorCode::kInvalidArgument,
+                     "path validity: carried_tilt_rad must be >= 0, not " + std::to_string(v.carried_tilt_rad));
   const int dof = world.chain().dof();
   if (start.size() != dof || goal.size() != dof || !start.allFinite() || !goal.allFinite())
     return MakeError(ErrorCode::kInvalidArgument, "path validity: start and goal need " + std::to_string(dof) +
@@ -24,7 +34,9 @@ Expected<StateTest> MakeStateTest(const CollisionWorld& world, const PathValidit
     if (!w->chain().WithinLimits(q, 1e-9)) return false;
     const bool near_end = (q - start).cwiseAbs().maxCoeff() < v.end_zone_rad ||
                           (q - goal).cwiseAbs().maxCoeff() < v.end_zone_rad;
-    if (v.margin_m <= 0 || near_end) return !w->Check(q).colliding;
+    if (near_end) return !w->Check(q).colliding;
+    if (v.carried_tilt_rad < M_PI && CarriedTilt(*w, q) > v.carried_tilt_rad) return false;
+    if (v.margin_m <= 0) return !w->Check(q).colliding;
     // Pairs farther apart than the margin need no distance query.
     const CollisionReport r = w->Clearance(q, v.margin_m);
     return !r.colliding && r.clearance_m >= v.margin_m;

@@ -3,6 +3,7 @@
 // motions checked at the same resolution.
 #pragma once
 
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -18,14 +19,21 @@ struct PathValidity {
   double step_rad = 0.005;     // motions are checked at steps of at most this per joint (ours)
   double end_zone_rad = 0.05;  // within this of the start or goal on every joint a state only has
                                // to be collision-free: the ends may lie closer than the margin
+  double carried_tilt_rad = M_PI;  // outside the end zones, a carried object's z axis keeps within
+                                   // this of the base's z (pi: no bound; the task's own in
+                                   // sim/task/planning_scene.h)
 };
+
+/// The angle between the carried object's z axis and the base's z at q (0 when nothing is carried).
+double CarriedTilt(const CollisionWorld& world, const VecX& q);
 
 /// A test of one configuration.
 using StateTest = std::function<bool(const VecX&)>;
 
 /// The state test of `v` for a motion from `start` to `goal` on `world` (borrowed): within the
-/// chain's limits, collision-free, and at least v.margin_m clear outside the end zones.
-/// Errors: a negative or NaN margin, step or end zone; start or goal of the wrong size.
+/// chain's limits, collision-free, and outside the end zones at least v.margin_m clear and tilting
+/// what it carries by at most v.carried_tilt_rad.
+/// Errors: a negative or NaN margin, step, end zone or tilt; start or goal of the wrong size.
 Expected<StateTest> MakeStateTest(const CollisionWorld& world, const PathValidity& v, const VecX& start,
                                   const VecX& goal);
 

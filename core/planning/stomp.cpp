@@ -85,6 +85,7 @@ Expected<StompResult> PlanStomp(const StompProblem& p, const StompConfig& c) {
     double cost = 0;
     const double d = clearance(q);
     if (d < c.clearance_margin_m) cost += c.obstacle_weight * (c.clearance_margin_m - d) * (1 + velocity.norm());
+    if (p.tilt_excess) cost += c.tilt_weight * p.tilt_excess(q);
     for (Eigen::Index j = 0; j < dof; ++j)
       cost += c.joint_limit_weight * (std::max(0.0, p.lower[j] - q[j]) + std::max(0.0, q[j] - p.upper[j]));
     return cost;

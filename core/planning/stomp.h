@@ -28,6 +28,8 @@ struct StompConfig {
   double obstacle_weight = 100.0;  // per metre of missing clearance, per step
   double smoothness_weight = 1e-3; // on the acceleration cost theta^T R theta
   double joint_limit_weight = 100.0;
+  double tilt_weight = 10.0;       // per radian of carried tilt past its bound, per step (ours: a
+                                   // 0.1 rad excess costs what 1 cm of missing clearance does)
   int iterations_after_valid = 3;  // keep improving this long once the trajectory is valid
   double check_step_rad = 0.005;   // dense validity check: no joint moves more than this between checks
   uint64_t seed = 1;
@@ -38,6 +40,8 @@ struct StompConfig {
 struct StompProblem {
   VecX start, goal, lower, upper;
   std::function<double(const VecX&)> clearance;
+  std::function<double(const VecX&)> tilt_excess;  // radians a state tilts what it carries past
+                                                   // the validity's bound (empty: no bound)
   std::vector<VecX> via;  // the initial trajectory passes through these (empty: a straight line)
   StateTest valid;        // a trajectory is accepted when every state along it passes (empty:
                           // clearance above 0); the planners' shared PathValidity

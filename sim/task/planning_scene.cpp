@@ -133,6 +133,16 @@ CollisionWorld MappedCollisionWorld(const World& cell, RobotBackend& robot, cons
   return std::move(world).value();
 }
 
+JointPlannerOptions TaskPlannerOptions(uint64_t seed, const BudgetSpec& budget, double carried_tilt_deg) {
+  if (!(carried_tilt_deg >= 0 && carried_tilt_deg <= 180))
+    ThrowInvalid("the carried tilt bound must lie in [0, 180] deg, not " + std::to_string(carried_tilt_deg));
+  JointPlannerOptions po;
+  po.seed = seed;
+  po.budget = budget;
+  po.validity.carried_tilt_rad = std::min(M_PI, carried_tilt_deg * M_PI / 180);
+  return po;
+}
+
 Expected<TimedTask> PlanTimedTask(CollisionWorld& world, const TaskRequest& request, uint64_t seed) {
   JointPlannerOptions po;
   po.seed = seed;

@@ -20,6 +20,12 @@ namespace restock {
 constexpr double kTimeToFullSpeedS = 0.5;     // ours: accelerations reach full speed in 0.5 s
 constexpr double kPlaceSideClearance = 0.02;  // ours: a place keeps 2 cm from its neighbours
 constexpr double kPlaceDepth = 0.15;          // ours: places stand 15 cm behind the shelf front, as stocked ones
+constexpr double kCarriedTiltDeg = 180;       // ours: no bound on how far the carry leans the product
+                                              // (30 and 60 deg placed fewer: docs/benchmarks_history.md)
+
+/// The task's planner options: a seed and budget, and a carry that keeps the product within
+/// `carried_tilt_deg` of upright (180: no bound; docs/planning.md).
+JointPlannerOptions TaskPlannerOptions(uint64_t seed, const BudgetSpec& budget, double carried_tilt_deg = kCarriedTiltDeg);
 
 /// The robot's chain from its base to its TCP with the flange and the proximity sensors (the
 /// frames the planner and the reactive controller use), as the robot description names them.

@@ -15,6 +15,7 @@
 #include "core/planning/joint_planners.h"
 #include "sim/judge/contact_monitor.h"
 #include "sim/task/fault_injection.h"
+#include "sim/task/planning_scene.h"
 #include "sim/sensors/gl_context.h"
 #include "sim/judge/placement_judge.h"
 #include "sim/judge/scoring.h"
@@ -40,6 +41,8 @@ struct TaskRunOptions {
                                          // `restock serve` (core/backend/remote_backend.h)
   int retries = 1;                       // rounds that try again, after the others, each target whose
                                          // turn ended before anything moved (ours; docs/task.md)
+  double carry_tilt_deg = kCarriedTiltDeg;  // the planned carry keeps the product within this of
+                                            // upright (sim/task/planning_scene.h; 180: no bound)
 };
 
 /// Wall and simulated time of one stage of a target's turn.

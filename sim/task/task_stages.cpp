@@ -103,10 +103,8 @@ void TellFaultsThePhases(const TurnContext& t, const std::string& label, const P
 
 Planned PlanTurn(const TurnContext& t, CollisionWorld& collision, const ProductSpec& spec, const Pose& X_BO,
                  const Place& place, TargetRecord& rec, TargetFacts& facts) {
-  JointPlannerOptions po;
-  po.seed = t.w.scenario().seed;
-  po.budget = t.options.planning_budget;
-  auto planner = MakeJointPlanner(t.options.planner, collision, po);
+  auto planner = MakeJointPlanner(t.options.planner, collision,
+                                  TaskPlannerOptions(t.w.scenario().seed, t.options.planning_budget, t.options.carry_tilt_deg));
   if (!planner.ok()) throw RestockError(planner.error());
   auto joints = t.robot.ReadJointState();
   if (!joints.ok()) {

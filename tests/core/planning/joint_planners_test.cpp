@@ -36,6 +36,37 @@ TEST(JointPlannersTest, PlannersByNameSolveTheForearmProblem) {
   }
 }
 
+// Carrying a box at its tip, the forearm must pitch by more than asin(0.055 / 0.27) = 0.205 rad
+// to pass the ball 5 mm clear, and its pitch tilts the box as much. With a tilt bound of 0.5 rad
+// every planner's path keeps to it (re-checked at 5 mrad); with 0.15 rad, below what the ball
+// needs, none finds a path rather than break the bound.
+TEST(JointPlannersTest, APlannedCarryKeepsWithinItsTilt) {
+  SeedOmpl(1);
+  const CollisionWorld world = testing::ForearmCarryingWorld();
+  for (const std::string name : {"STOMP", "RRTConnect"}) {
+    JointPlannerOptions o;
+    o.validity.carried_tilt_rad = 0.5;
+    o.budget = {20000, 0};
+    auto plan = MakeJointPlanner(name, world, o).value()(testing::kForearmStart, testing::kForearmGoal);
+    ASSERT_TRUE(plan.ok()) << name << ": " << plan.error().message;
+    double most = 0, least_clearance = 1;
+    const auto& path = plan.value().waypoints;
+    for (size_t k = 0; k + 1 < path.size(); ++k)
+      for (int s = 0; s <= 100; ++s) {
+        const VecX q = path[k] + (path[k + 1] - path[k]) * (s / 100.0);
+        most = std::max(most, CarriedTilt(world, q));
+        least_clearance = std::min(least_clearance, world.Clearance(q).clearance_m);
+      }
+    EXPECT_LE(most, 0.5 + 1e-9) << name;
+    EXPECT_GT(most, 0.2) << name << ": it must pitch over the ball";
+    EXPECT_GT(least_clearance, 0.0) << name;
+    o.validity.carried_tilt_rad = 0.15;
+    auto refused = MakeJointPlanner(name, world, o).value()(testing::kForearmStart, testing::kForearmGoal);
+    ASSERT_FALSE(refused.ok()) << name;
+    EXPECT_EQ(refused.error().code, ErrorCode::kNotFound) << name;
+  }
+}
+
 // The forearm world with a wall along the first link's way from the start's yaw to the goal's (its
 // joint does not wrap around): no planner can solve it.
 CollisionWorld WalledForearmWorld() {

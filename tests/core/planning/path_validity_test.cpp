@@ -55,6 +55,27 @@ TEST(PathValidityTest, AFailureBetweenWaypointsIsFoundAndPlaced) {
   EXPECT_FALSE(PathPasses({}, v.step_rad, test));
 }
 
+// The forearm's pitch tilts the box it carries by as much: outside the end zones a state may tilt
+// it up to the bound and not past it; at the ends, or with nothing carried, only collisions count.
+TEST(PathValidityTest, ACarriedObjectKeepsWithinItsTilt) {
+  CollisionWorld world = testing::ForearmCarryingWorld();
+  const VecX tilted = Eigen::Vector2d(0.0, 0.35), less = Eigen::Vector2d(0.0, 0.25);
+  EXPECT_NEAR(CarriedTilt(world, tilted), 0.35, 1e-12);
+  EXPECT_NEAR(CarriedTilt(world, Eigen::Vector2d(1.0, -0.35)), 0.35, 1e-12) << "yaw does not tilt it";
+  PathValidity v;
+  v.carried_tilt_rad = 0.3;
+  const VecX far_a = Eigen::Vector2d(-2, 0), far_b = Eigen::Vector2d(2, 0);
+  const StateTest test = MakeStateTest(world, v, far_a, far_b).value();
+  ASSERT_GT(world.Clearance(tilted).clearance_m, v.margin_m) << "the states must be clear for the test to mean anything";
+  ASSERT_GT(world.Clearance(less).clearance_m, v.margin_m);
+  EXPECT_FALSE(test(tilted));
+  EXPECT_TRUE(test(less));
+  EXPECT_TRUE(MakeStateTest(world, v, tilted, far_b).value()(tilted)) << "an end is exempt";
+  world.Detach();
+  EXPECT_EQ(CarriedTilt(world, tilted), 0.0);
+  EXPECT_TRUE(MakeStateTest(world, v, far_a, far_b).value()(tilted)) << "nothing carried";
+}
+
 TEST(PathValidityTest, BadSettingsAreNamed) {
   const CollisionWorld world = testing::ForearmOverBallWorld();
   PathValidity v;
@@ -67,6 +88,11 @@ TEST(PathValidityTest, BadSettingsAreNamed) {
   e = MakeStateTest(world, v, testing::kForearmStart, testing::kForearmGoal);
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.error().message.find("step_rad"), std::string::npos);
+  v = {};
+  v.carried_tilt_rad = -0.1;
+  e = MakeStateTest(world, v, testing::kForearmStart, testing::kForearmGoal);
+  ASSERT_FALSE(e.ok());
+  EXPECT_NE(e.error().message.find("carried_tilt_rad"), std::string::npos);
   e = MakeStateTest(world, {}, Eigen::Vector3d(0, 0, 0), testing::kForearmGoal);
   ASSERT_FALSE(e.ok());
   EXPECT_NE(e.error().message.find("2 finite joint values"), std::string::npos);

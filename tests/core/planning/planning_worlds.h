@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <vector>
 
 #include "core/planning/collision_world.h"
 
@@ -9,9 +10,10 @@ namespace restock::testing {
 
 // A two-link arm: yaw about z at the origin, then the forearm's pitch about y at x = 0.3; both
 // links 2 cm capsules 0.3 m long; a 3 cm ball at (0.57, 0, 0), where the forearm passes on the
-// straight joint path from kForearmStart to kForearmGoal.
-inline CollisionWorld ForearmOverBallWorld() {
+// straight joint path from kForearmStart to kForearmGoal. `frames`: the chain's named frames.
+inline CollisionWorld ForearmOverBallWorld(const std::vector<ChainFrame>& frames = {}) {
   SerialChain c;
+  c.frames = frames;
   c.base = "base";
   for (int i = 0; i < 2; ++i) {
     ChainJoint j;
@@ -39,6 +41,23 @@ inline CollisionWorld ForearmOverBallWorld() {
   ball.X_FS.translation() = Vec3(0.57, 0.0, 0);
   ball.name = "ball";
   world.AddFixture(ball);
+  return world;
+}
+
+// The forearm world holding a 2 cm box beyond the forearm's tip (frame "tip" at its end, box
+// upright at pitch 0): the forearm's pitch tilts the box by as much. The box stays 1 cm clear of
+// the ball where the forearm itself hits it.
+inline CollisionWorld ForearmCarryingWorld() {
+  ChainFrame tip;
+  tip.name = "tip";
+  tip.joint = 1;
+  tip.X_JF.translation() = Vec3(0.3, 0, 0);
+  CollisionWorld world = ForearmOverBallWorld({tip});
+  CollisionShape box;
+  box.size = Vec3(0.02, 0.02, 0.02);
+  box.X_FS.translation() = Vec3(0.02, 0, 0);
+  box.name = "carried";
+  world.Attach(box, 0);
   return world;
 }
 

@@ -174,7 +174,7 @@ struct TrayPlan {
   std::optional<TaskRequest> request;
   std::string failures;
 };
-TrayPlan PlanFirstTrayProduct(MujocoBackend& backend, double z_error_m = 0) {
+TrayPlan PlanFirstTrayProduct(MujocoBackend& backend, double z_error_m = 0, const JointPlannerOptions& options = {}) {
   SeedOmpl(1);
   const World& w = backend.world();
   const auto truths = TrueProductPoses(w);
@@ -201,7 +201,7 @@ TrayPlan PlanFirstTrayProduct(MujocoBackend& backend, double z_error_m = 0) {
     req.place_behind_front_m = w.layout().shelf_front_x - place.value().x();  // as ShelfTaskRequest
     // RRTConnect: in this scene STOMP does not find the carry of the one feasible product (F);
     // how often it does is the planning benchmark's business.
-    auto r = PlanTask(*out.world, req, MakeJointPlanner("RRTConnect", *out.world).value());
+    auto r = PlanTask(*out.world, req, MakeJointPlanner("RRTConnect", *out.world, options).value());
     if (r.ok()) {
       out.plan = r.value();
       out.request = req;
@@ -312,6 +312,37 @@ TEST(PlanningSceneTest, AHandLeftClosedStillPlansTheNextGraspOpen) {
   const TrayPlan closed = PlanFirstTrayProduct(backend);
   ASSERT_TRUE(closed.plan) << closed.failures;
   EXPECT_EQ(closed.failures.find("with grasped"), std::string::npos) << closed.failures;
+}
+
+// The most the carry leans the held product off upright, over the carrying phases at 5 mrad steps.
+double MostCarriedTilt(CollisionWorld& world, const TaskPlan& plan) {
+  world.Attach(plan.carried, plan.carried_frame);
+  double most = 0;
+  for (const TaskPhase& phase : plan.phases)
+    for (size_t k = 0; phase.carrying && k + 1 < phase.waypoints.size(); ++k) {
+      const VecX &a = phase.waypoints[k], &b = phase.waypoints[k + 1];
+      const int steps = StepsBetween(a, b, 0.005);
+      for (int s = 0; s <= steps; ++s) most = std::max(most, CarriedTilt(world, a + (b - a) * (double(s) / steps)));
+    }
+  world.Detach();
+  return most;
+}
+
+// The task's tilt bound reaches the carry: unbounded, the planner carries F (the first tray
+// product it plans) leaning far over, the arm folding over its top to reach the shelf; bounded to
+// 30 deg, it finds no carry of F within its budget, and the first product it plans (K) keeps
+// within the bound all the way, the lift and the release included.
+TEST(PlanningSceneTest, TheCarryKeepsTheProductWithinTheTiltAskedFor) {
+  GlContext gl;
+  MujocoBackend backend(testing::BuildWorld(restock::testing::SourceDir() + "/scenes/default.yaml", 0.3), &gl);
+  TrayPlan free = PlanFirstTrayProduct(backend, 0, TaskPlannerOptions(1, JointPlannerOptions{}.budget, 180));
+  ASSERT_TRUE(free.plan) << free.failures;
+  EXPECT_GT(MostCarriedTilt(*free.world, *free.plan), 30 * M_PI / 180) << "unbounded, the test would mean nothing";
+  TrayPlan bounded = PlanFirstTrayProduct(backend, 0, TaskPlannerOptions(1, JointPlannerOptions{}.budget, 30));
+  ASSERT_TRUE(bounded.plan) << bounded.failures;
+  EXPECT_NE(bounded.failures.find("F: "), std::string::npos) << bounded.failures;
+  EXPECT_LE(MostCarriedTilt(*bounded.world, *bounded.plan), 30 * M_PI / 180 + 1e-9);
+  EXPECT_THROW(TaskPlannerOptions(1, {}, 181), RestockError);
 }
 
 // A place the arm cannot reach is an error naming the phase, not a crash or a bad plan.
