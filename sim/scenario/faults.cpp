@@ -38,7 +38,7 @@ std::vector<FaultSpec> ReadFaults(const Field& list, const std::vector<CameraCon
   for (size_t i = 0; i < list.SizeAtMost(kMaxFaults); ++i) {
     const Field f = list.At(i);
     f.RequireKeysIn({"type", "target", "phase", "after_s", "sensor", "value_m", "camera", "regions", "size_px",
-                     "region_px", "translation_m", "rotation_deg", "force_n", "duration_s"});
+                     "region_px", "translation_m", "rotation_deg", "force_n", "duration_s", "product"});
     FaultSpec s;
     const std::string type = f["type"].AsString();
     const auto kind = std::find_if(std::begin(kKinds), std::end(kKinds), [&](const KindName& k) { return type == k.name; });
@@ -52,7 +52,7 @@ std::vector<FaultSpec> ReadFaults(const Field& list, const std::vector<CameraCon
     if (std::find(phases.begin(), phases.end(), s.phase) == phases.end())
       f["phase"].Fail("unknown phase '" + s.phase + "' (perceive, pre-grasp, grasp, manipulation, release, retreat)");
     if (AtCapture(s.kind) && s.phase != "perceive") f["phase"].Fail("a " + type + " fault acts on the capture: phase perceive");
-    if (s.kind == FaultSpec::Kind::kPull && s.phase == "perceive") f["phase"].Fail("a pull acts on a held product: an executed phase");
+    if (s.kind == FaultSpec::Kind::kPull && s.phase == "perceive") f["phase"].Fail("a pull acts during motion: an executed phase");
     if (f.Has("after_s") && f["after_s"].AsString() != "random")
       s.after_s = CheckRange(f["after_s"], f["after_s"].AsDouble(), 0, 600);
     s.sensor = static_cast<int>(GetInRange(f, "sensor", s.sensor, 1, 4));
@@ -74,6 +74,8 @@ std::vector<FaultSpec> ReadFaults(const Field& list, const std::vector<CameraCon
     if (f.Has("force_n")) s.pull_force_n = f["force_n"].AsVec3();
     if (s.pull_force_n.norm() > 200) f["force_n"].Fail("a pull beyond 200 N is not a pull");
     s.pull_duration_s = GetInRange(f, "duration_s", s.pull_duration_s, 0, 60);
+    if (f.Has("product") && s.kind != FaultSpec::Kind::kPull) f["product"].Fail("only a pull acts on a product");
+    s.pull_product = f.Get("product", std::string());
     out.push_back(s);
   }
   return out;

@@ -146,6 +146,8 @@ struct FaultSpec {
   Vec3 knock_translation_m = Vec3::Zero();      // the camera's move in its own frame
   Vec3 knock_rotation_deg = Vec3::Zero();       // rotations about its x, y, z
   Vec3 pull_force_n = Vec3::Zero();             // on the target product, base frame
+  std::string pull_product;                     // or on this other product instance (a neighbour
+                                                // knocked, a shopper's hand); empty: the target
   double pull_duration_s = 0.5;
 };
 const char* ToString(FaultSpec::Kind kind);

@@ -16,6 +16,15 @@ Pose PoseOf(const mjtNum* pos, const mjtNum* mat) {
 
 }  // namespace
 
+int ProductBody(const World& world, const std::string& instance) {
+  std::string known;
+  for (const auto& p : world.ids().products) {
+    if (p.instance == instance) return p.body;
+    known += (known.empty() ? "" : ", ") + p.instance;
+  }
+  ThrowInvalid("no product instance '" + instance + "' in the world (its products: " + known + ")");
+}
+
 Pose BodyPose(const World& world, int body) {
   return PoseOf(world.data()->xpos + 3 * body, world.data()->xmat + 9 * body);
 }

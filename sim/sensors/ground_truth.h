@@ -21,6 +21,10 @@ std::vector<ProductTruth> TrueProductPoses(const World& world);
 /// The catalog spec of each of them, in the same order (the scenario's tray, then its shelf).
 std::vector<const ProductSpec*> TrueProductSpecs(const World& world);
 
+/// The body of product instance `instance`. Throws RestockError naming it and the world's products
+/// when there is none.
+int ProductBody(const World& world, const std::string& instance);
+
 /// The pose of a body's frame, or of a site, in the world (the robot base) frame, as simulated now.
 Pose BodyPose(const World& world, int body);
 Pose SitePose(const World& world, int site);

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "sim/sensors/ground_truth.h"
+
 namespace restock {
 namespace {
 
@@ -88,11 +90,14 @@ void FaultInjector::Fire(MujocoBackend& backend, size_t i, const std::string& ph
       backend.InjectLinkLoss();
       detail << "link lost";
       break;
-    case FaultSpec::Kind::kPull:
-      if (target_body < 0) ThrowInvalid("pull fault: no target body");
-      backend.Pull(target_body, f.pull_force_n, f.pull_duration_s);
+    case FaultSpec::Kind::kPull: {
+      const int body = f.pull_product.empty() ? target_body : ProductBody(backend.world(), f.pull_product);
+      if (body < 0) ThrowInvalid("pull fault: no target body");
+      backend.Pull(body, f.pull_force_n, f.pull_duration_s);
+      if (!f.pull_product.empty()) detail << f.pull_product << " ";
       detail << "pulled with (" << f.pull_force_n.transpose() << ") N for " << f.pull_duration_s << " s";
       break;
+    }
   }
   done_[i] = true;
   fired_.push_back({ToString(f.kind), current_target_, phase, backend.world().data()->time, detail.str()});

@@ -22,6 +22,10 @@ nlohmann::json TargetRecordJson(const TargetRecord& r) {
                               {"failed_check", v.failed}, {"max_other_moved_mm", 1000 * v.max_other_moved_m},
                               {"most_moved", v.most_moved}};
   if (!r.stale_judge.empty()) j["stale_judge"] = r.stale_judge;
+  if (!r.first_other_moved.instance.empty())
+    j["first_other_moved"] = {{"instance", r.first_other_moved.instance}, {"phase", r.first_other_moved.phase},
+                              {"into_phase_s", r.first_other_moved.into_phase_s},
+                              {"sim_t_s", r.first_other_moved.sim_t_s}};
   if (!r.earlier_attempts.empty()) {
     nlohmann::json earlier = nlohmann::json::array();
     for (const EarlierAttempt& a : r.earlier_attempts) earlier.push_back({{"cause", ToString(a.cause)}, {"message", a.message}});

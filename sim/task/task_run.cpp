@@ -15,12 +15,6 @@
 namespace restock {
 namespace {
 
-int BodyOf(const World& w, const std::string& instance) {
-  for (const auto& p : w.ids().products)
-    if (p.instance == instance) return p.body;
-  ThrowInvalid("no product instance '" + instance + "' in the world");
-}
-
 // The tray instance of `label` not yet taken.
 const ProductPlacement& TrayPlacement(const Scenario& s, const std::string& label, const std::vector<std::string>& taken) {
   for (const auto& p : s.tray)
@@ -57,7 +51,7 @@ TurnEnd RunTurn(const TurnContext& t, TargetRecord& rec) {
   if (planned.end == StageEnd::kRunOver) return TurnEnd::kRunOver;
   rec.times.push_back({"plan", SecondsSince(plan_t0), 0});
   if (planned.end == StageEnd::kTurnOver) return finish(TurnEnd::kBeforeMotion);
-  const int body = BodyOf(t.w, rec.instance);
+  const int body = ProductBody(t.w, rec.instance);
   const std::vector<ProductTruth> before = TrueProductPoses(t.w);  // what else moves is judged against it
   Execute(t, collision, spec, planned, body, rec, facts);
   Settle(t, rec);

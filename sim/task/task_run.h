@@ -58,6 +58,14 @@ struct PlanningWork {
   int iterations = 0;         // STOMP's iterations in those calls
 };
 
+/// When another product than the target first moved past the judge's others_moved_m during the
+/// turn's motion: which, in which phase, how far into it, at what simulated time.
+struct OtherMoved {
+  std::string instance, phase;
+  double into_phase_s = 0;
+  double sim_t_s = -1;
+};
+
 /// How an earlier turn of the same target ended (not recognised, no grasp, no plan).
 struct EarlierAttempt {
   FailureCause cause = FailureCause::kNone;
@@ -84,6 +92,8 @@ struct TargetRecord {
                                              // judge saw old state; such a turn is never a success)
   ExecutionResult execution;                 // every cycle, for the plots
   std::vector<EarlierAttempt> earlier_attempts;  // turns of this target that ended before anything moved
+  OtherMoved first_other_moved;              // the first other product the motion moved past the
+                                             // judge's bound, and when (empty instance: none)
   bool success() const { return cause == FailureCause::kNone; }
 };
 

@@ -174,8 +174,26 @@ void Execute(const TurnContext& t, const CollisionWorld& collision, const Produc
   const ExecutorConfig ec = TurnExecutorConfig(t, spec);
   const SlipCriteria slip_bound;  // the judge's, so a press after a judged slip is the slip's
   GraspWatch g;
+  const std::vector<ProductTruth> at_start = TrueProductPoses(w);
+  const double others_moved_m = PlacementCriteria{}.others_moved_m;
+  int phase = -1;
+  double phase_t0_s = 0;
   auto cycle = [&](const ExecutionSample& s) {
     SyncJudge(t, rec);
+    if (s.phase != phase) {
+      phase = s.phase;
+      phase_t0_s = s.t_s;
+    }
+    // The first other product pushed past the judge's bound, and when: what the report names.
+    if (rec.first_other_moved.instance.empty()) {
+      const std::vector<ProductTruth> now = TrueProductPoses(w);
+      for (size_t i = 0; i < now.size(); ++i)
+        if (now[i].instance != rec.instance &&
+            (now[i].X_BO.translation() - at_start[i].X_BO.translation()).norm() >= others_moved_m) {
+          rec.first_other_moved = {now[i].instance, planned.plan.phases[s.phase].name, s.t_s - phase_t0_s, t.robot.Now()};
+          break;
+        }
+    }
     const Pose X_TO = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, body);
     if (!g.lifted && s.action == "move" && s.phase == 2) {
       g.lifted = true;
@@ -228,6 +246,9 @@ std::string PlacementMessage(const TargetRecord& rec) {
     << 1000 * rec.verdict.position_error_m << " mm from the target, tilted " << rec.verdict.tilt_deg << " deg, "
     << 1000 * rec.verdict.height_above_board_m << " mm above the board; moved " << rec.slip_mm << " mm / "
     << rec.slip_deg << " deg in the grasp";
+  if (!rec.first_other_moved.instance.empty())
+    m << "; " << rec.first_other_moved.instance << " first moved past " << 1000 * PlacementCriteria{}.others_moved_m
+      << " mm " << rec.first_other_moved.into_phase_s << " s into the " << rec.first_other_moved.phase;
   return m.str();
 }
 

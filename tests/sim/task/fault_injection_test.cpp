@@ -93,6 +93,7 @@ TEST(FaultInjectionTest, BadFaultsAreNamed) {
   EXPECT_NE(message("pull", "  - {type: pull, phase: perceive}\n").find("faults[0].phase"), std::string::npos);
   EXPECT_NE(message("sensor", "  - {type: proximity_dead, sensor: 5}\n").find("faults[0]"), std::string::npos);
   EXPECT_NE(message("camera", "  - {type: camera_knock, camera: roof}\n").find("'roof'"), std::string::npos);
+  EXPECT_NE(message("product", "  - {type: link_lost, product: C}\n").find("faults[0].product"), std::string::npos);
 }
 
 // Link lost mid-carry: the executor stops in that cycle; the robot's controller holds the last set
@@ -157,6 +158,23 @@ TEST(FaultInjectionTest, AProductPulledOutOfTheGraspIsDroppedAndTheRunGoesOn) {
   const TargetRecord& k = w.result.targets[1];
   EXPECT_NE(k.cause, FailureCause::kNotTried) << k.message;
   EXPECT_FALSE(k.times.empty()) << "K's turn did not run";
+}
+
+// A neighbour pushed along the tray while F is grasped (3 N for 0.2 s on C, a shopper's hand): the
+// record names C as the first other product moved 1 cm, in the grasp, within 0.3 s of the push
+// (C is 1 N of friction from still; left alone, F's turn moves nothing on the tray before the
+// shelf: its press on the row's H, later, is its own outcome here).
+TEST(FaultInjectionTest, ANeighbourPushedDuringTheTurnIsNamedWithThePhase) {
+  const Watched w = RunF(SceneWithFaults("push", "  - {type: pull, product: C, target: F, phase: grasp, after_s: 0.5, force_n: [0, -3, 0], duration_s: 0.2}\n"));
+  ExpectFiredOnce(w, "pull");
+  const TargetRecord& f = TurnOfF(w);
+  EXPECT_EQ(f.first_other_moved.instance, "C") << f.message;
+  EXPECT_EQ(f.first_other_moved.phase, "grasp");
+  EXPECT_GE(f.first_other_moved.into_phase_s, 0.5);
+  EXPECT_LE(f.first_other_moved.into_phase_s, 0.8);
+  EXPECT_FALSE(f.success());
+  EXPECT_NE(f.message.find("C first moved past 10.0 mm"), std::string::npos) << f.message;
+  EXPECT_NE(w.result.faults_fired.at(0).detail.find("C pulled"), std::string::npos) << w.result.faults_fired.at(0).detail;
 }
 
 // The tray camera's pixels over F (its true bounding box projected, 10 px margin) dropped from
