@@ -55,4 +55,23 @@ Press LargestPress(const World& w, int held_body, const PressRules& rules) {
   return out;
 }
 
+std::vector<Touch> RobotTouches(const World& w, int held_body) {
+  const mjModel* m = w.model();
+  const mjData* d = w.data();
+  const int base = w.ids().base_body;
+  auto is_product = [&](int body) {
+    return body != held_body &&
+           std::any_of(w.ids().products.begin(), w.ids().products.end(), [&](const auto& p) { return p.body == body; });
+  };
+  auto is_toucher = [&](int body) { return IsInSubtree(m, body, base) || (held_body >= 0 && body == held_body); };
+  std::vector<Touch> out;
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const int b1 = m->geom_bodyid[c.geom1], b2 = m->geom_bodyid[c.geom2];
+    if (is_toucher(b1) && is_product(b2)) out.push_back({b2, GeomOrBodyName(m, c.geom1)});
+    if (is_toucher(b2) && is_product(b1)) out.push_back({b1, GeomOrBodyName(m, c.geom2)});
+  }
+  return out;
+}
+
 }  // namespace restock

@@ -25,4 +25,13 @@ struct Press {
 /// `held_body` is the product in the gripper (-1: none); stock is every product of role "shelf".
 Press LargestPress(const World& world, int held_body, const PressRules& rules);
 
+/// A product touched now by the robot or by the product it holds, and by which geom.
+struct Touch {
+  int product_body = -1;
+  std::string by;  // "link_r_geom25", "product:F", ...
+};
+
+/// Every such contact now (the held product's own contacts with the hand are not touches).
+std::vector<Touch> RobotTouches(const World& world, int held_body);
+
 }  // namespace restock

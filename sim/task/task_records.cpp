@@ -25,6 +25,7 @@ nlohmann::json TargetRecordJson(const TargetRecord& r) {
   if (!r.first_other_moved.instance.empty())
     j["first_other_moved"] = {{"instance", r.first_other_moved.instance}, {"phase", r.first_other_moved.phase},
                               {"into_phase_s", r.first_other_moved.into_phase_s},
+                              {"last_touched_by", r.first_other_moved.last_touched_by},
                               {"sim_t_s", r.first_other_moved.sim_t_s}};
   if (!r.earlier_attempts.empty()) {
     nlohmann::json earlier = nlohmann::json::array();

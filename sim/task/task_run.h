@@ -62,6 +62,7 @@ struct PlanningWork {
 /// turn's motion: which, in which phase, how far into it, at what simulated time.
 struct OtherMoved {
   std::string instance, phase;
+  std::string last_touched_by;  // the robot's or held product's geom that last touched it ("": none)
   double into_phase_s = 0;
   double sim_t_s = -1;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
+#include <map>
 #include <sstream>
 
 #include "core/common/wall_clock.h"
@@ -178,6 +179,7 @@ void Execute(const TurnContext& t, const CollisionWorld& collision, const Produc
   const double others_moved_m = PlacementCriteria{}.others_moved_m;
   int phase = -1;
   double phase_t0_s = 0;
+  std::map<int, std::string> last_touch;  // product body: what of the robot (or held product) last touched it
   auto cycle = [&](const ExecutionSample& s) {
     SyncJudge(t, rec);
     if (s.phase != phase) {
@@ -186,11 +188,14 @@ void Execute(const TurnContext& t, const CollisionWorld& collision, const Produc
     }
     // The first other product pushed past the judge's bound, and when: what the report names.
     if (rec.first_other_moved.instance.empty()) {
+      for (const Touch& touch : RobotTouches(w, body)) last_touch[touch.product_body] = touch.by;
       const std::vector<ProductTruth> now = TrueProductPoses(w);
       for (size_t i = 0; i < now.size(); ++i)
         if (now[i].instance != rec.instance &&
             (now[i].X_BO.translation() - at_start[i].X_BO.translation()).norm() >= others_moved_m) {
-          rec.first_other_moved = {now[i].instance, planned.plan.phases[s.phase].name, s.t_s - phase_t0_s, t.robot.Now()};
+          const auto by = last_touch.find(ProductBody(w, now[i].instance));
+          rec.first_other_moved = {now[i].instance, planned.plan.phases[s.phase].name,
+                                   by == last_touch.end() ? "" : by->second, s.t_s - phase_t0_s, t.robot.Now()};
           break;
         }
     }
@@ -248,7 +253,8 @@ std::string PlacementMessage(const TargetRecord& rec) {
     << rec.slip_deg << " deg in the grasp";
   if (!rec.first_other_moved.instance.empty())
     m << "; " << rec.first_other_moved.instance << " first moved past " << 1000 * PlacementCriteria{}.others_moved_m
-      << " mm " << rec.first_other_moved.into_phase_s << " s into the " << rec.first_other_moved.phase;
+      << " mm " << rec.first_other_moved.into_phase_s << " s into the " << rec.first_other_moved.phase
+      << (rec.first_other_moved.last_touched_by.empty() ? "" : ", last touched by " + rec.first_other_moved.last_touched_by);
   return m.str();
 }
 

@@ -33,5 +33,31 @@ TEST(ContactMonitorTest, AHeldProductPressesOnlyWhatIsNotItsSupport) {
   EXPECT_EQ(LargestPress(*w, body, rules).force_n, 0.0);
 }
 
+// C moved into F: with F held, C is touched by F's geom; with nothing held, by nothing (two tray
+// products touching is not the robot's doing); at rest the robot touches nothing.
+TEST(ContactMonitorTest, ATouchOfTheHeldProductNamesWhatItTouched) {
+  auto w = testing::BuildWorld(RepositoryRoot() + "/scenes/default.yaml", 0.5);
+  EXPECT_TRUE(RobotTouches(*w, -1).empty());
+  int f = -1, c = -1;
+  for (const auto& p : w->ids().products) {
+    if (p.instance == "F") f = p.body;
+    if (p.instance == "C") c = p.body;
+  }
+  ASSERT_GE(f, 0);
+  ASSERT_GE(c, 0);
+  const mjModel* m = w->model();
+  mjData* d = w->data();
+  const int qc = m->jnt_qposadr[m->body_jntadr[c]], qf = m->jnt_qposadr[m->body_jntadr[f]];
+  for (int k = 0; k < 3; ++k) d->qpos[qc + k] = d->qpos[qf + k] + (k == 2 ? 0.05 : 0.0);
+  mj_forward(m, d);
+  EXPECT_TRUE(RobotTouches(*w, -1).empty());
+  const std::vector<Touch> touches = RobotTouches(*w, f);
+  ASSERT_FALSE(touches.empty());
+  for (const Touch& t : touches) {
+    EXPECT_EQ(t.product_body, c);
+    EXPECT_NE(t.by.find("F"), std::string::npos) << t.by;
+  }
+}
+
 }  // namespace
 }  // namespace restock

@@ -172,6 +172,7 @@ TEST(FaultInjectionTest, ANeighbourPushedDuringTheTurnIsNamedWithThePhase) {
   EXPECT_EQ(f.first_other_moved.phase, "grasp");
   EXPECT_GE(f.first_other_moved.into_phase_s, 0.5);
   EXPECT_LE(f.first_other_moved.into_phase_s, 0.8);
+  EXPECT_EQ(f.first_other_moved.last_touched_by, "") << "a hand pushed C, not the robot";
   EXPECT_FALSE(f.success());
   EXPECT_NE(f.message.find("C first moved past 10.0 mm"), std::string::npos) << f.message;
   EXPECT_NE(w.result.faults_fired.at(0).detail.find("C pulled"), std::string::npos) << w.result.faults_fired.at(0).detail;
