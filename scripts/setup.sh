@@ -93,11 +93,13 @@ configure_and_build() {
 #                                          fault cases, each a turn, run)
 #   TaskRunTest.TheSameSeed...      a whole turn twice beside busy threads: determinism, which ASan
 #                                   cannot change (the six-axis turn runs)
-#   FaultInjectionTest.ADead..., AStuck..., AProductPulled...: whole turns (about 150 s each); their
+#   FaultInjectionTest.ADead..., AStuck..., AProductPulled..., ANeighbourPushed...: whole turns
+#                                   (about 150 s each; the first-moved watch runs in every turn); their
 #                                   hooks run directly in MujocoBackendTest.FaultHooksAct..., and
 #                                   the link-loss and depth-dropout turns run
 #   PlanningSceneTest.Unreachable... 640 s: ten task plans exhausting their IK (the IK and planner
-#                                   tests cover that code)
+#                                   tests cover that code); TheCarryKeeps...: two task plans with
+#                                   RRTConnect (20 s plain; the tilt bound's own tests run)
 #   TaskRunTest.ATargetHidden...    two whole runs of two targets (20 s plain); the retry loop runs
 #                                   in the depth-dropout turn, whose target is tried again
 #   TaskRunTest.TheSixAxisArm...    79 s: a whole task on the six-axis arm (its chain and IK tests
@@ -113,6 +115,7 @@ sanitize_skip+="|FaultInjectionTest.ARandomTimeIsDrawnFromTheSeed|TaskRunTest.Th
 sanitize_skip+="|FaultInjectionTest.ADeadProximitySensorStopsTheArm|FaultInjectionTest.AStuckProximitySensorIsCaught"
 sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped|TaskRunTest.TheSixAxisArmPicksAndPlacesThroughTheWholeTask"
 sanitize_skip+="|TaskRunTest.ATargetHiddenBehindAnotherIsTriedAgainAfterIt"
+sanitize_skip+="|FaultInjectionTest.ANeighbourPushedDuringTheTurnIsNamedWithThePhase|PlanningSceneTest.TheCarryKeepsTheProductWithinTheTiltAskedFor"
 # Wall-time budgets: how far past its budget a planner stops is the machine's timing, which ASan
 # slows unevenly (a TRRT call ended 35 ms past, over the test's 15 ms slack); the plain job runs them.
 sanitize_skip+="|StopsWithinOneCheckOfItsBudget|StompTest.StopsWithinOneCheckOfItsDeadline"
