@@ -48,7 +48,7 @@ std::string TaskCommand(const TaskBenchOptions& opt) {
   std::ostringstream command;
   command << "restock bench task --scenario " << opt.scenario << " --targets " << opt.targets << " --scenes "
           << opt.scenes << " --seed " << opt.seed << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "")
-          << PlanningBudgetArguments(opt.planning_budget) << CarryTiltArgument(opt.carry_tilt_deg) << (opt.backend != "sim" ? " --backend " + opt.backend : "")
+          << PlanningBudgetArguments(opt.planning_budget) << NonDefaultArgument("carry-tilt-deg", opt.carry_tilt_deg, kCarriedTiltDeg) << (opt.backend != "sim" ? " --backend " + opt.backend : "")
           << (opt.workers > 0 ? " --workers " + std::to_string(opt.workers) + " --out " + opt.out : "")
           << (opt.job_timeout_s > 0 ? " --job-timeout-s " + Fixed(opt.job_timeout_s, 0) : "");
   return command.str();
@@ -173,8 +173,7 @@ void RunScenesAsBatch(const TaskBenchOptions& opt, const std::vector<std::string
   b.options = {"video-fps=0"};
   if (opt.planning_budget.queries > 0) b.options.push_back("planning-queries=" + std::to_string(opt.planning_budget.queries));
   if (opt.planning_budget.wall_s > 0) b.options.push_back("planning-time-s=" + Fixed(opt.planning_budget.wall_s, 6));
-  if (const std::string tilt = CarryTiltArgument(opt.carry_tilt_deg); !tilt.empty())
-    b.options.push_back("carry-tilt-deg=" + Fixed(opt.carry_tilt_deg, 6));
+  if (opt.carry_tilt_deg != kCarriedTiltDeg) b.options.push_back("carry-tilt-deg=" + Fixed(opt.carry_tilt_deg, 6));
   b.workers = opt.workers;
   b.threads_per_job = 1;
   b.timeout_s = opt.job_timeout_s;

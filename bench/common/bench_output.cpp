@@ -3,7 +3,6 @@
 #include <sstream>
 
 #include "batch/build_info.h"
-#include "sim/task/planning_scene.h"
 
 namespace restock {
 
@@ -28,10 +27,10 @@ std::string PlanningBudgetArguments(const BudgetSpec& budget) {
   return args.str();
 }
 
-std::string CarryTiltArgument(double carry_tilt_deg) {
-  if (carry_tilt_deg == kCarriedTiltDeg) return "";
+std::string NonDefaultArgument(const std::string& option, double value, double default_value) {
+  if (value == default_value) return "";
   std::ostringstream args;
-  args << " --carry-tilt-deg " << carry_tilt_deg;
+  args << " --" << option << " " << value;
   return args.str();
 }
 

@@ -21,7 +21,7 @@ nlohmann::json BenchSummary(const std::string& command);
 /// The budget's options as they would be typed (" --planning-queries N" and/or " --planning-time-s S").
 std::string PlanningBudgetArguments(const BudgetSpec& budget);
 
-/// " --carry-tilt-deg D" when D is not the task's default bound (kCarriedTiltDeg), else "".
-std::string CarryTiltArgument(double carry_tilt_deg);
+/// " --OPTION VALUE" as typed when `value` is not the option's default, else "".
+std::string NonDefaultArgument(const std::string& option, double value, double default_value);
 
 }  // namespace restock

@@ -124,7 +124,7 @@ std::string RunCommand(const RunJobOptions& opt, uint64_t seed) {
           << (opt.targets.empty() ? "" : " --targets " + opt.targets)
           << (opt.threads > 0 ? " --threads " + std::to_string(opt.threads) : "")
           << (opt.task.retries != TaskRunOptions{}.retries ? " --retries " + std::to_string(opt.task.retries) : "")
-          << CarryTiltArgument(opt.task.carry_tilt_deg)
+          << NonDefaultArgument("carry-tilt-deg", opt.task.carry_tilt_deg, kCarriedTiltDeg)
           << (opt.task.backend != "sim" ? " --backend " + opt.task.backend : "") << " --out " << opt.out;
   return command.str();
 }
