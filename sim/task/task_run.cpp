@@ -53,7 +53,7 @@ TurnEnd RunTurn(const TurnContext& t, TargetRecord& rec) {
   if (planned.end == StageEnd::kTurnOver) return finish(TurnEnd::kBeforeMotion);
   const int body = ProductBody(t.w, rec.instance);
   const std::vector<ProductTruth> before = TrueProductPoses(t.w);  // what else moves is judged against it
-  Execute(t, collision, spec, planned, body, rec, facts);
+  Execute(t, collision, spec, planned, body, before, rec, facts);
   Settle(t, rec);
   Judge(t, body, place, before, rec, facts);
   // Going on is safe after a clean stop with nothing gripped: a grasp lost has left the hand

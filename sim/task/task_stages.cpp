@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iomanip>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/common/wall_clock.h"
@@ -154,6 +155,18 @@ struct GraspWatch {
   Pose X_TO_lift = Pose::Identity();
 };
 
+// The first product other than `held_body` standing the judge's others_moved_m or more from where
+// `before` (TrueProductPoses' order: the world's products) had it, as an index into both.
+std::optional<size_t> FirstOtherMoved(const World& w, int held_body, const std::vector<ProductTruth>& before) {
+  const double bound_m = PlacementCriteria{}.others_moved_m;
+  const auto& products = w.ids().products;
+  for (size_t i = 0; i < products.size(); ++i)
+    if (products[i].body != held_body &&
+        (BodyPose(w, products[i].body).translation() - before[i].X_BO.translation()).norm() >= bound_m)
+      return i;
+  return std::nullopt;
+}
+
 // The executor's configuration: the reactive layer as asked, and the named grasp controller.
 ExecutorConfig TurnExecutorConfig(const TurnContext& t, const ProductSpec& spec) {
   ExecutorConfig ec;
@@ -168,15 +181,13 @@ ExecutorConfig TurnExecutorConfig(const TurnContext& t, const ProductSpec& spec)
 }  // namespace
 
 void Execute(const TurnContext& t, const CollisionWorld& collision, const ProductSpec& spec, const Planned& planned,
-             int body, TargetRecord& rec, TargetFacts& facts) {
+             int body, const std::vector<ProductTruth>& before, TargetRecord& rec, TargetFacts& facts) {
   World& w = t.w;
   PressRules press_rules;
   press_rules.held_supports = {"tray_deck", "shelf_board_" + std::to_string(t.options.board)};
   const ExecutorConfig ec = TurnExecutorConfig(t, spec);
   const SlipCriteria slip_bound;  // the judge's, so a press after a judged slip is the slip's
   GraspWatch g;
-  const std::vector<ProductTruth> at_start = TrueProductPoses(w);
-  const double others_moved_m = PlacementCriteria{}.others_moved_m;
   int phase = -1;
   double phase_t0_s = 0;
   std::map<int, std::string> last_touch;  // product body: what of the robot (or held product) last touched it
@@ -186,18 +197,13 @@ void Execute(const TurnContext& t, const CollisionWorld& collision, const Produc
       phase = s.phase;
       phase_t0_s = s.t_s;
     }
-    // The first other product pushed past the judge's bound, and when: what the report names.
     if (rec.first_other_moved.instance.empty()) {
       for (const Touch& touch : RobotTouches(w, body)) last_touch[touch.product_body] = touch.by;
-      const std::vector<ProductTruth> now = TrueProductPoses(w);
-      for (size_t i = 0; i < now.size(); ++i)
-        if (now[i].instance != rec.instance &&
-            (now[i].X_BO.translation() - at_start[i].X_BO.translation()).norm() >= others_moved_m) {
-          const auto by = last_touch.find(ProductBody(w, now[i].instance));
-          rec.first_other_moved = {now[i].instance, planned.plan.phases[s.phase].name,
-                                   by == last_touch.end() ? "" : by->second, s.t_s - phase_t0_s, t.robot.Now()};
-          break;
-        }
+      if (std::optional<size_t> i = FirstOtherMoved(w, body, before)) {
+        const int moved = w.ids().products[*i].body;
+        rec.first_other_moved = {before[*i].instance, planned.plan.phases[s.phase].name,
+                                 last_touch.count(moved) ? last_touch[moved] : "", s.t_s - phase_t0_s, t.robot.Now()};
+      }
     }
     const Pose X_TO = SitePose(w, w.ids().tcp_site).inverse() * BodyPose(w, body);
     if (!g.lifted && s.action == "move" && s.phase == 2) {

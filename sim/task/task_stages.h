@@ -94,9 +94,10 @@ Planned PlanTurn(const TurnContext& t, CollisionWorld& collision, const ProductS
                  const Place& place, TargetRecord& rec, TargetFacts& facts);
 
 /// Execute: the timed plan under the reactive and grasp controllers, watching every cycle for
-/// presses and the product's slip in the grasp, and firing the faults due.
+/// presses, the product's slip in the grasp and the first other product moved from `before` (the
+/// judge's snapshot, TrueProductPoses), and firing the faults due.
 void Execute(const TurnContext& t, const CollisionWorld& collision, const ProductSpec& spec, const Planned& planned,
-             int body, TargetRecord& rec, TargetFacts& facts);
+             int body, const std::vector<ProductTruth>& before, TargetRecord& rec, TargetFacts& facts);
 
 /// Settle: the body waits for the products to come to rest (or, with the link lost, the
 /// simulator runs on alone while the robot's controller holds the arm).
