@@ -23,7 +23,7 @@ void AddPlanVerb(CLI::App& app) {
       ->check(CLI::IsMember({"fast", "paper"}));
   AddPlanningBudgetOptions(verb, &opt->planning_budget);
   verb->add_option("--board", opt->board, "Shelf board to place on (0 is the lowest; default 1)");
-  verb->add_option("--place-y", opt->place_y, "Place at this y on the board [m] (default: the widest free gap)");
+  verb->add_option("--place-y", opt->place_y, "Place at this y on the board [m] (default: where `restock run` puts the target, its place in the row)");
   verb->add_option("--out", opt->out, "Folder to write trajectory.csv, joints.png, scene_path.png, plan.json")
       ->required();
   verb->add_option("--backend", opt->backend,

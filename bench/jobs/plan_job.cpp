@@ -1,5 +1,6 @@
 #include "bench/jobs/plan_job.h"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include "sim/sensors/scene_decorations.h"
 #include "sim/task/planning_scene.h"
 #include "sim/task/planning_setup.h"
+#include "sim/task/scene_draw.h"
 
 namespace restock {
 namespace {
@@ -106,6 +108,22 @@ struct PlannedTask {
   double plan_s = 0;  // wall seconds of PlanTask
 };
 
+// Where `restock run` puts `label`: its place in the row of the scenario's default targets (its
+// own row when it is not one of them), so that `plan` plans the place `run` will.
+Expected<Vec3> RunsPlace(const World& world, int board, const std::string& label) {
+  const Scenario& s = world.scenario();
+  std::vector<std::string> labels = DefaultTargets(s);
+  if (std::find(labels.begin(), labels.end(), label) == labels.end()) labels = {label};
+  std::vector<const ProductSpec*> specs;
+  for (const std::string& l : labels) {
+    const auto p = std::find_if(s.tray.begin(), s.tray.end(), [&](const ProductPlacement& t) { return t.label == l; });
+    if (p == s.tray.end()) return MakeError(ErrorCode::kNotFound, "'" + l + "' is not on the tray of '" + s.file + "'");
+    specs.push_back(&SpecOf(*p, s.catalogs));
+  }
+  const auto row = RowPlaces(world, board, specs);
+  return row[std::find(labels.begin(), labels.end(), label) - labels.begin()];
+}
+
 // Recognised target to timed plan; a missing plan goes through FailPlan.
 PlannedTask PlanRecognizedTarget(const PlanJobOptions& opt, PlanningSetup& setup,
                                  std::chrono::steady_clock::time_point t0) {
@@ -115,8 +133,9 @@ PlannedTask PlanRecognizedTarget(const PlanJobOptions& opt, PlanningSetup& setup
                                              "fitness " + std::to_string(setup.recognition.fitness) + ")"), t0);
   const SerialChain& chain = setup.collision().chain();
   const ProductSpec& spec = *setup.target_spec;
-  auto place = ShelfPlacePoint(setup.world(), opt.board, spec.FootprintRadius() + kPlaceSideClearance,
-                               opt.place_y, kPlaceDepth);
+  auto place = opt.place_y ? ShelfPlacePoint(setup.world(), opt.board, spec.FootprintRadius() + kPlaceSideClearance,
+                                             opt.place_y, kPlaceDepth)
+                           : RunsPlace(setup.world(), opt.board, opt.target);
   if (!place.ok()) throw RestockError(place.error());
 
   auto planner = MakeJointPlanner(opt.planner, setup.collision(), TaskPlannerOptions(setup.seed, opt.planning_budget));

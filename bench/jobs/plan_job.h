@@ -20,7 +20,7 @@ struct PlanJobOptions {
   std::string method = "fast";
   std::string out;
   int board = 1;
-  std::optional<double> place_y;  // default: the widest free gap
+  std::optional<double> place_y;  // default: the target's place in `restock run`'s row
   std::string backend = "sim";
   BudgetSpec planning_budget = JointPlannerOptions{}.budget;
 };

@@ -296,6 +296,18 @@ Expected<Vec3> ShelfPlaceBesideStock(const World& world, int board, double radiu
   return ShelfPlacePoint(world, board, radius_m, y, depth_m, also_taken);
 }
 
+std::vector<Expected<Vec3>> RowPlaces(const World& world, int board, const std::vector<const ProductSpec*>& specs) {
+  std::vector<Expected<Vec3>> places;
+  std::vector<ShelfGap> kept;
+  for (const ProductSpec* spec : specs) {
+    if (!spec) ThrowInvalid("shelf row: a product without a spec");
+    const double radius = spec->FootprintRadius() + kPlaceSideClearance;
+    places.push_back(ShelfPlaceBesideStock(world, board, radius, kPlaceDepth, kept));
+    if (places.back().ok()) kept.push_back({places.back().value().y() - radius, places.back().value().y() + radius});
+  }
+  return places;
+}
+
 }  // namespace restock
 
 namespace restock {

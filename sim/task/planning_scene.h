@@ -136,4 +136,11 @@ bool WithinArmReach(const World& world, const std::string& instance, double appr
 Expected<Vec3> ShelfPlaceBesideStock(const World& world, int board, double radius_m, double depth_m,
                                      const std::vector<ShelfGap>& also_taken = {});
 
+/// Where each product of `specs` goes on `board`, in that order, as a planogram gives each product
+/// its facing: the row beside the stock (ShelfPlaceBesideStock, kPlaceDepth behind the front), each
+/// footprint (FootprintRadius + kPlaceSideClearance) kept for its product whether or not the ones
+/// before it are placed, so a target tried again after the others finds its place still free. A
+/// product the row has no room for gets that error in its entry.
+std::vector<Expected<Vec3>> RowPlaces(const World& world, int board, const std::vector<const ProductSpec*>& specs);
+
 }  // namespace restock

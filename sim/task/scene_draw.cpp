@@ -17,12 +17,18 @@ std::vector<std::string> DefaultTargets(const Scenario& s) {
 
 Status CheckDrawReachable(const World& world, int board) {
   const Scenario& s = world.scenario();
-  std::vector<ShelfGap> placed;
-  std::vector<std::string> taken;  // the targets before this one: on the shelf by its turn
+  std::vector<const ProductPlacement*> targets;
+  std::vector<const ProductSpec*> specs;
   for (const auto& p : s.tray) {
-    const ProductSpec& spec = SpecOf(p, s.catalogs);
-    if (!Graspable(spec)) continue;
+    if (!Graspable(SpecOf(p, s.catalogs))) continue;
     if (!p.X_BO) ThrowInvalid("reach check: '" + p.instance + "' has no pose yet (PlaceProducts first)");
+    targets.push_back(&p);
+    specs.push_back(&SpecOf(p, s.catalogs));
+  }
+  const std::vector<Expected<Vec3>> places = RowPlaces(world, board, specs);
+  std::vector<std::string> taken;  // the targets before this one: on the shelf by its turn
+  for (size_t k = 0; k < targets.size(); ++k) {
+    const auto& p = *targets[k];
     auto collision = SceneCollisionWorld(world);
     if (!collision.ok()) return collision.error();
     // Every other product where it stands at this target's turn: the tray less the targets before
@@ -32,13 +38,10 @@ Status CheckDrawReachable(const World& world, int board) {
              std::find(taken.begin(), taken.end(), t.instance) == taken.end();
     }, kDrawCheckClearance);
     AddTrueProductBoxes(collision.value(), world, [](const ProductTruth& t) { return t.role == "shelf"; });
-    const double radius = spec.FootprintRadius() + kPlaceSideClearance;
-    auto place = ShelfPlaceBesideStock(world, board, radius, kPlaceDepth, placed);
-    if (!place.ok()) return MakeError(place.error().code, "'" + p.instance + "': " + place.error().message);
-    if (Status ok = CanTakeAndPlace(collision.value(), world, spec, *p.X_BO, place.value()); !ok.ok())
+    if (!places[k].ok()) return MakeError(places[k].error().code, "'" + p.instance + "': " + places[k].error().message);
+    if (Status ok = CanTakeAndPlace(collision.value(), world, *specs[k], *p.X_BO, places[k].value()); !ok.ok())
       return MakeError(ok.error().code, "'" + p.instance + "' at (" + std::to_string(p.X_BO->translation().x()) + ", " +
                                             std::to_string(p.X_BO->translation().y()) + "): " + ok.error().message);
-    placed.push_back({place.value().y() - radius, place.value().y() + radius});
     taken.push_back(p.instance);
   }
   return Status::Ok();

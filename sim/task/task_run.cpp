@@ -153,14 +153,24 @@ TaskRunResult RunShelfRefill(const TaskRunOptions& options, GlContext& gl, const
   // The body, and the world the judge reads: the served one, or its twin synced at every judged moment.
   CellBody body(options.backend, World::Build(std::move(scenario), paths), gl, CellBody::WithoutTruth::kRefuse);
   World& judged = body.world();
-  std::vector<ShelfGap> placed;
+  // Each target's place in the row, planned once in the order tried (the reach check's places).
+  std::map<std::string, Expected<Vec3>> places;
+  {
+    const Scenario& s = judged.scenario();
+    std::vector<const ProductSpec*> specs;
+    for (const auto& target : order)
+      for (const auto& p : s.tray)
+        if (p.instance == target.second) specs.push_back(&SpecOf(p, s.catalogs));
+    const auto row = RowPlaces(judged, options.board, specs);
+    for (size_t k = 0; k < order.size(); ++k) places.emplace(order[k].second, row[k]);
+  }
   FaultInjector faults(judged.scenario().faults, judged.scenario().seed, labels.empty() ? "" : labels.front());
   result.randomization = judged.scenario().drawn;
   result.layout_draw = judged.scenario().layout_draw;
   result.rejected_draws = judged.scenario().rejected_draws;
   result.backend = options.backend;
   const TurnContext turn{options, body.robot(), judged, body.sim(), body.sync(), calibration.X_BC, library.value(),
-                         *aligner.value(), placed, watch, faults};
+                         *aligner.value(), places, watch, faults};
   if (watch.scene) watch.scene(judged, body.renderer(), "before");
   // Records in the order tried; a target whose turn ended before anything moved waits for a
   // later round, when the products tried since may no longer hide it or crowd its grasp.

@@ -78,7 +78,9 @@ CollisionWorld MapWorkspace(const TurnContext& t, const ProductSpec& spec, const
 Place ChoosePlace(const TurnContext& t, const ProductSpec& spec, TargetRecord& rec, TargetFacts& facts) {
   Place place;
   place.radius_m = spec.FootprintRadius() + kPlaceSideClearance;
-  auto point = ShelfPlaceBesideStock(t.w, t.options.board, place.radius_m, kPlaceDepth, t.placed);
+  const auto kept = t.places.find(rec.instance);
+  if (kept == t.places.end()) ThrowInvalid("task: no row place was planned for '" + rec.instance + "'");
+  const Expected<Vec3>& point = kept->second;
   if (!point.ok()) {
     facts.plan_failure = TargetFacts::PlanFailure::kNoPlan;
     rec.message = point.error().message;
@@ -287,8 +289,6 @@ void Judge(const TurnContext& t, int body, const Place& place, const std::vector
   facts.peak_press_n = rec.peak_press.force_n;
   facts.slip_m = rec.slip_mm / 1000;
   facts.slip_deg = rec.slip_deg;
-  if (rec.execution.stop == ExecutionStop::kCompleted)
-    t.placed.push_back({place.point_B.y() - place.radius_m, place.point_B.y() + place.radius_m});
 }
 
 }  // namespace restock

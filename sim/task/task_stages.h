@@ -4,6 +4,8 @@
 // record gathers the messages, times and planner work, and the judge's facts what each found.
 #pragma once
 
+#include <map>
+
 #include <functional>
 #include <vector>
 
@@ -31,7 +33,7 @@ struct TurnContext {
   const Pose& X_BC;
   const ModelLibrary& library;
   const Opransac& aligner;
-  std::vector<ShelfGap>& placed;        // footprints placed so far on the target board
+  const std::map<std::string, Expected<Vec3>>& places;  // each target's place by instance (RowPlaces)
   const TaskWatch& watch;
   FaultInjector& faults;
 };
@@ -75,8 +77,8 @@ Perceived Perceive(const TurnContext& t, const TurnStart& start, TargetRecord& r
 /// the perceived target left out.
 CollisionWorld MapWorkspace(const TurnContext& t, const ProductSpec& spec, const Perceived& seen, TargetRecord& rec);
 
-/// Choose the place: the next free place of the row on the target board, beside the stock or the
-/// last product placed. kTurnOver (no plan) when the row is full.
+/// Choose the place: the target's own place in the row on the target board (RowPlaces), kept for
+/// it while it waits. kTurnOver (no plan) when the row had no room for it.
 struct Place {
   StageEnd end = StageEnd::kNext;
   Vec3 point_B = Vec3::Zero();

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/planning/carry_timing.h"
 #include "core/planning/path_validity.h"
 
@@ -448,6 +451,39 @@ TEST(PlanningSceneTest, FreeShelfGapsBetweenStockedProducts) {
   ASSERT_FALSE(on_j.ok());
   EXPECT_NE(on_j.error().message.find("overlaps"), std::string::npos);
   EXPECT_FALSE(FreeShelfGaps(*w, 7).ok());
+}
+
+// Board 1 of the bench task scenes holds G (y = -0.40), J (-0.2) and H (0.2). E, F, I and K's row
+// places, planned in that order, are disjoint and clear of the stock, so each stays free for its
+// target while it waits. Packed as the targets came instead (E, I, K, then F after a failed
+// recognition, bench task seeds 103 and 126), F's 0.217 m footprint found no room.
+TEST(PlanningSceneTest, TheRowKeepsEachTargetsPlaceWhileItWaits) {
+  auto w = testing::BuildWorld(restock::testing::SourceDir() + "/scenes/bench_task.yaml");
+  const ProductCatalog& catalog = w->scenario().catalogs.front();
+  const std::vector<const ProductSpec*> specs = {catalog.Find("E"), catalog.Find("F"), catalog.Find("I"), catalog.Find("K")};
+  for (const ProductSpec* s : specs) ASSERT_NE(s, nullptr);
+  const auto radius = [](const ProductSpec* s) { return s->FootprintRadius() + kPlaceSideClearance; };
+  const auto places = RowPlaces(*w, 1, specs);
+  ASSERT_EQ(places.size(), 4u);
+  const auto stock = FreeShelfGaps(*w, 1);
+  ASSERT_TRUE(stock.ok());
+  for (size_t k = 0; k < 4; ++k) {
+    ASSERT_TRUE(places[k].ok()) << k << ": " << places[k].error().message;
+    const double y = places[k].value().y(), r = radius(specs[k]);
+    EXPECT_NEAR(places[k].value().z(), w->layout().shelf_board_z[1], 1e-9);
+    EXPECT_TRUE(std::any_of(stock.value().begin(), stock.value().end(), [&](const ShelfGap& g) {
+      return y - r >= g.y_min - 1e-6 && y + r <= g.y_max + 1e-6;
+    })) << k << " at y " << y << " overlaps the stock";
+    for (size_t j = 0; j < k; ++j)
+      EXPECT_GE(std::fabs(y - places[j].value().y()), r + radius(specs[j]) - 1e-6) << k << " overlaps " << j;
+  }
+  std::vector<ShelfGap> packed;
+  for (size_t k : {0, 2, 3}) {
+    const auto p = ShelfPlaceBesideStock(*w, 1, radius(specs[k]), kPlaceDepth, packed);
+    ASSERT_TRUE(p.ok()) << k;
+    packed.push_back({p.value().y() - radius(specs[k]), p.value().y() + radius(specs[k])});
+  }
+  EXPECT_FALSE(ShelfPlaceBesideStock(*w, 1, radius(specs[1]), kPlaceDepth, packed).ok());
 }
 
 }  // namespace

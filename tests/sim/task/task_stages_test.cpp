@@ -2,9 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
 #include <memory>
 
 #include "sim/task/camera_calibration.h"
+#include "sim/task/planning_scene.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -34,7 +36,7 @@ class TaskStagesTest : public ::testing::Test {
 
   TurnContext Context() {
     return {options_, *sim_, sim_->mutable_world(), sim_.get(), sync_, calibration_.X_BC, *library_, *aligner_,
-            placed_, watch_, faults_};
+            places_, watch_, faults_};
   }
   static TargetRecord Record(const std::string& label, const std::string& instance) {
     TargetRecord rec;
@@ -64,7 +66,7 @@ class TaskStagesTest : public ::testing::Test {
   static inline std::unique_ptr<Opransac> aligner_;
   static inline std::unique_ptr<MujocoBackend> sim_;
   const std::function<Status()> sync_ = [] { return Status::Ok(); };
-  std::vector<ShelfGap> placed_;
+  std::map<std::string, Expected<Vec3>> places_;  // each target's row place, by instance
   TaskWatch watch_;
   FaultInjector faults_{{}, 7, "F"};
 };
@@ -87,36 +89,41 @@ TEST_F(TaskStagesTest, PerceiveLocalizesAVisibleTargetWithinTheGrippersTolerance
   EXPECT_EQ(rec.times[0].stage, "perceive");
 }
 
-// A place keeps its footprint free of the row's: the second place of a row is at least two
-// footprints from the first; a row with no room left is no plan.
-TEST_F(TaskStagesTest, ChoosePlaceKeepsTheRowsFootprintsApartAndSaysWhenTheRowIsFull) {
+// A turn takes its target's own row place (RowPlaces), the same on every try; a target the row
+// had no room for is no plan.
+TEST_F(TaskStagesTest, ChoosePlaceTakesTheTargetsRowPlaceAndSaysWhenTheRowHadNone) {
   const TurnContext t = Context();
   const ProductSpec& spec = Spec("F");
-  TargetRecord rec = Record("F", TrayInstance("F"));
+  const std::string instance = TrayInstance("F");
+  TargetRecord rec = Record("F", instance);
   TargetFacts facts;
+  const auto row = RowPlaces(sim_->world(), 1, {&Spec("E"), &spec});
+  ASSERT_TRUE(row[1].ok()) << row[1].error().message;
+  places_.insert_or_assign(instance, row[1]);
   const Place first = ChoosePlace(t, spec, rec, facts);
   ASSERT_EQ(first.end, StageEnd::kNext) << rec.message;
-  EXPECT_GT(first.radius_m, 0.5 * spec.FootprintRadius());
+  EXPECT_NEAR(first.radius_m, spec.FootprintRadius() + kPlaceSideClearance, 1e-12);
+  EXPECT_EQ(first.point_B, row[1].value());
   EXPECT_EQ(rec.place_point_B, first.point_B);
-  placed_.push_back({first.point_B.y() - first.radius_m, first.point_B.y() + first.radius_m});
-  const Place second = ChoosePlace(t, spec, rec, facts);
-  ASSERT_EQ(second.end, StageEnd::kNext) << rec.message;
-  EXPECT_GE(std::abs(second.point_B.y() - first.point_B.y()), 2 * first.radius_m - 1e-9);
-  EXPECT_NEAR(second.point_B.x(), first.point_B.x(), 1e-9);  // the same row, as deep
-  placed_.push_back({-10, 10});                               // the whole board taken
+  const Place again = ChoosePlace(t, spec, rec, facts);
+  EXPECT_EQ(again.point_B, first.point_B);
+  places_.insert_or_assign(instance, Expected<Vec3>(MakeError(ErrorCode::kNotFound, "shelf place: no gap")));
   const Place none = ChoosePlace(t, spec, rec, facts);
   EXPECT_EQ(none.end, StageEnd::kTurnOver);
   EXPECT_EQ(facts.plan_failure, TargetFacts::PlanFailure::kNoPlan);
-  EXPECT_FALSE(rec.message.empty());
+  EXPECT_EQ(rec.message, "shelf place: no gap");
+  places_.clear();
+  EXPECT_THROW(ChoosePlace(t, spec, rec, facts), RestockError);
 }
 
 // The judge reads the world as it is: a product still on the tray does not rest on the target
-// board, and the row grows only when the motion completed.
+// board.
 TEST_F(TaskStagesTest, JudgeFailsAProductThatNeverLeftTheTray) {
   const TurnContext t = Context();
   const std::string instance = TrayInstance("F");
   TargetRecord rec = Record("F", instance);
   TargetFacts facts;
+  places_.insert_or_assign(instance, RowPlaces(sim_->world(), 1, {&Spec("F")}).front());
   const Place place = ChoosePlace(t, Spec("F"), rec, facts);
   ASSERT_EQ(place.end, StageEnd::kNext);
   rec.execution.stop = ExecutionStop::kNoContact;
@@ -125,10 +132,6 @@ TEST_F(TaskStagesTest, JudgeFailsAProductThatNeverLeftTheTray) {
   EXPECT_EQ(rec.verdict.failed, "rest");  // nothing pressed or moved: the first check that fails
   EXPECT_GT(rec.verdict.position_error_m, 0.1);
   EXPECT_FALSE(rec.message.empty());
-  EXPECT_TRUE(placed_.empty());
-  rec.execution.stop = ExecutionStop::kCompleted;
-  Judge(t, BodyOf(instance), place, TrueProductPoses(sim_->world()), rec, facts);
-  EXPECT_EQ(placed_.size(), 1u);
 }
 
 }  // namespace
