@@ -23,7 +23,8 @@ struct LeftOutBox {
 LeftOutBox AroundProduct(const ProductSpec& spec, const Pose& X_BO, double padding_m);
 
 struct CameraOctomapConfig {
-  double resolution_m = 0.02;     // ours: a fifth of the 0.1 m gaps the arm passes through
+  double resolution_m = 0.01;     // ours: at 0.02 a neighbour's image stood up to a cell proud of it
+                                  // and no grasp between tray products planned (bench task seed 108)
   double robot_padding_m = 0.03;  // ours: covers the camera's mounting error and the depth noise
   double fixture_padding_m = 0.04;  // ours: 2.5 sigma of the Kinect-like depth noise at 2.5 m
   double max_range_m = 3.0;       // ours: farther points are the room, not the workspace

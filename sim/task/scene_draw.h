@@ -15,9 +15,9 @@ namespace restock {
 
 constexpr int kMaxLayoutDraws = 40;  // ours: beyond this the scenario itself is infeasible
 constexpr int kCheckedBoard = 1;     // the run's default board (TaskRunOptions::board)
-// ours: the other tray products' true boxes are grown by the collision map's 2 cm resolution. A grasp
-// that passes a neighbour closer than that is one no robot mapping at that resolution (with its
-// localisation error) can plan; a draw must leave the real robot a plannable grasp.
+// ours: the other tray products' true boxes are grown by the collision map's 1 cm cell and as much
+// again of depth noise and calibration error. A grasp that passes a neighbour closer than that is one
+// no robot mapping the tray can plan; a draw must leave the real robot a plannable grasp.
 constexpr double kDrawCheckClearance = 0.02;
 
 /// The tray labels a run takes when it is given none: every tray product the gripper spans, in the
