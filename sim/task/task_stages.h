@@ -4,9 +4,8 @@
 // record gathers the messages, times and planner work, and the judge's facts what each found.
 #pragma once
 
-#include <map>
-
 #include <functional>
+#include <map>
 #include <vector>
 
 #include "core/backend/robot_backend.h"
