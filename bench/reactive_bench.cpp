@@ -32,6 +32,8 @@ nlohmann::json RunJson(const ReactiveRun& r) {
   return {{"seed", r.seed}, {"reactive", r.reactive}, {"gap_mm", r.gap_m * 1000}, {"slant_deg", r.slant_deg},
           {"stop", ToString(g.execution.stop)}, {"collided", g.collided}, {"first_contact", g.first_contact},
           {"peak_contact_n", g.peak_contact_n}, {"min_distance_mm", g.min_distance_m ? nlohmann::json(*g.min_distance_m * 1000) : nlohmann::json()},
+          {"first_contact_s", g.first_contact_s ? nlohmann::json(*g.first_contact_s) : nlohmann::json()},
+          {"stock_seen_s", g.stock_seen_s ? nlohmann::json(*g.stock_seen_s) : nlohmann::json()},
           {"placement_error_mm", g.placement_error_m * 1000}};
 }
 
@@ -112,7 +114,8 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
   JsonLines log = opt.out.empty() ? JsonLines() : JsonLines(opt.out, "runs.jsonl");
   BenchStore store(opt.out, "bench-reactive", command);
   std::vector<ReactiveRun> runs;
-  std::vector<uint64_t> skipped;
+  std::vector<uint64_t> skipped, blind_seeds;
+  int blind_collided = 0;
   int done = 0;
   uint64_t seed = opt.seed;
   for (; done < opt.trials && seed < opt.seed + 3 * static_cast<uint64_t>(opt.trials); ++seed) {
@@ -127,7 +130,19 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
       continue;
     }
     const std::vector<ReactiveRun> both = RunBothWays(trial.value(), seed);
-    for (const ReactiveRun& r : both) log.Append(RunJson(r)), runs.push_back(r);
+    const bool blind = !StockSeenBeforeTouched(both[0].result);
+    for (const ReactiveRun& r : both) {
+      nlohmann::json line = RunJson(r);
+      line["blind"] = blind;
+      log.Append(line);
+    }
+    if (blind) {
+      blind_seeds.push_back(seed);
+      blind_collided += both[1].result.collided;
+      std::cerr << "seed " << seed << ": blind draw (touched before any sensor saw the stock), redrawn\n";
+      continue;
+    }
+    for (const ReactiveRun& r : both) runs.push_back(r);
     store.Record(opt.scenario, seed, {}, {StoreTrial(both[0]), StoreTrial(both[1])});
     std::cerr << "trial " << ++done << "/" << opt.trials << " (seed " << seed << ") done\n";
   }
@@ -135,8 +150,12 @@ void RunReactiveBench(ReactiveBenchOptions opt) {
   out["seeds"] = {opt.seed, seed - 1};
   out["seeds_skipped"] = skipped;
   out["trials"] = done;
+  out["blind_seeds"] = blind_seeds;
+  out["blind_collided_with_layer"] = blind_collided;
   std::cout << "\n" << done << " trials, seeds " << opt.seed << ".." << seed - 1 << " (" << skipped.size()
-            << " skipped: no plan); contact threshold " << kReactiveContactThresholdN << " N\n\n";
+            << " skipped: no plan); contact threshold " << kReactiveContactThresholdN << " N\n"
+            << blind_seeds.size() << " blind draws redrawn (the stock touched before any sensor had it within d_m; "
+            << blind_collided << " of them collided with the layer on too)\n\n";
   MarkdownTable table{{"reactive layer", "collision rate", "completed", "grasp lost", "min distance median [mm]",
                        "placement error median [mm]"},
                       {}};

@@ -1,5 +1,6 @@
 #include "core/control/reactive_motion.h"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -7,7 +8,7 @@ namespace restock {
 
 ReactiveMotionController::ReactiveMotionController(const SerialChain& chain, const std::array<int, 4>& sensor_frames,
                                                    const ReactiveMotionConfig& config, double period_s)
-    : chain_(chain), frames_(sensor_frames), config_(config) {
+    : chain_(chain), frames_(sensor_frames), config_(config), period_s_(period_s) {
   for (int i = 0; i < 4; ++i) {
     if (sensor_frames[i] < 0 || sensor_frames[i] >= static_cast<int>(chain.frames.size()))
       ThrowInvalid("reactive control: sensor " + std::to_string(i + 1) + " frame index " +
@@ -17,11 +18,14 @@ ReactiveMotionController::ReactiveMotionController(const SerialChain& chain, con
       ThrowInvalid("reactive control: sensor " + std::to_string(i + 1) + " thresholds d_m = " +
                    std::to_string(t.on_m) + " m, d_M = " + std::to_string(t.off_m) + " m need 0 < d_m < d_M");
   }
-  if (!(config.alpha_nm > 0) || !(config.beta_rad_per_nm > 0) || !(config.cutoff_hz > 0) || !(period_s > 0) ||
+  if (!(config.alpha_nm > 0) || !(config.beta_rad_per_nm > 0) || !(config.cutoff_hz > 0) ||
+      !(config.release_cutoff_hz > 0) || !(period_s > 0) || !(config.max_push_speed_m_s > 0) ||
+      !(config.hand_reach_m >= 0) ||
       !(config.min_distance_m > 0))
     ThrowInvalid("reactive control: alpha, beta, the cut-off, the floor distance and the period must be positive");
   // Discrete first-order low-pass: y += (1 - exp(-2 pi f_c T)) (x - y).
   smoothing_ = 1 - std::exp(-2 * M_PI * config.cutoff_hz * period_s);
+  release_smoothing_ = 1 - std::exp(-2 * M_PI * config.release_cutoff_hz * period_s);
   Reset();
 }
 
@@ -54,6 +58,18 @@ Status ReactiveMotionController::CheckNotStuck(int i, const VecX& q, const Proxi
   return Status::Ok();
 }
 
+double ReactiveMotionController::SpeedScale(const VecX& q, const VecX& step) const {
+  if (step.squaredNorm() == 0) return 1;
+  // The fastest point of the hand: a sensor's own motion plus the turn times the reach beyond it.
+  double fastest = 0;
+  for (int i = 0; i < 4; ++i) {
+    const Jacobian6 J = FrameJacobian(chain_, q, frames_[i]);
+    const double moved = (J.topRows<3>() * step).norm() + config_.hand_reach_m * (J.bottomRows<3>() * step).norm();
+    fastest = std::max(fastest, moved / period_s_);
+  }
+  return fastest > config_.max_push_speed_m_s ? config_.max_push_speed_m_s / fastest : 1;
+}
+
 Expected<ReactiveMotionOutput> ReactiveMotionController::Step(const VecX& q, const ProximityReading& reading,
                                                              bool repel) {
   if (q.size() != chain_.dof() || !q.allFinite())
@@ -81,7 +97,15 @@ Expected<ReactiveMotionOutput> ReactiveMotionController::Step(const VecX& q, con
     const Jacobian6 J = FrameJacobian(chain_, q, frames_[i]);
     out.raw_delta_q += config_.beta_rad_per_nm * J.topRows<3>().transpose() * out.force_B[i];
   }
-  filtered_ += smoothing_ * (out.raw_delta_q - filtered_);
+  // Per joint: towards a larger or reversed push at the cut-off, back towards the plan (or a
+  // smaller push) at the release cut-off.
+  VecX step(filtered_.size());
+  for (int j = 0; j < filtered_.size(); ++j) {
+    const double target = out.raw_delta_q[j], y = filtered_[j];
+    const bool grows = target * y < 0 || std::fabs(target) > std::fabs(y);
+    step[j] = (grows ? smoothing_ : release_smoothing_) * (target - y);
+  }
+  filtered_ += step * SpeedScale(q, step);
   out.delta_q = filtered_;
   return out;
 }

@@ -26,7 +26,13 @@ struct ReactiveMotionConfig {
   std::array<ProximityTrigger, 4> triggers{{{0.05, 0.10}, {0.05, 0.10}, {0.07, 0.17}, {0.05, 0.10}}};
   double alpha_nm = 0.005;          // paper: 5 N mm
   double beta_rad_per_nm = 0.3;     // paper: 0.3 rad / (N m)
-  double cutoff_hz = 2.0;           // first-order low-pass on delta_q (ours)
+  double cutoff_hz = 2.0;           // first-order low-pass on delta_q while the push grows (ours)
+  double release_cutoff_hz = 0.5;   // and while it shrinks: the arm rejoins its plan slowly (ours)
+  // The push moves no point of the hand faster than this: ISO 10218-1's reduced speed for motion
+  // nobody planned. Unbounded, a first sighting at 5 mm threw the hand 80 mm sideways in 0.1 s and
+  // turned the held product in the grasp. Points up to `hand_reach_m` from the sensors count.
+  double max_push_speed_m_s = 0.25;
+  double hand_reach_m = 0.20;       // the palm's sensors to the far end of a held product (ours)
   double min_distance_m = 0.005;    // d_i is floored here so f_i stays bounded (ours)
   // A sensor whose in-range reading stays bit-identical this many periods while it moves this far
   // is stuck: a live sensor's reading always carries some noise (ours: 0.5 s, 3 cm).
@@ -61,12 +67,14 @@ class ReactiveMotionController {
 
  private:
   Status CheckNotStuck(int sensor, const VecX& q, const ProximityReading& reading);
+  double SpeedScale(const VecX& q, const VecX& step) const;  // <= 1: keeps the push's speed limit
   const SerialChain& chain_;
   std::array<int, 4> frames_;
   ReactiveMotionConfig config_;
-  double smoothing_;              // first-order filter weight per period
+  double smoothing_, release_smoothing_;  // first-order filter weights per period
   std::array<bool, 4> active_{};
   VecX filtered_;
+  double period_s_;
   // Stuck detection: the repeated reading, since when, and where the sensor was then.
   std::array<double, 4> held_m_{};
   std::array<int, 4> held_periods_{};

@@ -10,12 +10,14 @@ namespace restock {
 // gripper itself) nor 3 (collision proxies, whose visual twins are already seen).
 constexpr mjtByte kRayGroups[mjNGROUP] = {1, 1, 0, 0, 0, 0};
 
-double RayDistance(const mjModel* m, const mjData* d, int site_id) {
+double RayDistance(const mjModel* m, const mjData* d, int site_id, int* hit_geom) {
   const mjtNum* p = d->site_xpos + 3 * site_id;
   const mjtNum* R = d->site_xmat + 9 * site_id;  // row-major; column 2 is the site's z axis
   const mjtNum dir[3] = {R[2], R[5], R[8]};
   int geom = -1;
-  return mj_ray(m, d, p, dir, kRayGroups, 1, -1, &geom);
+  const double dist = mj_ray(m, d, p, dir, kRayGroups, 1, -1, &geom);
+  if (hit_geom) *hit_geom = geom;
+  return dist;
 }
 
 ProximityReading CastProximityRays(const mjModel* m, const mjData* d,

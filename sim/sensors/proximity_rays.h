@@ -18,7 +18,8 @@ ProximityReading CastProximityRays(const mjModel* m, const mjData* d,
                                    const ProximityConfig& config,
                                    const std::array<uint64_t, 8>& noise_words);
 
-/// The distance a single ray from `site_id` travels before hitting a visible surface, or -1.
-double RayDistance(const mjModel* m, const mjData* d, int site_id);
+/// The distance a single ray from `site_id` travels before hitting a visible surface, or -1;
+/// `hit_geom`, when given, receives the surface's geom (-1 for none).
+double RayDistance(const mjModel* m, const mjData* d, int site_id, int* hit_geom = nullptr);
 
 }  // namespace restock

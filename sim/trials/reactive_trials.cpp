@@ -8,6 +8,7 @@
 #include "sim/world/chain_from_mjcf.h"
 #include "sim/judge/contact_monitor.h"
 #include "sim/sensors/ground_truth.h"
+#include "sim/sensors/proximity_rays.h"
 #include "sim/cell/mujoco_backend.h"
 #include "sim/task/planning_scene.h"
 
@@ -103,14 +104,34 @@ Expected<ReactiveTrialPlan> PlanReactiveTrial(const ReactiveTrialOptions& option
   return trial;
 }
 
+bool StockSeenBeforeTouched(const ReactiveTrialResult& r) {
+  if (!r.first_contact_s) return true;
+  // Both times are whole cycles: "more than one period" is two or more, half a period of rounding.
+  return r.stock_seen_s && *r.first_contact_s - *r.stock_seen_s > 1.5 * r.period_s;
+}
+
 ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reactive) {
   MujocoBackend backend(SettledWorld(trial.options, trial.stock_y_m), nullptr);
   World& w = backend.mutable_world();
   const SerialChain chain = ArmChain(w).value();
   const ProductPlacement& target = w.scenario().tray.front();
-  int product = -1;
-  for (const auto& p : w.ids().products)
+  const std::string stock_instance = UnmappedPlacement(w).instance;
+  int product = -1, stock = -1;
+  for (const auto& p : w.ids().products) {
     if (p.instance == target.instance) product = p.body;
+    if (p.instance == stock_instance) stock = p.body;
+  }
+  // Whether a sensor's ray meets the stock within its trigger distance now, from ground truth
+  // (read with the layer off too: it tells a trial the sensors could see from one they could not).
+  const ReactiveMotionConfig sensing;
+  auto sees_stock = [&]() {
+    for (int k = 0; k < 4; ++k) {
+      int geom = -1;
+      const double d = RayDistance(w.model(), w.data(), w.ids().proximity_site[k], &geom);
+      if (geom >= 0 && w.model()->geom_bodyid[geom] == stock && d < sensing.triggers[k].on_m) return true;
+    }
+    return false;
+  };
   PressRules press_rules;
   press_rules.fixture_prefixes = {"shelf"};
   press_rules.held_supports = {"shelf_board_" + std::to_string(kPlaceBoard)};
@@ -127,6 +148,7 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
   const int tcp_frame = chain.FrameIndex(w.robot().tcp_site).value();
 
   ReactiveTrialResult r;
+  r.period_s = backend.Info().command_period_s;
   int judged_phase = -1;
   double judged_opening = 0;
   auto hook = [&](const ExecutionSample& s) {
@@ -137,7 +159,9 @@ ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reacti
     if (press.force_n > kReactiveContactThresholdN && !r.collided) {
       r.collided = true;
       r.first_contact = press.pair;
+      r.first_contact_s = s.t_s;
     }
+    if (!r.stock_seen_s && sees_stock()) r.stock_seen_s = s.t_s;
     // The true distance in the shelf: the release carrying the product as it sits in the hand now.
     if (s.phase < 3) return;
     // The judge's fingers follow the real ones (closed on the product through the place, opened

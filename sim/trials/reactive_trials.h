@@ -45,6 +45,9 @@ struct ReactiveTrialResult {
   std::string first_contact;        // "gripper_geom / stock" at the first one
   std::optional<double> min_distance_m;  // smallest true distance of gripper and product to them,
                                          // from the release on; none when the run stopped before it
+  std::optional<double> first_contact_s;  // when the first such contact passed the threshold
+  std::optional<double> stock_seen_s;     // when a sensor's ray first met the stock within its d_m
+  double period_s = 0;              // the backend's control period
   double placement_error_m = 0;     // horizontal distance of the product's base from its target
   std::vector<double> t_s;          // per cycle: time, true minimum distance
   std::vector<double> distance_m;
@@ -52,6 +55,13 @@ struct ReactiveTrialResult {
 
 /// Runs the trial with the reactive layer on or off in a freshly built world. Deterministic.
 ReactiveTrialResult RunReactiveTrial(const ReactiveTrialPlan& trial, bool reactive);
+
+/// Whether the run without the layer had the stock within a sensor's trigger distance (d_m) more
+/// than one control period before anything touched it (a set point sent on a reading acts one
+/// period later). A trial where it did not (the stock met face-on, or by a finger before the palm's
+/// sideways rays pass its front) cannot test the layer: it is a blind draw, and the benchmark draws
+/// another, as the task's scene generator redraws a target the arm cannot reach.
+bool StockSeenBeforeTouched(const ReactiveTrialResult& without_layer);
 
 /// The judge's contact threshold [N]: a touch above it is a collision, as in the task's judge.
 constexpr double kReactiveContactThresholdN = kPressThresholdN;

@@ -79,9 +79,10 @@ TEST(ReactiveMotionTest, EquationFiveWithAnIndependentJacobian) {
   EXPECT_NEAR((sum - expected - only4).norm(), 0, kFdTol);
 }
 
-TEST(ReactiveMotionTest, TheLowPassHasItsNamedCutOff) {
+TEST(ReactiveMotionTest, TheLowPassHasItsNamedCutOffsOutAndBack) {
   const SerialChain arm = PlanarArm();
   ReactiveMotionConfig cfg;
+  cfg.max_push_speed_m_s = 1e3;  // the filter alone (the speed limit has its own test)
   ReactiveMotionController ctl(arm, {0, 1, 2, 3}, cfg, testing::kControlPeriod_s);
   const VecX q = Eigen::Vector3d(0.3, 0.5, -0.4);
   // A held trigger is a step in delta_q; a first-order filter of cut-off f_c reaches 1 - 1/e of
@@ -93,10 +94,50 @@ TEST(ReactiveMotionTest, TheLowPassHasItsNamedCutOff) {
   const double ratio = out.delta_q.norm() / out.raw_delta_q.norm();
   EXPECT_NEAR(ratio, 1 - std::exp(-n * testing::kControlPeriod_s / tau), 1e-9);
   EXPECT_NEAR(ratio, 1 - std::exp(-1), 0.03);
-  // Released, it decays back to zero: the arm returns to its plan.
-  for (int k = 0; k < 100; ++k) out = ctl.Step(q, Far()).value();
+  // Released, it decays back to zero at the release cut-off (0.5 Hz: 1/e after 16 periods), so
+  // the arm rejoins its plan four times slower than it left it.
+  const double tau_back = 1 / (2 * M_PI * cfg.release_cutoff_hz);
+  const int n_back = static_cast<int>(std::round(tau_back / testing::kControlPeriod_s));
+  const double held = out.delta_q.norm();
+  for (int k = 0; k < n_back; ++k) out = ctl.Step(q, Far()).value();
+  EXPECT_NEAR(out.delta_q.norm() / held, std::exp(-n_back * testing::kControlPeriod_s / tau_back), 1e-9);
+  EXPECT_NEAR(out.delta_q.norm() / held, std::exp(-1), 0.03);
+  for (int k = 0; k < 400; ++k) out = ctl.Step(q, Far()).value();
   EXPECT_LT(out.delta_q.norm(), 1e-6);
   EXPECT_EQ(out.raw_delta_q.norm(), 0);
+}
+
+// A first sighting at the floor distance asks eq. 5 for a push of several centimetres at once;
+// the push grows so that no point of the hand, the sensors' own motion plus the turn times the
+// hand's reach, moves faster than max_push_speed_m_s, and it still grows to eq. 5's full size.
+TEST(ReactiveMotionTest, ThePushKeepsItsSpeedLimit) {
+  const SerialChain arm = PlanarArm();
+  const VecX q = Eigen::Vector3d(0.3, 0.5, -0.4);
+  const ReactiveMotionConfig cfg;
+  auto fastest = [&](const ReactiveMotionConfig& c, int periods, VecX* end) {
+    ReactiveMotionController ctl(arm, {0, 1, 2, 3}, c, testing::kControlPeriod_s);
+    VecX last = VecX::Zero(3);
+    double top = 0;
+    for (int k = 0; k < periods; ++k) {
+      const VecX dq = ctl.Step(q, Sensor(1, cfg.min_distance_m)).value().delta_q;
+      for (int i = 0; i < 4; ++i) {
+        const Jacobian6 J = FrameJacobian(arm, q, i);
+        top = std::max(top, ((J.topRows<3>() * (dq - last)).norm() +
+                             c.hand_reach_m * (J.bottomRows<3>() * (dq - last)).norm()) / testing::kControlPeriod_s);
+      }
+      last = dq;
+    }
+    if (end) *end = last;
+    return top;
+  };
+  ReactiveMotionConfig unlimited = cfg;
+  unlimited.max_push_speed_m_s = 1e3;
+  EXPECT_GT(fastest(unlimited, 1, nullptr), 2 * cfg.max_push_speed_m_s);  // the case the limit is for
+  VecX end;
+  EXPECT_LE(fastest(cfg, 200, &end), cfg.max_push_speed_m_s * (1 + 1e-9));
+  ReactiveMotionController ctl(arm, {0, 1, 2, 3}, cfg, testing::kControlPeriod_s);
+  const VecX full = ctl.Step(q, Sensor(1, cfg.min_distance_m)).value().raw_delta_q;
+  EXPECT_NEAR((end - full).norm(), 0, 1e-6 * full.norm());
 }
 
 TEST(ReactiveMotionTest, BadInputsAreErrorsAndBadSettingsThrow) {
@@ -111,6 +152,11 @@ TEST(ReactiveMotionTest, BadInputsAreErrorsAndBadSettingsThrow) {
   inverted.triggers[1] = {0.2, 0.1};
   EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 3}, inverted, testing::kControlPeriod_s), RestockError);
   EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 9}, {}, testing::kControlPeriod_s), RestockError);
+  ReactiveMotionConfig no_release, no_speed;
+  no_release.release_cutoff_hz = 0;
+  no_speed.max_push_speed_m_s = std::nan("");
+  EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 3}, no_release, testing::kControlPeriod_s), RestockError);
+  EXPECT_THROW(ReactiveMotionController(arm, {0, 1, 2, 3}, no_speed, testing::kControlPeriod_s), RestockError);
 }
 
 // A dead sensor (no value) is an error whatever its range flag says.
