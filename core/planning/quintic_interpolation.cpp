@@ -86,9 +86,9 @@ void ScaleTime(QuinticTrajectory& t, double s) {
   for (auto& a : t.accelerations) a /= s * s;
 }
 
-}  // namespace
-
-Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const MotionLimits& limits) {
+// The waypoints checked and without consecutive duplicates, each segment timed at the slowest
+// joint's full speed (knot velocities and accelerations not yet set).
+Expected<QuinticTrajectory> FullSpeedKnots(const std::vector<VecX>& waypoints, const MotionLimits& limits) {
   if (waypoints.empty()) return MakeError(ErrorCode::kInvalidArgument, "quintic interpolation: no waypoint");
   const Eigen::Index dof = waypoints[0].size();
   if (limits.max_velocity.size() != dof || limits.max_acceleration.size() != dof)
@@ -111,9 +111,6 @@ Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const
     if (!t.waypoints.empty() && (waypoints[k] - t.waypoints.back()).cwiseAbs().maxCoeff() < 1e-12) continue;
     t.waypoints.push_back(waypoints[k]);
   }
-  // First durations: each segment at the slowest joint's full speed; then every segment that
-  // breaks a limit is stretched by its own ratio, knot velocities recomputed, until none does
-  // (dense paths cruise through their knots instead of stopping at each, ours).
   t.knot_times.assign(1, 0.0);
   for (size_t k = 1; k < t.waypoints.size(); ++k) {
     double T = 1e-6;
@@ -121,6 +118,59 @@ Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const
       T = std::max(T, std::fabs(t.waypoints[k][j] - t.waypoints[k - 1][j]) / limits.max_velocity[j]);
     t.knot_times.push_back(t.knot_times.back() + T);
   }
+  return t;
+}
+
+// The minimum-jerk rest-to-rest profile on [0, 1] and its first two derivatives.
+double MinimumJerk(double x) { return x * x * x * (10 + x * (-15 + 6 * x)); }
+double MinimumJerkRate(double x) { return 30 * x * x * (1 + x * (-2 + x)); }
+double MinimumJerkAcceleration(double x) { return 60 * x * (1 + x * (-3 + 2 * x)); }
+
+// The x in [0, 1] where MinimumJerk(x) = y (bisection: the profile rises monotonically).
+double InverseMinimumJerk(double y) {
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 60; ++i) (MinimumJerk(0.5 * (lo + hi)) < y ? lo : hi) = 0.5 * (lo + hi);
+  return 0.5 * (lo + hi);
+}
+
+}  // namespace
+
+Expected<QuinticTrajectory> FitQuinticWholePath(const std::vector<VecX>& waypoints, const MotionLimits& limits) {
+  auto knots = FullSpeedKnots(waypoints, limits);
+  if (!knots.ok()) return knots.error();
+  QuinticTrajectory t = std::move(knots).value();
+  if (t.waypoints.size() < 2) {
+    SetKnotVelocities(t);
+    return t;
+  }
+  // The path's own parameter u: the knot times at full speed, with its tangents dq/du at the
+  // knots (the neighbouring slopes' mean, zero where a joint turns).
+  SetKnotVelocities(t);
+  const std::vector<double> u = t.knot_times;
+  const std::vector<VecX> tangent = t.velocities;
+  // One minimum-jerk profile u(t) over the whole path, in unit time: each knot's time, velocity
+  // tangent * du/dt and acceleration tangent * d2u/dt2 (the path's curvature between knots is the
+  // quintics' own).
+  const double U = u.back();
+  for (size_t k = 0; k < u.size(); ++k) {
+    const double x = k + 1 == u.size() ? 1.0 : InverseMinimumJerk(u[k] / U);
+    t.knot_times[k] = x;
+    t.velocities[k] = tangent[k] * (U * MinimumJerkRate(x));
+    t.accelerations[k] = tangent[k] * (U * MinimumJerkAcceleration(x));
+  }
+  // Time scales knot velocities by 1/s and accelerations by 1/s^2, so one stretch by the worst
+  // ratio the dense check sees meets every limit; a little margin covers what falls between.
+  ScaleTime(t, WorstRatio(t, limits) * 1.001);
+  return t;
+}
+
+Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const MotionLimits& limits) {
+  auto knots = FullSpeedKnots(waypoints, limits);
+  if (!knots.ok()) return knots.error();
+  QuinticTrajectory t = std::move(knots).value();
+  // From full speed everywhere, every segment that breaks a limit is stretched by its own ratio,
+  // knot velocities recomputed, until none does (dense paths cruise through their knots instead
+  // of stopping at each, ours).
   SetKnotVelocities(t);
   for (int round = 0; round < kStretchRounds; ++round) {
     bool stretched = false;
@@ -139,6 +189,34 @@ Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const
   const double worst = WorstRatio(t, limits);
   if (worst > 1) ScaleTime(t, worst * 1.001);
   return t;
+}
+
+double MaxChordDeviation(const QuinticTrajectory& t) {
+  double worst = 0;
+  VecX q, qd, qdd;
+  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) {
+    const VecX& a = t.waypoints[k];
+    const VecX chord = t.waypoints[k + 1] - a;
+    const double T = t.knot_times[k + 1] - t.knot_times[k];
+    for (int i = 1; i < kCheckSamples; ++i) {
+      Evaluate(t, t.knot_times[k] + T * i / kCheckSamples, q, qd, qdd);
+      const double along = std::clamp((q - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
+      worst = std::max(worst, (q - a - along * chord).norm());
+    }
+  }
+  return worst;
+}
+
+Expected<QuinticTrajectory> FitPath(const std::vector<VecX>& waypoints, const MotionLimits& limits, PathTiming timing) {
+  auto per_segment = FitQuintic(waypoints, limits);
+  if (!per_segment.ok() || timing == PathTiming::kPerSegment) return per_segment;
+  auto whole = FitQuinticWholePath(waypoints, limits);
+  // Shorter, and no farther from the path the planner checked than the per-segment timing or the
+  // dense re-check's own step.
+  if (whole.ok() && whole.value().duration() < per_segment.value().duration() &&
+      MaxChordDeviation(whole.value()) <= std::max(MaxChordDeviation(per_segment.value()), kChordToleranceRad))
+    return whole;
+  return per_segment;
 }
 
 void Evaluate(const QuinticTrajectory& t, double time, VecX& q, VecX& qd, VecX& qdd) {

@@ -44,6 +44,33 @@ struct SampledTrajectory {
 /// NaN, or a limit that is not positive.
 Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const MotionLimits& limits);
 
+/// How a path's waypoints are timed.
+enum class PathTiming {
+  kPerSegment,  // FitQuintic
+  kShorter,     // the shorter of FitQuintic and FitQuinticWholePath (see FitPath): dense straight
+                // moves go as one move, free motions keep their local slowdowns
+};
+
+/// The same path timed as one move: the knots keep FitQuintic's tangents but ride a single
+/// minimum-jerk profile from rest to rest over the whole path, scaled in time until the tightest
+/// limit is just met. FitQuintic slows each segment that breaks a limit and then the whole by the
+/// worst, so a dense straight move stops and starts through its knots (3 times slower on the
+/// default scene's retreat); this one keeps speed through them, but a sharp turn in the middle
+/// slows all of it (E's carry on the default scene: 8.0 s against 3.5 s). Errors as FitQuintic.
+Expected<QuinticTrajectory> FitQuinticWholePath(const std::vector<VecX>& waypoints, const MotionLimits& limits);
+
+/// The largest joint-space distance [rad] of the trajectory from the straight segments between its
+/// waypoints (what the planners check), over a dense sampling of every segment.
+double MaxChordDeviation(const QuinticTrajectory& trajectory);
+
+/// How far from the checked path kShorter lets the one-move timing go, when the per-segment
+/// timing stays nearer: the task planner's dense re-check step (10 mrad per joint, ours).
+inline constexpr double kChordToleranceRad = 0.01;
+
+/// The path timed by `timing`. kShorter takes the one move only where it is shorter and stays
+/// within max(the per-segment timing's chord deviation, kChordToleranceRad) of the path.
+Expected<QuinticTrajectory> FitPath(const std::vector<VecX>& waypoints, const MotionLimits& limits, PathTiming timing);
+
 /// Position, velocity and acceleration at time t (clamped to [0, duration]).
 void Evaluate(const QuinticTrajectory& trajectory, double t, VecX& q, VecX& qd, VecX& qdd);
 

@@ -366,11 +366,11 @@ std::vector<double> PhaseClearances(CollisionWorld& world, const TaskPlan& plan,
 }
 
 Expected<TimedTaskPlan> TimeTaskPlan(const TaskPlan& plan, const MotionLimits& limits, double period_s,
-                                     const CarrySlowdownFn& carry_slowdown) {
+                                     const CarrySlowdownFn& carry_slowdown, PathTiming timing) {
   TimedTaskPlan out;
   out.samples.period_s = period_s;
   for (size_t k = 0; k < plan.phases.size(); ++k) {
-    auto fit = FitQuintic(plan.phases[k].waypoints, limits);
+    auto fit = FitPath(plan.phases[k].waypoints, limits, timing);
     if (!fit.ok()) return PhaseError(plan.phases[k].name, fit.error());
     const double slowdown = plan.phases[k].carrying && carry_slowdown ? carry_slowdown(fit.value()) : 1.0;
     if (slowdown > 1) fit = Slowed(fit.value(), slowdown);

@@ -202,9 +202,10 @@ Expected<TimedTaskPlan> TimeShelfTask(const SerialChain& chain, const ProductSpe
   const LimitSurface& ls = DefaultPadLimitSurface();
   CarryTimingConfig config;
   config.max_normal_force_n = gripper_max_force_n;
-  return TimeTaskPlan(plan, limits.value(), 0.02, [&](const QuinticTrajectory& carry) {
-    return CarrySlowdown(chain, tcp_frame, carry, load.value(), ls, config);
-  });
+  return TimeTaskPlan(
+      plan, limits.value(), 0.02,
+      [&](const QuinticTrajectory& carry) { return CarrySlowdown(chain, tcp_frame, carry, load.value(), ls, config); },
+      PathTiming::kShorter);
 }
 
 void ShowArmAt(World& world, const VecX& q) {

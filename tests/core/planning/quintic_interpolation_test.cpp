@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <random>
 
 namespace restock {
@@ -113,6 +114,81 @@ TEST(QuinticTest, JerkOfOneSegmentMatchesTheClosedForm) {
   EXPECT_NEAR(j.max, 60 * d / (T * T * T), 1e-9 * j.max);
   // The trapezoid rule on 65 samples approximates the mean to well under 1%.
   EXPECT_NEAR(j.mean, 40 / std::sqrt(3.0) * d / (T * T * T), 0.01 * j.mean);
+}
+
+// A straight move through 25 evenly spaced waypoints, as the planner's straight moves are: timed
+// as one move it is the closed-form minimum-jerk move over the whole distance, whose peak speed
+// is 1.875 d / T and peak acceleration 5.774 d / T^2 (10 / sqrt 3); FitQuintic, which stops and
+// starts through the knots, takes more than twice as long.
+TEST(QuinticTest, ADenseStraightMoveTimedAsOneMove) {
+  const MotionLimits lim = Limits();
+  const VecX to = (VecX(3) << 0.6, -0.9, 0.3).finished();
+  std::vector<VecX> path;
+  for (int k = 0; k <= 24; ++k) path.push_back(to * (k / 24.0));
+  double T = 0;
+  for (int j = 0; j < 3; ++j)
+    T = std::max({T, 1.875 * std::fabs(to[j]) / lim.max_velocity[j],
+                  std::sqrt(10 / std::sqrt(3.0) * std::fabs(to[j]) / lim.max_acceleration[j])});
+  const auto whole = FitQuinticWholePath(path, lim);
+  ASSERT_TRUE(whole.ok()) << whole.error().message;
+  EXPECT_NEAR(whole.value().duration(), T, 0.002 * T);
+  const auto per_segment = FitQuintic(path, lim).value();
+  EXPECT_GT(per_segment.duration(), 2 * whole.value().duration());
+  EXPECT_LT(MaxChordDeviation(whole.value()), 1e-9);  // on the line
+  EXPECT_DOUBLE_EQ(FitPath(path, lim, PathTiming::kShorter).value().duration(), whole.value().duration());
+  EXPECT_DOUBLE_EQ(FitPath(path, lim, PathTiming::kPerSegment).value().duration(), per_segment.duration());
+}
+
+// Timed as one move, random paths still pass through their waypoints, start and end at rest,
+// stay continuous and within every limit at 50 Hz; kShorter is never slower than the per-segment
+// timing and never farther from the path than it (or the re-check's step).
+TEST(QuinticTest, OneMoveKeepsWaypointsRestContinuityAndLimits) {
+  const MotionLimits lim = Limits();
+  int per_segment_kept = 0;
+  for (uint64_t seed = 3; seed < 13; ++seed) {
+    const std::vector<VecX> path = RandomPath(seed, 6);
+    const auto t = FitQuinticWholePath(path, lim).value();
+    VecX q, qd, qdd, q1, v1, a1;
+    for (size_t k = 0; k < path.size(); ++k) {
+      Evaluate(t, t.knot_times[k], q, qd, qdd);
+      EXPECT_LT((q - path[k]).norm(), 1e-12) << "seed " << seed << " waypoint " << k;
+      if (k == 0 || k + 1 == path.size()) EXPECT_LT(qd.norm() + qdd.norm(), 1e-9);
+      if (k == 0 || k + 1 == path.size()) continue;
+      Evaluate(t, t.knot_times[k] - 1e-9, q, qd, qdd);
+      Evaluate(t, t.knot_times[k] + 1e-9, q1, v1, a1);
+      EXPECT_LT((v1 - qd).cwiseAbs().maxCoeff(), 1e-6) << "seed " << seed << " knot " << k;
+      EXPECT_LT((a1 - qdd).cwiseAbs().maxCoeff(), 1e-5) << "seed " << seed << " knot " << k;
+    }
+    const SampledTrajectory s = Sample(t);
+    for (size_t k = 0; k < s.q.size(); ++k)
+      for (int j = 0; j < 3; ++j) {
+        EXPECT_LE(std::fabs(s.qd[k][j]), lim.max_velocity[j] * (1 + 1e-9)) << "seed " << seed;
+        EXPECT_LE(std::fabs(s.qdd[k][j]), lim.max_acceleration[j] * (1 + 1e-9)) << "seed " << seed;
+      }
+    const QuinticTrajectory chosen = FitPath(path, lim, PathTiming::kShorter).value();
+    const QuinticTrajectory per_segment = FitQuintic(path, lim).value();
+    EXPECT_LE(chosen.duration(), per_segment.duration());
+    EXPECT_LE(MaxChordDeviation(chosen), std::max(MaxChordDeviation(per_segment), kChordToleranceRad));
+    per_segment_kept += chosen.duration() == per_segment.duration();
+  }
+  std::cout << "[measured] per-segment timing kept on " << per_segment_kept << " of 10 random paths\n";
+}
+
+// A sparse free motion with a turn, like a three-waypoint pre-grasp: as one move it is shorter
+// but bulges about twice as far from its checked segments (0.14 against 0.08 rad), so kShorter
+// keeps the per-segment timing.
+TEST(QuinticTest, TheOneMoveIsRefusedWhereItLeavesTheCheckedPath) {
+  const MotionLimits lim = Limits();
+  std::mt19937_64 rng(43);
+  std::uniform_real_distribution<double> u(-1.5, 1.5);
+  auto draw = [&]() { return (VecX(3) << u(rng), u(rng), u(rng)).finished(); };
+  const VecX start = draw(), step = draw(), turn = 0.3 * draw();
+  const std::vector<VecX> path = {start, start + step, start + 2 * step + turn};
+  const QuinticTrajectory whole = FitQuinticWholePath(path, lim).value();
+  const QuinticTrajectory per_segment = FitQuintic(path, lim).value();
+  ASSERT_LT(whole.duration(), per_segment.duration());
+  ASSERT_GT(MaxChordDeviation(whole), std::max(MaxChordDeviation(per_segment), kChordToleranceRad));
+  EXPECT_DOUBLE_EQ(FitPath(path, lim, PathTiming::kShorter).value().duration(), per_segment.duration());
 }
 
 // The robot description's speed limits, and accelerations that reach them in the given time.
