@@ -20,9 +20,9 @@ ReactiveMotionController::ReactiveMotionController(const SerialChain& chain, con
   }
   if (!(config.alpha_nm > 0) || !(config.beta_rad_per_nm > 0) || !(config.cutoff_hz > 0) ||
       !(config.release_cutoff_hz > 0) || !(period_s > 0) || !(config.max_push_speed_m_s > 0) ||
-      !(config.hand_reach_m >= 0) ||
-      !(config.min_distance_m > 0))
-    ThrowInvalid("reactive control: alpha, beta, the cut-off, the floor distance and the period must be positive");
+      !(config.hand_reach_m >= 0) || !(config.min_distance_m > 0))
+    ThrowInvalid("reactive control: alpha, beta, cutoff_hz, release_cutoff_hz, max_push_speed_m_s, the floor "
+                 "distance and the period must be positive and hand_reach_m not negative");
   // Discrete first-order low-pass: y += (1 - exp(-2 pi f_c T)) (x - y).
   smoothing_ = 1 - std::exp(-2 * M_PI * config.cutoff_hz * period_s);
   release_smoothing_ = 1 - std::exp(-2 * M_PI * config.release_cutoff_hz * period_s);

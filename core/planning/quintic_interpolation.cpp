@@ -139,13 +139,10 @@ Expected<QuinticTrajectory> FitQuinticWholePath(const std::vector<VecX>& waypoin
   auto knots = FullSpeedKnots(waypoints, limits);
   if (!knots.ok()) return knots.error();
   QuinticTrajectory t = std::move(knots).value();
-  if (t.waypoints.size() < 2) {
-    SetKnotVelocities(t);
-    return t;
-  }
   // The path's own parameter u: the knot times at full speed, with its tangents dq/du at the
   // knots (the neighbouring slopes' mean, zero where a joint turns).
   SetKnotVelocities(t);
+  if (t.waypoints.size() < 2) return t;
   const std::vector<double> u = t.knot_times;
   const std::vector<VecX> tangent = t.velocities;
   // One minimum-jerk profile u(t) over the whole path, in unit time: each knot's time, velocity

@@ -124,9 +124,9 @@ struct TimedTaskPlan {
 /// to hold the product (core/planning/carry_timing.h).
 using CarrySlowdownFn = std::function<double(const QuinticTrajectory&)>;
 
-/// Times every phase within `limits` (each phase's path by `timing`), slows each carrying phase by `carry_slowdown` (when given),
-/// and samples it at `period_s` (the controller's 50 Hz). Errors come from the interpolation
-/// (limits, sizes) and name the phase.
+/// Times every phase within `limits` (each phase's path by `timing`), slows each carrying phase by
+/// `carry_slowdown` (when given), and samples it at `period_s` (the controller's 50 Hz). Errors come
+/// from the interpolation (limits, sizes) and name the phase.
 Expected<TimedTaskPlan> TimeTaskPlan(const TaskPlan& plan, const MotionLimits& limits, double period_s = 0.02,
                                      const CarrySlowdownFn& carry_slowdown = nullptr,
                                      PathTiming timing = PathTiming::kPerSegment);
