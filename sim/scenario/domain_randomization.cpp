@@ -60,8 +60,10 @@ void ApplyRandomization(Scenario& s, const FixtureLayout& layout) {
   if (!c.any() || s.drawn.applied) return;
   RandomizationDraw& d = s.drawn;
   d.applied = true;
-  auto products = Stream(s.seed, 1), pads = Stream(s.seed, 2), noise = Stream(s.seed, 3), mount = Stream(s.seed, 4),
-       light = Stream(s.seed, 5), joints = Stream(s.seed, 6), stock = Stream(s.seed, 7);
+  // Per draw: a draw the reach check rejects (the stock leaving no row, say) is redrawn whole.
+  const uint64_t seed = DrawSeed(s);
+  auto products = Stream(seed, 1), pads = Stream(seed, 2), noise = Stream(seed, 3), mount = Stream(seed, 4),
+       light = Stream(seed, 5), joints = Stream(seed, 6), stock = Stream(seed, 7);
   // Stock first, so the physics draw below sees every product at its final place.
   const double y_max = layout.shelf_width / 2 - 0.05;
   for (ProductPlacement& p : s.shelf) {

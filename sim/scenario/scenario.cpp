@@ -312,6 +312,12 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir) {
 
 void OverrideSeed(Scenario& scenario, uint64_t seed) { scenario.seed = seed; }
 
+uint64_t DrawSeed(const Scenario& s) {
+  if (s.layout_draw < 0) ThrowInvalid(s.file + ": layout draw " + std::to_string(s.layout_draw) + " is negative");
+  // Draw 0 keeps the seed, so a scene the check accepts first is the one the seed always gave.
+  return s.layout_draw == 0 ? s.seed : s.seed ^ (0x9e3779b97f4a7c15ull * static_cast<uint64_t>(s.layout_draw));
+}
+
 Pose CameraFrameOffset(const Vec3& translation_m, const Vec3& rotation_deg) {
   const Vec3 r = rotation_deg * M_PI / 180.0;
   Pose X = Pose::Identity();
@@ -420,7 +426,7 @@ void PlaceProducts(Scenario& s, const FixtureLayout& layout) {
     s.random_product_count = 0;
   }
   // A redraw (layout_draw > 0) moves the products, not the labels drawn above.
-  std::mt19937_64 rng(s.layout_draw > 0 ? s.seed ^ (0x9e3779b97f4a7c15ull * static_cast<uint64_t>(s.layout_draw)) : s.seed);
+  std::mt19937_64 rng(DrawSeed(s));
   auto uniform = [&](double lo, double hi) { return lo + (hi - lo) * UnitFromBits(rng()); };
   const double half_x = layout.tray_length_x / 2, half_y = layout.tray_width_y / 2;
   const Vec3 c = layout.tray_centre;

@@ -184,7 +184,7 @@ struct Scenario {
   std::optional<Eigen::Vector2d> deck_size_m;  // another trolley deck [x, y]; its robot-side edge stays
   std::optional<double> deck_near_x_m;     // the deck's robot-side edge moved [m, base frame]
   bool reach_check = true;                 // every draw checked against the arm's reach (sim/task/scene_draw.h)
-  int layout_draw = 0;                     // which draw of the tray the seed gives (0: the first)
+  int layout_draw = 0;                     // which draw of the scene the seed gives (0: the first; DrawSeed)
   std::vector<std::string> rejected_draws; // why each draw before it was rejected (sim/task/scene_draw.h)
   std::optional<std::pair<std::string, std::string>> occlusion;  // (occluder, target) instances
   std::vector<CameraConfig> cameras;
@@ -205,6 +205,11 @@ Scenario LoadScenario(const std::string& path, const std::string& assets_dir);
 
 /// Replaces the scenario's seed (the --seed option).
 void OverrideSeed(Scenario& scenario, uint64_t seed);
+
+/// The seed of the scenario's draw `layout_draw`: the seed itself for the first draw, mixed with the
+/// draw's index after it. A redraw draws the whole scene again: the tray's places and the domain
+/// randomisation (the stock's places along the board are one of its values).
+uint64_t DrawSeed(const Scenario& scenario);
 
 /// The fixed supermarket fixtures, in the robot base frame (docs/world.md).
 struct FixtureLayout {

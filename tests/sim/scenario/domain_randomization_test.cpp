@@ -103,6 +103,28 @@ TEST(DomainRandomizationTest, TheSameSeedDrawsTheSameAndAnotherSeedOtherwise) {
   EXPECT_NE(x.initial_joint_offset_deg, z.initial_joint_offset_deg);
 }
 
+// A redraw of the scene (the reach check's, sim/task/scene_draw.h) draws the randomisation again,
+// so a stock draw that leaves the row no room is not kept for every tray draw; draw 0 stays the
+// seed's own, and each draw repeats.
+TEST(DomainRandomizationTest, ARedrawDrawsTheRandomisationAgain) {
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario s = LoadScenario(DefaultSceneWith("redraw", kRanges), paths.assets_dir);
+  OverrideSeed(s, 3);
+  Scenario redrawn = s;
+  redrawn.layout_draw = 1;
+  const auto first = World::Build(s, paths), again = World::Build(s, paths);
+  const auto second = World::Build(redrawn, paths), second_again = World::Build(redrawn, paths);
+  EXPECT_EQ(DrawSeed(s), 3u);
+  EXPECT_NE(DrawSeed(redrawn), 3u);
+  const RandomizationDraw &a = first->scenario().drawn, &b = second->scenario().drawn;
+  ASSERT_FALSE(a.stock_offset_m.empty());
+  EXPECT_NE(a.stock_offset_m, b.stock_offset_m);
+  EXPECT_NE(a.pad_friction, b.pad_friction);
+  EXPECT_NE(a.initial_joint_offset_deg, b.initial_joint_offset_deg);
+  EXPECT_EQ(b.stock_offset_m, second_again->scenario().drawn.stock_offset_m);
+  EXPECT_EQ(a.pad_friction, again->scenario().drawn.pad_friction);
+}
+
 TEST(DomainRandomizationTest, WithoutTheBlockNothingIsDrawn) {
   auto w = Build(RepositoryRoot() + "/scenes/default.yaml");
   EXPECT_FALSE(w->scenario().drawn.applied);

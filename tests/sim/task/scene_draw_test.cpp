@@ -30,6 +30,24 @@ TEST(SceneDrawTest, ADrawTheArmCannotWorkIsDrawnAgain) {
   EXPECT_TRUE(ok.ok()) << ok.error().message;
 }
 
+// Seed 9910 of the randomised task bench draws the board's stock 2 cm along so that K's row place
+// does not fit. The randomisation is redrawn with the tray (it was drawn from the seed alone, so
+// all 40 tray draws failed on K's place): a later draw passes, with other stock places.
+TEST(SceneDrawTest, AStockDrawThatLeavesNoRowIsDrawnAgain) {
+  const WorldPaths paths = DefaultWorldPaths();
+  const std::string file = testing::SourceDir() + "/scenes/bench_task_randomized.yaml";
+  const Scenario resolved = LoadReachableScenario(file, 9910, paths);
+  ASSERT_GE(resolved.layout_draw, 1);
+  EXPECT_NE(resolved.rejected_draws[0].find("'K': shelf place: no gap on board 1"), std::string::npos)
+      << resolved.rejected_draws[0];
+  Scenario first = resolved;
+  first.layout_draw = 0;
+  const auto w0 = World::Build(first, paths), w = World::Build(resolved, paths);
+  EXPECT_NE(w0->scenario().drawn.stock_offset_m, w->scenario().drawn.stock_offset_m);
+  const Status ok = CheckDrawReachable(*w);
+  EXPECT_TRUE(ok.ok()) << ok.error().message;
+}
+
 // A redraw moves the products; the seed's choice of labels, yaws aside, stays.
 TEST(SceneDrawTest, ARedrawMovesTheTrayProductsOnly) {
   const WorldPaths paths = DefaultWorldPaths();
