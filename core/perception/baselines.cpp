@@ -145,7 +145,7 @@ ClusterAlignment BestRefined(const DescribedCloud& model, const DescribedCloud& 
 Expected<Recognition> Finish(Recognition r, const SceneSegmentation& scene, const DescribedCloud& model,
                              const Eigen::Matrix4f& X0, const Pose& X_BC, const PipelineConfig& config) {
   const auto t0 = Clock::now();
-  auto refined = RefineIcp(VisibleSide(model, X0, scene.view), scene.described[r.cluster].cloud, X0, config.icp);
+  auto refined = RefineIcp(VisibleSide(model.cloud, X0, scene.view), scene.described[r.cluster].cloud, X0, config.icp);
   if (!refined.ok()) return refined.error();
   r.times.icp = SecondsSince(t0);
   r.X_BO_coarse = X0;

@@ -19,6 +19,19 @@ class CountingIcp : public pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointX
 
 }  // namespace
 
+OrientedCloud VisibleSide(const OrientedCloud& model, const Eigen::Matrix4f& X_CM, const Viewpoint& view) {
+  const Eigen::Isometry3f X(X_CM);
+  OrientedCloud visible;
+  for (size_t i = 0; i < model.size(); ++i) {
+    const Eigen::Vector3f p = X * model.points[i];
+    if (view.Expects(p, X.linear() * model.normals[i])) {
+      visible.points.push_back(model.points[i]);
+      visible.normals.push_back(model.normals[i]);
+    }
+  }
+  return visible.size() >= 3 ? visible : model;
+}
+
 Expected<IcpResult> RefineIcp(const OrientedCloud& model, const OrientedCloud& cluster,
                               const Eigen::Matrix4f& X_CM_initial, const IcpConfig& c) {
   if (model.size() < 3 || cluster.size() < 3)

@@ -16,6 +16,10 @@ struct IcpResult {
   int iterations = 0;
 };
 
+/// The side of `model` the view expects to see at pose X_CM: ICP's source (the hidden side has no
+/// true partner in the cluster and would only pull the fit). The whole model when under 3 points show.
+OrientedCloud VisibleSide(const OrientedCloud& model, const Eigen::Matrix4f& X_CM, const Viewpoint& view);
+
 /// Refines X_CM_initial by point-to-point ICP of the model onto the cluster. Errors: empty clouds.
 Expected<IcpResult> RefineIcp(const OrientedCloud& model, const OrientedCloud& cluster,
                               const Eigen::Matrix4f& X_CM_initial, const IcpConfig& config);

@@ -21,6 +21,7 @@
 #include "core/geometry/mesh.h"
 #include "core/perception/grid_search.h"
 #include "core/perception/opransac.h"
+#include "core/perception/resting_poses.h"
 
 namespace restock {
 namespace {
@@ -357,11 +358,22 @@ class FastOpransac final : public Opransac {
       }
     }
 
+    // Ours: the poses of the product standing on the support plane compete with the triangles'.
+    std::vector<std::vector<ClusterAlignment>> resting(clusters.size());
+#pragma omp parallel for schedule(dynamic)
+    for (int j = 0; j < static_cast<int>(clusters.size()); ++j) {
+      if (pairs[j].nearest.empty()) continue;
+      for (const auto& X : RestingPoseStarts(model.cloud, clusters[j].cloud, viewpoint, c.resting)) {
+        ClusterAlignment a = Evaluate(model, model_grid, clusters[j].cloud, pairs[j], Eigen::Isometry3f(X), radius, viewpoint);
+        if (a.visible_fitness >= c.inlier_fraction) resting[j].push_back(a);
+      }
+    }
+
     // Reduce in index order (Algorithm 1, lines 18-21): per cluster the best score wins, the first
     // of equals; the next distinct poses are kept as its alternatives.
     std::vector<ClusterAlignment> per_cluster(clusters.size());
     for (size_t j = 0; j < clusters.size(); ++j) {
-      std::vector<ClusterAlignment> all;
+      std::vector<ClusterAlignment> all = resting[j];
       for (int step = 0; step < c.gamma_steps; ++step)
         for (const auto& a : runs[j * c.gamma_steps + step]) all.push_back(a);
       std::stable_sort(all.begin(), all.end(), [](const auto& x, const auto& y) { return x.score > y.score; });

@@ -50,6 +50,9 @@ struct Viewpoint {
   std::shared_ptr<const DepthImage> depth;  // the organized frame the scene came from, or none
   Eigen::Isometry3f X_CS = Eigen::Isometry3f::Identity();  // scene frame to camera optical frame
   float occlusion_margin_m = 0.02f;
+  // The plane the products stand on (stage 2: unit normal up, n.p + d = 0), when the scene has one:
+  // where resting-pose starts put a product (core/perception/resting_poses.h).
+  std::optional<Eigen::Vector4f> support_plane;
 
   Viewpoint() = default;
   Viewpoint(std::nullopt_t) {}                                           // NOLINT: no viewpoint

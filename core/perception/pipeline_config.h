@@ -61,6 +61,17 @@ struct FpfhConfig {
   double feature_radius_m = 0.025;  // ours: 5 leaves, a product's corner region
 };
 
+/// `fast` only (ours, core/perception/resting_poses.h): poses of a product standing on the
+/// support plane, tried beside OPRANSAC's triangles on every cluster.
+struct RestingStartsConfig {
+  bool enabled = true;
+  double height_tolerance_m = 0.015;  // ours: the cluster's top within this of the model's height
+                                      // (5 sigma of the tray camera's depth noise at 0.9 m)
+  double settle_distance_m = 0.02;    // ours: the settling ICP's correspondences (a start is off by
+                                      // up to half a face's depth, about 2 cm on our products)
+  int settle_iterations = 15;         // ours
+};
+
 /// 7. OPRANSAC (Algorithm 1) around SampleConsensusPrerejective.
 struct OpransacConfig {
   int max_iterations = 50000;          // Table 7: ransac_max_iter
@@ -79,6 +90,7 @@ struct OpransacConfig {
   // paper-like set-2 tuning seeds 1-4 (docs/perception.md).
   int patience = 250;
   int bail_out_sample = 100;
+  RestingStartsConfig resting;  // `fast` only (ours): YAML resting_starts, resting_height_tolerance_m
 };
 
 /// 8. ICP refinement.

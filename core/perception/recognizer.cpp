@@ -18,25 +18,12 @@ using Clock = WallClock;
 
 }  // namespace
 
-OrientedCloud VisibleSide(const DescribedCloud& model, const Eigen::Matrix4f& X_CM, const Viewpoint& view) {
-  const Eigen::Isometry3f X(X_CM);
-  OrientedCloud visible;
-  for (size_t i = 0; i < model.cloud.size(); ++i) {
-    const Eigen::Vector3f p = X * model.cloud.points[i];
-    if (view.Expects(p, X.linear() * model.cloud.normals[i])) {
-      visible.points.push_back(model.cloud.points[i]);
-      visible.normals.push_back(model.cloud.normals[i]);
-    }
-  }
-  return visible.size() >= 3 ? visible : model.cloud;
-}
-
 std::optional<ClusterAlignment> RefineAndScore(const DescribedCloud& model, const DescribedCloud& cluster,
                                                ClusterAlignment c, const Eigen::Matrix4f& X0,
                                                const Viewpoint& view, const PipelineConfig& config) {
   IcpConfig quick = config.icp;
   quick.max_iterations = config.verify.icp_iterations;
-  auto icp = RefineIcp(VisibleSide(model, X0, view), cluster.cloud, X0, quick);
+  auto icp = RefineIcp(VisibleSide(model.cloud, X0, view), cluster.cloud, X0, quick);
   if (!icp.ok()) return std::nullopt;
   const AlignmentScore v = ScoreAlignment(model.cloud, cluster.cloud, icp.value().X_CM, view, config.verify.radius_m);
   c.X_CM = icp.value().X_CM;
@@ -118,6 +105,7 @@ Expected<SceneSegmentation> SegmentFiltered(const PointCloud& cloud_B, const Eig
   auto plane = SegmentPlane(s.after_pass_through, config.plane, up_B, config.opransac.seed);
   if (!plane.ok()) return plane.error();
   s.plane = plane.value().coefficients;
+  s.view.support_plane = s.plane;
   s.above_plane = std::move(plane.value().above);
   t.plane = SecondsSince(t0);
 
@@ -258,7 +246,7 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   r.cluster_points = scene.clusters[a.cluster].size();
   r.X_BO_coarse = coarse[a.cluster].X_CM;  // OPRANSAC's own pose; clusters are in the base frame
   t0 = Clock::now();
-  auto refined = RefineIcp(VisibleSide(*model, a.X_CM, view), scene.described[a.cluster].cloud, a.X_CM, config.icp);
+  auto refined = RefineIcp(VisibleSide(model->cloud, a.X_CM, view), scene.described[a.cluster].cloud, a.X_CM, config.icp);
   if (!refined.ok()) return refined.error();
   r.times.icp = SecondsSince(t0);
   r.X_BO = refined.value().X_CM;

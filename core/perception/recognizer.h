@@ -96,10 +96,6 @@ Expected<SceneSegmentation> SegmentCloud(const PointCloud& cloud_B, const Eigen:
                                          const Eigen::Vector3f& up_B, const PipelineConfig& config,
                                          StageTimes* times = nullptr);
 
-/// The side of `model` the view expects to see at pose X_CM: ICP's source (the hidden side has no
-/// true partner in the cluster and would only pull the fit).
-OrientedCloud VisibleSide(const DescribedCloud& model, const Eigen::Matrix4f& X_CM, const Viewpoint& view);
-
 /// Ours: a short ICP (verify.icp_iterations) of the visible side from X0 onto the cluster, then
 /// `c` rescored at the verify radius (visible fitness x coverage); none when ICP fails.
 std::optional<ClusterAlignment> RefineAndScore(const DescribedCloud& model, const DescribedCloud& cluster,

@@ -6,7 +6,10 @@
 #include <memory>
 
 #include "sim/task/camera_calibration.h"
+#include "sim/judge/scoring.h"
 #include "sim/task/planning_scene.h"
+#include "sim/task/scene_capture.h"
+#include "sim/task/scene_draw.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -132,6 +135,45 @@ TEST_F(TaskStagesTest, JudgeFailsAProductThatNeverLeftTheTray) {
   EXPECT_EQ(rec.verdict.failed, "rest");  // nothing pressed or moved: the first check that fails
   EXPECT_GT(rec.verdict.position_error_m, 0.1);
   EXPECT_FALSE(rec.message.empty());
+}
+
+// Perception against the truth on the task bench's seed 108, as Perceive runs it: the muesli box F
+// stands edge-on to the tray camera (its 5 cm face towards it), where OPRANSAC's triangles found no
+// pose on its cluster and F was matched to B's. With the resting-pose starts it is found on its own
+// cluster within the gripper's tolerance; the cereal box C, the nearest look-alike and not on the
+// tray, is found nowhere.
+TEST(PerceptionTruthTest, AnEdgeOnBoxIsFoundOnItsOwnClusterAndAnAbsentLookAlikeNowhere) {
+  const WorldPaths paths = DefaultWorldPaths();
+  Scenario scenario = LoadReachableScenario(testing::SourceDir() + "/scenes/bench_task.yaml", 108, paths);
+  GlContext gl;
+  const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);
+  auto world = World::Build(std::move(scenario), paths);
+  world->Settle(kSceneSettleS);
+  MujocoBackend sim(std::move(world), &gl);
+  const PipelineConfig config = PipelineConfigForWorld({}, sim.world());
+  const ModelLibrary library = LibraryFromCatalog(sim.world().scenario().catalogs.front(), config).value();
+  const auto aligner = std::move(MakeOpransac("fast")).value();
+  auto frame = sim.CaptureDepth(sim.Info().cameras.front().name);
+  ASSERT_TRUE(frame.ok()) << frame.error().message;
+  const auto scene = SegmentScene(frame.value().image, calibration.X_BC, config);
+  ASSERT_TRUE(scene.ok()) << scene.error().message;
+  const auto truths = TrueProductPoses(sim.world());
+  const auto specs = TrueProductSpecs(sim.world());
+
+  const auto f = RecognizeTarget(scene.value(), library, "F", calibration.X_BC, *aligner, config);
+  ASSERT_TRUE(f.ok()) << f.error().message;
+  ASSERT_TRUE(f.value().recognized) << "rejected for " << f.value().rival;
+  const int inst = ClusterInstance(scene.value().clusters[f.value().cluster], truths, specs);
+  ASSERT_GE(inst, 0);
+  EXPECT_EQ(truths[inst].label, "F");
+  Pose X_BO;
+  X_BO.matrix() = f.value().X_BO.cast<double>();
+  const PoseError error = ComputePoseError(*specs[inst], truths[inst].X_BO, X_BO);
+  EXPECT_TRUE(Localized(*specs[inst], error)) << error.trans_m * 1000 << " mm, " << error.rot_deg << " deg";
+
+  const auto c = RecognizeTarget(scene.value(), library, "C", calibration.X_BC, *aligner, config);
+  ASSERT_TRUE(c.ok()) << c.error().message;
+  EXPECT_FALSE(c.value().recognized);
 }
 
 }  // namespace
