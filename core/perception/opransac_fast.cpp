@@ -358,11 +358,16 @@ class FastOpransac final : public Opransac {
       }
     }
 
-    // Ours: the poses of the product standing on the support plane compete with the triangles'.
+    // Ours: where the triangles explain a cluster poorly, the poses of the product standing on the
+    // support plane compete with theirs (a good triangle pose is kept as it was found).
     std::vector<std::vector<ClusterAlignment>> resting(clusters.size());
 #pragma omp parallel for schedule(dynamic)
     for (int j = 0; j < static_cast<int>(clusters.size()); ++j) {
       if (pairs[j].nearest.empty()) continue;
+      double found = 0;
+      for (int step = 0; step < c.gamma_steps; ++step)
+        for (const auto& a : runs[j * c.gamma_steps + step]) found = std::max(found, a.score);
+      if (found >= c.resting.below_score) continue;
       for (const auto& X : RestingPoseStarts(model.cloud, clusters[j].cloud, viewpoint, c.resting)) {
         ClusterAlignment a = Evaluate(model, model_grid, clusters[j].cloud, pairs[j], Eigen::Isometry3f(X), radius, viewpoint);
         if (a.visible_fitness >= c.inlier_fraction) resting[j].push_back(a);

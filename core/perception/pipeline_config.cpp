@@ -82,7 +82,8 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
     const Field f = root["opransac"];
     f.RequireKeysIn({"max_iterations", "inlier_fraction", "num_samples", "similarity_threshold",
                      "inlier_distance_m", "gamma0", "gamma_steps", "delta_gamma", "fitness_threshold", "seed",
-                     "patience", "bail_out_sample", "resting_starts", "resting_height_tolerance_m"});
+                     "patience", "bail_out_sample", "resting_starts", "resting_below_score",
+                     "resting_height_tolerance_m"});
     auto& o = c.opransac;
     o.max_iterations = AtLeast(f, "max_iterations", o.max_iterations, 1);
     o.inlier_fraction = GetInRange(f, "inlier_fraction", o.inlier_fraction, 0, 1);
@@ -97,6 +98,7 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
     o.patience = AtLeast(f, "patience", o.patience, 1);
     o.bail_out_sample = AtLeast(f, "bail_out_sample", o.bail_out_sample, 1);
     o.resting.enabled = f.Get("resting_starts", o.resting.enabled);
+    o.resting.below_score = GetInRange(f, "resting_below_score", o.resting.below_score, 0, 1);
     o.resting.height_tolerance_m = Positive(f, "resting_height_tolerance_m", o.resting.height_tolerance_m);
   }
   if (root.Has("icp")) {

@@ -65,6 +65,10 @@ struct FpfhConfig {
 /// support plane, tried beside OPRANSAC's triangles on every cluster.
 struct RestingStartsConfig {
   bool enabled = true;
+  // Ours: tried on a cluster only where the triangles' best pose scores below this. On the task
+  // bench's tuning seeds the misses scored 0.34-0.60 there and the default scene's products
+  // 0.92-0.99: a pose that good is kept as found.
+  double below_score = 0.8;
   double height_tolerance_m = 0.015;  // ours: the cluster's top within this of the model's height
                                       // (5 sigma of the tray camera's depth noise at 0.9 m)
   double settle_distance_m = 0.02;    // ours: the settling ICP's correspondences (a start is off by
@@ -90,7 +94,8 @@ struct OpransacConfig {
   // paper-like set-2 tuning seeds 1-4 (docs/perception.md).
   int patience = 250;
   int bail_out_sample = 100;
-  RestingStartsConfig resting;  // `fast` only (ours): YAML resting_starts, resting_height_tolerance_m
+  RestingStartsConfig resting;  // `fast` only (ours): YAML resting_starts, resting_below_score,
+                                // resting_height_tolerance_m
 };
 
 /// 8. ICP refinement.

@@ -23,12 +23,13 @@ TEST(PipelineConfigTest, ReadsGivenFieldsAndKeepsDefaults) {
   const PipelineConfig c = LoadPipelineConfig(
       WriteYaml("restock_pipeline_ok.yaml",
                 "opransac: {patience: 40, bail_out_sample: 30, fitness_threshold: 0.2, resting_starts: false,\n"
-                "           resting_height_tolerance_m: 0.01}\n"
+                "           resting_below_score: 0.5, resting_height_tolerance_m: 0.01}\n"
                 "verify: {rival_poses: 1, identity_tolerance: 0.1}\n"));
   EXPECT_EQ(c.opransac.patience, 40);
   EXPECT_EQ(c.opransac.bail_out_sample, 30);
   EXPECT_DOUBLE_EQ(c.opransac.fitness_threshold, 0.2);
   EXPECT_FALSE(c.opransac.resting.enabled);
+  EXPECT_DOUBLE_EQ(c.opransac.resting.below_score, 0.5);
   EXPECT_DOUBLE_EQ(c.opransac.resting.height_tolerance_m, 0.01);
   EXPECT_TRUE(defaults.opransac.resting.enabled);
   EXPECT_EQ(c.verify.rival_poses, 1);
@@ -58,6 +59,7 @@ TEST(PipelineConfigTest, BadFieldsAreNamed) {
   expect_error("opransac: {inlier_fraction: 1.5}\n", "opransac.inlier_fraction");
   expect_error("opransac: {resting_height_tolerance_m: 0}\n", "opransac.resting_height_tolerance_m");
   expect_error("opransac: {resting_starts: maybe}\n", "opransac.resting_starts");
+  expect_error("opransac: {resting_below_score: 1.5}\n", "opransac.resting_below_score");
 }
 
 }  // namespace

@@ -137,43 +137,66 @@ TEST_F(TaskStagesTest, JudgeFailsAProductThatNeverLeftTheTray) {
   EXPECT_FALSE(rec.message.empty());
 }
 
+// A scene as Perceive sees it: the calibrated tray camera's capture of the settled world, segmented.
+struct PerceivedScene {
+  GlContext gl;
+  SceneCalibration calibration;
+  std::unique_ptr<MujocoBackend> sim;
+  PipelineConfig config;
+  std::unique_ptr<ModelLibrary> library;
+  std::unique_ptr<Opransac> aligner = std::move(MakeOpransac("fast")).value();
+  SceneSegmentation scene;
+
+  PerceivedScene(const std::string& file, uint64_t seed) {
+    const WorldPaths paths = DefaultWorldPaths();
+    Scenario scenario = LoadReachableScenario(testing::SourceDir() + "/scenes/" + file, seed, paths);
+    calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);
+    auto world = World::Build(std::move(scenario), paths);
+    world->Settle(kSceneSettleS);
+    sim = std::make_unique<MujocoBackend>(std::move(world), &gl);
+    config = PipelineConfigForWorld({}, sim->world());
+    library = std::make_unique<ModelLibrary>(LibraryFromCatalog(sim->world().scenario().catalogs.front(), config).value());
+    auto frame = sim->CaptureDepth(sim->Info().cameras.front().name);
+    if (!frame.ok()) ThrowInvalid(frame.error().message);
+    scene = SegmentScene(frame.value().image, calibration.X_BC, config).value();
+  }
+  Recognition Find(const std::string& label, const PipelineConfig& c) const {
+    return RecognizeTarget(scene, *library, label, calibration.X_BC, *aligner, c).value();
+  }
+};
+
 // Perception against the truth on the task bench's seed 108, as Perceive runs it: the muesli box F
 // stands edge-on to the tray camera (its 5 cm face towards it), where OPRANSAC's triangles found no
 // pose on its cluster and F was matched to B's. With the resting-pose starts it is found on its own
 // cluster within the gripper's tolerance; the cereal box C, the nearest look-alike and not on the
 // tray, is found nowhere.
 TEST(PerceptionTruthTest, AnEdgeOnBoxIsFoundOnItsOwnClusterAndAnAbsentLookAlikeNowhere) {
-  const WorldPaths paths = DefaultWorldPaths();
-  Scenario scenario = LoadReachableScenario(testing::SourceDir() + "/scenes/bench_task.yaml", 108, paths);
-  GlContext gl;
-  const SceneCalibration calibration = CalibrateScenarioCamera(scenario, 0, paths, gl);
-  auto world = World::Build(std::move(scenario), paths);
-  world->Settle(kSceneSettleS);
-  MujocoBackend sim(std::move(world), &gl);
-  const PipelineConfig config = PipelineConfigForWorld({}, sim.world());
-  const ModelLibrary library = LibraryFromCatalog(sim.world().scenario().catalogs.front(), config).value();
-  const auto aligner = std::move(MakeOpransac("fast")).value();
-  auto frame = sim.CaptureDepth(sim.Info().cameras.front().name);
-  ASSERT_TRUE(frame.ok()) << frame.error().message;
-  const auto scene = SegmentScene(frame.value().image, calibration.X_BC, config);
-  ASSERT_TRUE(scene.ok()) << scene.error().message;
-  const auto truths = TrueProductPoses(sim.world());
-  const auto specs = TrueProductSpecs(sim.world());
-
-  const auto f = RecognizeTarget(scene.value(), library, "F", calibration.X_BC, *aligner, config);
-  ASSERT_TRUE(f.ok()) << f.error().message;
-  ASSERT_TRUE(f.value().recognized) << "rejected for " << f.value().rival;
-  const int inst = ClusterInstance(scene.value().clusters[f.value().cluster], truths, specs);
+  const PerceivedScene s("bench_task.yaml", 108);
+  const auto truths = TrueProductPoses(s.sim->world());
+  const auto specs = TrueProductSpecs(s.sim->world());
+  const Recognition f = s.Find("F", s.config);
+  ASSERT_TRUE(f.recognized) << "rejected for " << f.rival;
+  const int inst = ClusterInstance(s.scene.clusters[f.cluster], truths, specs);
   ASSERT_GE(inst, 0);
   EXPECT_EQ(truths[inst].label, "F");
   Pose X_BO;
-  X_BO.matrix() = f.value().X_BO.cast<double>();
+  X_BO.matrix() = f.X_BO.cast<double>();
   const PoseError error = ComputePoseError(*specs[inst], truths[inst].X_BO, X_BO);
   EXPECT_TRUE(Localized(*specs[inst], error)) << error.trans_m * 1000 << " mm, " << error.rot_deg << " deg";
+  EXPECT_FALSE(s.Find("C", s.config).recognized);
+}
 
-  const auto c = RecognizeTarget(scene.value(), library, "C", calibration.X_BC, *aligner, config);
-  ASSERT_TRUE(c.ok()) << c.error().message;
-  EXPECT_FALSE(c.value().recognized);
+// Where the triangles already explain the cluster (the default scene's F, 0.92), the starts are not
+// tried and the pose is the one found without them: tried there, they moved it by 4 mm, and F's
+// carry then needed six times the planning (docs/perception.md, `resting_below_score`).
+TEST(PerceptionTruthTest, AGoodTrianglePoseIsKeptAsFound) {
+  const PerceivedScene s("default.yaml", 7);
+  PipelineConfig off = s.config;
+  off.opransac.resting.enabled = false;
+  const Recognition with = s.Find("F", s.config), without = s.Find("F", off);
+  ASSERT_TRUE(with.recognized && without.recognized);
+  EXPECT_EQ(with.cluster, without.cluster);
+  EXPECT_TRUE(with.X_BO.isApprox(without.X_BO, 1e-6f)) << with.X_BO << "\n" << without.X_BO;
 }
 
 }  // namespace
