@@ -111,6 +111,10 @@ configure_and_build() {
 #                                   IK (the map's other tests run the same code)
 #   SceneDrawTest.ADrawTheArm...    9 s plain: two reach checks whose rejected draw exhausts every
 #                                   grasp's IK (the other scene-draw tests run the same code)
+#   SceneDrawTest.AStockDraw...     15 s plain: four reach checks of the randomised bench scene
+#                                   (the randomisation's redraw is tested on its own too)
+#   PerceptionTruthTest.AGood...    12 s plain: the default scene perceived, F twice (the edge-on
+#                                   perception test runs the same code)
 # and the served cell's tests (a cell keeps wall-clock time, which physics under ASan cannot).
 sanitize_skip="cli_tests|NOT_BUILT|RegressionBatch|ReachMapTest.AProductBeyondReachIsRefusedWithTheReason|SceneDrawTest.ADrawTheArmCannotWorkIsDrawnAgain|PlanningSceneTest.UnreachablePlaceIsAnErrorNamingThePhase|RobotServerTest|TaskRunTest.TheWholeTaskRunsOverTheLink"
 sanitize_skip+="|BaselinesTest.VfhFindsEachProductOfASimpleSceneAndItsPose|FaultInjectionTest.AKnockedCameraMeansNotLocalizedOrNotRecognized"
@@ -120,6 +124,7 @@ sanitize_skip+="|FaultInjectionTest.AProductPulledOutOfTheGraspIsDropped|TaskRun
 sanitize_skip+="|TaskRunTest.ATargetHiddenBehindAnotherIsTriedAgainAfterIt"
 sanitize_skip+="|FaultInjectionTest.ANeighbourPushedDuringTheTurnIsNamedWithThePhase|PlanningSceneTest.TheCarryKeepsTheProductWithinTheTiltAskedFor"
 sanitize_skip+="|PlanningSceneTest.TheCarryKeepsTheWeightWhereThePadsHoldIt"
+sanitize_skip+="|SceneDrawTest.AStockDrawThatLeavesNoRowIsDrawnAgain|PerceptionTruthTest.AGoodTrianglePoseIsKeptAsFound"
 # Wall-time budgets: how far past its budget a planner stops is the machine's timing, which ASan
 # slows unevenly (a TRRT call ended 35 ms past, over the test's 15 ms slack); the plain job runs them.
 sanitize_skip+="|StopsWithinOneCheckOfItsBudget|StompTest.StopsWithinOneCheckOfItsDeadline"
