@@ -2,11 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 #include "core/common/expected.h"
 
 namespace restock {
 namespace {
+
+// Bisection steps on the logarithm of the acceleration bounds' divisor (ours: 6 steps of
+// [1, max_slowdown^2] leave the bounds within 3.5% of the loosest that holds at max_slowdown 3).
+constexpr int kBoundBisections = 6;
+// Bisection steps on the logarithm of a uniform slowdown (ours: 0.1% of max_slowdown 3).
+constexpr int kSlowdownBisections = 10;
+// The step a uniform slowdown takes when its own samples ask more than the bisection's did (ours).
+constexpr double kUniformStep = 1.01;
 
 // The rotation vector of R (its axis times its angle).
 Vec3 RotationVector(const Mat3& R) {
@@ -99,26 +108,96 @@ double CarryNormalForceNeed(const SerialChain& chain, int tcp_frame, const Quint
   return MaxNeed(SampleCarry(chain, tcp_frame, trajectory, load, CarryTimingConfig{}.sample_period_s), load, ls, slowdown);
 }
 
-QuinticTrajectory Slowed(const QuinticTrajectory& trajectory, double factor) {
-  if (!(factor >= 1)) ThrowInvalid("slowed: factor " + std::to_string(factor) + " is below 1");
-  QuinticTrajectory out = trajectory;
-  for (double& t : out.knot_times) t *= factor;
-  for (VecX& v : out.velocities) v /= factor;
-  for (VecX& a : out.accelerations) a /= factor * factor;
-  return out;
+PathConstraintFn HeldAccelerationBounds(const SerialChain& chain, int tcp_frame, const PathGrid& grid,
+                                        const HeldLoad& load, double max_linear_m_s2, double max_angular_rad_s2) {
+  CheckLoad(load);
+  if (!(max_linear_m_s2 > 0) || !(max_angular_rad_s2 > 0))
+    ThrowInvalid("carry timing: acceleration bounds must be positive");
+  // Per point: the centre of mass and the hand's rotation rate per unit of path (by s), and
+  // their derivatives by s; the motion's acceleration is then d1 s'' + d2 s'^2.
+  struct Rates {
+    std::vector<Vec3> c1, c2, w1, w2;
+  };
+  auto rates = std::make_shared<Rates>();
+  const size_t n = grid.size();
+  std::vector<Pose> X(n);
+  for (size_t i = 0; i < n; ++i) X[i] = ForwardKinematics(chain, grid.q[i], tcp_frame);
+  const double h = grid.step;
+  for (size_t i = 0; i < n; ++i) {
+    const size_t a = i > 0 ? i - 1 : 0, b = std::min(n - 1, i + 1);
+    const double span = (b - a) * h;
+    rates->c1.push_back(span > 0 ? Vec3((X[b] * load.com_T - X[a] * load.com_T) / span) : Vec3::Zero());
+    rates->w1.push_back(span > 0 ? Vec3(RotationVector(X[b].linear() * X[a].linear().transpose()) / span) : Vec3::Zero());
+  }
+  for (size_t i = 0; i < n; ++i) {
+    const size_t a = i > 0 ? i - 1 : 0, b = std::min(n - 1, i + 1);
+    const double span = (b - a) * h;
+    rates->c2.push_back(span > 0 ? Vec3((rates->c1[b] - rates->c1[a]) / span) : Vec3::Zero());
+    rates->w2.push_back(span > 0 ? Vec3((rates->w1[b] - rates->w1[a]) / span) : Vec3::Zero());
+  }
+  return [rates, max_linear_m_s2, max_angular_rad_s2](const PathGrid&, size_t i, std::vector<PathConstraint>& out) {
+    for (int k = 0; k < 3; ++k) {
+      out.push_back({rates->c1[i][k], rates->c2[i][k], -max_linear_m_s2, max_linear_m_s2});
+      out.push_back({rates->w1[i][k], rates->w2[i][k], -max_angular_rad_s2, max_angular_rad_s2});
+    }
+  };
 }
 
-double CarrySlowdown(const SerialChain& chain, int tcp_frame, const QuinticTrajectory& trajectory,
-                     const HeldLoad& load, const LimitSurface& ls, const CarryTimingConfig& config) {
+Expected<QuinticTrajectory> TimeCarry(const SerialChain& chain, int tcp_frame, const QuinticTrajectory& geometry,
+                                      const MotionLimits& limits, const HeldLoad& load, const LimitSurface& ls,
+                                      const CarryTimingConfig& config) {
   CheckLoad(load);
-  if (!(config.slowdown_step > 1) || !(config.max_slowdown >= 1) || !(config.sample_period_s > 0))
-    ThrowInvalid("carry timing: the slowdown step must exceed 1, the largest slowdown be at least 1 and the period positive");
-  const std::vector<CarrySample> samples = SampleCarry(chain, tcp_frame, trajectory, load, config.sample_period_s);
+  if (!(config.max_slowdown >= 1) || !(config.sample_period_s > 0))
+    ThrowInvalid("carry timing: the largest slowdown must be at least 1 and the sample period positive");
+  auto unbounded = TimeOptimalTrajectory(geometry, limits);
+  if (!unbounded.ok()) return unbounded.error();
   const double allowed = config.usable_fraction * config.max_normal_force_n;
-  if (MaxNeed(samples, load, ls, 1e6) > allowed) return config.max_slowdown;  // the weight alone
-  for (double k = 1; k < config.max_slowdown; k *= config.slowdown_step)
-    if (MaxNeed(samples, load, ls, k) <= allowed) return k;
-  return config.max_slowdown;
+  const std::vector<CarrySample> samples =
+      SampleCarry(chain, tcp_frame, unbounded.value(), load, config.sample_period_s);
+  if (MaxNeed(samples, load, ls, 1) <= allowed) return unbounded;
+  const QuinticTrajectory slowest = Slowed(unbounded.value(), config.max_slowdown);
+  if (MaxNeed(samples, load, ls, 1e6) > allowed) return slowest;  // the weight alone
+  // The peaks the unbounded timing reaches, which the bounds then lower.
+  double linear = 0, angular = 0;
+  for (const CarrySample& s : samples) {
+    linear = std::max(linear, s.a_com_B.cwiseAbs().maxCoeff());
+    angular = std::max(angular, s.alpha_B.cwiseAbs().maxCoeff());
+  }
+  linear = std::max(linear, 1e-3), angular = std::max(angular, 1e-3);
+  const PathGrid grid = GridOfPath(geometry);
+  auto bounded = [&](double f) -> Expected<QuinticTrajectory> {
+    return TimeGrid(geometry, grid, limits, HeldAccelerationBounds(chain, tcp_frame, grid, load, linear / f, angular / f));
+  };
+  auto holds = [&](const QuinticTrajectory& t) {
+    return CarryNormalForceNeed(chain, tcp_frame, t, load, ls, 1) <= allowed;
+  };
+  // The least uniform slowdown that holds (the need of a slowed trajectory follows from the same
+  // samples), by bisection on its logarithm.
+  double lo = 0, hi = std::log(config.max_slowdown);
+  for (int k = 0; k < kSlowdownBisections; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    (MaxNeed(samples, load, ls, std::exp(mid)) <= allowed ? hi : lo) = mid;
+  }
+  // Samples of the slowed trajectory fall elsewhere on its peaks: confirm, a step further if not.
+  double uniform = std::exp(hi);
+  while (uniform < config.max_slowdown && !holds(Slowed(unbounded.value(), uniform)))
+    uniform = std::min(config.max_slowdown, uniform * kUniformStep);
+  QuinticTrajectory best = Slowed(unbounded.value(), uniform);
+  // Bounded accelerations keep the speed where only the acceleration asks too much: the loosest
+  // bounds that hold, by bisection on the logarithm of their divisor between 1 (does not hold) and
+  // max_slowdown^2 (accelerations scale with the square of a uniform slowdown).
+  lo = 0, hi = 2 * std::log(config.max_slowdown);
+  for (int k = 0; k < kBoundBisections; ++k) {
+    const double mid = 0.5 * (lo + hi);
+    auto t = bounded(std::exp(mid));
+    if (t.ok() && holds(t.value())) {
+      hi = mid;
+      if (t.value().duration() < best.duration()) best = std::move(t.value());
+    } else {
+      lo = mid;
+    }
+  }
+  return best;
 }
 
 }  // namespace restock

@@ -4,8 +4,9 @@
 // nothing left for the tangential load, so the product slides down the pads (bench task seed 9011:
 // E, taken 72 mm above its centre of mass, slid 8.6 mm and was lost during a carry at the arm's
 // full speed, with both pads at the gripper's 40 N). The joint limits alone do not know this; so
-// each carrying trajectory is slowed, uniformly, until the least normal force that holds the
-// product's weight and inertia at every moment is within a share of the gripper's force.
+// each carrying trajectory is timed with the product's accelerations bounded, as fast as the
+// bounds and the joint limits allow, the bounds the loosest for which the least normal force that
+// holds the product's weight and inertia at every moment is within a share of the gripper's force.
 #pragma once
 
 #include "core/catalog/product_catalog.h"
@@ -13,6 +14,7 @@
 #include "core/control/held_load.h"
 #include "core/control/limit_surface.h"
 #include "core/kinematics/serial_chain.h"
+#include "core/planning/path_parameterization.h"
 #include "core/planning/quintic_interpolation.h"
 #include "core/planning/task_planner.h"
 
@@ -32,7 +34,6 @@ struct CarryTimingConfig {
                                      // rest is the slipping controller's margin for what the
                                      // pads measure late or the plan does not know)
   double max_slowdown = 3;           // never slower than this (ours)
-  double slowdown_step = 1.05;       // factors tried: 1, 1.05, 1.05^2, ... (ours)
   double sample_period_s = 0.01;     // the demand is checked this often along the trajectory (ours)
 };
 
@@ -45,16 +46,25 @@ struct CarryTimingConfig {
 double CarryNormalForceNeed(const SerialChain& chain, int tcp_frame, const QuinticTrajectory& trajectory,
                             const HeldLoad& load, const LimitSurface& ls, double slowdown);
 
-/// The same path slowed uniformly by `factor` (>= 1): knot times times factor, velocities over
-/// it, accelerations over its square.
-QuinticTrajectory Slowed(const QuinticTrajectory& trajectory, double factor);
+/// Bounds on the held product's motion along `grid`'s path, as PathConstraints: each base-frame
+/// component of its centre of mass's acceleration within +-max_linear_m_s2 and of the hand's
+/// angular acceleration within +-max_angular_rad_s2 (the centripetal terms included: both are
+/// linear in s'' and s'^2). The frame's motion is precomputed here, once per grid.
+PathConstraintFn HeldAccelerationBounds(const SerialChain& chain, int tcp_frame, const PathGrid& grid,
+                                        const HeldLoad& load, double max_linear_m_s2, double max_angular_rad_s2);
 
-/// The least factor of the config's steps for which CarryNormalForceNeed is within
-/// usable_fraction * max_normal_force_n; max_slowdown when none is, and at once when the weight
-/// alone needs more than that share (the grasp is then near its limit, and every bit of inertia
-/// taken off counts: F on the default scene, held 4 cm behind its centre of mass, needs 35 of the
-/// 40 N at rest, and slipped 5.6 mm at 1.05 times slower where at 3 times it holds).
-double CarrySlowdown(const SerialChain& chain, int tcp_frame, const QuinticTrajectory& trajectory,
-                     const HeldLoad& load, const LimitSurface& ls, const CarryTimingConfig& config = {});
+/// A carry along `geometry`'s path as fast as the joint limits allow while the grasp holds
+/// (CarryNormalForceNeed within usable_fraction * max_normal_force_n): timed time-optimally
+/// (path_parameterization.h), then, if that asks too much, the faster of two that hold: the
+/// least uniform slowdown of it, and a timing with the product's accelerations bounded (which
+/// keeps the speed where only the acceleration asks too much), the bounds the loosest that hold
+/// by bisection (on their logarithm, 6 steps) between what the unbounded timing reaches and that
+/// over max_slowdown^2. Where the weight alone needs more than the share (the grasp is then near
+/// its limit, and every bit of inertia counts), or nothing holds, the time-optimal timing slowed
+/// by max_slowdown. Preconditions (checked, throws RestockError): a positive mass and grasp
+/// width, max_slowdown >= 1. Errors come from the timing.
+Expected<QuinticTrajectory> TimeCarry(const SerialChain& chain, int tcp_frame, const QuinticTrajectory& geometry,
+                                      const MotionLimits& limits, const HeldLoad& load, const LimitSurface& ls,
+                                      const CarryTimingConfig& config = {});
 
 }  // namespace restock

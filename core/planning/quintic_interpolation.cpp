@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/planning/path_parameterization.h"
+
 namespace restock {
 namespace {
 
@@ -65,12 +67,6 @@ double SegmentRatio(const QuinticTrajectory& t, size_t k, const MotionLimits& li
       worst = std::max({worst, std::fabs(v) / limits.max_velocity[j], std::sqrt(std::fabs(a) / limits.max_acceleration[j])});
     }
   }
-  return worst;
-}
-
-double WorstRatio(const QuinticTrajectory& t, const MotionLimits& limits) {
-  double worst = 0;
-  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) worst = std::max(worst, SegmentRatio(t, k, limits));
   return worst;
 }
 
@@ -157,7 +153,7 @@ Expected<QuinticTrajectory> FitQuinticWholePath(const std::vector<VecX>& waypoin
   }
   // Time scales knot velocities by 1/s and accelerations by 1/s^2, so one stretch by the worst
   // ratio the dense check sees meets every limit; a little margin covers what falls between.
-  ScaleTime(t, WorstRatio(t, limits) * 1.001);
+  ScaleTime(t, LimitRatio(t, limits) * 1.001);
   return t;
 }
 
@@ -183,7 +179,7 @@ Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const
   }
   // Knot velocities scale with 1/time, so a uniform stretch by the worst ratio meets every limit
   // the dense check sees; a little margin covers what falls between its samples.
-  const double worst = WorstRatio(t, limits);
+  const double worst = LimitRatio(t, limits);
   if (worst > 1) ScaleTime(t, worst * 1.001);
   return t;
 }
@@ -210,10 +206,14 @@ Expected<QuinticTrajectory> FitPath(const std::vector<VecX>& waypoints, const Mo
   auto whole = FitQuinticWholePath(waypoints, limits);
   // Shorter, and no farther from the path the planner checked than the per-segment timing or the
   // dense re-check's own step.
-  if (whole.ok() && whole.value().duration() < per_segment.value().duration() &&
-      MaxChordDeviation(whole.value()) <= std::max(MaxChordDeviation(per_segment.value()), kChordToleranceRad))
-    return whole;
-  return per_segment;
+  Expected<QuinticTrajectory> shorter =
+      whole.ok() && whole.value().duration() < per_segment.value().duration() &&
+              MaxChordDeviation(whole.value()) <= std::max(MaxChordDeviation(per_segment.value()), kChordToleranceRad)
+          ? std::move(whole)
+          : std::move(per_segment);
+  if (timing == PathTiming::kShorter) return shorter;
+  auto optimal = TimeOptimalTrajectory(shorter.value(), limits);
+  return optimal.ok() ? std::move(optimal) : std::move(shorter);
 }
 
 void Evaluate(const QuinticTrajectory& t, double time, VecX& q, VecX& qd, VecX& qdd) {
@@ -268,6 +268,19 @@ JerkStats MeasureJerk(const QuinticTrajectory& t) {
     }
   }
   out.mean = t.duration() > 0 ? integral / t.duration() : 0;
+  return out;
+}
+
+double LimitRatio(const QuinticTrajectory& t, const MotionLimits& limits) {
+  double worst = 0;
+  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) worst = std::max(worst, SegmentRatio(t, k, limits));
+  return worst;
+}
+
+QuinticTrajectory Slowed(const QuinticTrajectory& trajectory, double factor) {
+  if (!(factor >= 1)) ThrowInvalid("slowed: factor " + std::to_string(factor) + " is below 1");
+  QuinticTrajectory out = trajectory;
+  ScaleTime(out, factor);
   return out;
 }
 

@@ -49,6 +49,7 @@ enum class PathTiming {
   kPerSegment,  // FitQuintic
   kShorter,     // the shorter of FitQuintic and FitQuinticWholePath (see FitPath): dense straight
                 // moves go as one move, free motions keep their local slowdowns
+  kTimeOptimal, // kShorter's path, timed as fast as the limits allow (path_parameterization.h)
 };
 
 /// The same path timed as one move: the knots keep FitQuintic's tangents but ride a single
@@ -68,8 +69,17 @@ double MaxChordDeviation(const QuinticTrajectory& trajectory);
 inline constexpr double kChordToleranceRad = 0.01;
 
 /// The path timed by `timing`. kShorter takes the one move only where it is shorter and stays
-/// within max(the per-segment timing's chord deviation, kChordToleranceRad) of the path.
+/// within max(the per-segment timing's chord deviation, kChordToleranceRad) of the path;
+/// kTimeOptimal keeps kShorter's path and retimes it (kShorter's own timing where that fails).
 Expected<QuinticTrajectory> FitPath(const std::vector<VecX>& waypoints, const MotionLimits& limits, PathTiming timing);
+
+/// The largest ratio, over a dense check of every segment, of a joint's |velocity| to its limit and
+/// of sqrt(|acceleration|) to the square root of its limit: the uniform slowdown that meets them all.
+double LimitRatio(const QuinticTrajectory& trajectory, const MotionLimits& limits);
+
+/// The same path slowed uniformly by `factor` (>= 1; checked, throws RestockError): knot times
+/// times factor, velocities over it, accelerations over its square.
+QuinticTrajectory Slowed(const QuinticTrajectory& trajectory, double factor);
 
 /// Position, velocity and acceleration at time t (clamped to [0, duration]).
 void Evaluate(const QuinticTrajectory& trajectory, double t, VecX& q, VecX& qd, VecX& qdd);

@@ -366,14 +366,22 @@ std::vector<double> PhaseClearances(CollisionWorld& world, const TaskPlan& plan,
 }
 
 Expected<TimedTaskPlan> TimeTaskPlan(const TaskPlan& plan, const MotionLimits& limits, double period_s,
-                                     const CarrySlowdownFn& carry_slowdown, PathTiming timing) {
+                                     const CarryTimingFn& carry_timing, PathTiming timing) {
   TimedTaskPlan out;
   out.samples.period_s = period_s;
   for (size_t k = 0; k < plan.phases.size(); ++k) {
     auto fit = FitPath(plan.phases[k].waypoints, limits, timing);
     if (!fit.ok()) return PhaseError(plan.phases[k].name, fit.error());
-    const double slowdown = plan.phases[k].carrying && carry_slowdown ? carry_slowdown(fit.value()) : 1.0;
-    if (slowdown > 1) fit = Slowed(fit.value(), slowdown);
+    double slowdown = 1;
+    if (plan.phases[k].carrying && carry_timing) {
+      // The carry retimes the path, not the free motion's timing of it (kTimeOptimal's path is kShorter's).
+      auto path = timing == PathTiming::kTimeOptimal ? FitPath(plan.phases[k].waypoints, limits, PathTiming::kShorter) : fit;
+      if (!path.ok()) return PhaseError(plan.phases[k].name, path.error());
+      auto carry = carry_timing(path.value());
+      if (!carry.ok()) return PhaseError(plan.phases[k].name, carry.error());
+      if (fit.value().duration() > 0) slowdown = carry.value().duration() / fit.value().duration();
+      fit = std::move(carry);
+    }
     out.slowdowns.push_back(slowdown);
     const SampledTrajectory s = Sample(fit.value(), period_s);
     for (size_t i = out.samples.q.empty() ? 0 : 1; i < s.q.size(); ++i) {

@@ -117,18 +117,19 @@ struct TimedTaskPlan {
   SampledTrajectory samples;         // every phase, back to back (a phase's first sample, equal to
                                      // the last one's end, is not repeated)
   std::vector<int> phase_of_sample;  // index into the plan's phases, per sample
-  std::vector<double> slowdowns;     // per phase: how much slower than the limits allow (1: not)
+  std::vector<double> slowdowns;     // per phase: its duration over the limits' timing of its path
+                                     // by `timing` (1: not slowed for the grasp)
 };
 
-/// For a carrying phase's trajectory, the factor (>= 1) by which it must be slowed for the grasp
-/// to hold the product (core/planning/carry_timing.h).
-using CarrySlowdownFn = std::function<double(const QuinticTrajectory&)>;
+/// A carrying phase's path (a timing of it within the limits), retimed so that the grasp holds the
+/// product (core/planning/carry_timing.h: TimeCarry).
+using CarryTimingFn = std::function<Expected<QuinticTrajectory>(const QuinticTrajectory&)>;
 
-/// Times every phase within `limits` (each phase's path by `timing`), slows each carrying phase by
-/// `carry_slowdown` (when given), and samples it at `period_s` (the controller's 50 Hz). Errors come
-/// from the interpolation (limits, sizes) and name the phase.
+/// Times every phase within `limits` (each phase's path by `timing`), retimes each carrying phase
+/// by `carry_timing` (when given), and samples it at `period_s` (the controller's 50 Hz). Errors
+/// come from the interpolation (limits, sizes) and name the phase.
 Expected<TimedTaskPlan> TimeTaskPlan(const TaskPlan& plan, const MotionLimits& limits, double period_s = 0.02,
-                                     const CarrySlowdownFn& carry_slowdown = nullptr,
+                                     const CarryTimingFn& carry_timing = nullptr,
                                      PathTiming timing = PathTiming::kPerSegment);
 
 }  // namespace restock

@@ -204,8 +204,10 @@ Expected<TimedTaskPlan> TimeShelfTask(const SerialChain& chain, const ProductSpe
   config.max_normal_force_n = gripper_max_force_n;
   return TimeTaskPlan(
       plan, limits.value(), 0.02,
-      [&](const QuinticTrajectory& carry) { return CarrySlowdown(chain, tcp_frame, carry, load.value(), ls, config); },
-      PathTiming::kShorter);
+      [&](const QuinticTrajectory& carry) {
+        return TimeCarry(chain, tcp_frame, carry, limits.value(), load.value(), ls, config);
+      },
+      PathTiming::kTimeOptimal);
 }
 
 void ShowArmAt(World& world, const VecX& q) {

@@ -95,9 +95,11 @@ TaskRequest ShelfTaskRequest(const World& world, const SerialChain& chain, const
                              const Vec3& place_B, const VecX& q_start);
 
 /// The task's timing of `plan` for the product `spec`: the chain's limits (kTimeToFullSpeedS),
-/// each phase per segment or as one move (PathTiming::kShorter), each carrying phase slowed until the grasp holds the product at the gripper's
-/// `gripper_max_force_n` (core/planning/carry_timing.h), sampled at 50 Hz. What `restock run`
-/// executes and `restock plan` reports. Errors: the held load or the interpolation's.
+/// each phase's path (per segment or as one move, PathTiming::kShorter) timed as fast as they allow
+/// (PathTiming::kTimeOptimal), each carrying phase timed so that the grasp holds the product at
+/// the gripper's `gripper_max_force_n` (TimeCarry, core/planning/carry_timing.h), sampled at
+/// 50 Hz. What `restock run` executes and `restock plan` reports. Errors: the held load or the
+/// interpolation's.
 Expected<TimedTaskPlan> TimeShelfTask(const SerialChain& chain, const ProductSpec& spec, const TaskPlan& plan,
                                       int tcp_frame, double gripper_max_force_n);
 

@@ -81,62 +81,100 @@ TEST(CarryTimingTest, TheNeedFollowsTheSwingsAccelerations) {
   EXPECT_NEAR(need, expected, 0.01 * expected);  // central differences over 2 ms
 }
 
-// The slowdown is the least of its steps that brings the need within the usable share of the
-// gripper's force, and slowing never asks more of the pads on this swing.
-TEST(CarryTimingTest, TheSlowdownIsTheLeastThatHolds) {
+MotionLimits SwingLimits() {
+  MotionLimits limits;
+  limits.max_velocity = VecX::Constant(1, 3.5);
+  limits.max_acceleration = VecX::Constant(1, 14.0);
+  return limits;
+}
+
+// The least uniform slowdown of `t` whose slowed trajectory's need is within `allowed` (bisection to 0.1%).
+double LeastUniformSlowdown(const QuinticTrajectory& t, const HeldLoad& load, double allowed) {
+  double lo = 1, hi = 10;
+  while (hi / lo > 1.001) {
+    const double mid = std::sqrt(lo * hi);
+    (CarryNormalForceNeed(SwingChain(), 0, Slowed(t, mid), load, Ls(), 1) <= allowed ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+// The fast swing asks more than the usable share; the timed carry holds, is never slower than the
+// least uniform slowdown that holds (to its 1% confirming step), and no faster than the joints allow.
+TEST(CarryTimingTest, TheCarryHoldsAndIsNoSlowerThanAUniformSlowdown) {
   const HeldLoad load = HeldHigh();
-  const QuinticTrajectory swing = Swing(1.5);
   CarryTimingConfig config;
   const double allowed = config.usable_fraction * config.max_normal_force_n;
-  const double k = CarrySlowdown(SwingChain(), 0, swing, load, Ls(), config);
-  ASSERT_GT(k, 1.0);
-  ASSERT_LT(k, config.max_slowdown);
-  EXPECT_LE(CarryNormalForceNeed(SwingChain(), 0, swing, load, Ls(), k), allowed);
-  EXPECT_GT(CarryNormalForceNeed(SwingChain(), 0, swing, load, Ls(), k / config.slowdown_step), allowed);
-  double last = 1e9;
-  for (double s = 1; s < 3; s *= 1.2) {
-    const double need = CarryNormalForceNeed(SwingChain(), 0, swing, load, Ls(), s);
-    EXPECT_LE(need, last + 1e-9) << "slowdown " << s;
-    last = need;
-  }
-  // The slowed trajectory is the same path: it ends where the original does, k times later.
-  const QuinticTrajectory slow = Slowed(swing, k);
-  EXPECT_NEAR(slow.duration(), k * swing.duration(), 1e-12);
+  const QuinticTrajectory unbounded = TimeOptimalTrajectory(Swing(1.5), SwingLimits()).value();
+  ASSERT_GT(CarryNormalForceNeed(SwingChain(), 0, unbounded, load, Ls(), 1), allowed);
+  const QuinticTrajectory carry = TimeCarry(SwingChain(), 0, Swing(1.5), SwingLimits(), load, Ls(), config).value();
+  EXPECT_LE(CarryNormalForceNeed(SwingChain(), 0, carry, load, Ls(), 1), allowed);
+  const double uniform = LeastUniformSlowdown(unbounded, load, allowed) * unbounded.duration();
+  EXPECT_LE(carry.duration(), uniform * 1.011);
+  EXPECT_GT(carry.duration(), unbounded.duration());
+  EXPECT_LE(LimitRatio(carry, SwingLimits()), 1.0);
+  // The same path: it ends where the swing does, at rest.
   VecX q, qd, qdd;
-  Evaluate(slow, slow.duration(), q, qd, qdd);
-  EXPECT_NEAR(q[0], 1.5, 1e-12);
+  Evaluate(carry, carry.duration(), q, qd, qdd);
+  EXPECT_NEAR(q[0], 1.5, 1e-9);
+  EXPECT_NEAR(qd[0], 0, 1e-9);
+}
+
+// The bounds hold the centre of mass's acceleration at the knots (where the quintic takes the
+// profile's own motion): r qdd along the swing's tangent and r qd^2 towards its axis, in base x, y.
+TEST(CarryTimingTest, TheBoundsHoldTheProductsAccelerationAtTheKnots) {
+  const HeldLoad load = HeldHigh();
+  const QuinticTrajectory swing = Swing(1.5);
+  const PathGrid grid = GridOfPath(swing);
+  constexpr double kBound = 2.0;  // [m/s^2], well below the unbounded swing's 7
+  const QuinticTrajectory t =
+      TimeGrid(swing, grid, SwingLimits(), HeldAccelerationBounds(SwingChain(), 0, grid, load, kBound, 100)).value();
+  double worst = 0;
+  for (size_t k = 0; k < t.knot_times.size(); ++k) {
+    const double th = t.waypoints[k][0], w = t.velocities[k][0], al = t.accelerations[k][0];
+    const Eigen::Vector2d tangent(-std::sin(th), std::cos(th)), radial(std::cos(th), std::sin(th));
+    const Eigen::Vector2d a = kSwingRadius * (al * tangent - w * w * radial);
+    worst = std::max(worst, a.cwiseAbs().maxCoeff());
+  }
+  // Between grid points (5 mrad apart) the bound is met to first order: 1% of it.
+  EXPECT_LE(worst, kBound * 1.01);
+  EXPECT_GT(worst, kBound * 0.9) << "the bound must be what limits the swing";
 }
 
 // Held 6 cm behind its centre of mass the weight alone needs more than the usable 24 N: the grasp
-// is near its limit and slowing cannot meet the share, so the carry goes at the slowest.
+// is near its limit and bounding cannot meet the share, so the carry goes at the slowest.
 TEST(CarryTimingTest, WhereTheWeightAloneNeedsMoreTheCarryGoesAtTheSlowest) {
   HeldLoad load = HeldHigh();
   load.com_T = Vec3(0.06, 0, -0.072);
-  const QuinticTrajectory swing = Swing(1.5);
   CarryTimingConfig config;
-  ASSERT_GT(CarryNormalForceNeed(SwingChain(), 0, swing, load, Ls(), 1e6),
+  ASSERT_GT(CarryNormalForceNeed(SwingChain(), 0, Swing(1.5), load, Ls(), 1e6),
             config.usable_fraction * config.max_normal_force_n);
-  EXPECT_EQ(CarrySlowdown(SwingChain(), 0, swing, load, Ls(), config), config.max_slowdown);
+  const double unbounded = TimeOptimalTrajectory(Swing(1.5), SwingLimits()).value().duration();
+  EXPECT_NEAR(TimeCarry(SwingChain(), 0, Swing(1.5), SwingLimits(), load, Ls(), config).value().duration(),
+              config.max_slowdown * unbounded, 1e-9);
 }
 
-// A product held at its centre of mass swings without turning on the pads: no slowdown.
+// A product held at its centre of mass swings without turning on the pads: the joints alone time it.
 TEST(CarryTimingTest, AProductHeldAtItsCentreOfMassIsNotSlowed) {
   HeldLoad load = HeldHigh();
   load.com_T = Vec3::Zero();
-  EXPECT_EQ(CarrySlowdown(SwingChain(), 0, Swing(1.5), load, Ls()), 1.0);
+  EXPECT_DOUBLE_EQ(TimeCarry(SwingChain(), 0, Swing(1.5), SwingLimits(), load, Ls()).value().duration(),
+                   TimeOptimalTrajectory(Swing(1.5), SwingLimits()).value().duration());
 }
 
 TEST(CarryTimingTest, BadLoadsAreRefusedByName) {
   HeldLoad load = HeldHigh();
   load.mass_kg = 0;
   try {
-    CarrySlowdown(SwingChain(), 0, Swing(1.5), load, Ls());
+    TimeCarry(SwingChain(), 0, Swing(1.5), SwingLimits(), load, Ls());
     FAIL() << "a massless load was accepted";
   } catch (const RestockError& e) {
     EXPECT_NE(std::string(e.what()).find("mass"), std::string::npos) << e.what();
   }
   EXPECT_THROW(CarryNormalForceNeed(SwingChain(), 0, Swing(1.5), HeldHigh(), Ls(), 0.5), RestockError);
   EXPECT_THROW(Slowed(Swing(1.5), 0.9), RestockError);
+  CarryTimingConfig config;
+  config.max_slowdown = 0.5;
+  EXPECT_THROW(TimeCarry(SwingChain(), 0, Swing(1.5), SwingLimits(), HeldHigh(), Ls(), config), RestockError);
 }
 
 }  // namespace

@@ -160,19 +160,19 @@ TEST(FaultInjectionTest, AProductPulledOutOfTheGraspIsDroppedAndTheRunGoesOn) {
   EXPECT_FALSE(k.times.empty()) << "K's turn did not run";
 }
 
-// A neighbour pushed along the tray while F is grasped (3 N for 0.2 s on C, a shopper's hand; 0.2 s
-// into the approach, which timed as one move takes about 0.4 s): the record names C as the first
+// A neighbour pushed along the tray while F is grasped (3 N for 0.2 s on C, a shopper's hand; 0.1 s
+// into the approach, which timed time-optimally takes 0.45 s): the record names C as the first
 // other product moved 1 cm, in the grasp, within 0.3 s of the push
 // (C is 1 N of friction from still; left alone, F's turn moves nothing on the tray before the
 // shelf: its press on the row's H, later, is its own outcome here).
 TEST(FaultInjectionTest, ANeighbourPushedDuringTheTurnIsNamedWithThePhase) {
-  const Watched w = RunF(SceneWithFaults("push", "  - {type: pull, product: C, target: F, phase: grasp, after_s: 0.2, force_n: [0, -3, 0], duration_s: 0.2}\n"));
+  const Watched w = RunF(SceneWithFaults("push", "  - {type: pull, product: C, target: F, phase: grasp, after_s: 0.1, force_n: [0, -3, 0], duration_s: 0.2}\n"));
   ExpectFiredOnce(w, "pull");
   const TargetRecord& f = TurnOfF(w);
   EXPECT_EQ(f.first_other_moved.instance, "C") << f.message;
   EXPECT_EQ(f.first_other_moved.phase, "grasp");
-  EXPECT_GE(f.first_other_moved.into_phase_s, 0.2);
-  EXPECT_LE(f.first_other_moved.into_phase_s, 0.5);
+  EXPECT_GE(f.first_other_moved.into_phase_s, 0.1);
+  EXPECT_LE(f.first_other_moved.into_phase_s, 0.4);
   EXPECT_EQ(f.first_other_moved.last_touched_by, "") << "a hand pushed C, not the robot";
   EXPECT_FALSE(f.success());
   EXPECT_NE(f.message.find("C first moved past 10.0 mm"), std::string::npos) << f.message;
