@@ -56,7 +56,7 @@ Expected<size_t> UpdateOctomapFromCamera(CollisionWorld& world, RobotBackend& ba
     return MakeError(ErrorCode::kInvalidArgument, "octomap: camera '" + camera + "' gave no finite point within " +
                                                       std::to_string(c.max_range_m) + " m");
   for (const SensorScan& other : c.also) scans.push_back(thinned(other.points_B, other.sensor_B));
-  return world.SetOctomap(scans, c.resolution_m, q, c.robot_padding_m, c.fixture_padding_m);
+  return world.SetOctomap(scans, c.resolution_m, q, c.robot_padding_m, c.fixture_padding_m, c.robot_depth_padding_m);
 }
 
 }  // namespace restock

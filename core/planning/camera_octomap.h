@@ -26,6 +26,11 @@ struct CameraOctomapConfig {
   double resolution_m = 0.01;     // ours: at 0.02 a neighbour's image stood up to a cell proud of it
                                   // and no grasp between tray products planned (bench task seed 108)
   double robot_padding_m = 0.03;  // ours: covers the camera's mounting error and the depth noise
+  double robot_depth_padding_m = 0.06;  // ours: along the ray, 4 sigma of the workspace camera's
+                                        // depth noise at the arm (2.1 m) at twice its nominal
+                                        // noise (the randomised scenes' worst; bench task
+                                        // randomised seed 13322: K's grasps blocked by the
+                                        // arm's own image before it)
   double fixture_padding_m = 0.04;  // ours: 2.5 sigma of the Kinect-like depth noise at 2.5 m
   double max_range_m = 3.0;       // ours: farther points are the room, not the workspace
   int speckle_max_px = 20;        // ours: flying-pixel regions up to this size are dropped first

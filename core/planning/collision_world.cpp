@@ -41,6 +41,24 @@ bool NearShape(const CollisionShape& s, const Pose& X_BS, const Vec3& p_B, doubl
   return false;
 }
 
+// The radius of a sphere about the shape's origin that holds the whole shape.
+double BoundingRadius(const CollisionShape& s) {
+  switch (s.type) {
+    case CollisionShape::Type::kBox: return s.size.norm() / 2;
+    case CollisionShape::Type::kSphere: return s.size.x();
+    case CollisionShape::Type::kCapsule: return s.size.x() + s.size.y() / 2;
+    case CollisionShape::Type::kCylinder: return std::hypot(s.size.x(), s.size.y() / 2);
+  }
+  return 0;
+}
+
+// Distance from c to the segment from a to b.
+double SegmentDistance(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a;
+  const double t = ab.squaredNorm() > 0 ? std::clamp((c - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (a + t * ab - c).norm();
+}
+
 // Distance between two objects, or minus the deepest penetration when they overlap, so a
 // planner can tell deeper from shallower (FCL answers -1 for touching shapes it does not call
 // colliding: contact, 0).
@@ -185,8 +203,14 @@ int CollisionWorld::RemoveFixture(const std::string& name) {
 }
 
 Expected<size_t> CollisionWorld::SetOctomap(const std::vector<SensorScan>& scans, double resolution_m,
-                                            const VecX& q_robot, double robot_padding_m, double fixture_padding_m) {
+                                            const VecX& q_robot, double robot_padding_m, double fixture_padding_m,
+                                            double robot_depth_padding_m) {
   if (!(resolution_m > 0)) return MakeError(ErrorCode::kInvalidArgument, "octomap: resolution must be positive");
+  if (!(robot_padding_m >= 0) || !(fixture_padding_m >= 0) || !(robot_depth_padding_m >= 0))
+    return MakeError(ErrorCode::kInvalidArgument, "octomap: paddings must be non-negative (robot " +
+                                                      std::to_string(robot_padding_m) + ", fixture " +
+                                                      std::to_string(fixture_padding_m) + ", robot depth " +
+                                                      std::to_string(robot_depth_padding_m) + " m)");
   for (const SensorScan& scan : scans)
     if (!scan.sensor_B.allFinite()) return MakeError(ErrorCode::kInvalidArgument, "octomap: a sensor origin is not finite");
   if (q_robot.size() != impl_->chain.dof() || !q_robot.allFinite())
@@ -196,16 +220,31 @@ Expected<size_t> CollisionWorld::SetOctomap(const std::vector<SensorScan>& scans
   const std::vector<Pose> X_BJ = JointPoses(impl_->chain, q_robot);
   std::vector<Pose> X_BS;
   for (const auto& p : impl_->parts) X_BS.push_back(Impl::PoseOf(p, X_BJ));
+  std::vector<double> reach;  // each part's bounding radius, padded
+  for (const auto& part : impl_->parts) reach.push_back(BoundingRadius(part.shape) + robot_padding_m);
+  // Steps along a ray no longer than the padding, so that the march cannot step over a part.
+  const double step = std::max(1e-3, std::min(resolution_m / 2, robot_padding_m));
   auto tree = std::make_shared<octomap::OcTree>(resolution_m);
   size_t kept = 0;
   for (const SensorScan& scan : scans) {
     octomap::Pointcloud cloud;
+    // The robot's own image: near it, or (the depth noise is along the ray) in front of it along
+    // the ray by up to robot_depth_padding_m.
+    const auto robot_image = [&](const Vec3& p) {
+      const Vec3 behind = p + (p - scan.sensor_B).normalized() * robot_depth_padding_m;
+      for (size_t k = 0; k < impl_->parts.size(); ++k) {
+        if (SegmentDistance(p, behind, X_BS[k].translation()) > reach[k]) continue;
+        if (NearShape(impl_->parts[k].shape, X_BS[k], p, robot_padding_m)) return true;
+        for (double t = step; t < robot_depth_padding_m + step / 2; t += step)
+          if (NearShape(impl_->parts[k].shape, X_BS[k], p + (behind - p) * std::min(1.0, t / robot_depth_padding_m),
+                        robot_padding_m))
+            return true;
+      }
+      return false;
+    };
     for (const auto& p : scan.points_B) {
       if (!p.allFinite()) continue;
-      bool robot = false;
-      for (size_t k = 0; k < impl_->parts.size() && !robot; ++k)
-        robot = NearShape(impl_->parts[k].shape, X_BS[k], p, robot_padding_m);
-      if (robot) continue;
+      if (robot_image(p)) continue;
       const bool fixture = std::any_of(impl_->fixtures.begin(), impl_->fixtures.end(), [&](const auto& f) {
         return NearShape(f.first, f.first.X_FS, p, fixture_padding_m);
       });

@@ -65,16 +65,20 @@ class CollisionWorld {
   int RemoveFixture(const std::string& name);
 
   /// Replaces the OctoMap by one built from every scan (rays from each scan's sensor, resolution
-  /// in m), leaving out points within `robot_padding_m` of the robot at q_robot (its own image)
-  /// and within `fixture_padding_m` of a fixture (modelled exactly already; its noisy image would
-  /// stand proud of it). Errors: non-positive resolution, NaN sensor, wrong q size. Returns the
-  /// points kept.
+  /// in m), leaving out the robot's own image at q_robot (points within `robot_padding_m` of it,
+  /// or that many of it once moved up to `robot_depth_padding_m` farther along their ray: depth
+  /// noise brings a surface's points nearer the sensor) and points within `fixture_padding_m` of
+  /// a fixture (modelled exactly already; its noisy image would stand proud of it). Errors:
+  /// non-positive resolution, negative padding, NaN sensor, wrong q size. Returns the points kept.
   Expected<size_t> SetOctomap(const std::vector<SensorScan>& scans, double resolution_m, const VecX& q_robot,
-                              double robot_padding_m, double fixture_padding_m = 0);
+                              double robot_padding_m, double fixture_padding_m = 0,
+                              double robot_depth_padding_m = 0);
   /// The same from one sensor.
   Expected<size_t> SetOctomap(const std::vector<Vec3>& points_B, const Vec3& sensor_B, double resolution_m,
-                              const VecX& q_robot, double robot_padding_m, double fixture_padding_m = 0) {
-    return SetOctomap({SensorScan{points_B, sensor_B}}, resolution_m, q_robot, robot_padding_m, fixture_padding_m);
+                              const VecX& q_robot, double robot_padding_m, double fixture_padding_m = 0,
+                              double robot_depth_padding_m = 0) {
+    return SetOctomap({SensorScan{points_B, sensor_B}}, resolution_m, q_robot, robot_padding_m, fixture_padding_m,
+                      robot_depth_padding_m);
   }
 
   /// Attaches a carried object to chain frame `frame` (checked with the robot's parts, but not

@@ -92,6 +92,28 @@ TEST(CollisionWorldTest, SelfCollisionOnlyBetweenLinksFarEnoughApart) {
   EXPECT_FALSE(CollisionWorld(PlanarChain(), PlanarGeometry(1)).Check(folded).colliding);
 }
 
+// Depth noise moves a surface's points along their rays: the robot's image seen from above
+// (sensor at z = 2) scatters up to 6 cm towards the sensor. Points 2-5 cm above the links, on
+// their rays, are its image with the depth padding and obstacles without; the same heights 5 cm
+// beside the links (not on a ray through them) are kept either way.
+TEST(CollisionWorldTest, TheRobotsImageNearerTheSensorAlongItsRaysIsLeftOut) {
+  CollisionWorld w(PlanarChain(), PlanarGeometry(1));
+  std::vector<Vec3> above, beside;
+  for (double x = 0.05; x < 0.55; x += 0.05)
+    for (double dz = 0.02; dz <= 0.05; dz += 0.01) {
+      above.emplace_back(x, 0, kRadius + 0.01 + dz);
+      beside.emplace_back(x, 0.05 + kRadius + 0.01, kRadius + 0.01 + dz);
+    }
+  const Vec3 sensor(0.3, 0, 2);
+  auto kept = [&](const std::vector<Vec3>& cloud, double depth_padding) {
+    return w.SetOctomap(cloud, sensor, 0.01, VecX::Zero(2), 0.01, 0, depth_padding).value();
+  };
+  EXPECT_EQ(kept(above, 0), above.size());
+  EXPECT_EQ(kept(above, 0.06), 0u);
+  EXPECT_EQ(kept(beside, 0.06), beside.size());
+  EXPECT_FALSE(w.SetOctomap(above, sensor, 0.01, VecX::Zero(2), 0.01, 0, -0.01).ok());
+}
+
 TEST(CollisionWorldTest, OctomapFromACloudWithoutTheRobotsOwnPoints) {
   CollisionWorld w(PlanarChain(), PlanarGeometry(1));
   std::vector<Vec3> cloud;
