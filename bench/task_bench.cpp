@@ -163,8 +163,7 @@ void PrintTable10(const std::vector<std::string>& targets, TaskCounts& counts, n
 
 // The scenes as the jobs of a batch in opt.out, `workers` at once (resuming what a killed run left),
 // then each counted from its result.json; a job without a result fails every target it owed.
-void RunScenesAsBatch(const TaskBenchOptions& opt, const std::vector<std::string>& targets, TaskCounts& counts,
-                      JsonLines& log) {
+void RunScenesAsBatch(const TaskBenchOptions& opt, const std::vector<std::string>& targets, TaskCounts& counts) {
   BatchRunOptions b;
   b.spec.verb = "run";
   b.spec.scenarios = {std::filesystem::absolute(opt.scenario).string()};
@@ -179,6 +178,8 @@ void RunScenesAsBatch(const TaskBenchOptions& opt, const std::vector<std::string
   b.timeout_s = opt.job_timeout_s;
   b.out = opt.out;
   RunBatch(b);
+  // Opened only now: a batch the folder refuses (another batch's) leaves its runs.jsonl as it was.
+  JsonLines log(opt.out, "runs.jsonl");
   for (const JobRow& row : ResultStore::Open(opt.out, false).AllJobs()) {
     if (row.job.verb != "run") continue;
     const std::string file = (std::filesystem::path(opt.out) / row.out_dir / "result.json").string();
@@ -208,11 +209,11 @@ void RunTaskBench(TaskBenchOptions opt) {
                                    : "one scene at a time, perception on " + std::to_string(omp_get_max_threads()) + " threads");
   if (opt.workers > 0 && opt.out.empty()) ThrowInvalid("--workers runs the scenes as a batch in --out: give --out");
   if (opt.workers > 0 && opt.backend != "sim") ThrowInvalid("--workers runs scenes in the simulator; --backend serves one");
-  JsonLines log = opt.out.empty() ? JsonLines() : JsonLines(opt.out, "runs.jsonl");
   TaskCounts counts;
   if (opt.workers > 0) {
-    RunScenesAsBatch(opt, targets, counts, log);
+    RunScenesAsBatch(opt, targets, counts);
   } else {
+    JsonLines log = opt.out.empty() ? JsonLines() : JsonLines(opt.out, "runs.jsonl");
     BenchStore store(opt.out, "bench-task", command);  // the batch store's format: regress and report read it
     GlContext gl;
     for (int k = 0; k < opt.scenes; ++k) {

@@ -17,7 +17,7 @@ nlohmann::json ReadJson(const std::filesystem::path& p) { return nlohmann::json:
 // Two scenes of K with two workers count what the same scenes run in process count (every
 // cause's rate), and the same command on the same folder resumes the batch: nothing is run
 // again (the store keeps its two jobs, each job's folder its first result) and the table is the
-// same.
+// same. Another batch in that folder is refused without touching what the first wrote.
 TEST(TaskBenchTest, WorkersCountWhatTheProcessCountsAndAResumeRunsNothingAgain) {
   const auto dir = FreshTempDir("restock_task_bench_workers");
   std::filesystem::create_directories(dir);
@@ -45,6 +45,13 @@ TEST(TaskBenchTest, WorkersCountWhatTheProcessCountsAndAResumeRunsNothingAgain) 
   EXPECT_EQ(again.at("targets"), first.at("targets"));
   EXPECT_EQ(first.at("rejected_draws"), inline_run.at("rejected_draws"));
   EXPECT_TRUE(first.at("failed_jobs").empty());
+  // Another batch in the same folder is refused, and the finished one's records stay.
+  const std::string records = Slurp(dir / "batch" / "runs.jsonl");
+  ASSERT_FALSE(records.empty());
+  EXPECT_NE(RunRestock("bench task --scenes 3 --seed 121 --targets K --workers 2 --out " + (dir / "batch").string(),
+                       dir / "other.log"), 0);
+  EXPECT_NE(Slurp(dir / "other.log").find("holds another batch"), std::string::npos) << Slurp(dir / "other.log");
+  EXPECT_EQ(Slurp(dir / "batch" / "runs.jsonl"), records);
 }
 
 // --workers needs the folder its batch lives in.
