@@ -10,8 +10,6 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Samples per knot segment of the input when finding its fastest joint-space speed (ours).
 constexpr int kLengthSamples = 64;
-// Samples per segment of the output's dense limit check (as LimitRatio's, quintic_interpolation.cpp).
-constexpr int kCheckSamples = 64;
 // Bisection steps for the largest controllable speed at a point (ours: 2^-50 of the bound).
 constexpr int kBisections = 50;
 // |a| below this makes a constraint one on x alone (ours).
@@ -207,22 +205,6 @@ Expected<QuinticTrajectory> QuinticOfProfile(const QuinticTrajectory& geometry, 
     t.accelerations.push_back((dq_after * after.speed - dq_before * before.speed) / span);
   }
   return t;
-}
-
-// The largest ratios over a dense check of |velocity| and |acceleration| to their limits.
-void LimitRatios(const QuinticTrajectory& t, const MotionLimits& limits, double& velocity, double& acceleration) {
-  velocity = acceleration = 0;
-  VecX q, qd, qdd;
-  for (size_t k = 0; k + 1 < t.knot_times.size(); ++k)
-    for (int i = 1; i < kCheckSamples; ++i) {
-      Evaluate(t, t.knot_times[k] + (t.knot_times[k + 1] - t.knot_times[k]) * i / kCheckSamples, q, qd, qdd);
-      velocity = std::max(velocity, qd.cwiseAbs().cwiseQuotient(limits.max_velocity).maxCoeff());
-      acceleration = std::max(acceleration, qdd.cwiseAbs().cwiseQuotient(limits.max_acceleration).maxCoeff());
-    }
-  for (size_t k = 0; k < t.knot_times.size(); ++k) {
-    velocity = std::max(velocity, t.velocities[k].cwiseAbs().cwiseQuotient(limits.max_velocity).maxCoeff());
-    acceleration = std::max(acceleration, t.accelerations[k].cwiseAbs().cwiseQuotient(limits.max_acceleration).maxCoeff());
-  }
 }
 
 }  // namespace

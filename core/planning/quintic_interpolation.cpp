@@ -54,20 +54,27 @@ void SetKnotVelocities(QuinticTrajectory& t) {
     }
 }
 
-// Largest ratio of |velocity| and sqrt(|acceleration|) to their limits over a dense check of
-// segment k.
-double SegmentRatio(const QuinticTrajectory& t, size_t k, const MotionLimits& limits) {
-  double worst = 0;
+// Largest ratios of |velocity| and of |acceleration| to their limits over a dense check of segment k.
+void SegmentRatios(const QuinticTrajectory& t, size_t k, const MotionLimits& limits, double& velocity,
+                   double& acceleration) {
   for (int j = 0; j < t.waypoints[0].size(); ++j) {
     const Quintic q = SegmentOf(t, k, j);
     const double T = t.knot_times[k + 1] - t.knot_times[k];
     for (int i = 0; i <= kCheckSamples; ++i) {
       double x, v, a;
       q.At(T * i / kCheckSamples, x, v, a);
-      worst = std::max({worst, std::fabs(v) / limits.max_velocity[j], std::sqrt(std::fabs(a) / limits.max_acceleration[j])});
+      velocity = std::max(velocity, std::fabs(v) / limits.max_velocity[j]);
+      acceleration = std::max(acceleration, std::fabs(a) / limits.max_acceleration[j]);
     }
   }
-  return worst;
+}
+
+// Largest ratio of |velocity| and sqrt(|acceleration|) to their limits over a dense check of
+// segment k.
+double SegmentRatio(const QuinticTrajectory& t, size_t k, const MotionLimits& limits) {
+  double velocity = 0, acceleration = 0;
+  SegmentRatios(t, k, limits, velocity, acceleration);
+  return std::max(velocity, std::sqrt(acceleration));
 }
 
 // Stretches segment k by s (later knots move by the added time).
@@ -271,10 +278,15 @@ JerkStats MeasureJerk(const QuinticTrajectory& t) {
   return out;
 }
 
+void LimitRatios(const QuinticTrajectory& t, const MotionLimits& limits, double& velocity, double& acceleration) {
+  velocity = acceleration = 0;
+  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) SegmentRatios(t, k, limits, velocity, acceleration);
+}
+
 double LimitRatio(const QuinticTrajectory& t, const MotionLimits& limits) {
-  double worst = 0;
-  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) worst = std::max(worst, SegmentRatio(t, k, limits));
-  return worst;
+  double velocity = 0, acceleration = 0;
+  LimitRatios(t, limits, velocity, acceleration);
+  return std::max(velocity, std::sqrt(acceleration));
 }
 
 QuinticTrajectory Slowed(const QuinticTrajectory& trajectory, double factor) {

@@ -76,6 +76,9 @@ Expected<QuinticTrajectory> FitPath(const std::vector<VecX>& waypoints, const Mo
 /// The largest ratio, over a dense check of every segment, of a joint's |velocity| to its limit and
 /// of sqrt(|acceleration|) to the square root of its limit: the uniform slowdown that meets them all.
 double LimitRatio(const QuinticTrajectory& trajectory, const MotionLimits& limits);
+/// The same check's largest ratios of |velocity| and of |acceleration| to their limits, apart.
+void LimitRatios(const QuinticTrajectory& trajectory, const MotionLimits& limits, double& velocity,
+                 double& acceleration);
 
 /// The same path slowed uniformly by `factor` (>= 1; checked, throws RestockError): knot times
 /// times factor, velocities over it, accelerations over its square.
