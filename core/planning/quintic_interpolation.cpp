@@ -39,8 +39,8 @@ Quintic SegmentOf(const QuinticTrajectory& t, size_t k, int joint) {
                  t.velocities[k + 1][joint], t.accelerations[k + 1][joint], t.knot_times[k + 1] - t.knot_times[k]);
 }
 
-// Knot velocities from the neighbouring slopes: their mean where both move the same way, zero
-// where the joint turns (no overshoot past a waypoint), zero at both ends.
+// Knot velocities from the neighbouring slopes: their harmonic mean where both move the same way,
+// zero where the joint turns (no overshoot past a waypoint), zero at both ends.
 void SetKnotVelocities(QuinticTrajectory& t) {
   const size_t n = t.waypoints.size();
   const int dof = static_cast<int>(t.waypoints[0].size());
@@ -50,7 +50,9 @@ void SetKnotVelocities(QuinticTrajectory& t) {
     for (int j = 0; j < dof; ++j) {
       const double before = (t.waypoints[k][j] - t.waypoints[k - 1][j]) / (t.knot_times[k] - t.knot_times[k - 1]);
       const double after = (t.waypoints[k + 1][j] - t.waypoints[k][j]) / (t.knot_times[k + 1] - t.knot_times[k]);
-      t.velocities[k][j] = before * after > 0 ? 0.5 * (before + after) : 0.0;
+      // The harmonic mean (Fritsch and Butland's monotone tangent): never above twice the slower
+      // slope, so a short slow segment beside a long fast one is not overshot off its chord.
+      t.velocities[k][j] = before * after > 0 ? 2 * before * after / (before + after) : 0.0;
     }
 }
 
@@ -191,33 +193,72 @@ Expected<QuinticTrajectory> FitQuintic(const std::vector<VecX>& waypoints, const
   return t;
 }
 
-double MaxChordDeviation(const QuinticTrajectory& t) {
+namespace {
+
+// Halvings of the segments that leave their chords before the fit gives up (ours: 2^10 pieces of
+// a segment are far shorter than any path's turn).
+constexpr int kChordSplitRounds = 10;
+
+// The largest joint-space distance of segment k's curve from its chord, densely sampled.
+double SegmentChordDeviation(const QuinticTrajectory& t, size_t k) {
   double worst = 0;
   VecX q, qd, qdd;
-  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) {
-    const VecX& a = t.waypoints[k];
-    const VecX chord = t.waypoints[k + 1] - a;
-    const double T = t.knot_times[k + 1] - t.knot_times[k];
-    for (int i = 1; i < kCheckSamples; ++i) {
-      Evaluate(t, t.knot_times[k] + T * i / kCheckSamples, q, qd, qdd);
-      const double along = std::clamp((q - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
-      worst = std::max(worst, (q - a - along * chord).norm());
-    }
+  const VecX& a = t.waypoints[k];
+  const VecX chord = t.waypoints[k + 1] - a;
+  const double T = t.knot_times[k + 1] - t.knot_times[k];
+  for (int i = 1; i < kCheckSamples; ++i) {
+    Evaluate(t, t.knot_times[k] + T * i / kCheckSamples, q, qd, qdd);
+    const double along = std::clamp((q - a).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
+    worst = std::max(worst, (q - a - along * chord).norm());
   }
   return worst;
 }
 
+// `fit` of the path, with every segment whose curve leaves its chord by more than
+// kChordToleranceRad halved along the chord and the whole fitted again: the knot tangents of
+// points on a chord lie along it, so the motion converges onto the path the planner checked (a
+// carry's one long segment after a short lift bulged 40 mm below the lift into the tray deck
+// before, bench task seed 13508).
+Expected<QuinticTrajectory> FitOnPath(const std::vector<VecX>& waypoints, const MotionLimits& limits,
+                                      Expected<QuinticTrajectory> (*fit)(const std::vector<VecX>&, const MotionLimits&)) {
+  std::vector<VecX> path = waypoints;
+  for (int round = 0;; ++round) {
+    auto t = fit(path, limits);
+    if (!t.ok()) return t;
+    const std::vector<VecX>& w = t.value().waypoints;
+    std::vector<VecX> finer = {w.front()};
+    double worst = 0;
+    for (size_t k = 0; k + 1 < w.size(); ++k) {
+      const double deviation = SegmentChordDeviation(t.value(), k);
+      worst = std::max(worst, deviation);
+      if (deviation > kChordToleranceRad) finer.push_back(0.5 * (w[k] + w[k + 1]));
+      finer.push_back(w[k + 1]);
+    }
+    if (finer.size() == w.size()) return t;
+    if (round == kChordSplitRounds)
+      return MakeError(ErrorCode::kInternal, "quintic interpolation: the timed path still leaves its checked segments by " +
+                                                 std::to_string(worst) + " rad after " + std::to_string(round) +
+                                                 " halvings");
+    path = std::move(finer);
+  }
+}
+
+}  // namespace
+
+double MaxChordDeviation(const QuinticTrajectory& t) {
+  double worst = 0;
+  for (size_t k = 0; k + 1 < t.waypoints.size(); ++k) worst = std::max(worst, SegmentChordDeviation(t, k));
+  return worst;
+}
+
 Expected<QuinticTrajectory> FitPath(const std::vector<VecX>& waypoints, const MotionLimits& limits, PathTiming timing) {
-  auto per_segment = FitQuintic(waypoints, limits);
+  auto per_segment = FitOnPath(waypoints, limits, FitQuintic);
   if (!per_segment.ok() || timing == PathTiming::kPerSegment) return per_segment;
-  auto whole = FitQuinticWholePath(waypoints, limits);
-  // Shorter, and no farther from the path the planner checked than the per-segment timing or the
-  // dense re-check's own step.
-  Expected<QuinticTrajectory> shorter =
-      whole.ok() && whole.value().duration() < per_segment.value().duration() &&
-              MaxChordDeviation(whole.value()) <= std::max(MaxChordDeviation(per_segment.value()), kChordToleranceRad)
-          ? std::move(whole)
-          : std::move(per_segment);
+  auto whole = FitOnPath(waypoints, limits, FitQuinticWholePath);
+  // Both stay on the checked path; the shorter one goes.
+  Expected<QuinticTrajectory> shorter = whole.ok() && whole.value().duration() < per_segment.value().duration()
+                                            ? std::move(whole)
+                                            : std::move(per_segment);
   if (timing == PathTiming::kShorter) return shorter;
   auto optimal = TimeOptimalTrajectory(shorter.value(), limits);
   return optimal.ok() ? std::move(optimal) : std::move(shorter);

@@ -64,13 +64,16 @@ Expected<QuinticTrajectory> FitQuinticWholePath(const std::vector<VecX>& waypoin
 /// waypoints (what the planners check), over a dense sampling of every segment.
 double MaxChordDeviation(const QuinticTrajectory& trajectory);
 
-/// How far from the checked path kShorter lets the one-move timing go, when the per-segment
-/// timing stays nearer: the task planner's dense re-check step (10 mrad per joint, ours).
+/// How far from the checked path (the straight segments between the planner's waypoints) FitPath's
+/// timings may go: the task planner's dense re-check step (10 mrad per joint, ours).
 inline constexpr double kChordToleranceRad = 0.01;
 
-/// The path timed by `timing`. kShorter takes the one move only where it is shorter and stays
-/// within max(the per-segment timing's chord deviation, kChordToleranceRad) of the path;
-/// kTimeOptimal keeps kShorter's path and retimes it (kShorter's own timing where that fails).
+/// The path timed by `timing`, within kChordToleranceRad of its straight segments: FitQuintic's
+/// and FitQuinticWholePath's knot tangents can bulge a long segment far off its chord (0.08 rad
+/// and more), so every segment that leaves it by more is halved along the chord and the path
+/// fitted again. kShorter takes the shorter of the two timings; kTimeOptimal keeps kShorter's
+/// path and retimes it (kShorter's own timing where that fails). Errors as FitQuintic, and
+/// kInternal if ten halvings do not bring the motion onto the path.
 Expected<QuinticTrajectory> FitPath(const std::vector<VecX>& waypoints, const MotionLimits& limits, PathTiming timing);
 
 /// The largest ratio, over a dense check of every segment, of a joint's |velocity| to its limit and

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <random>
@@ -141,7 +142,7 @@ TEST(QuinticTest, ADenseStraightMoveTimedAsOneMove) {
 
 // Timed as one move, random paths still pass through their waypoints, start and end at rest,
 // stay continuous and within every limit at 50 Hz; kShorter is never slower than the per-segment
-// timing and never farther from the path than it (or the re-check's step).
+// timing and stays within the re-check's step of the path.
 TEST(QuinticTest, OneMoveKeepsWaypointsRestContinuityAndLimits) {
   const MotionLimits lim = Limits();
   int per_segment_kept = 0;
@@ -166,29 +167,62 @@ TEST(QuinticTest, OneMoveKeepsWaypointsRestContinuityAndLimits) {
         EXPECT_LE(std::fabs(s.qdd[k][j]), lim.max_acceleration[j] * (1 + 1e-9)) << "seed " << seed;
       }
     const QuinticTrajectory chosen = FitPath(path, lim, PathTiming::kShorter).value();
-    const QuinticTrajectory per_segment = FitQuintic(path, lim).value();
+    const QuinticTrajectory per_segment = FitPath(path, lim, PathTiming::kPerSegment).value();
     EXPECT_LE(chosen.duration(), per_segment.duration());
-    EXPECT_LE(MaxChordDeviation(chosen), std::max(MaxChordDeviation(per_segment), kChordToleranceRad));
+    EXPECT_LE(MaxChordDeviation(chosen), kChordToleranceRad);
     per_segment_kept += chosen.duration() == per_segment.duration();
   }
   std::cout << "[measured] per-segment timing kept on " << per_segment_kept << " of 10 random paths\n";
 }
 
-// A sparse free motion with a turn, like a three-waypoint pre-grasp: as one move it is shorter
-// but bulges about twice as far from its checked segments (0.14 against 0.08 rad), so kShorter
-// keeps the per-segment timing.
-TEST(QuinticTest, TheOneMoveIsRefusedWhereItLeavesTheCheckedPath) {
+// The largest distance of any 50 Hz sample of `t` from the polyline through `path`.
+double DistanceFromPolyline(const QuinticTrajectory& t, const std::vector<VecX>& path) {
+  double worst = 0;
+  for (const VecX& q : Sample(t).q) {
+    double nearest = INFINITY;
+    for (size_t k = 0; k + 1 < path.size(); ++k) {
+      const VecX chord = path[k + 1] - path[k];
+      const double along = std::clamp((q - path[k]).dot(chord) / chord.squaredNorm(), 0.0, 1.0);
+      nearest = std::min(nearest, (q - path[k] - along * chord).norm());
+    }
+    worst = std::max(worst, nearest);
+  }
+  return worst;
+}
+
+// A short straight lift of five 10 mrad steps, then one long move off in another direction (a
+// carry the planner found straight, bench task seed 13508): the per-joint tangents at the corner
+// send the long segment's curve 0.08-0.10 rad off its chord (on seed 13508, 40 mm below the lift,
+// into the tray deck). Every
+// timing now keeps every sample within the re-check's step of the checked segments, still passes
+// through each of the planner's waypoints, and a sparse turn too.
+TEST(QuinticTest, EveryTimingStaysOnTheCheckedPath) {
   const MotionLimits lim = Limits();
+  std::vector<VecX> lift_and_carry;
+  for (int k = 0; k <= 5; ++k) lift_and_carry.push_back((VecX(3) << 0.0, 0.01 * k, 0.0).finished());
+  lift_and_carry.push_back((VecX(3) << 1.6, 0.55, 0.0).finished());
   std::mt19937_64 rng(43);
   std::uniform_real_distribution<double> u(-1.5, 1.5);
   auto draw = [&]() { return (VecX(3) << u(rng), u(rng), u(rng)).finished(); };
   const VecX start = draw(), step = draw(), turn = 0.3 * draw();
-  const std::vector<VecX> path = {start, start + step, start + 2 * step + turn};
-  const QuinticTrajectory whole = FitQuinticWholePath(path, lim).value();
-  const QuinticTrajectory per_segment = FitQuintic(path, lim).value();
-  ASSERT_LT(whole.duration(), per_segment.duration());
-  ASSERT_GT(MaxChordDeviation(whole), std::max(MaxChordDeviation(per_segment), kChordToleranceRad));
-  EXPECT_DOUBLE_EQ(FitPath(path, lim, PathTiming::kShorter).value().duration(), per_segment.duration());
+  const std::vector<VecX> sparse_turn = {start, start + step, start + 2 * step + turn};
+  // Without the refinement the one-move and per-segment fits leave these paths.
+  ASSERT_GT(MaxChordDeviation(FitQuinticWholePath(lift_and_carry, lim).value()), 5 * kChordToleranceRad);
+  ASSERT_GT(MaxChordDeviation(FitQuintic(lift_and_carry, lim).value()), 5 * kChordToleranceRad);
+  ASSERT_GT(MaxChordDeviation(FitQuintic(sparse_turn, lim).value()), 3 * kChordToleranceRad);
+  for (const auto& path : {lift_and_carry, sparse_turn, RandomPath(5, 6)})
+    for (PathTiming timing : {PathTiming::kPerSegment, PathTiming::kShorter, PathTiming::kTimeOptimal}) {
+      const auto t = FitPath(path, lim, timing);
+      ASSERT_TRUE(t.ok()) << t.error().message;
+      // The sampled motion within the step (plus what 50 Hz samples of a 20 ms knot grid add).
+      EXPECT_LE(DistanceFromPolyline(t.value(), path), kChordToleranceRad * 1.05) << static_cast<int>(timing);
+      if (timing == PathTiming::kTimeOptimal) continue;  // its knots are on its own 20 ms grid
+      for (const VecX& w : path) {
+        bool kept = false;
+        for (const VecX& knot : t.value().waypoints) kept |= (knot - w).norm() < 1e-12;
+        EXPECT_TRUE(kept) << "a planner waypoint is no knot of timing " << static_cast<int>(timing);
+      }
+    }
 }
 
 // The robot description's speed limits, and accelerations that reach them in the given time.
