@@ -3,10 +3,13 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iomanip>
 #include <map>
 #include <set>
 #include <sstream>
+
+#include <nlohmann/json.hpp>
 
 #include "core/common/number_text.h"
 #include "batch/comparison_statistics.h"
@@ -202,9 +205,41 @@ std::string RegressionTable(const RegressionReport& r, const std::string& baseli
   return s.str();
 }
 
-// A failed trial's card: the picture of the moment its turn went wrong (a run's
-// failure_<target>.png) or else its job's thumbnail, inlined and linked to the full picture and
-// the job's folder.
+// What a run's result.json says of a target's failure moment: what went wrong, and when run.mp4
+// shows it (negative: no video). Empty where the job wrote no such record.
+struct FailureMoment {
+  std::string what;
+  double video_t_s = -1;
+};
+
+FailureMoment ReadFailureMoment(const fs::path& job_dir, const std::string& target) {
+  FailureMoment m;
+  std::ifstream file(job_dir / "result.json");
+  if (!file) return m;
+  const nlohmann::json j = nlohmann::json::parse(file, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("failure_moments")) return m;
+  const nlohmann::json& moments = j["failure_moments"];
+  if (!moments.is_object() || !moments.contains(target) || !moments[target].is_object()) return m;
+  const nlohmann::json& e = moments[target];
+  if (e.contains("what") && e["what"].is_string()) m.what = e["what"].get<std::string>();
+  if (e.contains("video_t_s") && e["video_t_s"].is_number()) m.video_t_s = e["video_t_s"].get<double>();
+  return m;
+}
+
+// One picture of a card, inlined small and linked to the full file; nothing if it cannot be read.
+std::string CardPicture(const ReportInput& in, const std::string& alt, const std::string& picture) {
+  const auto img = ReadPng((fs::path(in.batch_dir) / picture).string());
+  if (!img.ok()) return "";
+  std::ostringstream s;
+  s << "<a href=\"" << EscapeHtml(picture) << "\"><img alt=\"" << EscapeHtml(alt) << "\" src=\"data:image/png;base64,"
+    << Base64(EncodePng(Downscaled(img.value(), 234))) << "\"></a><br>";
+  return s.str();
+}
+
+// A failed trial's card: the job's workspace picture and, for a run's target, the picture of the
+// moment its turn went wrong (failure_<target>.png) with what the judge had against it and a link
+// to that moment in the run's video; each inlined and linked to the full picture, then the job's
+// folder.
 std::string FailureCard(const ReportInput& in, const JobRow& j, const TrialRow& t, bool with_picture) {
   std::ostringstream s;
   s << "<div class=\"card\"><b>" << EscapeHtml(j.id) << "</b><br>" << EscapeHtml(t.target.empty() ? "-" : t.target)
@@ -212,20 +247,16 @@ std::string FailureCard(const ReportInput& in, const JobRow& j, const TrialRow& 
   if (j.signal) s << ", signal " << j.signal;
   else if (j.exit_code) s << ", exit " << j.exit_code;
   s << ")<br>";
-  std::string picture = j.thumbnail, caption;
-  if (!t.target.empty()) {
-    const std::string moment = j.out_dir + "/failure_" + t.target + ".png";
-    if (fs::exists(fs::path(in.batch_dir) / moment)) {
-      picture = moment;
-      caption = "the moment it went wrong<br>";
-    }
-  }
-  if (with_picture && !picture.empty()) {
-    const auto img = ReadPng((fs::path(in.batch_dir) / picture).string());
-    if (img.ok())
-      s << "<a href=\"" << EscapeHtml(picture) << "\"><img alt=\"" << EscapeHtml(j.id)
-        << "\" src=\"data:image/png;base64," << Base64(EncodePng(Downscaled(img.value(), 234))) << "\"></a><br>"
-        << caption;
+  if (with_picture && !j.thumbnail.empty()) s << CardPicture(in, j.id, j.thumbnail);
+  const std::string moment = t.target.empty() ? "" : j.out_dir + "/failure_" + t.target + ".png";
+  if (!moment.empty() && fs::exists(fs::path(in.batch_dir) / moment)) {
+    const FailureMoment m = ReadFailureMoment(fs::path(in.batch_dir) / j.out_dir, t.target);
+    if (with_picture) s << CardPicture(in, j.id + " " + t.target, moment);
+    s << "the moment it went wrong" << (m.what.empty() ? "" : ": " + EscapeHtml(m.what));
+    if (m.video_t_s >= 0)
+      s << " (<a href=\"" << EscapeHtml(j.out_dir) << "/run.mp4#t=" << Fixed(m.video_t_s, 2) << "\">video at "
+        << Fixed(m.video_t_s, 2) << " s</a>)";
+    s << "<br>";
   }
   s << "<a href=\"" << EscapeHtml(j.out_dir) << "/\">pictures and logs</a>";
   if (!j.stderr_tail.empty()) {

@@ -103,6 +103,10 @@ class WorkspaceRecorder {
     const std::string file = "failure_" + rec.label + ".png";
     ThrowIfError(WritePng(renderer_->RenderColour(workspace_), (out_ / file).string()));
     moments_[rec.label] = {{"file", file}, {"sim_t_s", world.sim_time_s()}, {"what", what.str()}};
+    // Where run.mp4 shows it: its latest frame, at most one frame period before this moment (the
+    // frames play at video_fps_; the video skips what takes no simulated time).
+    if (video_ && video_->frames() > 0)
+      moments_[rec.label]["video_t_s"] = static_cast<double>(video_->frames() - 1) / video_fps_;
   }
 
   std::filesystem::path out_;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "core/viz/picture.h"
 
@@ -49,13 +50,18 @@ TEST(HtmlReportTest, ThePageHoldsEveryGroupAndFailure) {
 }
 
 // A run's failed target with a picture of the moment its turn went wrong (failure_<target>.png
-// in the job's folder) shows that picture on its card; a target without one, the job's thumbnail.
+// in the job's folder) shows that picture on its card beside the job's workspace picture, with
+// what went wrong and a link to that moment of the run's video from result.json; a target without
+// one, the workspace picture alone.
 TEST(HtmlReportTest, AFailureCardShowsTheMomentItWentWrong) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "restock_report_moment";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "jobs/00000-run-default-s7");
   ASSERT_TRUE(WritePng(Image(40, 30, {200, 30, 30}), (dir / "jobs/00000-run-default-s7/workspace_after.png").string()).ok());
   ASSERT_TRUE(WritePng(Image(40, 30, {30, 30, 200}), (dir / "jobs/00000-run-default-s7/failure_F.png").string()).ok());
+  std::ofstream(dir / "jobs/00000-run-default-s7/result.json")
+      << R"({"failure_moments": {"F": {"file": "failure_F.png", "sim_t_s": 12.5, "video_t_s": 4.2,
+                                      "what": "slipped 14.2 mm / 3.0 deg in the grasp"}}})";
   ReportInput in;
   in.batch_dir = dir.string();
   in.jobs_in_batch = 1;
@@ -74,7 +80,14 @@ TEST(HtmlReportTest, AFailureCardShowsTheMomentItWentWrong) {
   EXPECT_NE(e_card.find("workspace_after.png\"><img"), std::string::npos) << e_card;
   EXPECT_EQ(e_card.find("failure_"), std::string::npos);
   EXPECT_NE(f_card.find("failure_F.png\"><img"), std::string::npos) << f_card;
-  EXPECT_NE(f_card.find("the moment it went wrong"), std::string::npos);
+  EXPECT_NE(f_card.find("workspace_after.png\"><img"), std::string::npos) << f_card;
+  EXPECT_NE(f_card.find("the moment it went wrong: slipped 14.2 mm / 3.0 deg in the grasp"), std::string::npos) << f_card;
+  EXPECT_NE(f_card.find("href=\"jobs/00000-run-default-s7/run.mp4#t=4.20\">video at 4.20 s"), std::string::npos) << f_card;
+  // A result.json that is no JSON costs the caption, not the card.
+  std::ofstream(dir / "jobs/00000-run-default-s7/result.json") << "{not json";
+  const std::string bad = HtmlReport(in);
+  EXPECT_NE(bad.find("failure_F.png\"><img"), std::string::npos);
+  EXPECT_EQ(bad.find("video at"), std::string::npos);
   std::filesystem::remove_all(dir);
 }
 

@@ -68,7 +68,7 @@ TEST(RunVerbTest, AFailedTurnKeepsThePictureOfTheMomentItWentWrong) {
     out << in.rdbuf() << "\nfaults:\n"
         << "  - {type: pull, target: F, phase: manipulation, after_s: 1.0, force_n: [0, 0, -120], duration_s: 0.5}\n";
   }
-  ASSERT_EQ(RunRestock("run --scenario " + scene.string() + " --targets F --video-fps 0 --out " + dir.string(),
+  ASSERT_EQ(RunRestock("run --scenario " + scene.string() + " --targets F --video-fps 5 --out " + dir.string(),
                        dir.string() + ".log"), 0)
       << Slurp(dir.string() + ".log");
   const auto j = nlohmann::json::parse(Slurp(dir / "result.json"));
@@ -84,6 +84,12 @@ TEST(RunVerbTest, AFailedTurnKeepsThePictureOfTheMomentItWentWrong) {
   EXPECT_GE(m["sim_t_s"].get<double>(), j["faults"]["fired"][0]["at_s"].get<double>());
   ASSERT_TRUE(fs::exists(dir / "failure_F.png"));
   EXPECT_NE(Slurp(dir / "failure_F.png"), Slurp(dir / "workspace_after.png"));
+  // Where run.mp4 shows it: one of its frames, after its first second (the pull came 1 s into the
+  // carry, after the approach and the grasp).
+  const double fps = j["video"]["fps"].get<double>();
+  ASSERT_TRUE(m.contains("video_t_s")) << m.dump();
+  EXPECT_GT(m["video_t_s"].get<double>(), 1.0);
+  EXPECT_LE(m["video_t_s"].get<double>(), (j["video"]["frames"].get<double>() - 1) / fps + 1e-9);
 }
 
 // --planning-time-s alone makes the budget wall time (the query budget goes), and says so.
