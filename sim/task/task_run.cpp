@@ -69,6 +69,9 @@ TurnEnd RunTurn(const TurnContext& t, TargetRecord& rec) {
 void KeepEarlierAttempt(const TargetRecord& earlier, TargetRecord& rec) {
   rec.earlier_attempts = earlier.earlier_attempts;
   rec.earlier_attempts.push_back({earlier.cause, earlier.message});
+  // The scene's reach is the target's at its first turn: a later turn that knocked it off the tray
+  // (bench task seed 13848: K's carry threw F to the floor) made no target of the scene unreachable.
+  rec.within_reach = earlier.within_reach;
   for (const StageTime& e : earlier.times) {
     auto same = std::find_if(rec.times.begin(), rec.times.end(), [&](const StageTime& t) { return t.stage == e.stage; });
     if (same == rec.times.end()) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 
 #include "sim/scenario/repository_root.h"
 #include "sim/world/world.h"
@@ -108,6 +109,32 @@ TEST(TaskRunTest, ATargetHiddenBehindAnotherIsTriedAgainAfterIt) {
   ASSERT_EQ(once.targets.size(), 2u);
   EXPECT_EQ(once.targets[0].cause, FailureCause::kNotRecognized);
   EXPECT_TRUE(once.targets[0].earlier_attempts.empty());
+}
+
+// The same hidden I, pulled off the tray while F is carried (a shopper's knock): on its second
+// turn it lies on the floor, beyond the arm. The record keeps its reach from its first turn, since
+// the scene put it within reach and another turn took it away (bench task seed 13848 counted one
+// such target "beyond reach"); its outcome is still a failure.
+TEST(TaskRunTest, ATargetKnockedAwayBetweenItsTurnsStaysWithinTheScenesReach) {
+  GlContext gl;
+  const std::string scene = ::testing::TempDir() + "/hidden_target_knocked.yaml";
+  {
+    std::ifstream in(RepositoryRoot() + "/tests/data/hidden_target.yaml");
+    std::ofstream out(scene);
+    out << in.rdbuf() << "\nfaults:\n"
+        << "  - {type: pull, product: I, target: F, phase: manipulation, after_s: 0.3, force_n: [20, 0, 5], duration_s: 0.5}\n";
+  }
+  TaskRunOptions o;
+  o.scenario = scene;
+  o.targets = {"I", "F"};
+  const TaskRunResult r = RunShelfRefill(o, gl);
+  ASSERT_EQ(r.targets.size(), 2u);
+  const TargetRecord& i = r.targets[0];
+  ASSERT_EQ(r.faults_fired.size(), 1u);
+  ASSERT_EQ(i.earlier_attempts.size(), 1u);
+  std::cout << "[measured] I after the knock: " << ToString(i.cause) << " (" << i.message << ")\n";
+  EXPECT_FALSE(i.success());
+  EXPECT_TRUE(i.within_reach);
 }
 
 // A turn whose judge missed a sync cannot be a success; a failure it had stands.
