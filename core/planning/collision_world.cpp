@@ -394,4 +394,27 @@ CollisionReport CollisionWorld::Clearance(const VecX& q, double cap_m) const {
   return r;
 }
 
+CollisionReport CollisionWorld::FixtureClearance(const VecX& q, int first_free_joint, double cap_m) const {
+  CheckConfiguration(impl_->chain, q);
+  const auto posed = impl_->PoseAll(q);
+  CollisionReport r;
+  r.clearance_m = cap_m;
+  for (const auto& a : posed) {
+    const bool carried = impl_->attached && a.part == &*impl_->attached;
+    if (a.part->joint < 0 || a.part->joint >= first_free_joint || carried) continue;
+    for (const auto& f : impl_->fixtures) {
+      if (a.object.getAABB().distance(f.second->getAABB()) > r.clearance_m) continue;
+      bool colliding = false;
+      const double d = SignedDistance(a.object, *f.second, &colliding);
+      r.colliding = r.colliding || colliding;
+      if (d < r.clearance_m) {
+        r.clearance_m = d;
+        r.robot_part = a.part->name;
+        r.other = f.first.name;
+      }
+    }
+  }
+  return r;
+}
+
 }  // namespace restock

@@ -103,6 +103,10 @@ class CollisionWorld {
   /// The same, but pairs whose bounding boxes lie farther apart than `cap_m` are skipped and the
   /// result is at most cap_m: what a planner's clearance cost needs, much faster.
   CollisionReport Clearance(const VecX& q, double cap_m) const;
+  /// The minimum signed clearance between the fixtures and the robot's parts on the joints before
+  /// `first_free_joint` (the arm short of its hand: the hand must come near what it takes and
+  /// places), at most cap_m; the OctoMap and the carried object do not count. Precondition as Check.
+  CollisionReport FixtureClearance(const VecX& q, int first_free_joint, double cap_m) const;
 
  private:
   struct Impl;

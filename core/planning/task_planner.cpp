@@ -38,6 +38,30 @@ CollisionReport FirstCollision(const CollisionWorld& world, const std::vector<Ve
 
 Error PhaseError(const std::string& phase, const Error& e) { return MakeError(e.code, phase + ": " + e.message); }
 
+// The clearance between the fixtures and the arm short of its hand (the joints before the last) at q.
+CollisionReport LinkFixtureClearance(const CollisionWorld& world, const VecX& q, const TaskRequest& r) {
+  return world.FixtureClearance(q, world.chain().dof() - 1, 2 * r.link_fixture_margin_m);
+}
+
+// Whether the arm short of its hand stays `floor_m` from every fixture from a to b, checked every
+// check_step_rad; the error names the link, the fixture and the distance.
+Status LinksClearOfFixtures(const CollisionWorld& world, const VecX& a, const VecX& b, const TaskRequest& r,
+                            double floor_m) {
+  CollisionReport nearest;
+  nearest.clearance_m = INFINITY;
+  VisitAlong({a, b}, r.check_step_rad, [&](const VecX& q) {
+    const CollisionReport c = LinkFixtureClearance(world, q, r);
+    if (c.clearance_m < nearest.clearance_m) nearest = c;
+    return c.clearance_m >= floor_m;
+  });
+  if (nearest.clearance_m >= floor_m) return Status::Ok();
+  char mm[32];
+  std::snprintf(mm, sizeof(mm), "%.1f mm", 1000 * nearest.clearance_m);
+  return MakeError(ErrorCode::kNotFound, "brings " + nearest.robot_part + " within " + mm + " of " + nearest.other +
+                                             " (the arm keeps " + std::to_string(static_cast<int>(std::lround(1000 * floor_m))) +
+                                             " mm from fixtures)");
+}
+
 }  // namespace
 
 CollisionShape TargetObstacle(const TaskRequest& r) {
@@ -138,6 +162,9 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
     const double length = (X_to.translation() - X_from.translation()).norm() + 0.1 * q0.angularDistance(q1);
     const int steps = std::max(1, static_cast<int>(std::ceil(length / r.cartesian_step_m)));
     std::vector<VecX> path = {q_from};
+    // The arm short of its hand keeps its margin from the fixtures, or, where the move begins
+    // nearer (a grasp low on the tray), comes no nearer than it began.
+    const double link_floor_m = std::min(r.link_fixture_margin_m, LinkFixtureClearance(world, q_from, r).clearance_m);
     for (int k = 1; k <= steps; ++k) {
       const double t = double(k) / steps;
       Pose X = Pose::Identity();
@@ -154,6 +181,9 @@ Expected<TaskKeyframes> PlanTaskKeyframes(CollisionWorld& world, const TaskReque
       if (hit.colliding)
         return MakeError(ErrorCode::kNotFound, phase + ": the straight move collides at step " + std::to_string(k) + "/" +
                                                    std::to_string(steps) + " (" + Describe(hit) + ")");
+      if (Status clear = LinksClearOfFixtures(world, path.back(), s.value().q, r, link_floor_m); !clear.ok())
+        return MakeError(ErrorCode::kNotFound, phase + ": the straight move at step " + std::to_string(k) + "/" +
+                                                   std::to_string(steps) + " " + clear.error().message);
       path.push_back(s.value().q);
     }
     return path;

@@ -37,6 +37,10 @@ struct TaskRequest {
                                          // the row, past stock the map may not show
   double row_front_clearance_m = 0.02;   // (ours: a product hangs a few mm off its place in the hand)
   double check_step_rad = 0.01;          // dense collision check of straight moves (ours)
+  double link_fixture_margin_m = 0.005;  // straight moves keep the arm short of its hand this far
+                                         // from every fixture (ours: the free motions' validity
+                                         // margin; a 50 deg pitched release with the wrist 0 mm under
+                                         // the board above pressed it at 200 N, bench task seed 13843)
   double cartesian_step_m = 0.01;        // straight TCP moves solved every centimetre (ours)
   double max_joint_step_rad = 0.25;      // a larger joint change per step is a singularity (ours)
   double held_margin_m = 0.003;          // the carried box is this much smaller on every side (ours)

@@ -73,6 +73,25 @@ TEST(CollisionWorldTest, ClearanceToAFixtureIsTheGeometricGap) {
   EXPECT_GT(w.Clearance(away).clearance_m, 0.5);
 }
 
+// FixtureClearance counts the parts before the given joint against fixtures only: link0 is 5 cm
+// from one crate; link1 (the "hand") touches another, and the OctoMap does not count.
+TEST(CollisionWorldTest, FixtureClearanceCountsTheArmShortOfItsHandAgainstFixturesOnly) {
+  CollisionWorld w(PlanarChain(), PlanarGeometry(1));
+  w.AddFixture(Box(Vec3(0.15, 0.12, 0), Vec3(0.1, 0.1, 0.1), "near link0"));   // face at y = 0.07
+  w.AddFixture(Box(Vec3(0.45, -0.07, 0), Vec3(0.1, 0.1, 0.1), "on link1"));    // face at y = -0.02
+  const VecX q = VecX::Zero(2);
+  const CollisionReport arm = w.FixtureClearance(q, 1, 1.0);
+  EXPECT_NEAR(arm.clearance_m, 0.07 - kRadius, kDistanceTol);
+  EXPECT_EQ(arm.robot_part, "link0");
+  EXPECT_EQ(arm.other, "near link0");
+  EXPECT_LE(w.FixtureClearance(q, 2, 1.0).clearance_m, kDistanceTol);  // the whole arm: link1 touches
+  EXPECT_DOUBLE_EQ(w.FixtureClearance(q, 0, 0.3).clearance_m, 0.3);     // no part: the cap
+  // An OctoMap point 1 cm from link0 does not change it (Clearance sees it).
+  ASSERT_TRUE(w.SetOctomap({Vec3(0.15, -0.03, 0)}, Vec3(0.15, -1, 0), 0.01, VecX::Constant(2, 1.0), 0.0).ok());
+  EXPECT_NEAR(w.FixtureClearance(q, 1, 1.0).clearance_m, 0.07 - kRadius, kDistanceTol);
+  EXPECT_LT(w.Clearance(q).clearance_m, 0.07 - kRadius - 0.01);
+}
+
 TEST(CollisionWorldTest, OverlapWithAFixtureIsACollision) {
   CollisionWorld w(PlanarChain(), PlanarGeometry(1));
   w.AddFixture(Box(Vec3(0.66, 0, 0), Vec3(0.1, 0.1, 0.1), "crate"));  // face at 0.61 < 0.62

@@ -2,9 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 
 #include "sim/task/planning_scene.h"
+#include "sim/task/scene_draw.h"
+#include "core/planning/joint_path.h"
+#include "core/planning/task_planner.h"
 #include "tests/sim/test_worlds.h"
 
 namespace restock {
@@ -70,6 +75,55 @@ TEST(ReachMapTest, TheShelfRowHasOnePlacePerStep) {
   ASSERT_EQ(row.size(), ys.size());
   EXPECT_TRUE(row[1]);  // y = -0.125: 0.6 m behind the base, within reach of the arm turned around
   EXPECT_TRUE(row[2]);
+}
+
+// The lowest clearance, along every straight move of the keyframes, between the fixtures and the
+// arm short of its hand.
+double LowestLinkClearance(const CollisionWorld& collision, const TaskKeyframes& k) {
+  double lowest = INFINITY;
+  for (const auto* move : {&k.approach, &k.lift, &k.release, &k.retreat})
+    lowest = std::min(lowest, MinClearanceAlong(*move, [&](const VecX& q) {
+      return collision.FixtureClearance(q, collision.chain().dof() - 1, 1.0).clearance_m;
+    }, 0.01));
+  return lowest;
+}
+
+// Bench task seed 13843: I's grasp pitched 50 deg put the wrist (link_r) 0.0 mm under board 2 in
+// the release, and the arm pressed the board at 200 N. With the grasps pitched 50 deg as there,
+// every straight move of the keyframes now keeps the arm short of its hand 5 mm from every
+// fixture (5.6 mm); without the margin the same request plans a 1.0 mm graze.
+TEST(ReachMapTest, StraightMovesKeepTheArmClearOfTheShelf) {
+  const WorldPaths paths = DefaultWorldPaths();
+  const Scenario s = LoadReachableScenario(testing::SourceDir() + "/scenes/bench_task.yaml", 13843, paths);
+  auto w = World::Build(s, paths);
+  const ProductSpec& spec = *w->scenario().catalogs.front().Find("I");
+  std::vector<const ProductSpec*> specs;
+  const ProductPlacement* target = nullptr;
+  for (const auto& p : w->scenario().tray)
+    if (Graspable(SpecOf(p, w->scenario().catalogs))) {
+      specs.push_back(&SpecOf(p, w->scenario().catalogs));
+      if (p.label == "I") target = &p;
+    }
+  ASSERT_NE(target, nullptr);
+  const auto places = RowPlaces(*w, 1, specs);
+  const size_t i = static_cast<size_t>(std::find(specs.begin(), specs.end(), &spec) - specs.begin());
+  ASSERT_TRUE(places[i].ok()) << places[i].error().message;
+  auto collision = SceneCollisionWorld(*w);
+  ASSERT_TRUE(collision.ok()) << collision.error().message;
+  TaskRequest request = ShelfTaskRequest(*w, collision.value().chain(), spec, *target->X_BO, places[i].value(), ArmJoints(*w));
+  GraspPlannerConfig pitched;  // the run's grasp
+  pitched.pitches_deg = {50};
+  const auto kept = PlanTaskKeyframes(collision.value(), request, pitched);
+  ASSERT_TRUE(kept.ok()) << kept.error().message;
+  std::cout << "[measured] with the margin: " << kept.value().grasp.rule << ", lowest clearance "
+            << 1000 * LowestLinkClearance(collision.value(), kept.value()) << " mm\n";
+  EXPECT_GE(LowestLinkClearance(collision.value(), kept.value()), request.link_fixture_margin_m - 1e-4);
+  request.link_fixture_margin_m = 0;
+  const auto grazing = PlanTaskKeyframes(collision.value(), request, pitched);
+  ASSERT_TRUE(grazing.ok()) << grazing.error().message;
+  std::cout << "[measured] without: " << grazing.value().grasp.rule << ", lowest clearance "
+            << 1000 * LowestLinkClearance(collision.value(), grazing.value()) << " mm\n";
+  EXPECT_LT(LowestLinkClearance(collision.value(), grazing.value()), 0.005);
 }
 
 }  // namespace

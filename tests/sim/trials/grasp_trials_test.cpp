@@ -16,7 +16,10 @@ constexpr double kSlipDegLimit = 2.0;   // the aim for slipping control (docs/co
 // it; docs/control.md); slipping control may add at most this much to that floor.
 constexpr double kSlipOverFloorMm = 1.0;
 constexpr uint64_t kReachableSeed = 5;           // product E lies within reach for this placement
-constexpr double kRestingShare = 0.25;  // grip at rest on the tray / the lift's largest static part
+// Grip at rest on the tray / the lift's largest static part. Measured 7.2 / 16.4 N since the plan's
+// timing stays on its checked path (140c77a); the lift that bulged off it loaded the grasp more
+// (the share held at 0.25 then).
+constexpr double kRestingShare = 0.5;
 
 GraspTrialPlan PlanE(int pulses) {
   GraspTrialOptions o;
