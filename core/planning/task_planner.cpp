@@ -3,6 +3,7 @@
 #include "core/catalog/product_symmetry.h"
 #include "core/kinematics/inverse_kinematics.h"
 #include "core/planning/carry_timing.h"
+#include "core/planning/path_parameterization.h"
 #include "core/planning/stomp.h"
 
 #include <cmath>
@@ -400,13 +401,16 @@ Expected<TimedTaskPlan> TimeTaskPlan(const TaskPlan& plan, const MotionLimits& l
   TimedTaskPlan out;
   out.samples.period_s = period_s;
   for (size_t k = 0; k < plan.phases.size(); ++k) {
-    auto fit = FitPath(plan.phases[k].waypoints, limits, timing);
-    if (!fit.ok()) return PhaseError(plan.phases[k].name, fit.error());
+    // kTimeOptimal's path is kShorter's, fitted once here: retimed below as FitPath would, and
+    // by the carry timing from the path itself, not from the free motion's timing of it.
+    const bool optimal = timing == PathTiming::kTimeOptimal;
+    auto path = FitPath(plan.phases[k].waypoints, limits, optimal ? PathTiming::kShorter : timing);
+    if (!path.ok()) return PhaseError(plan.phases[k].name, path.error());
+    Expected<QuinticTrajectory> fit = path;
+    if (optimal)
+      if (auto retimed = TimeOptimalTrajectory(path.value(), limits); retimed.ok()) fit = std::move(retimed);
     double slowdown = 1;
     if (plan.phases[k].carrying && carry_timing) {
-      // The carry retimes the path, not the free motion's timing of it (kTimeOptimal's path is kShorter's).
-      auto path = timing == PathTiming::kTimeOptimal ? FitPath(plan.phases[k].waypoints, limits, PathTiming::kShorter) : fit;
-      if (!path.ok()) return PhaseError(plan.phases[k].name, path.error());
       auto carry = carry_timing(path.value());
       if (!carry.ok()) return PhaseError(plan.phases[k].name, carry.error());
       if (fit.value().duration() > 0) slowdown = carry.value().duration() / fit.value().duration();

@@ -321,11 +321,6 @@ bool WithinArmReach(const World& world, const std::string& instance, double appr
   const int tcp = chain.value().FrameIndex(world.robot().tcp_site).value();
   const auto truths = TrueProductPoses(world);
   const auto specs = TrueProductSpecs(world);
-  // The IK's answer for a pose at the edge of reach depends on its seed, so the arm's start
-  // configuration (where the scene's draw was checked from) is tried beside its configuration now:
-  // a count of "beyond reach" must not follow where an earlier turn left the arm.
-  const std::vector<double>& start = world.scenario().initial_joints_rad;
-  const std::vector<VecX> seeds = {ArmJoints(world), Eigen::Map<const VecX>(start.data(), static_cast<Eigen::Index>(start.size()))};
   for (size_t i = 0; i < truths.size(); ++i) {
     if (truths[i].instance != instance) continue;
     auto grasps = GraspCandidates(*specs[i], UprightEquivalent(*specs[i], truths[i].X_BO));
@@ -333,10 +328,8 @@ bool WithinArmReach(const World& world, const std::string& instance, double appr
     for (const auto& g : grasps.value()) {
       Pose X_pre = g.X_BG;
       X_pre.translation() -= approach_m * g.X_BG.linear().col(0);
-      for (const VecX& seed : seeds)
-        if (seed.size() == chain.value().dof() && SolveIk(chain.value(), tcp, g.X_BG, seed).ok() &&
-            SolveIk(chain.value(), tcp, X_pre, seed).ok())
-          return true;
+      if (SolveIk(chain.value(), tcp, g.X_BG, ArmJoints(world)).ok() && SolveIk(chain.value(), tcp, X_pre, ArmJoints(world)).ok())
+        return true;
     }
     return false;
   }

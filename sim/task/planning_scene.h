@@ -127,9 +127,8 @@ Expected<Vec3> ShelfPlacePoint(const World& world, int board, double radius_m, s
 
 /// Ground truth for the task benchmark's report (never used by the robot): whether any grasp the
 /// planner would consider for the product at its true pose, and its pre-grasp `approach_m` back,
-/// has an IK solution at all (collisions ignored), seeded from the arm's configuration now or from
-/// its start configuration (the scenario's `initial_joints_rad`, where the draw was checked from).
-/// A product for which this is false lies beyond the arm's reach, whatever the planning does.
+/// has an IK solution at all (collisions ignored), from the arm's configuration now. A product for
+/// which this is false lies beyond the arm's reach, whatever the planning does.
 bool WithinArmReach(const World& world, const std::string& instance, double approach_m = 0.10);
 
 /// Where the next product goes when refilling a row: beside the one placed last (`also_taken`'s
