@@ -1,6 +1,8 @@
 // Prints the world's speed: physics steps per second and real-time factor with the arm moving,
 // and depth frames per second through OSMesa at 640x480 and 1280x720.
 //   bench_world [--sim-seconds S] [--frames N] [--profile] [--timestep 0.0005|0.001|0.002]
+#include <omp.h>
+
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -17,6 +19,7 @@
 #include "bench/common/markdown_table.h"
 #include "sim/scenario/repository_root.h"
 #include "sim/cell/mujoco_backend.h"
+#include "sim/sensors/depth_noise.h"
 #include "sim/world/step_profile.h"
 
 using namespace restock;
@@ -84,7 +87,9 @@ void PrintProfile(const StepProfile& p, double wall_s, double steps, const char*
 // The renderer alone, and the whole capture (render + camera noise model), at two sizes.
 bool PrintDepthTable(int frames) {
   GlContext gl;
-  MarkdownTable table{{"depth frame", "render only", "render + noise", "frames/s (capture)"}, {}};
+  MarkdownTable table{{"depth frame", "render only", "render + noise", "frames/s (capture)",
+                       "stereo model alone, 1 thread"},
+                      {}};
   for (auto [w, h] : {std::pair{640, 480}, std::pair{1280, 720}}) {
     MujocoBackend cam(DefaultWorld(w, h), &gl);
     cam.CaptureDepth("tray");  // warm-up: shader compilation, buffer allocation
@@ -95,8 +100,23 @@ bool PrintDepthTable(int frames) {
     for (int f = 0; f < frames; ++f)
       if (!cam.CaptureDepth("tray").ok()) return false;
     const double capture = Seconds(c0, Clock::now()) / frames;
+    // The camera model on one core, on the frame the renderer gave (its surfaces matte).
+    const DepthImage clean = cam.renderer()->RenderDepth(0);
+    const int threads = omp_get_max_threads();
+    omp_set_num_threads(1);
+    DepthCameraModel model;
+    DepthImage noisy = clean;
+    model.Apply(noisy, DepthNoiseConfig{}, 1);  // warm-up: the model's buffers
+    const auto m0 = Clock::now();
+    for (int f = 0; f < frames; ++f) {
+      noisy.depth_m = clean.depth_m;
+      model.Apply(noisy, DepthNoiseConfig{}, static_cast<uint64_t>(f));
+    }
+    const double model_s = Seconds(m0, Clock::now()) / frames;
+    omp_set_num_threads(threads);
     table.rows.push_back({std::to_string(w) + "x" + std::to_string(h), Fixed(render * 1000, 1) + " ms",
-                          Fixed(capture * 1000, 1) + " ms", Fixed(1.0 / capture, 1)});
+                          Fixed(capture * 1000, 1) + " ms", Fixed(1.0 / capture, 1),
+                          Fixed(model_s * 1000, 1) + " ms"});
   }
   PrintTable(std::cout, table);
   return true;

@@ -164,17 +164,22 @@ Renderer* MujocoBackend::renderer() {
 
 namespace {
 
-// Each pixel's surface optics from the product it sees (fixtures keep the matte default); empty
-// when every product in the scene is matte, so that such frames need no segmentation pass.
-SurfaceMap SurfacesSeen(const World& world, Renderer& renderer, int camera, const DepthNoiseConfig& noise) {
-  if (!noise.enabled || noise.model != DepthNoiseModel::kStereo || !noise.material_holes) return {};
+// True when the camera model needs each pixel's surface optics: the stereo model's material holes
+// with a product in the scene that is not matte.
+bool NeedsSurfaces(const World& world, const DepthNoiseConfig& noise) {
+  if (!noise.enabled || noise.model != DepthNoiseModel::kStereo || !noise.material_holes) return false;
+  const SurfaceOptics matte;
+  const std::vector<const ProductSpec*> specs = TrueProductSpecs(world);
+  return std::any_of(specs.begin(), specs.end(), [&](const ProductSpec* p) {
+    return p->surface.albedo != matte.albedo || p->surface.specular != matte.specular;
+  });
+}
+
+// Each pixel's surface optics from the product it sees (fixtures keep the matte default).
+SurfaceMap SurfacesSeen(const World& world, const SegmentationImage& segmentation) {
   const std::vector<const ProductSpec*> specs = TrueProductSpecs(world);
   const SurfaceOptics matte;
-  if (std::none_of(specs.begin(), specs.end(), [&](const ProductSpec* p) {
-        return p->surface.albedo != matte.albedo || p->surface.specular != matte.specular;
-      }))
-    return {};
-  const std::vector<int> instance = InstanceLabels(world, renderer.RenderSegmentation(camera));
+  const std::vector<int> instance = InstanceLabels(world, segmentation);
   SurfaceMap map;
   map.albedo.assign(instance.size(), static_cast<float>(matte.albedo));
   map.specular.assign(instance.size(), static_cast<float>(matte.specular));
@@ -203,8 +208,15 @@ Expected<DepthFrame> MujocoBackend::CaptureDepth(const std::string& camera) {
   frame.stamp_s = Now();
   frame.camera = camera;
   const int index = static_cast<int>(it - cams.begin());
-  frame.image = r->RenderDepth(index);
-  ApplyDepthNoise(frame.image, it->noise, depth_rng_(), SurfacesSeen(*world_, *r, index, it->noise));
+  SurfaceMap surfaces;
+  if (NeedsSurfaces(*world_, it->noise)) {
+    SegmentationImage segmentation;
+    frame.image = r->RenderDepth(index, &segmentation);
+    surfaces = SurfacesSeen(*world_, segmentation);
+  } else {
+    frame.image = r->RenderDepth(index);
+  }
+  depth_model_.Apply(frame.image, it->noise, depth_rng_(), surfaces);
   if (auto d = dropouts_.find(camera); d != dropouts_.end()) DropRegions(frame.image, d->second, depth_rng_);
   return frame;
 }

@@ -9,6 +9,7 @@
 #include <random>
 
 #include "core/backend/robot_backend.h"
+#include "sim/sensors/depth_noise.h"
 #include "sim/sensors/gl_context.h"
 #include "sim/world/product_sleep.h"
 #include "sim/sensors/renderer.h"
@@ -89,6 +90,7 @@ class MujocoBackend final : public RobotBackend {
   // One noise stream per sensor kind, so how often one is read never changes what another sees
   // (a served cell reads the proximity sensors every cycle, a task only while it moves).
   std::mt19937_64 depth_rng_, proximity_rng_;
+  DepthCameraModel depth_model_;  // its frame buffers outlive a capture
   bool link_lost_ = false;
   std::array<ProximityFault, 4> proximity_faults_{};
   std::map<std::string, DepthDropout> dropouts_;

@@ -45,12 +45,43 @@ struct SurfaceMap {
 double MaterialHoleProbability(double z_m, double theta_rad, double albedo, double specular,
                                const DepthNoiseConfig& noise);
 
-/// Applies the camera model in place; the same seed gives the same image on any thread count.
-/// `surfaces` feeds the stereo model's material holes.
+/// The camera model with its frame-sized scratch buffers, kept from frame to frame: fresh buffers
+/// cost page faults that were a third of the stereo model's time at 1280x720. One per capture
+/// stream; not shared between threads.
+class DepthCameraModel {
+ public:
+  /// Applies the model in place; the same seed gives the same image on any thread count and
+  /// whatever frames came before. `surfaces` feeds the stereo model's material holes.
+  void Apply(DepthImage& image, const DepthNoiseConfig& noise, uint64_t seed, const SurfaceMap& surfaces = {});
+
+ private:
+  std::vector<float> clean_, low_, high_, theta_, white_, field_;
+  std::vector<uint8_t> shadow_;
+};
+
+/// The same with buffers of its own (one frame, or tests).
 void ApplyDepthNoise(DepthImage& image, const DepthNoiseConfig& noise, uint64_t seed, const SurfaceMap& surfaces = {});
 
+/// SplitMix64 (Steele, Lea and Flood 2014): a tiny, fast 64-bit generator, the same on every machine.
+struct SplitMix64 {
+  uint64_t state;
+  uint64_t operator()() {
+    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return z ^ (z >> 31);
+  }
+};
+
+/// A standard normal draw by the ziggurat method (Marsaglia and Tsang 2000, in Doornik's 2005
+/// ZIGNOR form: 128 layers, the layer index and the abscissa from separate bits). About 99% of
+/// draws cost one generator word and a table lookup where Box-Muller costs a logarithm and a
+/// sine: what lets the stereo model run at camera rate. The same words give the same number on
+/// every machine.
+double ZigguratNormal(SplitMix64& rng);
+
 /// A standard normal draw from a 64-bit generator word pair (Box-Muller), identical on every
-/// standard library.
+/// standard library (the proximity rays' noise).
 double StandardNormal(uint64_t a, uint64_t b);
 
 }  // namespace restock

@@ -80,9 +80,12 @@ Image ToImage(const std::vector<unsigned char>& rgb, int width, int height) {
 
 }  // namespace
 
-DepthImage Renderer::RenderDepth(int camera_index) {
+DepthImage Renderer::RenderDepth(int camera_index, SegmentationImage* segmentation) {
   const CameraConfig& c = world_.scenario().cameras.at(camera_index);
-  Render(FixedCamera(world_.ids().camera[camera_index]), c.width, c.height, false, true, nullptr);
+  // Segment colours change no depth: one pass serves both.
+  Render(FixedCamera(world_.ids().camera[camera_index]), c.width, c.height, segmentation != nullptr,
+         segmentation == nullptr, nullptr);
+  if (segmentation) *segmentation = LabelsFromRender(c.width, c.height);
   const mjModel* m = world_.model();
   const double extent = m->stat.extent;
   const double znear = m->vis.map.znear * extent, zfar = m->vis.map.zfar * extent;
@@ -125,20 +128,24 @@ Image Renderer::RenderColourFrom(const Vec3& eye, const Vec3& target, int width,
 SegmentationImage Renderer::RenderSegmentation(int camera_index) {
   const CameraConfig& c = world_.scenario().cameras.at(camera_index);
   Render(FixedCamera(world_.ids().camera[camera_index]), c.width, c.height, true, false, nullptr);
+  return LabelsFromRender(c.width, c.height);
+}
+
+SegmentationImage Renderer::LabelsFromRender(int width, int height) const {
   SegmentationImage seg;
-  seg.width = c.width;
-  seg.height = c.height;
-  seg.body.assign(static_cast<size_t>(c.width) * c.height, -1);
+  seg.width = width;
+  seg.height = height;
+  seg.body.assign(static_cast<size_t>(width) * height, -1);
   const mjModel* m = world_.model();
-  for (int v = 0; v < c.height; ++v)
-    for (int u = 0; u < c.width; ++u) {
-      const size_t i = FlippedIndex(u, v, c.width, c.height) * 3;
+  for (int v = 0; v < height; ++v)
+    for (int u = 0; u < width; ++u) {
+      const size_t i = FlippedIndex(u, v, width, height) * 3;
       // IDCOLOR encodes the scene geom index + 1 in the 24 colour bits.
       const int segid = rgb_[i] + (rgb_[i + 1] << 8) + (rgb_[i + 2] << 16) - 1;
       if (segid < 0 || segid >= scene_.ngeom) continue;
       const mjvGeom& g = scene_.geoms[segid];
       if (g.objtype == mjOBJ_GEOM && g.objid >= 0)
-        seg.body[static_cast<size_t>(v) * c.width + u] = m->geom_bodyid[g.objid];
+        seg.body[static_cast<size_t>(v) * width + u] = m->geom_bodyid[g.objid];
     }
   return seg;
 }

@@ -32,7 +32,8 @@ class Renderer {
   Renderer& operator=(const Renderer&) = delete;
 
   /// Metric depth along the optical axis [m]; NaN where nothing is within zfar. Noise-free.
-  DepthImage RenderDepth(int camera_index);
+  /// With `segmentation`, the same pass also labels each pixel (half the cost of two renders).
+  DepthImage RenderDepth(int camera_index, SegmentationImage* segmentation = nullptr);
   Image RenderColour(int camera_index, const SceneDecorator& decorate = nullptr);
   SegmentationImage RenderSegmentation(int camera_index);
   /// Colour picture from a free viewpoint (look-at), for debugging views.
@@ -45,6 +46,7 @@ class Renderer {
  private:
   void Render(const mjvCamera& cam, int width, int height, bool segmentation, bool depth_only,
               const SceneDecorator& decorate);
+  SegmentationImage LabelsFromRender(int width, int height) const;
   GlContext& gl_;
   const World& world_;
   mjvScene scene_;

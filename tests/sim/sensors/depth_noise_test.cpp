@@ -6,6 +6,7 @@
 
 #include <omp.h>
 
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -366,6 +367,30 @@ TEST(DepthNoiseTest, ThreadCountDoesNotChangeTheImage) {
   for (size_t i = 0; i < one.depth_m.size(); ++i)
     ASSERT_TRUE(one.depth_m[i] == two.depth_m[i] || (std::isnan(one.depth_m[i]) && std::isnan(two.depth_m[i])))
         << "pixel " << i;
+}
+
+// The ziggurat's draws are standard normal: mean, variance and kurtosis, and the shares beyond 1,
+// 2 and 3 sigma and beyond the tail's start (R = 3.44, drawn by its own method) as the normal CDF
+// gives them. Tolerances: 5 standard errors of each estimate for N draws.
+TEST(DepthNoiseTest, ZigguratDrawsAreStandardNormal) {
+  constexpr int kDraws = 4000000;
+  SplitMix64 rng{2024};
+  double sum = 0, sum2 = 0, sum4 = 0;
+  std::array<int, 4> beyond{};
+  const std::array<double, 4> at = {1.0, 2.0, 3.0, 3.442619855899};
+  for (int i = 0; i < kDraws; ++i) {
+    const double z = ZigguratNormal(rng);
+    sum += z, sum2 += z * z, sum4 += z * z * z * z;
+    for (size_t k = 0; k < at.size(); ++k) beyond[k] += std::fabs(z) > at[k];
+  }
+  const double n = kDraws;
+  EXPECT_NEAR(sum / n, 0.0, 5 / std::sqrt(n));
+  EXPECT_NEAR(sum2 / n, 1.0, 5 * std::sqrt(2 / n));
+  EXPECT_NEAR(sum4 / n, 3.0, 5 * std::sqrt(96 / n));  // var(z^4) = 105 - 9
+  for (size_t k = 0; k < at.size(); ++k) {
+    const double p = std::erfc(at[k] / std::sqrt(2.0));
+    EXPECT_NEAR(beyond[k] / n, p, 5 * std::sqrt(p * (1 - p) / n)) << "beyond " << at[k];
+  }
 }
 
 TEST(DepthNoiseTest, DisabledLeavesTheImageUntouched) {

@@ -111,5 +111,26 @@ TEST(RendererTest, SegmentationLabelsTheProductWhereItStands) {
   EXPECT_EQ(labels[0], -1);  // the image corner shows no product
 }
 
+// The capture renders depth and labels in one pass when the camera model needs the surfaces: its
+// depth must be the depth pass's, pixel for pixel, and its labels the labelling pass's.
+TEST(RendererTest, OnePassGivesTheDepthPassesDepthAndTheLabellingPassesLabels) {
+  auto world = testing::BuildWorld(testing::DataFile("box_corners.yaml"));
+  GlContext gl;
+  Renderer r(gl, *world);
+  const DepthImage depth = r.RenderDepth(0);
+  const SegmentationImage labels = r.RenderSegmentation(0);
+  SegmentationImage both_labels;
+  const DepthImage both = r.RenderDepth(0, &both_labels);
+  ASSERT_EQ(both.depth_m.size(), depth.depth_m.size());
+  size_t finite = 0;
+  for (size_t i = 0; i < depth.depth_m.size(); ++i) {
+    const float a = depth.depth_m[i], b = both.depth_m[i];
+    ASSERT_TRUE(a == b || (std::isnan(a) && std::isnan(b))) << "pixel " << i << ": " << a << " against " << b;
+    finite += std::isfinite(a);
+  }
+  EXPECT_GT(finite, depth.depth_m.size() / 2);
+  EXPECT_EQ(both_labels.body, labels.body);
+}
+
 }  // namespace
 }  // namespace restock
