@@ -51,6 +51,16 @@ double VerifiedScoreOn(const DescribedCloud& model, const std::vector<DescribedC
   return best;
 }
 
+// Whether the target's model explains cluster `j` best among the library's (within the identity
+// tolerance), and otherwise the model that explains it better.
+struct IdentityVerdict {
+  bool passed = true;
+  std::string rival;
+  double rival_score = 0;
+};
+IdentityVerdict CheckIdentity(const SceneSegmentation& scene, const ModelLibrary& models, const std::string& target,
+                              int j, double own_score, const Opransac& opransac, const PipelineConfig& config);
+
 }  // namespace
 
 std::optional<double> VerificationCache::Find(const std::string& method, int cluster, const std::string& label) const {
@@ -163,6 +173,35 @@ Expected<SceneSegmentation> SegmentScene(const DepthImage& depth, const Pose& X_
   return scene;
 }
 
+namespace {
+
+IdentityVerdict CheckIdentity(const SceneSegmentation& scene, const ModelLibrary& models, const std::string& target,
+                              int j, double own_score, const Opransac& opransac, const PipelineConfig& config) {
+  const std::vector<std::string> labels = models.Labels();
+  std::vector<double> rival(labels.size(), 0);
+  std::vector<int> missing;
+  for (int m = 0; m < static_cast<int>(labels.size()); ++m) {
+    if (labels[m] == target) continue;
+    if (auto known = scene.verified->Find(opransac.Name(), j, labels[m])) rival[m] = *known;
+    else missing.push_back(m);
+  }
+  const std::vector<DescribedCloud> chosen = {scene.described[j]};  // copied once, not per model
+#pragma omp parallel for schedule(dynamic)
+  for (int k = 0; k < static_cast<int>(missing.size()); ++k)
+    rival[missing[k]] = VerifiedScoreOn(*models.Find(labels[missing[k]]), chosen, opransac, scene.view, config);
+  for (int m : missing) scene.verified->Put(opransac.Name(), j, labels[m], rival[m]);
+  IdentityVerdict v;
+  const auto best = std::max_element(rival.begin(), rival.end());
+  if (*best > own_score / (1 - config.verify.identity_tolerance)) {
+    v.passed = false;
+    v.rival = labels[best - rival.begin()];
+    v.rival_score = *best;
+  }
+  return v;
+}
+
+}  // namespace
+
 Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const ModelLibrary& models,
                                       const std::string& target, const Pose& X_BC, const Opransac& opransac,
                                       const PipelineConfig& config) {
@@ -214,25 +253,35 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
     a = ChooseCluster(std::move(a.per_cluster), config.opransac.fitness_threshold);
     if (a.recognized && config.verify.identity_check) {
       // The cluster must look most like the target: every other model is verified on it too.
-      // Each (cluster, model) pair is verified once per scene, whichever target asks.
-      const std::vector<std::string> labels = models.Labels();
-      std::vector<double> rival(labels.size(), 0);
-      std::vector<int> missing;
-      for (int m = 0; m < static_cast<int>(labels.size()); ++m) {
-        if (labels[m] == target) continue;
-        if (auto known = scene.verified->Find(opransac.Name(), a.cluster, labels[m])) rival[m] = *known;
-        else missing.push_back(m);
+      // Candidates are tried best first, and the first the target's model explains best is taken:
+      // a look-alike's cluster may outscore the target's own (a 1 cm larger box on a pose the
+      // short ICP left 2 deg off), and it is the look-alike's. Each (cluster, model) pair is
+      // verified once per scene, whichever target asks.
+      std::vector<int> ranked;  // the chosen cluster, then the other candidates above delta_fit
+      for (int j : order)
+        if (j != a.cluster && a.per_cluster[j].score > config.opransac.fitness_threshold) ranked.push_back(j);
+      std::stable_sort(ranked.begin(), ranked.end(),
+                       [&](int x, int y) { return a.per_cluster[x].score > a.per_cluster[y].score; });
+      ranked.insert(ranked.begin(), a.cluster);
+      const IdentityVerdict first = CheckIdentity(scene, models, target, ranked.front(), a.per_cluster[ranked.front()].score,
+                                                  opransac, config);
+      IdentityVerdict verdict = first;
+      int chosen = ranked.front();
+      for (size_t k = 1; k < ranked.size() && !verdict.passed; ++k) {
+        chosen = ranked[k];
+        verdict = CheckIdentity(scene, models, target, chosen, a.per_cluster[chosen].score, opransac, config);
       }
-      const std::vector<DescribedCloud> chosen = {scene.described[a.cluster]};  // copied once, not per model
-#pragma omp parallel for schedule(dynamic)
-      for (int k = 0; k < static_cast<int>(missing.size()); ++k)
-        rival[missing[k]] = VerifiedScoreOn(*models.Find(labels[missing[k]]), chosen, opransac, view, config);
-      for (int m : missing) scene.verified->Put(opransac.Name(), a.cluster, labels[m], rival[m]);
-      const auto best = std::max_element(rival.begin(), rival.end());
-      if (*best > a.score / (1 - config.verify.identity_tolerance)) {
+      if (verdict.passed) {
+        if (chosen != a.cluster) {
+          a.cluster = chosen;
+          a.score = a.per_cluster[chosen].score;
+          a.fitness = a.per_cluster[chosen].fitness;
+          a.X_CM = a.per_cluster[chosen].X_CM;
+        }
+      } else {
         a.recognized = false;
-        r.rival = labels[best - rival.begin()];
-        r.rival_score = *best;
+        r.rival = first.rival;
+        r.rival_score = first.rival_score;
       }
     }
   }

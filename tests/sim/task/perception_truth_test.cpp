@@ -183,6 +183,15 @@ TEST_F(BenchScenePerceptionTest, RecognizeTargetFindsAndLocalisesProductsOfSet1)
   ExpectFoundAndLocalised(*set1_, "small_box");
 }
 
+// Set 2, seed 2: the tea box G's model scores higher on the cube-like J's cluster (0.93) than on its
+// own (0.83, its pose 1.4 deg off after the short ICP), and J's model explains that cluster better
+// still. G is then taken on the next candidate its model explains best: its own.
+TEST_F(BenchScenePerceptionTest, RecognizeTargetPassesOverALookAlikesClusterForItsOwn) {
+  const BenchScene b(2, 2);
+  ExpectFoundAndLocalised(b, "G");
+  ExpectFoundAndLocalised(b, "J");
+}
+
 // A product that is not on the tray is not found, even the nearest look-alike of what is.
 TEST_F(BenchScenePerceptionTest, RecognizeTargetFindsNoAbsentProduct) {
   ASSERT_LT(set2_->InstanceOf("small_box"), 0);
