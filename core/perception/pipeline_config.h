@@ -111,7 +111,7 @@ struct IcpConfig {
 struct VerifyConfig {
   int candidates = 5;          // ours: clusters refined with ICP and rescored, best coarse scores first
   double radius_m = 0.004;     // ours: a point is explained within 4 mm after ICP
-  int icp_iterations = 30;     // ours: a short refinement is enough to rank candidates
+  int icp_iterations = 80;     // ours: 30 left look-alikes' own poses 1-3 deg off (docs/perception.md)
   // Ours: the chosen cluster must look most like the target. Every other model is verified on it
   // too; the target is rejected when one scores above its own by more than this fraction (0: any
   // better rival; tuned on the easy scenes' seeds 1-10 and the paper-like set-2 seeds 1-4,
