@@ -125,6 +125,9 @@ sanitize_skip+="|TaskRunTest.ATargetHiddenBehindAnotherIsTriedAgainAfterIt"
 sanitize_skip+="|FaultInjectionTest.ANeighbourPushedDuringTheTurnIsNamedWithThePhase|PlanningSceneTest.TheCarryKeepsTheProductWithinTheTiltAskedFor"
 sanitize_skip+="|PlanningSceneTest.TheCarryKeepsTheWeightWhereThePadsHoldIt"
 sanitize_skip+="|SceneDrawTest.AStockDrawThatLeavesNoRowIsDrawnAgain|PerceptionTruthTest.AGoodTrianglePoseIsKeptAsFound"
+# The bench scenes' recognitions (18 models, 11 clusters) take 1.5-3 min each under ASan; their
+# segmentation test stays, and the pipeline's code runs under ASan in the tests above.
+sanitize_skip+="|BenchScenePerceptionTest.RecognizeTarget"
 # Wall-time budgets: how far past its budget a planner stops is the machine's timing, which ASan
 # slows unevenly (a TRRT call ended 35 ms past, over the test's 15 ms slack); the plain job runs them.
 sanitize_skip+="|StopsWithinOneCheckOfItsBudget|StompTest.StopsWithinOneCheckOfItsDeadline"

@@ -110,9 +110,15 @@ PoseError ErrorOf(const BenchScene& b, const Recognition& r, int inst) {
 
 class BenchScenePerceptionTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    set2_ = std::make_unique<BenchScene>(2, 1);
-    set1_ = std::make_unique<BenchScene>(1, 2);
+  // Each scene is built when a test first asks for it: ctest runs every test in a process of its
+  // own, and a scene costs seconds (minutes under ASan).
+  static const BenchScene& Set2() {
+    if (!set2_) set2_ = std::make_unique<BenchScene>(2, 1);
+    return *set2_;
+  }
+  static const BenchScene& Set1() {
+    if (!set1_) set1_ = std::make_unique<BenchScene>(1, 2);
+    return *set1_;
   }
   static void TearDownTestSuite() {
     set2_.reset();
@@ -139,7 +145,7 @@ std::unique_ptr<BenchScene> BenchScenePerceptionTest::set2_, BenchScenePerceptio
 // Set 2, seed 1: all eleven boxes and cans, D and B half hidden. Each product the camera sees has
 // exactly one cluster, and every cluster is of one product: none merges two, none is of nothing.
 TEST_F(BenchScenePerceptionTest, SegmentSceneFindsOneClusterPerVisibleProductOfSet2) {
-  const BenchScene& b = *set2_;
+  const BenchScene& b = Set2();
   const std::map<int, int> clusters = ClustersPerInstance(b);
   EXPECT_EQ(clusters.count(-1), 0u) << "a cluster of no product, or of two";
   int visible = 0;
@@ -157,7 +163,7 @@ TEST_F(BenchScenePerceptionTest, SegmentSceneFindsOneClusterPerVisibleProductOfS
 // cluster is of one product. Known defect: the basin (a bowl seen into) comes as two clusters, its
 // near and far walls not joined within d_t = 10 mm; every other product has exactly one.
 TEST_F(BenchScenePerceptionTest, SegmentSceneFindsEveryVisibleProductOfSet1) {
-  const BenchScene& b = *set1_;
+  const BenchScene& b = Set1();
   const std::map<int, int> clusters = ClustersPerInstance(b);
   EXPECT_EQ(clusters.count(-1), 0u) << "a cluster of no product, or of two";
   for (size_t i = 0; i < b.truths.size(); ++i) {
@@ -171,7 +177,7 @@ TEST_F(BenchScenePerceptionTest, SegmentSceneFindsEveryVisibleProductOfSet1) {
 // B, with 53% of its view hidden behind its neighbours, is found on its own cluster and placed
 // within 10 mm and 5 deg; E and I, graspable, within the gripper's tolerance.
 TEST_F(BenchScenePerceptionTest, RecognizeTargetFindsAndLocalisesProductsOfSet2EvenHalfHidden) {
-  const BenchScene& b = *set2_;
+  const BenchScene& b = Set2();
   ASSERT_LT(b.SeenShare(b.InstanceOf("B")), 0.6);
   ExpectFoundAndLocalised(b, "B");
   ExpectFoundAndLocalised(b, "E");
@@ -179,8 +185,8 @@ TEST_F(BenchScenePerceptionTest, RecognizeTargetFindsAndLocalisesProductsOfSet2E
 }
 
 TEST_F(BenchScenePerceptionTest, RecognizeTargetFindsAndLocalisesProductsOfSet1) {
-  ExpectFoundAndLocalised(*set1_, "spray_bottle");
-  ExpectFoundAndLocalised(*set1_, "small_box");
+  ExpectFoundAndLocalised(Set1(), "spray_bottle");
+  ExpectFoundAndLocalised(Set1(), "small_box");
 }
 
 // Set 2, seed 2: the tea box G's model scores higher on the cube-like J's cluster (0.93) than on its
@@ -194,10 +200,10 @@ TEST_F(BenchScenePerceptionTest, RecognizeTargetPassesOverALookAlikesClusterForI
 
 // A product that is not on the tray is not found, even the nearest look-alike of what is.
 TEST_F(BenchScenePerceptionTest, RecognizeTargetFindsNoAbsentProduct) {
-  ASSERT_LT(set2_->InstanceOf("small_box"), 0);
-  EXPECT_FALSE(set2_->Find("small_box").recognized);
-  ASSERT_LT(set1_->InstanceOf("A"), 0);
-  EXPECT_FALSE(set1_->Find("A").recognized);
+  ASSERT_LT(Set2().InstanceOf("small_box"), 0);
+  EXPECT_FALSE(Set2().Find("small_box").recognized);
+  ASSERT_LT(Set1().InstanceOf("A"), 0);
+  EXPECT_FALSE(Set1().Find("A").recognized);
 }
 
 }  // namespace
