@@ -247,16 +247,6 @@ void ApplyStereoNoise(DepthImage& image, const DepthNoiseConfig& n, uint64_t see
     std::vector<float> white(w), lo(veils ? w : 0), hi(veils ? w : 0);
     FillNormals(normals, white.data(), w);
     if (veils) CrossRanges(b.low, b.high, w, h, v, n.veil_px, lo.data(), hi.data());
-    // The noisy disparity of every pixel, in one pass that vectorises; holes are decided below.
-    std::vector<double> disparity(w);
-    const float* z_row = &clean[static_cast<size_t>(v) * w];
-    const float* theta_row = &theta[static_cast<size_t>(v) * w];
-    const float* field_row = &correlated[static_cast<size_t>(v) * w];
-    for (int u = 0; u < w; ++u) {
-      const float t = theta_row[u];
-      const double th = t == t ? t : 0.0;  // NaN: no angle, taken head-on
-      disparity[u] = fb / z_row[u] + DisparitySigma(th, n) * (share_c * field_row[u] + share_w * white[u]);
-    }
     for (int u = 0; u < w; ++u) {
       const size_t i = static_cast<size_t>(v) * w + u;
       // Every pixel draws the same numbers whatever it sees, so the pattern never shifts: two
@@ -282,8 +272,7 @@ void ApplyStereoNoise(DepthImage& image, const DepthNoiseConfig& n, uint64_t see
         if (p_material > 0) p_hole = 1 - (1 - p_hole) * (1 - p_material);
       }
       if (hole < p_hole) { out = kNaN; continue; }
-      // A flying pixel's depth lies between its two surfaces: its disparity is taken again.
-      double d = z == clean[i] ? disparity[u] : fb / z + DisparitySigma(th, n) * (share_c * correlated[i] + share_w * white[u]);
+      double d = fb / z + DisparitySigma(th, n) * (share_c * correlated[i] + share_w * white[u]);
       if (step > 0) d = step * RoundNearest(d * per_step);
       if (!(d > 0)) { out = kNaN; continue; }
       z = fb / d;
