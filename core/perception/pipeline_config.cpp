@@ -118,6 +118,7 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
     c.verify.identity_check = f.Get("identity_check", c.verify.identity_check);
     c.verify.identity_tolerance = GetInRange(f, "identity_tolerance", c.verify.identity_tolerance, 0.0, 1.0);
     c.verify.rival_poses = AtLeast(f, "rival_poses", c.verify.rival_poses, 1);
+    c.verify.rest_on_support = f.Get("rest_on_support", c.verify.rest_on_support);
   }
   return c;
 }

@@ -120,6 +120,9 @@ struct VerifyConfig {
   bool identity_check = true;
   double identity_tolerance = 0.0;
   int rival_poses = 2;  // ours: a rival's best coarse poses refined on the chosen cluster (of at most 6 kept)
+  // Ours: every refined pose is set down on the support plane before it is scored (products stand
+  // on the tray; stacked stock would need this off). Look-alikes then differ by their heights.
+  bool rest_on_support = true;
 };
 
 /// Every stage's parameters.

@@ -10,6 +10,7 @@
 #include "core/geometry/depth_filters.h"
 #include "core/perception/features.h"
 #include "core/perception/icp.h"
+#include "core/perception/resting_poses.h"
 
 namespace restock {
 namespace {
@@ -25,8 +26,10 @@ std::optional<ClusterAlignment> RefineAndScore(const DescribedCloud& model, cons
   quick.max_iterations = config.verify.icp_iterations;
   auto icp = RefineIcp(VisibleSide(model.cloud, X0, view), cluster.cloud, X0, quick);
   if (!icp.ok()) return std::nullopt;
-  const AlignmentScore v = ScoreAlignment(model.cloud, cluster.cloud, icp.value().X_CM, view, config.verify.radius_m);
-  c.X_CM = icp.value().X_CM;
+  const Eigen::Matrix4f X =
+      config.verify.rest_on_support ? RestOnSupport(model.cloud, icp.value().X_CM, view) : icp.value().X_CM;
+  const AlignmentScore v = ScoreAlignment(model.cloud, cluster.cloud, X, view, config.verify.radius_m);
+  c.X_CM = X;
   c.visible_fitness = v.visible_fitness;
   c.coverage = v.coverage;
   c.score = v.score();
@@ -299,6 +302,8 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
   if (!refined.ok()) return refined.error();
   r.times.icp = SecondsSince(t0);
   r.X_BO = refined.value().X_CM;
+  // Ours, as in verification: the final pose stands on the support too (`paper` keeps ICP's own).
+  if (opransac.VerifiesCandidates() && config.verify.rest_on_support) r.X_BO = RestOnSupport(model->cloud, r.X_BO, view);
   r.icp_iterations = refined.value().iterations;
   r.X_CO = X_BC.inverse().matrix().cast<float>() * r.X_BO;
   return r;

@@ -1,6 +1,7 @@
 #include "core/perception/resting_poses.h"
 
 #include <algorithm>
+#include <limits>
 #include <cmath>
 
 #include "core/perception/icp.h"
@@ -95,6 +96,18 @@ std::vector<Eigen::Matrix4f> RestingPoseStarts(const OrientedCloud& model, const
       }
   }
   return starts;
+}
+
+Eigen::Matrix4f RestOnSupport(const OrientedCloud& model, const Eigen::Matrix4f& X_CM, const Viewpoint& view) {
+  if (!view.support_plane || model.points.empty()) return X_CM;
+  const Eigen::Vector3f up = view.support_plane->head<3>();
+  const Eigen::Vector3f up_M = X_CM.topLeftCorner<3, 3>().transpose() * up;  // the normal in the model's frame
+  float lowest = std::numeric_limits<float>::max();
+  for (const auto& p : model.points) lowest = std::min(lowest, up_M.dot(p));
+  const float height = lowest + up.dot(X_CM.topRightCorner<3, 1>()) + view.support_plane->w();
+  Eigen::Matrix4f X = X_CM;
+  X.topRightCorner<3, 1>() -= height * up;
+  return X;
 }
 
 }  // namespace restock

@@ -23,4 +23,10 @@ namespace restock {
 std::vector<Eigen::Matrix4f> RestingPoseStarts(const OrientedCloud& model, const OrientedCloud& cluster,
                                                const Viewpoint& view, const RestingStartsConfig& config);
 
+/// `X_CM` moved along the support plane's normal until the model's lowest point lies on
+/// `view.support_plane` (ours): a product on a tray stands on it, while ICP on a partly hidden
+/// cluster lets a look-alike's model float up (or sink) by the difference in height, its misfit
+/// hidden behind what occludes the cluster's foot. Unchanged when the view has no plane.
+Eigen::Matrix4f RestOnSupport(const OrientedCloud& model, const Eigen::Matrix4f& X_CM, const Viewpoint& view);
+
 }  // namespace restock

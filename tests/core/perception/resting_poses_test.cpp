@@ -111,5 +111,35 @@ TEST(RestingPosesTest, NoPlaneOrSwitchedOffGivesNone) {
   EXPECT_TRUE(RestingPoseStarts(e.model, cluster, OnTheTray(eye), config).empty());
 }
 
+// A pose floating or sunk off a tilted support is moved along its normal only, until the model's
+// lowest point is on it: orientation and the position along the plane are kept.
+TEST(RestOnSupportTest, SetsAPoseDownOnTheSupportAlongItsNormalOnly) {
+  const Catalogued d = FromSetTwo("D");
+  Viewpoint view(Eigen::Vector3f(1.3f, 0, 0.4f));
+  const Eigen::Vector3f up = Eigen::AngleAxisf(0.03f, Eigen::Vector3f::UnitX()) * Eigen::Vector3f::UnitZ();
+  view.support_plane = Eigen::Vector4f(up.x(), up.y(), up.z(), 0.02f);  // 2 cm below the origin
+  for (const float gap : {0.025f, -0.01f}) {
+    Eigen::Isometry3f X = Eigen::Isometry3f::Identity();
+    X.linear() = Eigen::AngleAxisf(0.7f, Eigen::Vector3f::UnitZ()).toRotationMatrix() *
+                 Eigen::AngleAxisf(0.05f, Eigen::Vector3f::UnitY()).toRotationMatrix();
+    X.translation() = Eigen::Vector3f(0.6f, 0.1f, 0.0f);
+    float lowest = 1e9f;
+    for (const auto& p : d.model.points) lowest = std::min(lowest, up.dot(X * p) + 0.02f);
+    X.translation() += (gap - lowest) * up;  // now `gap` above (or below) the support
+    const Eigen::Matrix4f set = RestOnSupport(d.model, X.matrix(), view);
+    float after = 1e9f;
+    for (const auto& p : d.model.points)
+      after = std::min(after, up.dot(set.topLeftCorner<3, 3>() * p + set.topRightCorner<3, 1>()) + 0.02f);
+    EXPECT_NEAR(after, 0.0f, 1e-5f) << "gap " << gap;
+    EXPECT_TRUE((set.topLeftCorner<3, 3>().isApprox(X.linear())));
+    const Eigen::Vector3f moved = set.topRightCorner<3, 1>() - X.translation();
+    EXPECT_NEAR(moved.dot(up), -gap, 1e-5f);
+    EXPECT_NEAR((moved - moved.dot(up) * up).norm(), 0.0f, 1e-6f);
+  }
+  // Without a support plane nothing is moved.
+  const Eigen::Matrix4f X = Eigen::Matrix4f::Identity();
+  EXPECT_TRUE(RestOnSupport(d.model, X, Viewpoint(Eigen::Vector3f(1, 0, 0))).isApprox(X));
+}
+
 }  // namespace
 }  // namespace restock

@@ -120,9 +120,14 @@ class BenchScenePerceptionTest : public ::testing::Test {
     if (!set1_) set1_ = std::make_unique<BenchScene>(1, 2);
     return *set1_;
   }
+  static const BenchScene& Set2Seed2() {
+    if (!set2_seed2_) set2_seed2_ = std::make_unique<BenchScene>(2, 2);
+    return *set2_seed2_;
+  }
   static void TearDownTestSuite() {
     set2_.reset();
     set1_.reset();
+    set2_seed2_.reset();
   }
   // `label` is recognized on its own cluster; its pose, when the gripper can take it, within the
   // gripper's tolerance (sim/judge/scoring.h), else within 10 mm and 5 deg.
@@ -138,9 +143,10 @@ class BenchScenePerceptionTest : public ::testing::Test {
     else
       EXPECT_TRUE(e.trans_m < 0.010 && e.rot_deg < 5) << label << ": " << e.trans_m * 1000 << " mm, " << e.rot_deg << " deg";
   }
-  static std::unique_ptr<BenchScene> set2_, set1_;
+  static std::unique_ptr<BenchScene> set2_, set1_, set2_seed2_;
 };
-std::unique_ptr<BenchScene> BenchScenePerceptionTest::set2_, BenchScenePerceptionTest::set1_;
+std::unique_ptr<BenchScene> BenchScenePerceptionTest::set2_, BenchScenePerceptionTest::set1_,
+    BenchScenePerceptionTest::set2_seed2_;
 
 // Set 2, seed 1: all eleven boxes and cans, D and B half hidden. Each product the camera sees has
 // exactly one cluster, and every cluster is of one product: none merges two, none is of nothing.
@@ -193,9 +199,20 @@ TEST_F(BenchScenePerceptionTest, RecognizeTargetFindsAndLocalisesProductsOfSet1)
 // own (0.83, its pose 1.4 deg off after the short ICP), and J's model explains that cluster better
 // still. G is then taken on the next candidate its model explains best: its own.
 TEST_F(BenchScenePerceptionTest, RecognizeTargetPassesOverALookAlikesClusterForItsOwn) {
-  const BenchScene b(2, 2);
-  ExpectFoundAndLocalised(b, "G");
-  ExpectFoundAndLocalised(b, "J");
+  ExpectFoundAndLocalised(Set2Seed2(), "G");
+  ExpectFoundAndLocalised(Set2Seed2(), "J");
+}
+
+// Look-alikes differ by their heights once each pose stands on the tray (verify.rest_on_support):
+// ICP let the rice box B's model (20 cm tall) rise on the half-hidden biscuit box D's cluster (25 cm),
+// its missing foot behind D's neighbour, and B's model outscored D's own there. Set down, it leaves
+// D's top unexplained. On set 1 seed 2 the large box, 43% seen, is found, and the absent tea box G
+// is no longer "found" on it.
+TEST_F(BenchScenePerceptionTest, RecognizeTargetTellsLookAlikesApartByTheirHeightOnTheTray) {
+  ExpectFoundAndLocalised(Set2Seed2(), "D");
+  ExpectFoundAndLocalised(Set1(), "large_box");
+  ASSERT_LT(Set1().InstanceOf("G"), 0);
+  EXPECT_FALSE(Set1().Find("G").recognized);
 }
 
 // A product that is not on the tray is not found, even the nearest look-alike of what is.
