@@ -4,6 +4,7 @@
 #include <Eigen/SVD>
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include "core/geometry/mesh.h"
@@ -64,6 +65,65 @@ Plane LargestPlane(const std::vector<Vec3>& pts, const std::vector<char>& used, 
   return best;
 }
 
+// A plane seen in the camera frame and the box plane it is: n_C . corner_C = offset for the box's
+// top corner, n_C = R_CO n_O; weighted by its points.
+struct FaceFit {
+  Vec3 n_C, n_O;
+  double offset = 0;
+  double weight = 1;
+};
+
+// The box pose from its fitted planes: rotation from the normal pairs, each weighted by its points
+// (Kabsch), translation from the corner they meet at (least squares when more than three).
+Pose SolveBoxPose(const std::vector<FaceFit>& faces, const Vec3& corner_O) {
+  Mat3 H = Mat3::Zero();
+  Eigen::MatrixXd A(faces.size(), 3);
+  Eigen::VectorXd rhs(faces.size());
+  for (size_t k = 0; k < faces.size(); ++k) {
+    H += faces[k].weight * faces[k].n_C * faces[k].n_O.transpose();
+    A.row(static_cast<Eigen::Index>(k)) = faces[k].n_C.transpose();
+    rhs[static_cast<Eigen::Index>(k)] = faces[k].offset;
+  }
+  Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Mat3 R_OC = svd.matrixV() * svd.matrixU().transpose();
+  if (R_OC.determinant() < 0) {
+    Mat3 V = svd.matrixV();
+    V.col(2) *= -1;
+    R_OC = V * svd.matrixU().transpose();
+  }
+  const Vec3 corner_C = A.colPivHouseholderQr().solve(rhs);
+  Pose X_OC = Pose::Identity();
+  X_OC.linear() = R_OC;
+  X_OC.translation() = corner_O - R_OC * corner_C;
+  return X_OC;
+}
+
+// The deck around the box by the pose estimate X_OC: points outside the box's footprint and crop
+// margin, within deck_radius_m of its base centre and deck_band_m of its base height; its normal
+// is the box's up and the top corner stands box.size.z() above it. None when off or too few points
+// lie on one plane facing up.
+std::optional<FaceFit> FitDeck(const PointCloud& cloud_C, const Pose& X_OC, const ReferenceBox& box,
+                               const CalibrationConfig& c, std::mt19937_64& rng) {
+  if (!(c.deck_radius_m > 0)) return std::nullopt;
+  const Vec3 half = box.size / 2 + Vec3::Constant(c.crop_margin_m);
+  std::vector<Vec3> pts;
+  for (const auto& p : cloud_C.points) {
+    if (!p.allFinite()) continue;
+    const Vec3 q = X_OC * p.cast<double>();
+    const bool under_box = std::fabs(q.x()) < half.x() && std::fabs(q.y()) < half.y();
+    if (!under_box && std::fabs(q.z()) < c.deck_band_m && q.head<2>().norm() < c.deck_radius_m)
+      pts.push_back(p.cast<double>());
+  }
+  Plane deck = LargestPlane(pts, std::vector<char>(pts.size(), 0), c, rng);
+  if (deck.inliers.size() < static_cast<size_t>(10 * c.min_face_points)) return std::nullopt;
+  Vec3 centroid = Vec3::Zero();
+  for (size_t i : deck.inliers) centroid += pts[i];
+  centroid /= static_cast<double>(deck.inliers.size());
+  if (deck.n.dot(-centroid) < 0) { deck.n = -deck.n; deck.d = -deck.d; }
+  if ((X_OC.linear() * deck.n).z() < std::cos(10 * M_PI / 180)) return std::nullopt;  // not the deck
+  return FaceFit{deck.n, Vec3::UnitZ(), box.size.z() - deck.d, static_cast<double>(deck.inliers.size())};
+}
+
 }  // namespace
 
 Expected<Calibration> CalibrateCamera(const PointCloud& cloud_C, const ReferenceBox& box, const Pose& X_BC0,
@@ -87,10 +147,8 @@ Expected<Calibration> CalibrateCamera(const PointCloud& cloud_C, const Reference
   std::mt19937_64 rng(c.seed);
   std::vector<char> used(pts.size(), 0);
   const Mat3 R_OC0 = X_OC0.linear();
-  std::vector<Vec3> normals_C, normals_O;
+  std::vector<FaceFit> faces_seen;
   Vec3 corner_O = Vec3::Zero();
-  Mat3 A;
-  Vec3 rhs;
   int faces = 0;
   bool have_axis[3] = {false, false, false};
   for (int attempt = 0; attempt < 10 && faces < 3; ++attempt) {
@@ -114,32 +172,24 @@ Expected<Calibration> CalibrateCamera(const PointCloud& cloud_C, const Reference
     Vec3 face_normal_O = Vec3::Zero();
     face_normal_O[axis] = sign;
     corner_O[axis] = axis == 2 ? box.size.z() : sign * box.size[axis] / 2;
-    normals_C.push_back(p.n);
-    normals_O.push_back(face_normal_O);
-    A.row(faces) = p.n.transpose();
-    rhs[faces] = -p.d;
+    faces_seen.push_back({p.n, face_normal_O, -p.d, static_cast<double>(p.inliers.size())});
     ++faces;
   }
   if (faces < 3)
     return MakeError(ErrorCode::kNotFound, "calibration: found " + std::to_string(faces) +
                                                " of the three box faces needed (top and two sides)");
-  // Rotation from the three normal pairs (Kabsch), translation from the corner they meet at.
-  Mat3 H = Mat3::Zero();
-  for (int k = 0; k < 3; ++k) H += normals_C[k] * normals_O[k].transpose();
-  Eigen::JacobiSVD<Mat3> svd(H, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Mat3 R_OC = svd.matrixV() * svd.matrixU().transpose();
-  if (R_OC.determinant() < 0) {
-    Mat3 V = svd.matrixV();
-    V.col(2) *= -1;
-    R_OC = V * svd.matrixU().transpose();
+  Pose X_OC = SolveBoxPose(faces_seen, corner_O);
+  // With the faces' estimate (a few mm and tenths of a degree off) the deck is found in a narrow
+  // band, and the pose is solved again with it.
+  const std::optional<FaceFit> deck = FitDeck(cloud_C, X_OC, box, c, rng);
+  if (deck) {
+    faces_seen.push_back(*deck);
+    X_OC = SolveBoxPose(faces_seen, corner_O);
   }
-  const Vec3 corner_C = A.colPivHouseholderQr().solve(rhs);
-  Pose X_OC = Pose::Identity();
-  X_OC.linear() = R_OC;
-  X_OC.translation() = corner_O - R_OC * corner_C;
   Calibration out;
   out.X_BC = box.X_BO * X_OC;
   out.faces_used = faces;
+  out.deck_used = deck.has_value();
   return out;
 }
 

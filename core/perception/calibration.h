@@ -20,17 +20,24 @@ struct ReferenceBox {
 };
 
 struct CalibrationConfig {
-  double plane_inlier_m = 0.002;  // ours: about twice the depth noise at 0.5 m
+  double plane_inlier_m = 0.00125;  // ours: under 3 sigma of the tray camera's noise at 0.5 m, so edge and flying pixels stay out
   int ransac_iterations = 500;    // ours
   int min_face_points = 60;       // ours: a top face seen from the low tray camera is small
   double crop_margin_m = 0.06;    // ours: points kept around the box's expected place; covers a
                                   // nominal pose some 5 cm and 5 degrees off
+  // Ours: the deck the box stands on, fitted within this distance of the box's base (outside its
+  // footprint and margin) and within deck_band_m of its height by the faces' first estimate, gives
+  // the box's up direction and base height from far more points than its small, steeply seen top.
+  // 0: off.
+  double deck_radius_m = 0.25;
+  double deck_band_m = 0.01;
   uint64_t seed = 7;
 };
 
 struct Calibration {
   Pose X_BC = Pose::Identity();
   int faces_used = 0;  // 3: top and two sides
+  bool deck_used = false;  // the deck around the box was fitted too
 };
 
 /// Estimates the camera pose from a cloud in the camera frame. `X_BC_nominal` is the installer's

@@ -13,8 +13,11 @@
 namespace restock {
 namespace {
 
-constexpr double kTransTol_m = 0.003;  // ours: three times the tray camera's noise at 0.5 m
-constexpr double kRotTol_deg = 0.5;
+// Ours: three times the tray camera's depth noise at 0.5 m (0.5 mm), and the angle that error makes
+// over the reference box's 6-8 cm faces' half widths (0.2 deg ~ 0.5 mm over 14 cm). The faces-only
+// estimate with a 2 mm inlier band was 1.96 mm and 0.24 deg off here.
+constexpr double kTransTol_m = 0.0015;
+constexpr double kRotTol_deg = 0.2;
 
 TEST(CalibrationTest, EstimatesTheTrayCameraFromTheReferenceBox) {
   GlContext gl;
@@ -40,6 +43,7 @@ TEST(CalibrationTest, EstimatesTheTrayCameraFromTheReferenceBox) {
   std::cout << "[measured] calibration error " << trans * 1000 << " mm, " << rot << " deg (nominal was "
             << (nominal.translation() - X_true.translation()).norm() * 1000 << " mm off)\n";
   EXPECT_EQ(cal.value().faces_used, 3);
+  EXPECT_TRUE(cal.value().deck_used);
   EXPECT_LT(trans, kTransTol_m);
   EXPECT_LT(rot, kRotTol_deg);
 }
