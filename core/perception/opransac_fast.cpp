@@ -14,6 +14,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <cstring>
 #include <cmath>
 #include <random>
 #include <tuple>
@@ -181,6 +182,18 @@ struct TopPoses {
   }
 };
 
+// FNV-1a over a cloud's coordinates: the same cloud gives the same key wherever it is passed.
+uint64_t ContentKey(const std::vector<Eigen::Vector3f>& points) {
+  uint64_t h = 0xcbf29ce484222325ull ^ points.size();
+  for (const auto& p : points)
+    for (int k = 0; k < 3; ++k) {
+      uint32_t bits;
+      std::memcpy(&bits, &p[k], sizeof bits);
+      h = (h ^ bits) * 0x100000001b3ull;
+    }
+  return h;
+}
+
 // Scores a hypothesis as the final choice does (ours): the visible fitness (inliers among the
 // model points facing the viewpoint, on the cluster's dilated grid) times the coverage (cluster
 // points near the model, on the model's dilated grid). A pose whose visible fitness over a fixed
@@ -289,7 +302,10 @@ class FastOpransac final : public Opransac {
 
     const HypothesisScorer scorer(model.cloud, radius, viewpoint, c.inlier_fraction, c.bail_out_sample, c.seed);
 
-    // Every (cluster, gamma) run is a task with its own stream.
+    // Every (cluster, gamma) run is a task with its own stream, keyed by the cluster's points, not
+    // its place in the list: a cluster aligned alone gets what it gets among the others.
+    std::vector<uint64_t> keys(clusters.size());
+    for (size_t j = 0; j < clusters.size(); ++j) keys[j] = ContentKey(clusters[j].cloud.points);
     const int tasks = static_cast<int>(clusters.size()) * c.gamma_steps;
     std::vector<std::vector<ClusterAlignment>> runs(tasks);
     Eigen::Vector3f centre = Eigen::Vector3f::Zero();
@@ -300,7 +316,8 @@ class FastOpransac final : public Opransac {
       PairData& pair = pairs[j];
       if (pair.nearest.empty()) continue;
       const int gamma = std::min(c.gamma0 + step * c.delta_gamma, pair.k);
-      std::mt19937_64 rng(c.seed * 0x9e3779b97f4a7c15ull + static_cast<uint64_t>(task) * 0xbf58476d1ce4e5b9ull + 1);
+      std::mt19937_64 rng(c.seed * 0x9e3779b97f4a7c15ull + keys[j] * 0xbf58476d1ce4e5b9ull +
+                          static_cast<uint64_t>(step) * 0x94d049bb133111ebull + 1);
       const auto& tp = clusters[j].cloud.points;
       const auto& sp = model.cloud.points;
       int since_best = 0;

@@ -111,13 +111,14 @@ PipelineConfig LoadPipelineConfig(const std::string& path) {
   }
   if (root.Has("verify")) {
     const Field f = root["verify"];
-    f.RequireKeysIn({"candidates", "radius_m", "icp_iterations", "identity_check", "identity_tolerance", "rival_poses"});
+    f.RequireKeysIn({"candidates", "radius_m", "icp_iterations", "identity_check", "identity_tolerance", "refined_poses",
+                       "rest_on_support"});
     c.verify.candidates = AtLeast(f, "candidates", c.verify.candidates, 0);
     c.verify.radius_m = Positive(f, "radius_m", c.verify.radius_m);
     c.verify.icp_iterations = AtLeast(f, "icp_iterations", c.verify.icp_iterations, 1);
     c.verify.identity_check = f.Get("identity_check", c.verify.identity_check);
     c.verify.identity_tolerance = GetInRange(f, "identity_tolerance", c.verify.identity_tolerance, 0.0, 1.0);
-    c.verify.rival_poses = AtLeast(f, "rival_poses", c.verify.rival_poses, 1);
+    c.verify.refined_poses = AtLeast(f, "refined_poses", c.verify.refined_poses, 1);
     c.verify.rest_on_support = f.Get("rest_on_support", c.verify.rest_on_support);
   }
   return c;

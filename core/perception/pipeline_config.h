@@ -119,7 +119,9 @@ struct VerifyConfig {
   // present product it resembles most.
   bool identity_check = true;
   double identity_tolerance = 0.0;
-  int rival_poses = 2;  // ours: a rival's best coarse poses refined on the chosen cluster (of at most 6 kept)
+  // Ours: a cluster's best coarse poses (of at most 6 kept) that are refined and scored, for the
+  // target and for each rival in the identity check alike.
+  int refined_poses = 6;
   // Ours: every refined pose is set down on the support plane before it is scored (products stand
   // on the tray; stacked stock would need this off). Look-alikes then differ by their heights.
   bool rest_on_support = true;

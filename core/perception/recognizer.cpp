@@ -38,6 +38,16 @@ std::optional<ClusterAlignment> RefineAndScore(const DescribedCloud& model, cons
 
 namespace {
 
+// A cluster's coarse poses that verification refines, best coarse score first: the same for the
+// target and for its rivals, so a model's verified score on a cluster does not depend on which
+// target asked.
+auto PosesToRefine(const ClusterAlignment& coarse, const VerifyConfig& verify) {
+  auto poses = coarse.alternatives;
+  if (poses.empty()) poses.push_back(coarse.X_CM);
+  if (static_cast<int>(poses.size()) > verify.refined_poses) poses.resize(verify.refined_poses);
+  return poses;
+}
+
 // The best verified score of `model` on one cluster: OPRANSAC on it alone, each kept pose refined.
 double VerifiedScoreOn(const DescribedCloud& model, const std::vector<DescribedCloud>& one_cluster,
                        const Opransac& opransac, const Viewpoint& view, const PipelineConfig& config) {
@@ -45,11 +55,8 @@ double VerifiedScoreOn(const DescribedCloud& model, const std::vector<DescribedC
   auto a = opransac.Run(model, one_cluster, config.opransac, view);
   if (!a.ok() || a.value().per_cluster.empty() || a.value().per_cluster[0].score <= 0) return 0;
   const ClusterAlignment& coarse = a.value().per_cluster[0];
-  auto poses = coarse.alternatives;  // best coarse score first
-  if (poses.empty()) poses.push_back(coarse.X_CM);
-  if (static_cast<int>(poses.size()) > config.verify.rival_poses) poses.resize(config.verify.rival_poses);
   double best = 0;
-  for (const auto& X : poses)
+  for (const auto& X : PosesToRefine(coarse, config.verify))
     if (auto c = RefineAndScore(model, cluster, coarse, X, view, config)) best = std::max(best, c->score);
   return best;
 }
@@ -236,11 +243,8 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
     // Every kept pose of every candidate is refined and scored independently (in parallel, so
     // the result does not depend on the thread count), then the best per cluster is kept.
     std::vector<std::pair<int, Eigen::Matrix4f>> jobs;
-    for (int j : order) {
-      const auto& alt = a.per_cluster[j].alternatives;
-      if (alt.empty()) jobs.emplace_back(j, a.per_cluster[j].X_CM);
-      for (const auto& X : alt) jobs.emplace_back(j, X);
-    }
+    for (int j : order)
+      for (const auto& X : PosesToRefine(a.per_cluster[j], config.verify)) jobs.emplace_back(j, X);
     std::vector<std::optional<ClusterAlignment>> refined(jobs.size());
 #pragma omp parallel for schedule(dynamic)
     for (int k = 0; k < static_cast<int>(jobs.size()); ++k) {
@@ -250,7 +254,12 @@ Expected<Recognition> RecognizeTarget(const SceneSegmentation& scene, const Mode
     std::vector<ClusterAlignment> best(a.per_cluster.size());
     for (size_t k = 0; k < jobs.size(); ++k)
       if (refined[k] && refined[k]->score > best[jobs[k].first].score) best[jobs[k].first] = *refined[k];
-    for (int j : order) a.per_cluster[j] = best[j];
+    for (int j : order) {
+      a.per_cluster[j] = best[j];
+      // The target's own score there is what a rival's check would compute for it: kept for the
+      // other targets' identity checks.
+      if (scene.verified) scene.verified->Put(opransac.Name(), j, target, best[j].score);
+    }
     for (size_t j = 0; j < a.per_cluster.size(); ++j)
       if (std::find(order.begin(), order.end(), static_cast<int>(j)) == order.end()) a.per_cluster[j].score = 0;
     a = ChooseCluster(std::move(a.per_cluster), config.opransac.fitness_threshold);

@@ -95,7 +95,7 @@ TEST(OpransacTest, BadInputIsNamed) {
 namespace restock {
 namespace {
 
-TEST(OpransacTest, FastIsDeterministicAcrossThreadCountsAndRecoversThePose) {
+TEST(OpransacTest, FastIsDeterministicAcrossThreadCountsAndPlacesAndRecoversThePose) {
   const PipelineConfig config;
   const OrientedCloud model = Model(1, "spray_bottle");
   Eigen::Isometry3f X_true = Eigen::Isometry3f::Identity();
@@ -131,6 +131,16 @@ TEST(OpransacTest, FastIsDeterministicAcrossThreadCountsAndRecoversThePose) {
   auto three = MakeFastOpransac()->Run(prepared.value(), clusters, other_seed, eye);
   ASSERT_TRUE(three.ok());
   EXPECT_EQ(three.value().cluster, 1);
+
+  // A cluster aligned alone gets what it gets among the others (its stream is keyed by its points,
+  // not its place): the identity check's scores then do not depend on which target asked first.
+  auto alone = MakeFastOpransac()->Run(prepared.value(), {cluster.value()}, config.opransac, eye);
+  ASSERT_TRUE(alone.ok());
+  const ClusterAlignment& among = one.value().per_cluster[1];
+  EXPECT_EQ(alone.value().per_cluster[0].score, among.score);
+  ASSERT_EQ(alone.value().per_cluster[0].alternatives.size(), among.alternatives.size());
+  for (size_t k = 0; k < among.alternatives.size(); ++k)
+    EXPECT_TRUE(alone.value().per_cluster[0].alternatives[k].isApprox(among.alternatives[k], 0.0f)) << k;
 
   auto refined = RefineIcp(prepared.value().cloud, cluster.value().cloud, one.value().X_CM, config.icp);
   ASSERT_TRUE(refined.ok());

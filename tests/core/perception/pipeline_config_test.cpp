@@ -24,7 +24,7 @@ TEST(PipelineConfigTest, ReadsGivenFieldsAndKeepsDefaults) {
       WriteYaml("restock_pipeline_ok.yaml",
                 "opransac: {patience: 40, bail_out_sample: 30, fitness_threshold: 0.2, resting_starts: false,\n"
                 "           resting_below_score: 0.5, resting_height_tolerance_m: 0.01}\n"
-                "verify: {rival_poses: 1, identity_tolerance: 0.1}\n"));
+                "verify: {refined_poses: 1, identity_tolerance: 0.1, rest_on_support: false}\n"));
   EXPECT_EQ(c.opransac.patience, 40);
   EXPECT_EQ(c.opransac.bail_out_sample, 30);
   EXPECT_DOUBLE_EQ(c.opransac.fitness_threshold, 0.2);
@@ -32,7 +32,8 @@ TEST(PipelineConfigTest, ReadsGivenFieldsAndKeepsDefaults) {
   EXPECT_DOUBLE_EQ(c.opransac.resting.below_score, 0.5);
   EXPECT_DOUBLE_EQ(c.opransac.resting.height_tolerance_m, 0.01);
   EXPECT_TRUE(defaults.opransac.resting.enabled);
-  EXPECT_EQ(c.verify.rival_poses, 1);
+  EXPECT_EQ(c.verify.refined_poses, 1);
+  EXPECT_FALSE(c.verify.rest_on_support);
   EXPECT_DOUBLE_EQ(c.verify.identity_tolerance, 0.1);
   EXPECT_EQ(c.opransac.max_iterations, defaults.opransac.max_iterations);  // Table 7
   EXPECT_DOUBLE_EQ(c.opransac.inlier_fraction, defaults.opransac.inlier_fraction);
@@ -54,7 +55,7 @@ TEST(PipelineConfigTest, BadFieldsAreNamed) {
   };
   expect_error("opransac: {patience: 0}\n", "opransac.patience");
   expect_error("opransac: {bail_out_sample: -3}\n", "opransac.bail_out_sample");
-  expect_error("verify: {rival_poses: 0}\n", "verify.rival_poses");
+  expect_error("verify: {refined_poses: 0}\n", "verify.refined_poses");
   expect_error("verify: {rivals: 2}\n", "rivals");
   expect_error("opransac: {inlier_fraction: 1.5}\n", "opransac.inlier_fraction");
   expect_error("opransac: {resting_height_tolerance_m: 0}\n", "opransac.resting_height_tolerance_m");
