@@ -14,10 +14,12 @@
 namespace restock {
 namespace {
 
-// F's planner calls (four: its first grasp's carry fails) need about 24,000 queries between them,
-// STOMP improving each valid trajectory for 40 iterations in all; 8,000 each cuts that short (35)
-// and F is still placed; at 6,000 no carry is found.
-constexpr int64_t kBindingQueries = 8000;
+// A budget F's planner calls run into. Before issue 32's calibration change F's calls needed about
+// 24,000 queries between them and 8,000 each cut that short with F still placed; since, at 8,000 no
+// carry is found (no_plan, 7,210 queries in 8 calls), and at 12,000 F's plan is found and executed
+// (12,668 queries in 4 calls; F then presses the board, 9.8 N, a collision, alike in both runs).
+// Unbounded, F's two calls take 282,685 queries and F is placed.
+constexpr int64_t kBindingQueries = 12000;
 
 // F from the default scene's tray through the whole task, twice: the second time on a machine
 // slowed down by busy threads on every core. With the default budget, counted in collision
@@ -114,7 +116,9 @@ TEST(TaskRunTest, ATargetHiddenBehindAnotherIsTriedAgainAfterIt) {
 // The same hidden I, pulled off the tray while F is carried (a shopper's knock): on its second
 // turn it lies on the floor, beyond the arm. The record keeps its reach from its first turn, since
 // the scene put it within reach and another turn took it away (bench task seed 13848 counted one
-// such target "beyond reach"); its outcome is still a failure.
+// such target "beyond reach"); its outcome is still a failure. The pull is 20 N forward and 10 N up
+// for 0.5 s: with 5 N up, since issue 32's calibration change, I stays on the tray and is then
+// recognised and placed.
 TEST(TaskRunTest, ATargetKnockedAwayBetweenItsTurnsStaysWithinTheScenesReach) {
   GlContext gl;
   const std::string scene = ::testing::TempDir() + "/hidden_target_knocked.yaml";
@@ -122,7 +126,7 @@ TEST(TaskRunTest, ATargetKnockedAwayBetweenItsTurnsStaysWithinTheScenesReach) {
     std::ifstream in(RepositoryRoot() + "/tests/data/hidden_target.yaml");
     std::ofstream out(scene);
     out << in.rdbuf() << "\nfaults:\n"
-        << "  - {type: pull, product: I, target: F, phase: manipulation, after_s: 0.3, force_n: [20, 0, 5], duration_s: 0.5}\n";
+        << "  - {type: pull, product: I, target: F, phase: manipulation, after_s: 0.3, force_n: [20, 0, 10], duration_s: 0.5}\n";
   }
   TaskRunOptions o;
   o.scenario = scene;
