@@ -65,6 +65,16 @@ Plane LargestPlane(const std::vector<Vec3>& pts, const std::vector<char>& used, 
   return best;
 }
 
+// Turns the plane's normal towards the camera (the origin): that is a seen face's outward side.
+// Returns its inliers' centroid.
+Vec3 FaceTheCamera(Plane& p, const std::vector<Vec3>& pts) {
+  Vec3 centroid = Vec3::Zero();
+  for (size_t i : p.inliers) centroid += pts[i];
+  centroid /= static_cast<double>(p.inliers.size());
+  if (p.n.dot(-centroid) < 0) { p.n = -p.n; p.d = -p.d; }
+  return centroid;
+}
+
 // A plane seen in the camera frame and the box plane it is: n_C . corner_C = offset for the box's
 // top corner, n_C = R_CO n_O; weighted by its points.
 struct FaceFit {
@@ -116,10 +126,7 @@ std::optional<FaceFit> FitDeck(const PointCloud& cloud_C, const Pose& X_OC, cons
   }
   Plane deck = LargestPlane(pts, std::vector<char>(pts.size(), 0), c, rng);
   if (deck.inliers.size() < static_cast<size_t>(10 * c.min_face_points)) return std::nullopt;
-  Vec3 centroid = Vec3::Zero();
-  for (size_t i : deck.inliers) centroid += pts[i];
-  centroid /= static_cast<double>(deck.inliers.size());
-  if (deck.n.dot(-centroid) < 0) { deck.n = -deck.n; deck.d = -deck.d; }
+  FaceTheCamera(deck, pts);
   if ((X_OC.linear() * deck.n).z() < std::cos(10 * M_PI / 180)) return std::nullopt;  // not the deck
   return FaceFit{deck.n, Vec3::UnitZ(), box.size.z() - deck.d, static_cast<double>(deck.inliers.size())};
 }
@@ -155,11 +162,7 @@ Expected<Calibration> CalibrateCamera(const PointCloud& cloud_C, const Reference
     Plane p = LargestPlane(pts, used, c, rng);
     if (p.inliers.size() < static_cast<size_t>(c.min_face_points)) break;
     for (size_t i : p.inliers) used[i] = 1;
-    // Turn the normal towards the camera: that is the face's outward side.
-    Vec3 centroid = Vec3::Zero();
-    for (size_t i : p.inliers) centroid += pts[i];
-    centroid /= static_cast<double>(p.inliers.size());
-    if (p.n.dot(-centroid) < 0) { p.n = -p.n; p.d = -p.d; }
+    const Vec3 centroid = FaceTheCamera(p, pts);
     const Vec3 n_O = R_OC0 * p.n;
     int axis;
     n_O.cwiseAbs().maxCoeff(&axis);
